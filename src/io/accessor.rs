@@ -1,0 +1,3 @@
+//! Typed, bounds-checked accessor decoding (floats, normalized integers, sparse).
+//!
+//! PHASE-0 SCAFFOLD: being written.

@@ -1,0 +1,6 @@
+//! Bytes in and bytes out: containers and buffers, accessor decoding, track reading, the writer.
+
+pub mod accessor;
+pub mod animation;
+pub mod source;
+pub mod write;

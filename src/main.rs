@@ -1,0 +1,2 @@
+//! The `gltf-resample` command line.
+fn main() {}

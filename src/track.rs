@@ -1,0 +1,184 @@
+//! Typed animation tracks: what the loader produces and the spline module consumes.
+//!
+//! A [`Track`] is one sampler as a channel uses it: its key times (f64 seconds), its values
+//! in one flat `Vec<f64>` (no per-key allocation), and what it animates. Values keep the
+//! stored layout: `width` components per key, and for CUBICSPLINE three elements per key
+//! (in-tangent `a_k`, value `v_k`, out-tangent `b_k`), each `width` wide.
+
+/// The sampler's interpolation, as stored in the document.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Interpolation {
+    /// Straight segments (slerp for rotations): the sparse keys the bake smooths.
+    Linear,
+    /// Hold each key until the next: passed through unchanged.
+    Step,
+    /// glTF cubic Hermite with stored tangents: evaluated exactly.
+    CubicSpline,
+}
+
+impl Interpolation {
+    /// Parse the glTF name (`LINEAR`, `STEP`, `CUBICSPLINE`).
+    pub fn from_gltf(name: &str) -> Option<Self> {
+        match name {
+            "LINEAR" => Some(Interpolation::Linear),
+            "STEP" => Some(Interpolation::Step),
+            "CUBICSPLINE" => Some(Interpolation::CubicSpline),
+            _ => None,
+        }
+    }
+
+    /// The glTF name.
+    pub fn as_gltf(self) -> &'static str {
+        match self {
+            Interpolation::Linear => "LINEAR",
+            Interpolation::Step => "STEP",
+            Interpolation::CubicSpline => "CUBICSPLINE",
+        }
+    }
+}
+
+/// What a channel animates.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum TargetPath {
+    /// Node translation, VEC3.
+    Translation,
+    /// Node rotation, unit quaternion x y z w.
+    Rotation,
+    /// Node scale, VEC3.
+    Scale,
+    /// Morph-target weights: `width` = the number of morph targets.
+    Weights,
+    /// `KHR_animation_pointer`: a JSON pointer such as `/materials/0/pbrMetallicRoughness/baseColorFactor`.
+    Pointer(String),
+}
+
+impl TargetPath {
+    /// The glTF `target.path` string (`pointer` for KHR_animation_pointer).
+    pub fn as_gltf(&self) -> &str {
+        match self {
+            TargetPath::Translation => "translation",
+            TargetPath::Rotation => "rotation",
+            TargetPath::Scale => "scale",
+            TargetPath::Weights => "weights",
+            TargetPath::Pointer(_) => "pointer",
+        }
+    }
+
+    /// Whether the values are unit quaternions (node rotation, or a pointer ending in `/rotation`).
+    pub fn is_rotation(&self) -> bool {
+        match self {
+            TargetPath::Rotation => true,
+            TargetPath::Pointer(p) => p.ends_with("/rotation"),
+            _ => false,
+        }
+    }
+}
+
+/// One channel's sampler, decoded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Track {
+    /// Index of the animation in `animations`.
+    pub animation: usize,
+    /// Index of the (first) channel in `animations[a].channels` that uses this sampler.
+    pub channel: usize,
+    /// Index of the sampler in `animations[a].samplers`.
+    pub sampler: usize,
+    /// The target node, when the channel has one (`None` for KHR_animation_pointer).
+    pub node: Option<usize>,
+    /// What is animated.
+    pub path: TargetPath,
+    /// How the source is interpolated.
+    pub interpolation: Interpolation,
+    /// Key times in seconds, strictly increasing, finite, non-negative.
+    pub times: Vec<f64>,
+    /// Components per key value (3, 4, morph-target count, or a pointer target's width).
+    pub width: usize,
+    /// Flat key values: `times.len() * width` numbers, or `3 * times.len() * width` for
+    /// CUBICSPLINE (per key: in-tangent, value, out-tangent). Normalized integers are
+    /// already converted to floats.
+    pub values: Vec<f64>,
+}
+
+impl Track {
+    /// Number of keys.
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    /// Whether the track has no key (never true for a loaded track).
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+
+    /// Whether the values are unit quaternions.
+    pub fn is_rotation(&self) -> bool {
+        self.path.is_rotation() && self.width == 4
+    }
+
+    /// The value of key `i` (for CUBICSPLINE, the value element, not a tangent).
+    /// Panics if `i >= len()`; callers iterate `0..len()`.
+    pub fn key(&self, i: usize) -> &[f64] {
+        let w = self.width;
+        match self.interpolation {
+            Interpolation::CubicSpline => &self.values[(3 * i + 1) * w..(3 * i + 2) * w],
+            _ => &self.values[i * w..(i + 1) * w],
+        }
+    }
+
+    /// `document`-style location of this track's sampler, for messages.
+    pub fn place(&self) -> String {
+        format!("animations[{}].samplers[{}]", self.animation, self.sampler)
+    }
+}
+
+/// The decoded animations of one document.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AnimationSet {
+    /// One entry per `animations[i]`, in document order.
+    pub animations: Vec<Animation>,
+}
+
+/// One animation's tracks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Animation {
+    /// Index in `animations`.
+    pub index: usize,
+    /// The animation's `name`, if any.
+    pub name: Option<String>,
+    /// One track per sampler that a channel uses, in sampler order.
+    pub tracks: Vec<Track>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn key_skips_cubic_tangents() {
+        let t = Track {
+            animation: 0,
+            channel: 0,
+            sampler: 0,
+            node: Some(0),
+            path: TargetPath::Scale,
+            interpolation: Interpolation::CubicSpline,
+            times: vec![0.0, 1.0],
+            width: 1,
+            values: vec![9.0, 1.0, 8.0, 7.0, 2.0, 6.0],
+        };
+        assert_eq!(t.key(0), &[1.0]);
+        assert_eq!(t.key(1), &[2.0]);
+    }
+
+    #[test]
+    fn interpolation_names_round_trip() {
+        for i in [
+            Interpolation::Linear,
+            Interpolation::Step,
+            Interpolation::CubicSpline,
+        ] {
+            assert_eq!(Interpolation::from_gltf(i.as_gltf()), Some(i));
+        }
+        assert_eq!(Interpolation::from_gltf("linear"), None);
+    }
+}
