@@ -24,3 +24,154 @@ pub struct BakedSampler {
     /// `times.len() * width` floats, sample-major.
     pub values: Vec<f32>,
 }
+
+use rayon::prelude::*;
+
+use crate::error::{Result, Warning};
+use crate::grid::{grid, Grid};
+use crate::options::BakeOptions;
+use crate::spline::curve;
+use crate::track::{AnimationSet, Interpolation, TargetPath, Track};
+
+/// Counts of one bake, for the summary line and JSON reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct BakeStats {
+    /// Animations that had at least one sampler baked.
+    pub animations: usize,
+    /// Samplers baked (LINEAR and CUBICSPLINE node channels).
+    pub channels: usize,
+    /// Samplers passed through unchanged (STEP, KHR_animation_pointer).
+    pub kept: usize,
+    /// Keys of the baked samplers, before.
+    pub keys: usize,
+    /// Sample times written per baked sampler, summed: the "after" of `keys`.
+    pub samples: usize,
+}
+
+/// The result of baking one document's animations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Baked {
+    /// One entry per animation that had something to bake, in document order.
+    pub animations: Vec<BakedAnimation>,
+    /// Warnings from the grid and the curves (in document order).
+    pub warnings: Vec<Warning>,
+    /// Counts.
+    pub stats: BakeStats,
+}
+
+/// Whether the bake replaces this track's sampler (STEP and pointer targets are carried through).
+pub fn is_baked(track: &Track) -> bool {
+    !matches!(track.path, TargetPath::Pointer(_)) && track.interpolation != Interpolation::Step
+}
+
+/// The output accessor type of a baked track.
+fn accessor_type(track: &Track) -> &'static str {
+    match track.path {
+        TargetPath::Rotation => "VEC4",
+        TargetPath::Weights => "SCALAR",
+        _ => "VEC3",
+    }
+}
+
+/// Bake every animation of `set`: one grid per animation (SPLINES.md), every baked sampler
+/// sampled on it. Tracks are baked in parallel on the current rayon pool; the result is
+/// assembled in document order, so it is the same for any number of threads.
+pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
+    // One grid per animation that has anything to bake.
+    let mut grids: Vec<Option<Grid>> = Vec::with_capacity(set.animations.len());
+    let mut warnings = Vec::new();
+    for anim in &set.animations {
+        if !anim.tracks.iter().any(is_baked) {
+            grids.push(None);
+            continue;
+        }
+        let (mut t0, mut t1) = (f64::INFINITY, f64::NEG_INFINITY);
+        for t in &anim.tracks {
+            if let (Some(first), Some(last)) = (t.times.first(), t.times.last()) {
+                t0 = t0.min(*first);
+                t1 = t1.max(*last);
+            }
+        }
+        let g = grid(t0, t1, opts.fps).map_err(|e| e.at(&format!("animations[{}]", anim.index)))?;
+        for w in &g.warnings {
+            warnings.push(Warning::new(
+                format!("animations[{}]", anim.index),
+                w.to_string(),
+            ));
+        }
+        grids.push(Some(g));
+    }
+
+    // Every (animation, track) to bake, flattened so the pool balances across animations.
+    let jobs: Vec<(usize, &Track)> = set
+        .animations
+        .iter()
+        .enumerate()
+        .filter(|(ai, _)| grids.get(*ai).is_some_and(Option::is_some))
+        .flat_map(|(ai, a)| {
+            a.tracks
+                .iter()
+                .filter(|t| is_baked(t))
+                .map(move |t| (ai, t))
+        })
+        .collect();
+
+    let results: Vec<Result<(BakedSampler, Vec<Warning>)>> = jobs
+        .par_iter()
+        .map(|&(ai, track)| {
+            let g = grids.get(ai).and_then(Option::as_ref).ok_or_else(|| {
+                crate::error::Error::input(track.place(), "internal: no grid for this animation")
+            })?;
+            let (c, w) = curve(track, &opts.spline)?;
+            let width = c.width();
+            let mut values = vec![0f32; g.eval.len() * width];
+            c.sample_grid(&g.eval, &mut values);
+            let sampler = BakedSampler {
+                sampler: track.sampler,
+                accessor_type: accessor_type(track),
+                width,
+                values,
+            };
+            Ok((sampler, w))
+        })
+        .collect();
+
+    let mut out: Vec<BakedAnimation> = Vec::new();
+    let mut stats = BakeStats::default();
+    for (&(ai, track), res) in jobs.iter().zip(results) {
+        let (sampler, w) = res?;
+        warnings.extend(w);
+        let Some(anim) = set.animations.get(ai) else {
+            continue;
+        };
+        if out.last().map(|b| b.index) != Some(anim.index) {
+            let times = grids
+                .get(ai)
+                .and_then(Option::as_ref)
+                .map(|g| g.times.clone());
+            out.push(BakedAnimation {
+                index: anim.index,
+                times: times.unwrap_or_default(),
+                samplers: Vec::new(),
+            });
+        }
+        stats.channels += 1;
+        stats.keys += track.len();
+        if let Some(b) = out.last_mut() {
+            stats.samples += b.times.len();
+            b.samplers.push(sampler);
+        }
+    }
+    stats.animations = out.len();
+    stats.kept = set
+        .animations
+        .iter()
+        .flat_map(|a| a.tracks.iter())
+        .filter(|t| !is_baked(t))
+        .count();
+    Ok(Baked {
+        animations: out,
+        warnings,
+        stats,
+    })
+}

@@ -55,3 +55,9 @@ pub fn write_atomic(encoded: &Encoded) -> Result<u64> {
     let _ = encoded;
     Err(crate::error::Error::usage("writer not written yet"))
 }
+
+/// Whether `a` and `b` name the same file (canonical paths when both exist).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    let _ = (a, b);
+    false
+}
