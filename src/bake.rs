@@ -48,6 +48,21 @@ pub struct BakeStats {
     pub samples: usize,
 }
 
+/// Counts of one baked animation.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct AnimationStats {
+    /// Index in `animations`.
+    pub index: usize,
+    /// The animation's name, if any.
+    pub name: Option<String>,
+    /// Samplers baked.
+    pub channels: usize,
+    /// Keys of the baked samplers, before.
+    pub keys: usize,
+    /// Times on the animation's grid.
+    pub grid: usize,
+}
+
 /// The result of baking one document's animations.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Baked {
@@ -57,6 +72,8 @@ pub struct Baked {
     pub warnings: Vec<Warning>,
     /// Counts.
     pub stats: BakeStats,
+    /// Counts per baked animation, in document order.
+    pub per_animation: Vec<AnimationStats>,
 }
 
 /// Whether the bake replaces this track's sampler (STEP and pointer targets are carried through).
@@ -137,6 +154,7 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
         .collect();
 
     let mut out: Vec<BakedAnimation> = Vec::new();
+    let mut per_animation: Vec<AnimationStats> = Vec::new();
     let mut stats = BakeStats::default();
     for (&(ai, track), res) in jobs.iter().zip(results) {
         let (sampler, w) = res?;
@@ -149,11 +167,22 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
                 .get(ai)
                 .and_then(Option::as_ref)
                 .map(|g| g.times.clone());
+            let times = times.unwrap_or_default();
+            per_animation.push(AnimationStats {
+                index: anim.index,
+                name: anim.name.clone(),
+                grid: times.len(),
+                ..AnimationStats::default()
+            });
             out.push(BakedAnimation {
                 index: anim.index,
-                times: times.unwrap_or_default(),
+                times,
                 samplers: Vec::new(),
             });
+        }
+        if let Some(a) = per_animation.last_mut() {
+            a.channels += 1;
+            a.keys += track.len();
         }
         stats.channels += 1;
         stats.keys += track.len();
@@ -173,5 +202,6 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
         animations: out,
         warnings,
         stats,
+        per_animation,
     })
 }

@@ -10,6 +10,7 @@
 //! command calls for each input.
 
 pub mod bake;
+pub mod batch;
 pub mod error;
 pub mod grid;
 pub mod io;

@@ -1,16 +1,20 @@
 //! The `gltf-resample` command line: parses arguments, calls the library, maps the outcome
 //! to an exit code (0 ok, 1 findings, 2 error). No logic of its own.
 
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use gltf_resample::batch::{plan, run, Destination, Freshness, Mode, Outcome};
 use gltf_resample::options::{
     BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions,
 };
-use gltf_resample::{bake_file, Error, OutputFormat};
+use gltf_resample::process::human_bytes;
+use gltf_resample::{Error, OutputFormat};
+use indicatif::{ProgressBar, ProgressStyle};
 
 /// Bake glTF 2.0 animations: smooth Catmull-Rom curves sampled into dense LINEAR tracks.
 #[derive(Parser, Debug)]
@@ -47,23 +51,57 @@ struct CurveArgs {
 }
 
 #[derive(Args, Debug)]
+#[command(group(clap::ArgGroup::new("dest").args(["output", "out_dir", "in_place"])))]
 struct BakeArgs {
-    /// The input asset (.gltf or .glb).
-    input: PathBuf,
-    /// The output file: .glb, or .gltf (with a .bin beside it, or --embed).
-    #[arg(short, long)]
-    output: PathBuf,
+    /// Input assets (.gltf, .glb) or folders, walked recursively for *.gltf and *.glb.
+    #[arg(required = true, value_name = "PATH")]
+    inputs: Vec<PathBuf>,
+    /// The output file, for a single input: .glb, or .gltf (a .bin beside it, or --embed).
+    #[arg(short, long, value_name = "OUT")]
+    output: Option<PathBuf>,
+    /// Write each output at the input's relative path under DIR (folders created).
+    #[arg(long, value_name = "DIR")]
+    out_dir: Option<PathBuf>,
+    /// Replace each input atomically.
+    #[arg(long)]
+    in_place: bool,
+    /// Output encoding with --out-dir (default: each input's own).
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    format: Option<FormatArg>,
     /// With a .gltf output: embed the buffer as a data: URI instead of writing a .bin.
     #[arg(long)]
     embed: bool,
+    /// Stop at the first file that fails (default: report it, bake the rest, exit 2).
+    #[arg(long)]
+    fail_fast: bool,
+    /// Bake in memory and compare with the existing outputs: exit 0 if all are up to date,
+    /// 1 if any is missing or differs. Writes nothing.
+    #[arg(long)]
+    check: bool,
+    /// List what would be written, and write nothing.
+    #[arg(long)]
+    dry_run: bool,
+    /// One JSON object per file on stdout (JSON Lines), then a summary object.
+    #[arg(long)]
+    json: bool,
+    /// Print the time of each phase (read, decode, bake, encode, write) to stderr.
+    #[arg(long)]
+    timings: bool,
     /// Worker threads (default: all cores). The output is the same for any count.
-    #[arg(short, long)]
+    #[arg(short, long, value_name = "N")]
     jobs: Option<usize>,
     /// Print nothing on success (errors and warnings still go to stderr).
     #[arg(short, long)]
     quiet: bool,
     #[command(flatten)]
     curve: CurveArgs,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug)]
+enum FormatArg {
+    Glb,
+    Gltf,
+    Embedded,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug)]
@@ -127,6 +165,8 @@ impl CurveArgs {
     }
 }
 
+/// Exit code of a run whose check found something (a stale output, a threshold exceeded).
+const EXIT_FINDINGS: u8 = 1;
 /// Exit code of a run that failed on an error.
 const EXIT_ERROR: u8 = 2;
 
@@ -155,26 +195,293 @@ fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, Error> {
 }
 
 fn run_bake(args: &BakeArgs) -> ExitCode {
-    let outcome = (|| -> Result<gltf_resample::FileReport, Error> {
-        let opts = args.curve.options()?;
-        let format = OutputFormat::from_path(&args.output, args.embed)?;
-        let pool = pool(args.jobs)?;
-        pool.install(|| bake_file(&args.input, &args.output, format, &opts))
-    })();
-    match outcome {
-        Ok(report) => {
-            let mut err = std::io::stderr().lock();
-            for w in &report.warnings {
-                let _ = writeln!(err, "warning: {}: {w}", report.input.display());
-            }
-            if !args.quiet {
-                let _ = writeln!(err, "{}", report.summary());
-            }
-            ExitCode::SUCCESS
-        }
+    match bake_command(args) {
+        Ok(code) => code,
         Err(e) => {
             print_error(&e);
             ExitCode::from(EXIT_ERROR)
         }
     }
+}
+
+/// Plan, run, report. Errors here are usage errors (nothing was processed).
+fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
+    let opts = args.curve.options()?;
+    let dest = match (&args.output, &args.out_dir, args.in_place) {
+        (Some(o), _, _) => Destination::File(o.clone()),
+        (_, Some(d), _) => Destination::OutDir(d.clone()),
+        (_, _, true) => Destination::InPlace,
+        _ if args.check || args.dry_run => {
+            return Err(Error::usage(
+                "--check and --dry-run need -o OUT, --out-dir DIR or --in-place",
+            ))
+        }
+        _ => {
+            return Err(Error::usage(
+                "no destination: give -o OUT (one input), --out-dir DIR or --in-place",
+            ))
+        }
+    };
+    let format = args.format.map(|f| match f {
+        FormatArg::Glb => OutputFormat::Glb,
+        FormatArg::Gltf => OutputFormat::Gltf,
+        FormatArg::Embedded => OutputFormat::Embedded,
+    });
+    let jobs = plan(&args.inputs, &dest, format, args.embed)?;
+    if args.dry_run {
+        let mut out = std::io::stdout().lock();
+        for j in &jobs {
+            let line = if args.json {
+                serde_json::json!({"input": j.input, "output": j.output, "status": "would-write"})
+                    .to_string()
+            } else {
+                format!("{} -> {}", j.input.display(), j.output.display())
+            };
+            let _ = writeln!(out, "{line}");
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let pool = pool(args.jobs)?;
+    let mode = if args.check { Mode::Check } else { Mode::Write };
+    let show_bar = !args.quiet && !args.json && std::io::stderr().is_terminal() && jobs.len() > 1;
+    let bar = if show_bar {
+        let b = ProgressBar::new(jobs.len() as u64);
+        if let Ok(style) =
+            ProgressStyle::with_template("{bar:30} {pos}/{len} files {elapsed} {wide_msg}")
+        {
+            b.set_style(style);
+        }
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let started = Instant::now();
+    let reporter = Reporter { args, bar: &bar };
+    let outcomes = pool.install(|| {
+        run(
+            &jobs,
+            mode,
+            &opts,
+            pool.current_num_threads(),
+            args.fail_fast,
+            &|job| bar.set_message(job.input.display().to_string()),
+            &|o| reporter.file(o),
+        )
+    });
+    bar.finish_and_clear();
+    let summary = Summary::of(&outcomes, started.elapsed());
+    reporter.summary(&summary, jobs.len());
+    Ok(if summary.failed > 0 {
+        ExitCode::from(EXIT_ERROR)
+    } else if summary.not_fresh > 0 {
+        ExitCode::from(EXIT_FINDINGS)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// Totals over a batch.
+#[derive(Default)]
+struct Summary {
+    files: usize,
+    failed: usize,
+    not_fresh: usize,
+    channels: usize,
+    keys: usize,
+    samples: usize,
+    bytes_in: u64,
+    bytes_out: u64,
+    elapsed: Duration,
+}
+
+impl Summary {
+    fn of(outcomes: &[Outcome], elapsed: Duration) -> Self {
+        let mut s = Summary {
+            elapsed,
+            ..Summary::default()
+        };
+        for o in outcomes {
+            s.files += 1;
+            match &o.result {
+                Ok(r) => {
+                    s.channels += r.stats.channels;
+                    s.keys += r.stats.keys;
+                    s.samples += r.stats.samples;
+                    s.bytes_in += r.bytes_in;
+                    s.bytes_out += r.bytes_out;
+                }
+                Err(_) => s.failed += 1,
+            }
+            if matches!(
+                o.freshness,
+                Some(Freshness::Missing(_)) | Some(Freshness::Stale(_))
+            ) {
+                s.not_fresh += 1;
+            }
+        }
+        s
+    }
+}
+
+/// Prints outcomes as they arrive: text lines on stderr, or JSON Lines on stdout.
+struct Reporter<'a> {
+    args: &'a BakeArgs,
+    bar: &'a ProgressBar,
+}
+
+impl Reporter<'_> {
+    /// Print a line to stderr without tearing the progress bar.
+    fn err_line(&self, line: &str) {
+        if self.bar.is_hidden() {
+            let _ = writeln!(std::io::stderr(), "{line}");
+        } else {
+            self.bar.println(line);
+        }
+    }
+
+    fn file(&self, o: &Outcome) {
+        self.bar.inc(1);
+        let input = o.job.input.display();
+        match &o.result {
+            Ok(r) => {
+                for w in &r.warnings {
+                    self.err_line(&format!("warning: {input}: {w}"));
+                }
+                if self.args.timings {
+                    let t = &r.timings;
+                    self.err_line(&format!(
+                        "timings: {input}: read {}, decode {}, bake {}, encode {}, write {}",
+                        ms(t.read),
+                        ms(t.decode),
+                        ms(t.bake),
+                        ms(t.encode),
+                        ms(t.write)
+                    ));
+                }
+            }
+            Err(e) => self.err_line(&format!("error: {e}")),
+        }
+        if self.args.json {
+            let _ = writeln!(std::io::stdout().lock(), "{}", file_json(o));
+            return;
+        }
+        match &o.freshness {
+            Some(Freshness::Missing(p)) => {
+                self.err_line(&format!("missing: {}", join_paths(p)));
+            }
+            Some(Freshness::Stale(p)) => self.err_line(&format!("stale: {}", join_paths(p))),
+            Some(Freshness::UpToDate) if !self.args.quiet => {
+                self.err_line(&format!("up to date: {}", o.job.output.display()));
+            }
+            _ => {
+                if let (Ok(r), false) = (&o.result, self.args.quiet) {
+                    self.err_line(&r.summary());
+                }
+            }
+        }
+    }
+
+    fn summary(&self, s: &Summary, planned: usize) {
+        if self.args.json {
+            let v = serde_json::json!({
+                "summary": true,
+                "files": s.files,
+                "planned": planned,
+                "failed": s.failed,
+                "not_up_to_date": s.not_fresh,
+                "channels": s.channels,
+                "keys": s.keys,
+                "samples": s.samples,
+                "bytes_in": s.bytes_in,
+                "bytes_out": s.bytes_out,
+                "seconds": s.elapsed.as_secs_f64(),
+            });
+            let _ = writeln!(std::io::stdout().lock(), "{v}");
+            return;
+        }
+        if self.args.quiet || planned <= 1 {
+            return;
+        }
+        let failed = if s.failed > 0 {
+            format!(" ({} failed)", s.failed)
+        } else {
+            String::new()
+        };
+        let skipped = planned.saturating_sub(s.files);
+        let skipped = if skipped > 0 {
+            format!(" ({skipped} not started)")
+        } else {
+            String::new()
+        };
+        self.err_line(&format!(
+            "{} files{failed}{skipped}, {} channels, {} keys -> {} samples, {} -> {}, {:.2} s",
+            s.files,
+            s.channels,
+            s.keys,
+            s.samples,
+            human_bytes(s.bytes_in),
+            human_bytes(s.bytes_out),
+            s.elapsed.as_secs_f64()
+        ));
+    }
+}
+
+fn join_paths(p: &[PathBuf]) -> String {
+    p.iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn ms(d: Duration) -> String {
+    format!("{:.1} ms", d.as_secs_f64() * 1000.0)
+}
+
+/// The JSON Lines object of one file (stable key order).
+fn file_json(o: &Outcome) -> serde_json::Value {
+    use serde_json::{json, Value};
+    let status = match (&o.result, &o.freshness) {
+        (Err(_), _) => "error",
+        (Ok(_), Some(Freshness::UpToDate)) => "up-to-date",
+        (Ok(_), Some(Freshness::Missing(_))) => "missing",
+        (Ok(_), Some(Freshness::Stale(_))) => "stale",
+        (Ok(_), None) => "ok",
+    };
+    let mut v = json!({"input": o.job.input, "output": o.job.output, "status": status});
+    let Value::Object(m) = &mut v else { return v };
+    match &o.result {
+        Err(e) => {
+            m.insert("error".into(), json!(e.to_string()));
+        }
+        Ok(r) => {
+            let anims: Vec<Value> = r
+                .per_animation
+                .iter()
+                .map(|a| {
+                    json!({"index": a.index, "name": a.name, "channels": a.channels,
+                           "keys": a.keys, "samples": a.grid})
+                })
+                .collect();
+            m.insert("animations".into(), Value::Array(anims));
+            m.insert("channels".into(), json!(r.stats.channels));
+            m.insert("kept".into(), json!(r.stats.kept));
+            m.insert("keys".into(), json!(r.stats.keys));
+            m.insert("samples".into(), json!(r.stats.samples));
+            m.insert("bytes_in".into(), json!(r.bytes_in));
+            m.insert("bytes_out".into(), json!(r.bytes_out));
+            let t = &r.timings;
+            m.insert(
+                "timings_ms".into(),
+                json!({"read": t.read.as_secs_f64() * 1e3, "decode": t.decode.as_secs_f64() * 1e3,
+                       "bake": t.bake.as_secs_f64() * 1e3, "encode": t.encode.as_secs_f64() * 1e3,
+                       "write": t.write.as_secs_f64() * 1e3}),
+            );
+            let w: Vec<String> = r.warnings.iter().map(ToString::to_string).collect();
+            m.insert("warnings".into(), json!(w));
+        }
+    }
+    if let Some(Freshness::Missing(p) | Freshness::Stale(p)) = &o.freshness {
+        m.insert("differs".into(), json!(p));
+    }
+    v
 }

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use crate::bake::{bake, BakeStats};
+use crate::bake::{bake, AnimationStats, BakeStats};
 use crate::error::{Error, Result, Warning};
 use crate::io::animation::read_animations;
 use crate::io::source::read_asset;
@@ -35,6 +35,8 @@ pub struct FileReport {
     pub output: PathBuf,
     /// Counts of the bake.
     pub stats: BakeStats,
+    /// Counts per baked animation.
+    pub per_animation: Vec<AnimationStats>,
     /// Size of the input file (its main file; buffers not counted).
     pub bytes_in: u64,
     /// Bytes of every output file together.
@@ -45,16 +47,25 @@ pub struct FileReport {
     pub timings: Timings,
 }
 
-/// Bake `input` in memory: everything but the write. The returned [`Encoded`] holds the
+/// One file to bake: where from, where to, in which encoding.
+#[derive(Debug, Clone, Copy)]
+pub struct FileJob<'a> {
+    /// The input asset.
+    pub input: &'a Path,
+    /// The main output file.
+    pub output: &'a Path,
+    /// The output encoding; `None` keeps the input's ([`OutputFormat::of_asset`]).
+    pub format: Option<OutputFormat>,
+    /// Whether the output may replace the input (`--in-place`); otherwise OUT = IN is refused.
+    pub in_place: bool,
+}
+
+/// Bake a file in memory: everything but the write. The returned [`Encoded`] holds the
 /// output files; the report's `bytes_out` is their total size.
-pub fn bake_to_memory(
-    input: &Path,
-    output: &Path,
-    format: OutputFormat,
-    opts: &BakeOptions,
-) -> Result<(Encoded, FileReport)> {
+pub fn bake_to_memory(job: &FileJob<'_>, opts: &BakeOptions) -> Result<(Encoded, FileReport)> {
+    let (input, output) = (job.input, job.output);
     let run = || -> Result<(Encoded, FileReport)> {
-        if same_file(input, output) {
+        if !job.in_place && same_file(input, output) {
             return Err(Error::usage(
                 "the output is the input; choose another output path",
             ));
@@ -76,6 +87,7 @@ pub fn bake_to_memory(
         timings.bake = t.elapsed();
 
         let t = Instant::now();
+        let format = job.format.unwrap_or_else(|| OutputFormat::of_asset(&asset));
         let encoded = encode(&asset, &baked.animations, output, format)?;
         all.extend(encoded.warnings.iter().cloned());
         timings.encode = t.elapsed();
@@ -85,6 +97,7 @@ pub fn bake_to_memory(
             input: input.to_path_buf(),
             output: output.to_path_buf(),
             stats: baked.stats,
+            per_animation: baked.per_animation,
             bytes_in: asset.byte_len,
             bytes_out,
             warnings: all,
@@ -96,13 +109,16 @@ pub fn bake_to_memory(
 }
 
 /// Bake `input` and write the result to `output` atomically (nothing is written on error).
-pub fn bake_file(
-    input: &Path,
-    output: &Path,
-    format: OutputFormat,
-    opts: &BakeOptions,
-) -> Result<FileReport> {
-    let (encoded, mut report) = bake_to_memory(input, output, format, opts)?;
+/// The output name decides the format (see [`OutputFormat::from_path`]).
+pub fn bake_file(input: &Path, output: &Path, opts: &BakeOptions) -> Result<FileReport> {
+    let format = OutputFormat::from_path(output, false).map_err(|e| e.in_file(output))?;
+    let job = FileJob {
+        input,
+        output,
+        format: Some(format),
+        in_place: false,
+    };
+    let (encoded, mut report) = bake_to_memory(&job, opts)?;
     let t = Instant::now();
     write_atomic(&encoded)?;
     report.timings.write = t.elapsed();

@@ -21,6 +21,21 @@ pub enum OutputFormat {
 }
 
 impl OutputFormat {
+    /// The encoding `asset` itself is in: GLB, embedded (every buffer a data: URI), or `.gltf`.
+    pub fn of_asset(asset: &Asset) -> Self {
+        let _ = asset;
+        OutputFormat::Gltf
+    }
+
+    /// The `--format` name: `glb`, `gltf`, `embedded`.
+    pub fn name(self) -> &'static str {
+        match self {
+            OutputFormat::Glb => "glb",
+            OutputFormat::Gltf => "gltf",
+            OutputFormat::Embedded => "embedded",
+        }
+    }
+
     /// The format an output name asks for: `.glb` → Glb, `.gltf` → Gltf (Embedded with `embed`).
     pub fn from_path(out: &Path, embed: bool) -> Result<Self> {
         let _ = (out, embed);

@@ -1,0 +1,351 @@
+//! Batches: many inputs (files and folders) to many outputs, in parallel with bounded memory.
+//!
+//! [`plan`] turns the command line's PATHs and destination into a list of [`Job`]s (input →
+//! output), refusing anything that could overwrite by surprise; [`run`] processes the jobs on
+//! the current rayon pool, at most one file per worker thread in memory at once, and hands
+//! each outcome to a callback in input order.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use crate::error::{Error, Result};
+use crate::io::write::{write_atomic, OutputFormat};
+use crate::options::BakeOptions;
+use crate::process::{bake_to_memory, FileJob, FileReport};
+
+/// Where outputs go.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Destination {
+    /// `-o FILE`: exactly one input file.
+    File(PathBuf),
+    /// `--out-dir DIR`: each output at the input's relative path under DIR.
+    OutDir(PathBuf),
+    /// `--in-place`: each input replaced atomically.
+    InPlace,
+}
+
+/// One input and where its output goes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Job {
+    /// The input asset.
+    pub input: PathBuf,
+    /// The main output file.
+    pub output: PathBuf,
+    /// The output encoding; `None` keeps the input's (GLB, `.gltf` + `.bin`, or embedded).
+    pub format: Option<OutputFormat>,
+}
+
+/// The inputs a PATH stands for: itself if it is a file, or every `*.gltf` / `*.glb` below
+/// it (hidden folders and `skip` not entered), each with its path relative to the PATH's root.
+fn discover(path: &Path, skip: Option<&Path>, out: &mut Vec<(PathBuf, PathBuf)>) -> Result<()> {
+    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, &e))?;
+    if meta.is_file() {
+        let name = path
+            .file_name()
+            .map(PathBuf::from)
+            .unwrap_or_else(|| path.to_path_buf());
+        out.push((path.to_path_buf(), name));
+        return Ok(());
+    }
+    let skip = skip.and_then(|s| s.canonicalize().ok());
+    let mut stack = vec![path.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        if skip.is_some() && dir.canonicalize().ok() == skip {
+            continue;
+        }
+        let mut entries: Vec<_> = std::fs::read_dir(&dir)
+            .map_err(|e| Error::io(&dir, &e))?
+            .filter_map(|e| e.ok())
+            .collect();
+        entries.sort_by_key(|e| e.file_name());
+        for entry in entries {
+            let p = entry.path();
+            let name = entry.file_name();
+            let name = name.to_string_lossy();
+            let Ok(ft) = entry.file_type() else { continue };
+            let is_dir = ft.is_dir() || (ft.is_symlink() && p.is_dir());
+            if is_dir {
+                if !name.starts_with('.') {
+                    stack.push(p);
+                }
+            } else if is_asset_name(&p) {
+                let rel = p
+                    .strip_prefix(path)
+                    .map(Path::to_path_buf)
+                    .unwrap_or_else(|_| p.clone());
+                out.push((p, rel));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Whether a file name ends in `.gltf` or `.glb` (any case).
+pub fn is_asset_name(p: &Path) -> bool {
+    matches!(
+        p.extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref(),
+        Some("gltf") | Some("glb")
+    )
+}
+
+/// The extension an output of `format` has (`None`: the input's own).
+fn with_format_extension(p: &Path, format: Option<OutputFormat>) -> PathBuf {
+    match format {
+        Some(OutputFormat::Glb) => p.with_extension("glb"),
+        Some(OutputFormat::Gltf) | Some(OutputFormat::Embedded) => p.with_extension("gltf"),
+        None => p.to_path_buf(),
+    }
+}
+
+/// Turn PATHs and a destination into jobs, sorted by input path and free of collisions.
+///
+/// `format` is `--format` (`None`: keep each input's); with `Destination::File` the output
+/// name decides the format (`embed` selects embedded for `.gltf`).
+pub fn plan(
+    paths: &[PathBuf],
+    dest: &Destination,
+    format: Option<OutputFormat>,
+    embed: bool,
+) -> Result<Vec<Job>> {
+    if paths.is_empty() {
+        return Err(Error::usage("no input given"));
+    }
+    let skip = match dest {
+        Destination::OutDir(d) => Some(d.as_path()),
+        _ => None,
+    };
+    let mut found = Vec::new();
+    for p in paths {
+        discover(p, skip, &mut found)?;
+    }
+    // The same input named twice (a file and its folder) is one job.
+    let mut by_input: BTreeMap<PathBuf, PathBuf> = BTreeMap::new();
+    for (input, rel) in found {
+        let key = input.canonicalize().unwrap_or_else(|_| input.clone());
+        by_input.entry(key).or_insert(rel);
+    }
+    let mut jobs = Vec::with_capacity(by_input.len());
+    match dest {
+        Destination::File(out) => {
+            let mut inputs = by_input.into_keys();
+            let (Some(input), None) = (inputs.next(), inputs.next()) else {
+                return Err(Error::usage(
+                    "-o takes exactly one input file; use --out-dir DIR or --in-place for several",
+                ));
+            };
+            let fmt = match format {
+                Some(f) => {
+                    let named = OutputFormat::from_path(out, f == OutputFormat::Embedded)?;
+                    if named != f {
+                        return Err(Error::usage(format!(
+                            "--format {} does not match the output name {}",
+                            f.name(),
+                            out.display()
+                        )));
+                    }
+                    f
+                }
+                None => OutputFormat::from_path(out, embed)?,
+            };
+            jobs.push(Job {
+                input,
+                output: out.clone(),
+                format: Some(fmt),
+            });
+        }
+        Destination::OutDir(dir) => {
+            let format = format.or(if embed {
+                Some(OutputFormat::Embedded)
+            } else {
+                None
+            });
+            for (input, rel) in by_input {
+                let output = with_format_extension(&dir.join(rel), format);
+                jobs.push(Job {
+                    input,
+                    output,
+                    format,
+                });
+            }
+        }
+        Destination::InPlace => {
+            if let Some(f) = format {
+                return Err(Error::usage(format!(
+                    "--in-place keeps each file's format; --format {} would write a new file",
+                    f.name()
+                )));
+            }
+            for input in by_input.into_keys() {
+                jobs.push(Job {
+                    output: input.clone(),
+                    input,
+                    format: None,
+                });
+            }
+        }
+    }
+    // Two inputs that would write the same output (a.gltf and a.glb with --format glb).
+    let mut seen: BTreeMap<&Path, &Path> = BTreeMap::new();
+    for j in &jobs {
+        if let Some(other) = seen.insert(&j.output, &j.input) {
+            return Err(Error::usage(format!(
+                "{} and {} would both be written to {}",
+                other.display(),
+                j.input.display(),
+                j.output.display()
+            )));
+        }
+    }
+    Ok(jobs)
+}
+
+/// What to do with each job.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Bake and write.
+    Write,
+    /// Bake in memory and compare with the files on disk; write nothing.
+    Check,
+}
+
+/// `--check`'s verdict on one output.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Freshness {
+    /// Every output file exists with exactly the bytes a bake gives now.
+    UpToDate,
+    /// These output files are missing.
+    Missing(Vec<PathBuf>),
+    /// These output files differ from what a bake gives now.
+    Stale(Vec<PathBuf>),
+}
+
+/// The outcome of one job.
+#[derive(Debug)]
+pub struct Outcome {
+    /// The job's position in the plan.
+    pub index: usize,
+    /// The job.
+    pub job: Job,
+    /// The report, or the error that stopped this file.
+    pub result: Result<FileReport>,
+    /// With [`Mode::Check`]: whether the outputs are up to date.
+    pub freshness: Option<Freshness>,
+}
+
+fn check_outputs(files: &[(PathBuf, Vec<u8>)]) -> Freshness {
+    let mut missing = Vec::new();
+    let mut stale = Vec::new();
+    for (path, bytes) in files {
+        match std::fs::read(path) {
+            Ok(disk) if disk == *bytes => {}
+            Ok(_) => stale.push(path.clone()),
+            Err(_) => missing.push(path.clone()),
+        }
+    }
+    if !missing.is_empty() {
+        Freshness::Missing(missing)
+    } else if !stale.is_empty() {
+        Freshness::Stale(stale)
+    } else {
+        Freshness::UpToDate
+    }
+}
+
+/// Process one job (the per-file unit of [`run`]).
+pub fn run_one(
+    job: &Job,
+    mode: Mode,
+    opts: &BakeOptions,
+) -> (Result<FileReport>, Option<Freshness>) {
+    let fj = FileJob {
+        input: &job.input,
+        output: &job.output,
+        format: job.format,
+        in_place: job.input == job.output,
+    };
+    match bake_to_memory(&fj, opts) {
+        Err(e) => (Err(e), None),
+        Ok((encoded, mut report)) => match mode {
+            Mode::Check => (Ok(report), Some(check_outputs(&encoded.files))),
+            Mode::Write => {
+                let t = std::time::Instant::now();
+                if let Some(dir) = job.output.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    if let Err(e) = std::fs::create_dir_all(dir) {
+                        return (Err(Error::io(dir, &e)), None);
+                    }
+                }
+                match write_atomic(&encoded) {
+                    Ok(_) => {
+                        report.timings.write = t.elapsed();
+                        (Ok(report), None)
+                    }
+                    Err(e) => (Err(e), None),
+                }
+            }
+        },
+    }
+}
+
+/// Run every job on the current rayon pool: `slots` files at most in memory at once (one
+/// per worker), per-channel work shared on the same pool. `on_done` sees each outcome in
+/// plan order, as soon as it and all before it are done. With `fail_fast`, no new file is
+/// started after the first error. Returns the outcomes in plan order (jobs never started
+/// are left out).
+pub fn run(
+    jobs: &[Job],
+    mode: Mode,
+    opts: &BakeOptions,
+    slots: usize,
+    fail_fast: bool,
+    on_start: &(dyn Fn(&Job) + Sync),
+    on_done: &(dyn Fn(&Outcome) + Sync),
+) -> Vec<Outcome> {
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    // Finished outcomes waiting for their predecessors, and the next index to hand out.
+    let pending: Mutex<(usize, BTreeMap<usize, Outcome>, Vec<Outcome>)> =
+        Mutex::new((0, BTreeMap::new(), Vec::new()));
+    let slots = slots.clamp(1, jobs.len().max(1));
+    rayon::scope(|s| {
+        for _ in 0..slots {
+            s.spawn(|_| loop {
+                if stop.load(Ordering::SeqCst) {
+                    break;
+                }
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some(job) = jobs.get(i) else { break };
+                on_start(job);
+                let (result, freshness) = run_one(job, mode, opts);
+                if result.is_err() && fail_fast {
+                    stop.store(true, Ordering::SeqCst);
+                }
+                let outcome = Outcome {
+                    index: i,
+                    job: job.clone(),
+                    result,
+                    freshness,
+                };
+                let Ok(mut guard) = pending.lock() else { break };
+                let (ref mut want, ref mut waiting, ref mut done) = *guard;
+                waiting.insert(i, outcome);
+                while let Some(o) = waiting.remove(want) {
+                    on_done(&o);
+                    done.push(o);
+                    *want += 1;
+                }
+            });
+        }
+    });
+    let (_, waiting, mut done) = pending.into_inner().unwrap_or_else(|p| p.into_inner());
+    // Under --fail-fast, later jobs may have finished while an earlier one was never started.
+    for (_, o) in waiting {
+        on_done(&o);
+        done.push(o);
+    }
+    done
+}
