@@ -56,7 +56,7 @@ fn corpus_reports_parse() {
         return;
     }
     let Some(corpus) = common::corpus_dir() else {
-        eprintln!("note: skipping corpus_reports_parse: ../shared/corpus not found");
+        common::skip_note("corpus_reports_parse: ../shared/corpus not found");
         return;
     };
     let box_animated = corpus.join("BoxAnimated.gltf");

@@ -9,6 +9,7 @@
 
 use std::collections::HashMap;
 use std::fmt;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -80,6 +81,13 @@ impl fmt::Display for Report {
     }
 }
 
+/// Prints a skip note straight to stderr, past the test harness's output capture, so a
+/// skipped check is visible in a normal `cargo test` run.
+pub fn skip_note(msg: &str) {
+    let line = format!("note: skipping: {msg}\n");
+    let _ = std::io::stderr().lock().write_all(line.as_bytes());
+}
+
 /// True when `CI=true` (or `CI=1`) is set: missing prerequisites are failures there.
 pub fn in_ci() -> bool {
     matches!(
@@ -137,14 +145,14 @@ pub fn validator_available() -> bool {
         None => true,
         Some(why) if in_ci() => panic!("glTF-Validator unavailable under CI=true: {why}"),
         Some(why) => {
-            eprintln!("note: skipping glTF-Validator checks: {why}");
+            skip_note(&format!("glTF-Validator checks: {why}"));
             false
         }
     }
 }
 
 /// `CARGO_MANIFEST_DIR/../shared/corpus` if it exists. Otherwise prints nothing and returns
-/// `None` (the caller prints its skip note) — but panics under CI, where it must be present.
+/// `None` (the caller prints its skip note, e.g. with [`skip_note`]) — but panics under CI, where it must be present.
 pub fn corpus_dir() -> Option<PathBuf> {
     let dir = manifest_dir().join("../shared/corpus");
     if dir.is_dir() {
