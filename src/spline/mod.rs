@@ -1,10 +1,31 @@
 //! Curves made from tracks: the baking math of SPLINES.md.
 //!
-//! PHASE-0 SCAFFOLD: the public API below is fixed; the implementation is being written.
+//! [`curve`] turns a [`Track`] into a boxed [`Curve`] by its interpolation and the options:
+//! LINEAR keys are smoothed ([`smooth`]: vector Catmull-Rom, spherical log Catmull-Rom or
+//! componentwise rotations) or kept (lerp / slerp); CUBICSPLINE is evaluated exactly; STEP
+//! holds. The smoothed splines are public types ([`VectorSpline`], [`RotationSpline`]) so
+//! closed-form metrics can read their key tangents, rates and control points.
+//!
+//! Files: `tangents.rs` (tangent rules), `hermite.rs` (Hermite segments, vector spline),
+//! `quat.rs` (quaternion math), `rotation.rs` (rotation curves), `cubic.rs` (CUBICSPLINE),
+//! `linear.rs` (lerp, hold), `locate.rs` (segment search).
 
-use crate::error::{Result, Warning};
-use crate::options::SplineOptions;
-use crate::track::Track;
+pub mod cubic;
+pub mod hermite;
+pub mod linear;
+mod locate;
+pub mod quat;
+pub mod rotation;
+pub mod tangents;
+
+use std::borrow::Cow;
+
+pub use hermite::{is_cyclic, VectorSpline};
+pub use rotation::{componentwise_spline, is_cyclic_rotation, RotationSpline};
+
+use crate::error::{Error, Result, Warning};
+use crate::options::{Ends, LinearMode, RotationMode, SplineOptions};
+use crate::track::{Interpolation, Track};
 
 /// A curve over a time domain with `width` components, in the vocabulary of bevy_math's
 /// curve API: a `domain`, `sample_clamped` and a bulk `sample_grid`.
@@ -22,10 +43,249 @@ pub trait Curve: Send + Sync {
 }
 
 /// The curve a track becomes under `opts`, plus any warnings (e.g. `loop` on a non-cyclic track).
+///
+/// Errors are located at the track's sampler (`animations[a].samplers[s].input` / `.output`).
 pub fn curve(track: &Track, opts: &SplineOptions) -> Result<(Box<dyn Curve>, Vec<Warning>)> {
-    let _ = (track, opts);
-    Err(crate::error::Error::input(
-        track.place(),
-        "spline module not written yet",
-    ))
+    let place = track.place();
+    let rot = track.is_rotation();
+    let boxed: Box<dyn Curve> = match track.interpolation {
+        Interpolation::Step => Box::new(
+            linear::Hold::new(&track.times, &track.values, track.width)
+                .map_err(|e| e.at(&place))?,
+        ),
+        Interpolation::CubicSpline => {
+            cubic::cubic_curve(&track.times, &track.values, track.width, rot)
+                .map_err(|e| e.at(&place))?
+        }
+        Interpolation::Linear => match opts.linear {
+            LinearMode::Keep if rot => Box::new(
+                rotation::Slerp::new(&track.times, &track.values).map_err(|e| e.at(&place))?,
+            ),
+            LinearMode::Keep => Box::new(
+                linear::lerp_curve(&track.times, &track.values, track.width)
+                    .map_err(|e| e.at(&place))?,
+            ),
+            LinearMode::Smooth => {
+                let (spline, warnings) = smooth(track, opts)?;
+                return Ok((Box::new(spline), warnings));
+            }
+        },
+    };
+    Ok((boxed, Vec::new()))
 }
+
+/// A smoothed track: what `--linear smooth` makes of a track's keys.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Spline {
+    /// Vector Catmull-Rom, every component its own 1-D spline.
+    Vector(VectorSpline),
+    /// Spherical Catmull-Rom of a rotation (`--rotation log`).
+    Rotation(RotationSpline),
+    /// The vector rules on the aligned x y z w of a rotation, normalized on evaluation
+    /// (`--rotation componentwise`); the [`VectorSpline`] is the unnormalized curve.
+    Componentwise(VectorSpline),
+}
+
+impl Spline {
+    /// The end condition in effect (`Loop` on a non-cyclic track became `Reflect`).
+    pub fn ends(&self) -> Ends {
+        match self {
+            Spline::Vector(s) | Spline::Componentwise(s) => s.ends(),
+            Spline::Rotation(s) => s.ends(),
+        }
+    }
+}
+
+impl Curve for Spline {
+    fn width(&self) -> usize {
+        match self {
+            Spline::Vector(s) => s.width(),
+            Spline::Rotation(_) | Spline::Componentwise(_) => 4,
+        }
+    }
+    fn domain(&self) -> (f64, f64) {
+        match self {
+            Spline::Vector(s) | Spline::Componentwise(s) => domain_of(s.times()),
+            Spline::Rotation(s) => domain_of(s.times()),
+        }
+    }
+    fn sample_clamped(&self, t: f64, out: &mut [f64]) {
+        match self {
+            Spline::Vector(s) => s.sample_clamped(t, out),
+            Spline::Rotation(s) => s.sample_clamped(t, out),
+            Spline::Componentwise(s) => rotation::unit_sample_clamped(s.hermite(), t, out),
+        }
+    }
+    fn sample_grid(&self, times: &[f64], out: &mut [f32]) {
+        match self {
+            Spline::Vector(s) => s.sample_grid(times, out),
+            Spline::Rotation(s) => s.sample_grid(times, out),
+            Spline::Componentwise(s) => rotation::unit_sample_grid(s.hermite(), times, out),
+        }
+    }
+}
+
+/// The smoothed spline of a track's keys under `opts` (`ends`, `overshoot`, `rotation`;
+/// `linear` is not consulted), whatever its interpolation: for CUBICSPLINE the value
+/// elements are the keys. Rotation tracks (`track.is_rotation()`) become
+/// [`Spline::Rotation`] or [`Spline::Componentwise`], all others [`Spline::Vector`].
+/// Warns (at the sampler) when `loop` falls back to `reflect`.
+pub fn smooth(track: &Track, opts: &SplineOptions) -> Result<(Spline, Vec<Warning>)> {
+    let place = track.place();
+    let keys = key_values(track).map_err(|e| e.at(&place))?;
+    let spline = if track.is_rotation() {
+        match opts.rotation {
+            RotationMode::Log => Spline::Rotation(
+                RotationSpline::new(&track.times, &keys, opts.ends, opts.overshoot)
+                    .map_err(|e| e.at(&place))?,
+            ),
+            RotationMode::Componentwise => Spline::Componentwise(
+                componentwise_spline(&track.times, &keys, opts.ends, opts.overshoot)
+                    .map_err(|e| e.at(&place))?,
+            ),
+        }
+    } else {
+        Spline::Vector(
+            VectorSpline::new(&track.times, &keys, track.width, opts.ends, opts.overshoot)
+                .map_err(|e| e.at(&place))?,
+        )
+    };
+    let mut warnings = Vec::new();
+    if opts.ends == Ends::Loop && spline.ends() != Ends::Loop && track.len() >= 2 {
+        let why = match (&spline, track.len()) {
+            (_, n) if n < 3 => "it has fewer than 3 keys",
+            (Spline::Rotation(_), _) => "its last key is not its first (within 1e-5, up to sign)",
+            (Spline::Componentwise(_), _) => {
+                "its aligned last key is not its first with the same sign (within 1e-5)"
+            }
+            (Spline::Vector(_), _) => "its last key is not its first (within 1e-5)",
+        };
+        warnings.push(Warning::new(
+            place,
+            format!("--ends loop: the track is not cyclic ({why}); its ends use reflect"),
+        ));
+    }
+    Ok((spline, warnings))
+}
+
+/// The vector spline of a (non-rotation) track's keys: [`smooth`] for inspect's
+/// closed-form metrics. A rotation track is refused (use [`rotation_spline`]).
+pub fn vector_spline(track: &Track, opts: &SplineOptions) -> Result<(VectorSpline, Vec<Warning>)> {
+    if track.is_rotation() {
+        return Err(Error::usage(format!(
+            "{}: a rotation track has no vector spline",
+            track.place()
+        )));
+    }
+    match smooth(track, opts)? {
+        (Spline::Vector(s), w) => Ok((s, w)),
+        _ => Err(Error::usage("not a vector track")),
+    }
+}
+
+/// The spherical log spline of a rotation track's keys (whatever `opts.rotation` says),
+/// for inspect's closed-form metrics. A non-rotation track is refused.
+pub fn rotation_spline(
+    track: &Track,
+    opts: &SplineOptions,
+) -> Result<(RotationSpline, Vec<Warning>)> {
+    if !track.is_rotation() {
+        return Err(Error::usage(format!(
+            "{}: not a rotation track",
+            track.place()
+        )));
+    }
+    let log = SplineOptions {
+        rotation: RotationMode::Log,
+        ..*opts
+    };
+    match smooth(track, &log)? {
+        (Spline::Rotation(s), w) => Ok((s, w)),
+        _ => Err(Error::usage("not a rotation track")),
+    }
+}
+
+/// A track's key values (`n width`): the values as stored, or for CUBICSPLINE the value
+/// elements between the tangents.
+fn key_values(track: &Track) -> Result<Cow<'_, [f64]>> {
+    match track.interpolation {
+        Interpolation::CubicSpline => {
+            check_keys(&track.times, &track.values, track.width, 3)?;
+            let w = track.width;
+            Ok(Cow::Owned(
+                track
+                    .values
+                    .chunks_exact(3 * w)
+                    .flat_map(|k| k[w..2 * w].iter().copied())
+                    .collect(),
+            ))
+        }
+        _ => Ok(Cow::Borrowed(&track.values)),
+    }
+}
+
+/// The `(first, last)` time of strictly increasing `times` (`(0, 0)` when empty).
+pub(crate) fn domain_of(times: &[f64]) -> (f64, f64) {
+    match (times.first(), times.last()) {
+        (Some(&a), Some(&b)) => (a, b),
+        _ => (0.0, 0.0),
+    }
+}
+
+/// Check what every constructor relies on: at least one key, `width >= 1`, finite and
+/// strictly increasing times, `values.len() == n * width * per_key`, finite values.
+/// Errors are `Input` at `input` or `output`, for the caller to prefix with the sampler.
+pub(crate) fn check_keys(
+    times: &[f64],
+    values: &[f64],
+    width: usize,
+    per_key: usize,
+) -> Result<()> {
+    let n = times.len();
+    if n == 0 {
+        return Err(Error::input("input", "the sampler has no keys"));
+    }
+    if width == 0 {
+        return Err(Error::input("output", "the values have no components"));
+    }
+    for (i, &t) in times.iter().enumerate() {
+        if !t.is_finite() {
+            return Err(Error::input("input", format!("key time {i} is not finite")));
+        }
+        if i > 0 && t <= times[i - 1] {
+            return Err(Error::input(
+                "input",
+                format!("times are not strictly increasing (key {i})"),
+            ));
+        }
+    }
+    let want = n.checked_mul(width).and_then(|x| x.checked_mul(per_key));
+    if want != Some(values.len()) {
+        let each = if per_key == 3 {
+            " × 3 (in-tangent, value, out-tangent)"
+        } else {
+            ""
+        };
+        return Err(Error::input(
+            "output",
+            format!(
+                "expected {n} keys × {width} components{each} values, found {}",
+                values.len()
+            ),
+        ));
+    }
+    if let Some(j) = values.iter().position(|v| !v.is_finite()) {
+        return Err(Error::input(
+            "output",
+            format!(
+                "value {} of key {} is not finite",
+                j % width,
+                j / (width * per_key)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;

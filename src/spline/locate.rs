@@ -1,0 +1,106 @@
+//! Which segment a time falls in: a binary search for single samples ([`locate`]) and a
+//! forward walk for ascending grids ([`Walk`]), shared by every curve of this module.
+//!
+//! Segment `i` covers `t_i <= t < t_{i+1}`; a time at or before the first key is
+//! [`At::Before`] and a time at or after the last key is [`At::After`], so a curve returns
+//! its end keys exactly there. A NaN time counts as `Before`.
+
+/// Where a time falls relative to a track's keys.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum At {
+    /// At or before the first key (or NaN): the first key's value.
+    Before,
+    /// Strictly inside the domain, in segment `i` (`t_i <= t < t_{i+1}`), `i <= n - 2`.
+    Segment(usize),
+    /// At or after the last key: the last key's value.
+    After,
+}
+
+/// The segment of `t` by binary search. `times` must be strictly increasing.
+pub(crate) fn locate(times: &[f64], t: f64) -> At {
+    let (Some(&first), Some(&last)) = (times.first(), times.last()) else {
+        return At::Before;
+    };
+    if t.is_nan() || t <= first {
+        return At::Before;
+    }
+    if t >= last {
+        return At::After;
+    }
+    // first < t < last, so n >= 2 and partition_point is in 1..n.
+    let k = times.partition_point(|&x| x <= t);
+    At::Segment(k.saturating_sub(1).min(times.len().saturating_sub(2)))
+}
+
+/// A cursor that walks the segments forward for ascending sample times; a time that goes
+/// backwards falls back to a binary search, so any order is answered correctly.
+pub(crate) struct Walk<'a> {
+    times: &'a [f64],
+    seg: usize,
+}
+
+impl<'a> Walk<'a> {
+    /// A walk over `times` (strictly increasing), starting at the first segment.
+    pub(crate) fn new(times: &'a [f64]) -> Self {
+        Walk { times, seg: 0 }
+    }
+
+    /// The segment of `t`, moving forward from the previous answer.
+    #[inline]
+    pub(crate) fn at(&mut self, t: f64) -> At {
+        let times = self.times;
+        let n = times.len();
+        let (Some(&first), Some(&last)) = (times.first(), times.last()) else {
+            return At::Before;
+        };
+        if t.is_nan() || t <= first {
+            return At::Before;
+        }
+        if t >= last {
+            return At::After;
+        }
+        // Here n >= 2 and first < t < last; `seg <= n - 2` is kept as an invariant.
+        match times.get(self.seg) {
+            Some(&start) if t >= start => {
+                while self.seg + 2 < n && times.get(self.seg + 1).is_some_and(|&x| t >= x) {
+                    self.seg += 1;
+                }
+            }
+            _ => {
+                if let At::Segment(i) = locate(times, t) {
+                    self.seg = i;
+                }
+            }
+        }
+        At::Segment(self.seg)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn locate_and_walk_agree() {
+        let times = [0.0, 0.5, 1.0, 3.0];
+        let probes = [-1.0, 0.0, 0.1, 0.5, 0.7, 1.0, 2.9, 3.0, 4.0, f64::NAN];
+        let mut walk = Walk::new(&times);
+        for &t in &probes {
+            assert_eq!(walk.at(t), locate(&times, t), "t = {t}");
+        }
+        assert_eq!(locate(&times, 0.5), At::Segment(1));
+        assert_eq!(locate(&times, 2.0), At::Segment(2));
+        assert_eq!(locate(&times, 3.0), At::After);
+        assert_eq!(locate(&times, 0.0), At::Before);
+        // Backwards after forwards.
+        assert_eq!(walk.at(0.2), At::Segment(0));
+    }
+
+    #[test]
+    fn degenerate_key_counts() {
+        assert_eq!(locate(&[], 1.0), At::Before);
+        assert_eq!(locate(&[1.0], 0.0), At::Before);
+        assert_eq!(locate(&[1.0], 2.0), At::After);
+        assert_eq!(Walk::new(&[1.0]).at(1.0), At::Before);
+    }
+}

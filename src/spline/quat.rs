@@ -1,0 +1,236 @@
+//! f64 quaternion arithmetic on `[x, y, z, w]` arrays: products, `log`/`exp` of the
+//! half-angle rotation vector, normalization, hemisphere alignment, and great-circle arcs
+//! (slerp with precomputed bases).
+
+/// A quaternion `[x, y, z, w]`.
+pub type Quat = [f64; 4];
+
+/// The identity rotation.
+pub const IDENTITY: Quat = [0.0, 0.0, 0.0, 1.0];
+
+/// Four-dimensional dot product.
+#[inline(always)]
+pub fn dot(a: &Quat, b: &Quat) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+}
+
+/// The Hamilton product `a b` (apply `b`, then `a`).
+#[inline]
+pub fn mul(a: &Quat, b: &Quat) -> Quat {
+    let [ax, ay, az, aw] = *a;
+    let [bx, by, bz, bw] = *b;
+    [
+        aw * bx + bw * ax + (ay * bz - az * by),
+        aw * by + bw * ay + (az * bx - ax * bz),
+        aw * bz + bw * az + (ax * by - ay * bx),
+        aw * bw - (ax * bx + ay * by + az * bz),
+    ]
+}
+
+/// The conjugate (the inverse of a unit quaternion).
+#[inline]
+pub fn conj(q: &Quat) -> Quat {
+    [-q[0], -q[1], -q[2], q[3]]
+}
+
+/// `q / |q|`, or `None` when `|q|` is zero or not finite.
+#[inline]
+pub fn normalized(q: &Quat) -> Option<Quat> {
+    let n = dot(q, q).sqrt();
+    if n > 1e-150 && n.is_finite() {
+        Some([q[0] / n, q[1] / n, q[2] / n, q[3] / n])
+    } else {
+        None
+    }
+}
+
+/// `log(v sinθ, cosθ) = v θ`: the half-angle rotation vector, for `w >= 0` (or any unit
+/// quaternion, taking the angle as given).
+#[inline]
+pub fn log(q: &Quat) -> [f64; 3] {
+    let sn = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
+    if sn == 0.0 {
+        return [0.0; 3];
+    }
+    let k = sn.atan2(q[3]) / sn;
+    [q[0] * k, q[1] * k, q[2] * k]
+}
+
+/// The inverse of [`log`]: `exp(v θ) = (v sinθ, cosθ)` for a unit axis `v`.
+#[inline]
+pub fn exp(v: &[f64; 3]) -> Quat {
+    let th = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if th == 0.0 {
+        return IDENTITY;
+    }
+    let (s, c) = th.sin_cos();
+    let k = s / th;
+    [v[0] * k, v[1] * k, v[2] * k, c]
+}
+
+/// Normalize `n` quaternion keys (`4 n` numbers) and align their hemispheres in order
+/// (`q_i` becomes `-q_i` when `dot(q_{i-1}, q_i) < 0`). `Err(i)` names a key of zero (or
+/// non-finite) length.
+pub fn align(values: &[f64]) -> Result<Vec<f64>, usize> {
+    let mut out = Vec::with_capacity(values.len());
+    let mut prev: Option<Quat> = None;
+    for (i, k) in values.chunks_exact(4).enumerate() {
+        let mut q = normalized(&[k[0], k[1], k[2], k[3]]).ok_or(i)?;
+        if let Some(p) = prev {
+            if dot(&p, &q) < 0.0 {
+                q = q.map(|x| -x);
+            }
+        }
+        out.extend_from_slice(&q);
+        prev = Some(q);
+    }
+    Ok(out)
+}
+
+/// The angle between two rotations, in radians, up to sign, well-conditioned:
+/// `2 atan2(|a - b|, |a + b|)` after aligning `b` with `a` (the 4-D angle; the rotation
+/// angle is twice it).
+pub fn angle_between(a: &Quat, b: &Quat) -> f64 {
+    let b = if dot(a, b) < 0.0 { b.map(|x| -x) } else { *b };
+    let mut d = 0.0;
+    let mut s = 0.0;
+    for c in 0..4 {
+        d += (a[c] - b[c]) * (a[c] - b[c]);
+        s += (a[c] + b[c]) * (a[c] + b[c]);
+    }
+    2.0 * d.sqrt().atan2(s.sqrt())
+}
+
+/// The great-circle arc from unit `p` to unit `q`, precomputed so that a point on it costs
+/// one `sin_cos`: `slerp(p, q, s) = p cos(s φ) + r sin(s φ)` with `r` the unit vector
+/// orthogonal to `p` in the plane of `p, q`. No sign flip: the arc may be the long way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arc {
+    p: Quat,
+    r: Quat,
+    phi: f64,
+    /// `q - p` for the degenerate (near-zero) arc, lerped instead.
+    chord: Quat,
+}
+
+impl Arc {
+    /// The arc from `p` to `q` (both unit length).
+    pub fn new(p: &Quat, q: &Quat) -> Self {
+        let d = dot(p, q);
+        let perp = [
+            q[0] - p[0] * d,
+            q[1] - p[1] * d,
+            q[2] - p[2] * d,
+            q[3] - p[3] * d,
+        ];
+        let len = dot(&perp, &perp).sqrt();
+        let chord = [q[0] - p[0], q[1] - p[1], q[2] - p[2], q[3] - p[3]];
+        if len < 1e-12 && d > 0.0 {
+            // p and q (nearly) coincide: the chord is the arc.
+            return Arc {
+                p: *p,
+                r: [0.0; 4],
+                phi: 0.0,
+                chord,
+            };
+        }
+        if len < 1e-300 {
+            // Antipodal without a defined plane: no meaningful arc; lerp (then normalize).
+            return Arc {
+                p: *p,
+                r: [0.0; 4],
+                phi: 0.0,
+                chord,
+            };
+        }
+        Arc {
+            p: *p,
+            r: perp.map(|x| x / len),
+            phi: len.atan2(d),
+            chord,
+        }
+    }
+
+    /// The point at fraction `s` of the arc.
+    #[inline(always)]
+    pub fn at(&self, s: f64) -> Quat {
+        let p = &self.p;
+        if self.phi == 0.0 {
+            let c = &self.chord;
+            return [
+                p[0] + s * c[0],
+                p[1] + s * c[1],
+                p[2] + s * c[2],
+                p[3] + s * c[3],
+            ];
+        }
+        let (sn, cs) = (s * self.phi).sin_cos();
+        let r = &self.r;
+        [
+            p[0] * cs + r[0] * sn,
+            p[1] * cs + r[1] * sn,
+            p[2] * cs + r[2] * sn,
+            p[3] * cs + r[3] * sn,
+        ]
+    }
+}
+
+/// `slerp(p, q, s)` for unit `p`, `q` with no sign flip (the arc may be the long way).
+#[inline(always)]
+pub fn slerp(p: &Quat, q: &Quat, s: f64) -> Quat {
+    let d = dot(p, q).clamp(-1.0, 1.0);
+    let phi = d.acos();
+    let sin = phi.sin();
+    let (a, b) = if sin < 1e-9 {
+        (1.0 - s, s)
+    } else {
+        (((1.0 - s) * phi).sin() / sin, (s * phi).sin() / sin)
+    };
+    [
+        a * p[0] + b * q[0],
+        a * p[1] + b * q[1],
+        a * p[2] + b * q[2],
+        a * p[3] + b * q[3],
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_exp_round_trip_and_product() {
+        let v = [0.3, -0.2, 0.5];
+        let q = exp(&v);
+        let back = log(&q);
+        for c in 0..3 {
+            assert!((back[c] - v[c]).abs() < 1e-14);
+        }
+        let id = mul(&q, &conj(&q));
+        assert!(angle_between(&id, &IDENTITY) < 1e-14);
+        assert_eq!(log(&IDENTITY), [0.0; 3]);
+    }
+
+    #[test]
+    fn arc_matches_slerp() {
+        let p = exp(&[0.1, 0.2, 0.3]);
+        let q = exp(&[-0.4, 0.2, 0.9]);
+        let arc = Arc::new(&p, &q);
+        for k in 0..=10 {
+            let s = k as f64 / 10.0;
+            assert!(angle_between(&arc.at(s), &slerp(&p, &q, s)) < 1e-13);
+        }
+        assert!(angle_between(&arc.at(1.0), &q) < 1e-13);
+        let same = Arc::new(&p, &p);
+        assert_eq!(same.at(0.5), p);
+    }
+
+    #[test]
+    fn align_flips_and_rejects_zero() {
+        let v = [0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.1, -1.0];
+        let a = align(&v).unwrap();
+        assert_eq!(&a[..4], &[0.0, 0.0, 0.0, 1.0]);
+        assert!(a[7] > 0.0);
+        assert_eq!(align(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]), Err(1));
+    }
+}
