@@ -179,12 +179,16 @@ impl Arc {
 #[inline(always)]
 pub fn slerp(p: &Quat, q: &Quat, s: f64) -> Quat {
     let d = dot(p, q).clamp(-1.0, 1.0);
-    let phi = d.acos();
-    let sin = phi.sin();
+    // sin φ from the same d as φ = acos d: 1 - d is exact for d >= 1/2, so this is accurate
+    // to a few ulps and consistent with φ.
+    let sin = ((1.0 - d) * (1.0 + d)).sqrt();
     let (a, b) = if sin < 1e-9 {
         (1.0 - s, s)
     } else {
-        (((1.0 - s) * phi).sin() / sin, (s * phi).sin() / sin)
+        // sin((1 - s)φ) / sin φ = cos(sφ) - cos φ sin(sφ) / sin φ
+        let (ss, cs) = (s * d.acos()).sin_cos();
+        let b = ss / sin;
+        (cs - d * b, b)
     };
     [
         a * p[0] + b * q[0],

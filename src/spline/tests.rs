@@ -319,3 +319,65 @@ fn inspect_accessors() {
     assert_eq!(c[0], [0.0, 0.0, 0.0, 1.0]);
     assert!(vector_spline(&rt, &SplineOptions::default()).is_err());
 }
+
+/// Throughput check (run with `cargo test --release -- --ignored --nocapture throughput`);
+/// best of several runs, as the machine is shared.
+#[test]
+#[ignore]
+fn throughput() {
+    use std::time::Instant;
+    fn best(c: &dyn Curve, times: &[f64], out: &mut [f32]) -> f64 {
+        (0..7)
+            .map(|_| {
+                let start = Instant::now();
+                c.sample_grid(times, out);
+                start.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+    let n = 2000;
+    let times: Vec<f64> = (0..n)
+        .map(|i| i as f64 * 0.1 + (i as f64 * 0.37).sin() * 0.02)
+        .collect();
+    let vals: Vec<f64> = (0..n * 3).map(|i| (i as f64 * 0.7).sin()).collect();
+    let grid = crate::grid::grid(times[0], times[n - 1], 1000.0).unwrap();
+    let t = track(
+        TargetPath::Translation,
+        Interpolation::Linear,
+        times.clone(),
+        3,
+        vals,
+    );
+    let (c, _) = curve(&t, &SplineOptions::default()).unwrap();
+    let mut out = vec![0f32; grid.eval.len() * 3];
+    let secs = best(c.as_ref(), &grid.eval, &mut out);
+    println!(
+        "vector: {:.1} M component-samples/s",
+        out.len() as f64 / secs / 1e6
+    );
+    let mut q = Vec::new();
+    for i in 0..n {
+        let x = i as f64 * 0.05;
+        q.extend(quat::exp(&[x.sin() * 0.8, (x * 1.3).cos() * 0.5, x * 0.2]));
+    }
+    for mode in [RotationMode::Log, RotationMode::Componentwise] {
+        let t = track(
+            TargetPath::Rotation,
+            Interpolation::Linear,
+            times.clone(),
+            4,
+            q.clone(),
+        );
+        let o = SplineOptions {
+            rotation: mode,
+            ..SplineOptions::default()
+        };
+        let (c, _) = curve(&t, &o).unwrap();
+        let mut out = vec![0f32; grid.eval.len() * 4];
+        let secs = best(c.as_ref(), &grid.eval, &mut out);
+        println!(
+            "rotation {mode:?}: {:.1} M samples/s",
+            grid.eval.len() as f64 / secs / 1e6
+        );
+    }
+}
