@@ -381,3 +381,151 @@ fn throughput() {
         );
     }
 }
+
+/// Random tracks under every option: no panic, finite samples, unit rotations, grid equal to
+/// single samples, keys passed through, and short or mismatched output buffers tolerated.
+#[test]
+fn random_tracks_under_every_option() {
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let all_ends = [Ends::Reflect, Ends::Natural, Ends::Zero, Ends::Loop];
+    for trial in 0..120 {
+        let n = 1 + (rnd() * 7.0) as usize;
+        let mut times = Vec::with_capacity(n);
+        let mut t = rnd();
+        for _ in 0..n {
+            times.push(t);
+            // Mixed scales of key spacing, down to 1e-6 s.
+            t += 10f64.powf(-6.0 * rnd()) + 1e-9;
+        }
+        let rotation = trial % 2 == 0;
+        let width = if rotation { 4 } else { 1 + trial % 5 };
+        let interp = match trial % 6 {
+            0 | 1 => Interpolation::CubicSpline,
+            2 => Interpolation::Step,
+            _ => Interpolation::Linear,
+        };
+        let per = if interp == Interpolation::CubicSpline {
+            3
+        } else {
+            1
+        };
+        let mut values: Vec<f64> = (0..n * width * per).map(|_| rnd() * 4.0 - 2.0).collect();
+        if trial % 7 == 3 && n >= 3 {
+            // Make it cyclic (and for rotations, flipped in sign at the seam).
+            let k = if per == 3 { width } else { 0 };
+            let first: Vec<f64> = values[k..k + width].to_vec();
+            let last = (n - 1) * width * per + k;
+            let sign = if rotation { -1.0 } else { 1.0 };
+            for c in 0..width {
+                values[last + c] = sign * first[c];
+            }
+        }
+        let path = if rotation {
+            TargetPath::Rotation
+        } else {
+            TargetPath::Weights
+        };
+        let tr = track(path, interp, times.clone(), width, values);
+        for ends in all_ends {
+            for overshoot in [Overshoot::Allow, Overshoot::Clamp] {
+                for rot in [RotationMode::Log, RotationMode::Componentwise] {
+                    for linear in [LinearMode::Smooth, LinearMode::Keep] {
+                        let opts = SplineOptions {
+                            ends,
+                            overshoot,
+                            rotation: rot,
+                            linear,
+                        };
+                        let (c, _) = curve(&tr, &opts).unwrap();
+                        let (t0, t1) = c.domain();
+                        let at: Vec<f64> = (0..=50)
+                            .map(|k| t0 - 0.1 + (t1 - t0 + 0.2) * k as f64 / 50.0)
+                            .chain(times.iter().copied())
+                            .collect();
+                        for s in sample_both(c.as_ref(), &at) {
+                            assert!(s.iter().all(|x| x.is_finite()), "{trial} {opts:?}: {s:?}");
+                            if rotation && interp != Interpolation::Step {
+                                let len: f64 = s.iter().map(|x| x * x).sum();
+                                assert!((len - 1.0).abs() < 1e-9, "{trial} {opts:?}: {s:?}");
+                            }
+                        }
+                        // Buffers of the wrong size: no panic.
+                        c.sample_grid(&at, &mut [0.0; 3]);
+                        c.sample_clamped(0.5, &mut []);
+                        // Descending times still answer correctly.
+                        let rev: Vec<f64> = at.iter().rev().copied().collect();
+                        let w = c.width();
+                        let mut out = vec![0f32; rev.len() * w];
+                        c.sample_grid(&rev, &mut out);
+                        let mut one = vec![0.0; w];
+                        c.sample_clamped(rev[3], &mut one);
+                        let got: Vec<f32> = one.iter().map(|&x| x as f32).collect();
+                        assert_eq!(&out[3 * w..4 * w], &got[..]);
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn smoothed_keys_are_passed_through() {
+    let times = vec![0.0, 0.13, 0.5, 0.51, 1.4];
+    let vals: Vec<f64> = (0..10).map(|i| (i as f64 * 1.3).cos()).collect();
+    let mut q = Vec::new();
+    for i in 0..5 {
+        let x = i as f64;
+        q.extend(quat::exp(&[x.sin(), (2.0 * x).cos() * 0.7, 0.3 * x]));
+    }
+    for ends in [Ends::Reflect, Ends::Natural, Ends::Zero, Ends::Loop] {
+        for overshoot in [Overshoot::Allow, Overshoot::Clamp] {
+            for rotation in [RotationMode::Log, RotationMode::Componentwise] {
+                let opts = SplineOptions {
+                    ends,
+                    overshoot,
+                    rotation,
+                    linear: LinearMode::Smooth,
+                };
+                let v = track(
+                    TargetPath::Weights,
+                    Interpolation::Linear,
+                    times.clone(),
+                    2,
+                    vals.clone(),
+                );
+                let r = track(
+                    TargetPath::Rotation,
+                    Interpolation::Linear,
+                    times.clone(),
+                    4,
+                    q.clone(),
+                );
+                let (cv, _) = curve(&v, &opts).unwrap();
+                let (cr, _) = curve(&r, &opts).unwrap();
+                let aligned = rotation::aligned_keys(&q).unwrap();
+                for (i, &t) in times.iter().enumerate() {
+                    let mut o = [0.0; 2];
+                    cv.sample_clamped(t, &mut o);
+                    assert!(
+                        (o[0] - vals[2 * i]).abs() <= 1e-12
+                            && (o[1] - vals[2 * i + 1]).abs() <= 1e-12
+                    );
+                    let mut o = [0.0; 4];
+                    cr.sample_clamped(t, &mut o);
+                    for c in 0..4 {
+                        assert!(
+                            (o[c] - aligned[4 * i + c]).abs() <= 1e-12,
+                            "{opts:?} key {i}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
