@@ -1,3 +1,931 @@
 //! Typed, bounds-checked accessor decoding (floats, normalized integers, sparse).
 //!
-//! PHASE-0 SCAFFOLD: being written.
+//! [`accessor_info`] reads and checks an accessor's header (component type, type, count,
+//! normalization) without touching data, so callers can check counts before decoding.
+//! [`read_accessor`] decodes it to `f64`s: every offset and length is computed with checked
+//! arithmetic and compared with the buffer view and buffer before anything is allocated.
+//! Errors are placed at `accessors[i]…` and name the numbers involved.
+
+use serde_json::Value;
+
+use crate::error::{Error, Result};
+use crate::io::json;
+use crate::io::source::Asset;
+
+/// The most values (components) an accessor without a `bufferView` may expand to. Such an
+/// accessor is all zeros (plus sparse substitutions), so its size is not backed by any data;
+/// this bounds the allocation (2^26 values, 512 MiB of `f64`).
+pub const MAX_ZERO_FILLED_VALUES: usize = 1 << 26;
+
+/// An accessor's `componentType`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ComponentType {
+    /// 5120 BYTE.
+    I8,
+    /// 5121 UNSIGNED_BYTE.
+    U8,
+    /// 5122 SHORT.
+    I16,
+    /// 5123 UNSIGNED_SHORT.
+    U16,
+    /// 5125 UNSIGNED_INT.
+    U32,
+    /// 5126 FLOAT.
+    F32,
+}
+
+impl ComponentType {
+    /// From the glTF enum value.
+    pub fn from_gltf(code: u64) -> Option<Self> {
+        Some(match code {
+            5120 => ComponentType::I8,
+            5121 => ComponentType::U8,
+            5122 => ComponentType::I16,
+            5123 => ComponentType::U16,
+            5125 => ComponentType::U32,
+            5126 => ComponentType::F32,
+            _ => return None,
+        })
+    }
+
+    /// The glTF name (`FLOAT`, `UNSIGNED_SHORT`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            ComponentType::I8 => "BYTE",
+            ComponentType::U8 => "UNSIGNED_BYTE",
+            ComponentType::I16 => "SHORT",
+            ComponentType::U16 => "UNSIGNED_SHORT",
+            ComponentType::U32 => "UNSIGNED_INT",
+            ComponentType::F32 => "FLOAT",
+        }
+    }
+
+    /// Size of one component in bytes.
+    pub fn size(self) -> usize {
+        match self {
+            ComponentType::I8 | ComponentType::U8 => 1,
+            ComponentType::I16 | ComponentType::U16 => 2,
+            ComponentType::U32 | ComponentType::F32 => 4,
+        }
+    }
+
+    /// Whether `normalized: true` is allowed with this type (8- and 16-bit integers).
+    pub fn can_normalize(self) -> bool {
+        !matches!(self, ComponentType::U32 | ComponentType::F32)
+    }
+
+    /// Decode one little-endian component from `b` (exactly `size()` bytes), applying the
+    /// glTF 2.0 normalization formulas when `normalized`.
+    fn decode(self, b: &[u8], normalized: bool) -> Option<f64> {
+        Some(match self {
+            ComponentType::I8 => {
+                let c = f64::from(i8::from_le_bytes(b.try_into().ok()?));
+                if normalized {
+                    (c / 127.0).max(-1.0)
+                } else {
+                    c
+                }
+            }
+            ComponentType::U8 => {
+                let c = f64::from(u8::from_le_bytes(b.try_into().ok()?));
+                if normalized {
+                    c / 255.0
+                } else {
+                    c
+                }
+            }
+            ComponentType::I16 => {
+                let c = f64::from(i16::from_le_bytes(b.try_into().ok()?));
+                if normalized {
+                    (c / 32767.0).max(-1.0)
+                } else {
+                    c
+                }
+            }
+            ComponentType::U16 => {
+                let c = f64::from(u16::from_le_bytes(b.try_into().ok()?));
+                if normalized {
+                    c / 65535.0
+                } else {
+                    c
+                }
+            }
+            ComponentType::U32 => f64::from(u32::from_le_bytes(b.try_into().ok()?)),
+            ComponentType::F32 => f64::from(f32::from_le_bytes(b.try_into().ok()?)),
+        })
+    }
+}
+
+/// An accessor's `type`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum AccessorType {
+    /// One component.
+    Scalar,
+    /// Two components.
+    Vec2,
+    /// Three components.
+    Vec3,
+    /// Four components.
+    Vec4,
+    /// 2×2 matrix, column-major.
+    Mat2,
+    /// 3×3 matrix, column-major.
+    Mat3,
+    /// 4×4 matrix, column-major.
+    Mat4,
+}
+
+impl AccessorType {
+    /// From the glTF name.
+    pub fn from_gltf(name: &str) -> Option<Self> {
+        Some(match name {
+            "SCALAR" => AccessorType::Scalar,
+            "VEC2" => AccessorType::Vec2,
+            "VEC3" => AccessorType::Vec3,
+            "VEC4" => AccessorType::Vec4,
+            "MAT2" => AccessorType::Mat2,
+            "MAT3" => AccessorType::Mat3,
+            "MAT4" => AccessorType::Mat4,
+            _ => return None,
+        })
+    }
+
+    /// The glTF name.
+    pub fn name(self) -> &'static str {
+        match self {
+            AccessorType::Scalar => "SCALAR",
+            AccessorType::Vec2 => "VEC2",
+            AccessorType::Vec3 => "VEC3",
+            AccessorType::Vec4 => "VEC4",
+            AccessorType::Mat2 => "MAT2",
+            AccessorType::Mat3 => "MAT3",
+            AccessorType::Mat4 => "MAT4",
+        }
+    }
+
+    /// (columns, rows): a vector is one column.
+    fn shape(self) -> (usize, usize) {
+        match self {
+            AccessorType::Scalar => (1, 1),
+            AccessorType::Vec2 => (1, 2),
+            AccessorType::Vec3 => (1, 3),
+            AccessorType::Vec4 => (1, 4),
+            AccessorType::Mat2 => (2, 2),
+            AccessorType::Mat3 => (3, 3),
+            AccessorType::Mat4 => (4, 4),
+        }
+    }
+
+    /// Components per element.
+    pub fn components(self) -> usize {
+        let (c, r) = self.shape();
+        c * r
+    }
+
+    /// Whether this is a matrix type.
+    pub fn is_matrix(self) -> bool {
+        matches!(
+            self,
+            AccessorType::Mat2 | AccessorType::Mat3 | AccessorType::Mat4
+        )
+    }
+}
+
+/// An accessor's header, checked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AccessorInfo {
+    /// Index in `accessors`.
+    pub index: usize,
+    /// The component type.
+    pub component_type: ComponentType,
+    /// Whether integer components are normalized to [0, 1] / [-1, 1].
+    pub normalized: bool,
+    /// The element type.
+    pub ty: AccessorType,
+    /// Number of elements (at least 1).
+    pub count: usize,
+}
+
+impl AccessorInfo {
+    /// Components per element.
+    pub fn components(&self) -> usize {
+        self.ty.components()
+    }
+
+    /// `VEC3 FLOAT`, `VEC4 SHORT normalized`, … for messages.
+    pub fn describe(&self) -> String {
+        format!(
+            "{} {}{}",
+            self.ty.name(),
+            self.component_type.name(),
+            if self.normalized { " normalized" } else { "" }
+        )
+    }
+
+    /// Bytes of one element, with the column padding glTF requires for matrices of 1- and
+    /// 2-byte components (each column starts on a 4-byte boundary).
+    pub fn element_size(&self) -> usize {
+        let (cols, _) = self.ty.shape();
+        cols * self.column_stride()
+    }
+
+    fn column_stride(&self) -> usize {
+        let (_, rows) = self.ty.shape();
+        let raw = rows * self.component_type.size();
+        if self.ty.is_matrix() {
+            raw.div_ceil(4) * 4
+        } else {
+            raw
+        }
+    }
+}
+
+/// A decoded accessor: `count * components` values, element-major (matrices column-major,
+/// padding dropped), normalized integers converted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Accessor {
+    /// The header.
+    pub info: AccessorInfo,
+    /// The values.
+    pub values: Vec<f64>,
+}
+
+/// The place of `accessors[index]`.
+fn place_of(index: usize) -> String {
+    format!("accessors[{index}]")
+}
+
+/// Read and check the header of `accessors[index]` (no data is touched). `user` is the place
+/// of the property referring to the accessor, used when the accessor does not exist.
+pub fn accessor_info(doc: &Value, index: usize, user: &str) -> Result<AccessorInfo> {
+    let acc = json::item(doc, "accessors", index, user)?;
+    let place = place_of(index);
+    let code = json::opt_u64(acc, "componentType", &place)?.ok_or_else(|| {
+        Error::input(
+            json::join(&place, "componentType"),
+            "is required but missing",
+        )
+    })?;
+    let component_type = ComponentType::from_gltf(code).ok_or_else(|| {
+        Error::input(
+            json::join(&place, "componentType"),
+            format!("{code} is not a glTF component type"),
+        )
+    })?;
+    let ty_name = json::opt_str(acc, "type", &place)?
+        .ok_or_else(|| Error::input(json::join(&place, "type"), "is required but missing"))?;
+    let ty = AccessorType::from_gltf(ty_name).ok_or_else(|| {
+        Error::input(
+            json::join(&place, "type"),
+            format!("\"{ty_name}\" is not a glTF accessor type"),
+        )
+    })?;
+    let count = json::req_usize(acc, "count", &place)?;
+    if count == 0 {
+        return Err(Error::input(
+            json::join(&place, "count"),
+            "is 0; an accessor has at least one element",
+        ));
+    }
+    let normalized = json::opt_bool(acc, "normalized", &place)?;
+    if normalized && !component_type.can_normalize() {
+        return Err(Error::input(
+            json::join(&place, "normalized"),
+            format!(
+                "is true, but {} cannot be normalized",
+                component_type.name()
+            ),
+        ));
+    }
+    Ok(AccessorInfo {
+        index,
+        component_type,
+        normalized,
+        ty,
+        count,
+    })
+}
+
+/// A buffer view's bytes and stride.
+struct View<'a> {
+    bytes: &'a [u8],
+    /// Offset of the view in its buffer (for alignment checks).
+    offset: usize,
+    stride: Option<usize>,
+}
+
+/// `bufferViews[index]`, checked against its buffer. `user` refers to it.
+fn view<'a>(doc: &Value, buffers: &'a [Vec<u8>], index: usize, user: &str) -> Result<View<'a>> {
+    let bv = json::item(doc, "bufferViews", index, user)?;
+    let place = format!("bufferViews[{index}]");
+    let buffer = json::req_usize(bv, "buffer", &place)?;
+    let data = buffers.get(buffer).ok_or_else(|| {
+        Error::input(
+            json::join(&place, "buffer"),
+            format!(
+                "refers to buffers[{buffer}], but the document has {} buffers",
+                buffers.len()
+            ),
+        )
+    })?;
+    let offset = json::opt_usize(bv, "byteOffset", &place)?.unwrap_or(0);
+    let length = json::req_usize(bv, "byteLength", &place)?;
+    let stride = json::opt_usize(bv, "byteStride", &place)?;
+    if let Some(s) = stride {
+        if !(4..=252).contains(&s) || s % 4 != 0 {
+            return Err(Error::input(
+                json::join(&place, "byteStride"),
+                format!("is {s}; it must be a multiple of 4 between 4 and 252"),
+            ));
+        }
+    }
+    if data.is_empty() {
+        if let Some(ext) = ["EXT_meshopt_compression", "KHR_meshopt_compression"]
+            .into_iter()
+            .find(|e| bv.get("extensions").and_then(|x| x.get(e)).is_some())
+        {
+            return Err(Error::input(
+                place,
+                format!("is compressed with {ext}, which this tool cannot decode"),
+            ));
+        }
+    }
+    let bytes = offset
+        .checked_add(length)
+        .and_then(|end| data.get(offset..end))
+        .ok_or_else(|| {
+            Error::input(
+                &place,
+                format!(
+                    "byteOffset {offset} + byteLength {length} exceeds buffers[{buffer}], which has {} bytes",
+                    data.len()
+                ),
+            )
+        })?;
+    Ok(View {
+        bytes,
+        offset,
+        stride,
+    })
+}
+
+/// Decode `accessors[index]` of a loaded asset. See [`read_accessor`].
+pub fn read(asset: &Asset, index: usize, user: &str) -> Result<Accessor> {
+    read_accessor(&asset.json, &asset.buffers, index, user)
+}
+
+/// Decode `accessors[index]` of `doc` with its `buffers` to `f64`: strides, offsets, matrix
+/// column padding, normalization and sparse substitution applied. `user` is the place of the
+/// property referring to the accessor (for a missing accessor's message).
+pub fn read_accessor(
+    doc: &Value,
+    buffers: &[Vec<u8>],
+    index: usize,
+    user: &str,
+) -> Result<Accessor> {
+    let info = accessor_info(doc, index, user)?;
+    let acc = json::item(doc, "accessors", index, user)?;
+    let place = place_of(index);
+    let ncomp = info.components();
+    let total = info.count.checked_mul(ncomp).ok_or_else(|| {
+        Error::input(
+            json::join(&place, "count"),
+            format!("{} elements of {} overflow", info.count, info.ty.name()),
+        )
+    })?;
+    let csize = info.component_type.size();
+    let elem = info.element_size();
+    let offset = json::opt_usize(acc, "byteOffset", &place)?.unwrap_or(0);
+
+    let mut values = match json::opt_usize(acc, "bufferView", &place)? {
+        Some(vi) => {
+            let v = view(doc, buffers, vi, &json::join(&place, "bufferView"))?;
+            if offset % csize != 0
+                || v.offset
+                    .checked_add(offset)
+                    .map_or(true, |o| o % csize != 0)
+            {
+                return Err(Error::input(
+                    json::join(&place, "byteOffset"),
+                    format!(
+                        "{offset} (at byte {} of the buffer) is not a multiple of the {csize}-byte {} component size",
+                        v.offset.saturating_add(offset),
+                        info.component_type.name()
+                    ),
+                ));
+            }
+            let stride = match v.stride {
+                Some(s) if s < elem => {
+                    return Err(Error::input(
+                        &place,
+                        format!(
+                            "bufferViews[{vi}].byteStride {s} is smaller than one {} element ({elem} bytes)",
+                            info.describe()
+                        ),
+                    ))
+                }
+                Some(s) if s % csize != 0 => {
+                    return Err(Error::input(
+                        &place,
+                        format!(
+                            "bufferViews[{vi}].byteStride {s} is not a multiple of the {csize}-byte component size"
+                        ),
+                    ))
+                }
+                Some(s) => s,
+                None => elem,
+            };
+            let needed = info
+                .count
+                .saturating_sub(1)
+                .checked_mul(stride)
+                .and_then(|n| n.checked_add(elem));
+            let fits = needed
+                .and_then(|n| n.checked_add(offset))
+                .is_some_and(|end| end <= v.bytes.len());
+            if !fits {
+                return Err(Error::input(
+                    &place,
+                    format!(
+                        "needs {} bytes at offset {offset} but bufferViews[{vi}] has {}",
+                        needed.map_or_else(|| "more than 2^64".to_string(), |n| n.to_string()),
+                        v.bytes.len()
+                    ),
+                ));
+            }
+            v.bytes
+                .get(offset..)
+                .and_then(|b| decode_strided(b, &info, stride, total))
+                .ok_or_else(|| Error::input(&place, "data out of range"))?
+        }
+        None => {
+            if total > MAX_ZERO_FILLED_VALUES {
+                return Err(Error::limit(
+                    json::join(&place, "count"),
+                    format!(
+                        "{} elements without a bufferView would be {total} zeros, over the limit of {MAX_ZERO_FILLED_VALUES}",
+                        info.count
+                    ),
+                ));
+            }
+            vec![0.0; total]
+        }
+    };
+
+    if let Some(sparse) = acc.get("sparse") {
+        apply_sparse(doc, buffers, &info, sparse, &mut values)?;
+    }
+    Ok(Accessor { info, values })
+}
+
+/// Decode `info.count` elements starting at `bytes[0]`, `stride` apart. Bounds were checked
+/// by the caller; a failed check here returns `None` instead of panicking.
+fn decode_strided(
+    bytes: &[u8],
+    info: &AccessorInfo,
+    stride: usize,
+    total: usize,
+) -> Option<Vec<f64>> {
+    let csize = info.component_type.size();
+    let (cols, rows) = info.ty.shape();
+    let col_stride = info.column_stride();
+    let mut out = Vec::with_capacity(total);
+    for e in 0..info.count {
+        let base = e.checked_mul(stride)?;
+        for c in 0..cols {
+            for r in 0..rows {
+                let at = base + c * col_stride + r * csize;
+                let b = bytes.get(at..at.checked_add(csize)?)?;
+                out.push(info.component_type.decode(b, info.normalized)?);
+            }
+        }
+    }
+    Some(out)
+}
+
+/// Apply `accessors[i].sparse`: strictly increasing indices below `count`, tightly packed values.
+fn apply_sparse(
+    doc: &Value,
+    buffers: &[Vec<u8>],
+    info: &AccessorInfo,
+    sparse: &Value,
+    values: &mut [f64],
+) -> Result<()> {
+    let place = format!("{}.sparse", place_of(info.index));
+    let sparse = json::object(sparse, &place)?;
+    let n = json::req_usize(sparse, "count", &place)?;
+    if n == 0 || n > info.count {
+        return Err(Error::input(
+            json::join(&place, "count"),
+            format!(
+                "is {n}; it must be between 1 and the accessor's count {}",
+                info.count
+            ),
+        ));
+    }
+    let ncomp = info.components();
+
+    // Indices.
+    let ip = json::join(&place, "indices");
+    let indices = json::object(
+        sparse
+            .get("indices")
+            .ok_or_else(|| Error::input(&ip, "is required but missing"))?,
+        &ip,
+    )?;
+    let code = json::opt_u64(indices, "componentType", &ip)?
+        .ok_or_else(|| Error::input(json::join(&ip, "componentType"), "is required but missing"))?;
+    let ict = match ComponentType::from_gltf(code) {
+        Some(t @ (ComponentType::U8 | ComponentType::U16 | ComponentType::U32)) => t,
+        _ => {
+            return Err(Error::input(
+                json::join(&ip, "componentType"),
+                format!("{code} is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT"),
+            ))
+        }
+    };
+    let idx_bytes = packed(doc, buffers, indices, &ip, n, ict.size(), ict.size())?;
+
+    // Values.
+    let vp = json::join(&place, "values");
+    let vals = json::object(
+        sparse
+            .get("values")
+            .ok_or_else(|| Error::input(&vp, "is required but missing"))?,
+        &vp,
+    )?;
+    let elem = info.element_size();
+    let val_bytes = packed(doc, buffers, vals, &vp, n, elem, info.component_type.size())?;
+    let sub_info = AccessorInfo { count: n, ..*info };
+    let sub = decode_strided(val_bytes, &sub_info, elem, n * ncomp)
+        .ok_or_else(|| Error::input(&vp, "data out of range"))?;
+
+    let mut prev: Option<usize> = None;
+    for k in 0..n {
+        let at = k * ict.size();
+        let raw = idx_bytes
+            .get(at..at + ict.size())
+            .and_then(|b| ict.decode(b, false))
+            .ok_or_else(|| Error::input(&ip, "data out of range"))?;
+        // Indices are unsigned integers below 2^32: exact in f64.
+        let i = raw as usize;
+        if i >= info.count {
+            return Err(Error::input(
+                &ip,
+                format!(
+                    "index {i} (entry {k}) is not below the accessor's count {}",
+                    info.count
+                ),
+            ));
+        }
+        if prev.is_some_and(|p| i <= p) {
+            return Err(Error::input(
+                &ip,
+                format!(
+                    "indices must be strictly increasing: entry {k} is {i} after {}",
+                    prev.unwrap_or(0)
+                ),
+            ));
+        }
+        prev = Some(i);
+        let dst = values
+            .get_mut(i * ncomp..(i + 1) * ncomp)
+            .ok_or_else(|| Error::input(&ip, "index out of range"))?;
+        let src = sub
+            .get(k * ncomp..(k + 1) * ncomp)
+            .ok_or_else(|| Error::input(&vp, "data out of range"))?;
+        dst.copy_from_slice(src);
+    }
+    Ok(())
+}
+
+/// The `n * elem` tightly packed bytes a sparse `indices` / `values` object refers to.
+fn packed<'a>(
+    doc: &Value,
+    buffers: &'a [Vec<u8>],
+    obj: &Value,
+    place: &str,
+    n: usize,
+    elem: usize,
+    align: usize,
+) -> Result<&'a [u8]> {
+    let vi = json::req_usize(obj, "bufferView", place)?;
+    let v = view(doc, buffers, vi, &json::join(place, "bufferView"))?;
+    if v.stride.is_some() {
+        return Err(Error::input(
+            json::join(place, "bufferView"),
+            format!("bufferViews[{vi}] has a byteStride; sparse data must be tightly packed"),
+        ));
+    }
+    let offset = json::opt_usize(obj, "byteOffset", place)?.unwrap_or(0);
+    if v.offset
+        .checked_add(offset)
+        .map_or(true, |o| o % align != 0)
+    {
+        return Err(Error::input(
+            json::join(place, "byteOffset"),
+            format!("{offset} is not a multiple of the {align}-byte component size"),
+        ));
+    }
+    let needed = n.checked_mul(elem);
+    needed
+        .and_then(|len| offset.checked_add(len))
+        .and_then(|end| v.bytes.get(offset..end))
+        .ok_or_else(|| {
+            Error::input(
+                place,
+                format!(
+                    "needs {} bytes at offset {offset} but bufferViews[{vi}] has {}",
+                    needed.map_or_else(|| "more than 2^64".to_string(), |n| n.to_string()),
+                    v.bytes.len()
+                ),
+            )
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::ErrorKind;
+    use serde_json::json;
+
+    fn doc_with(accessor: Value, view: Value) -> Value {
+        json!({"accessors": [accessor], "bufferViews": [view]})
+    }
+
+    fn read1(doc: &Value, buf: &[u8]) -> Result<Accessor> {
+        read_accessor(doc, &[buf.to_vec()], 0, "test")
+    }
+
+    fn f32s(v: &[f32]) -> Vec<u8> {
+        v.iter().flat_map(|x| x.to_le_bytes()).collect()
+    }
+
+    #[test]
+    fn floats_with_offsets_and_stride() {
+        let buf = f32s(&[9.0, 1.0, 2.0, 9.0, 3.0, 4.0, 9.0]);
+        let doc = doc_with(
+            json!({"bufferView": 0, "byteOffset": 4, "componentType": 5126, "type": "VEC2", "count": 2}),
+            json!({"buffer": 0, "byteLength": 28, "byteStride": 12}),
+        );
+        assert_eq!(read1(&doc, &buf).unwrap().values, vec![1.0, 2.0, 3.0, 4.0]);
+        let doc = doc_with(
+            json!({"bufferView": 0, "componentType": 5126, "type": "SCALAR", "count": 3}),
+            json!({"buffer": 0, "byteOffset": 4, "byteLength": 12}),
+        );
+        assert_eq!(read1(&doc, &buf).unwrap().values, vec![1.0, 2.0, 9.0]);
+    }
+
+    #[test]
+    fn normalized_exact_values() {
+        let cases: [(u64, Vec<u8>, Vec<f64>); 4] = [
+            (5120, vec![127, 0x81, 0x80, 0], vec![1.0, -1.0, -1.0, 0.0]),
+            (5121, vec![255, 0, 51, 1], vec![1.0, 0.0, 0.2, 1.0 / 255.0]),
+            (
+                5122,
+                [32767i16, -32767, -32768, 1]
+                    .iter()
+                    .flat_map(|x| x.to_le_bytes())
+                    .collect(),
+                vec![1.0, -1.0, -1.0, 1.0 / 32767.0],
+            ),
+            (
+                5123,
+                [65535u16, 0, 13107, 1]
+                    .iter()
+                    .flat_map(|x| x.to_le_bytes())
+                    .collect(),
+                vec![1.0, 0.0, 0.2, 1.0 / 65535.0],
+            ),
+        ];
+        for (ct, bytes, want) in cases {
+            let doc = doc_with(
+                json!({"bufferView": 0, "componentType": ct, "normalized": true, "type": "VEC4", "count": 1}),
+                json!({"buffer": 0, "byteLength": bytes.len()}),
+            );
+            assert_eq!(
+                read1(&doc, &bytes).unwrap().values,
+                want,
+                "componentType {ct}"
+            );
+        }
+        // Not normalized: the integers themselves.
+        let doc = doc_with(
+            json!({"bufferView": 0, "componentType": 5120, "type": "VEC2", "count": 1}),
+            json!({"buffer": 0, "byteLength": 2}),
+        );
+        assert_eq!(read1(&doc, &[0xFF, 5]).unwrap().values, vec![-1.0, 5.0]);
+    }
+
+    #[test]
+    fn matrix_columns_are_padded() {
+        // MAT2 of bytes: each 2-byte column padded to 4.
+        let doc = doc_with(
+            json!({"bufferView": 0, "componentType": 5121, "type": "MAT2", "count": 2}),
+            json!({"buffer": 0, "byteLength": 16}),
+        );
+        let buf = [1, 2, 0, 0, 3, 4, 0, 0, 5, 6, 0, 0, 7, 8, 0, 0];
+        assert_eq!(
+            read1(&doc, &buf).unwrap().values,
+            vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]
+        );
+    }
+
+    #[test]
+    fn header_errors() {
+        let view = json!({"buffer": 0, "byteLength": 4});
+        for (acc, place, msg) in [
+            (
+                json!({"componentType": 5124, "type": "SCALAR", "count": 1}),
+                "accessors[0].componentType",
+                "5124",
+            ),
+            (
+                json!({"componentType": 5126, "type": "VEC5", "count": 1}),
+                "accessors[0].type",
+                "VEC5",
+            ),
+            (
+                json!({"componentType": 5126, "type": "SCALAR", "count": 0}),
+                "accessors[0].count",
+                "is 0",
+            ),
+            (
+                json!({"componentType": 5126, "type": "SCALAR"}),
+                "accessors[0].count",
+                "missing",
+            ),
+            (
+                json!({"componentType": 5126, "type": "SCALAR", "count": 1, "normalized": true}),
+                "accessors[0].normalized",
+                "FLOAT cannot be normalized",
+            ),
+            (
+                json!({"bufferView": 3, "componentType": 5126, "type": "SCALAR", "count": 1}),
+                "accessors[0].bufferView",
+                "bufferViews[3]",
+            ),
+        ] {
+            let e = read1(&doc_with(acc, view.clone()), &[0; 4]).unwrap_err();
+            assert_eq!(e.place, place);
+            assert!(e.message.contains(msg), "{e}");
+        }
+        let e = read_accessor(&json!({}), &[], 7, "animations[0].samplers[0].input").unwrap_err();
+        assert_eq!(e.place, "animations[0].samplers[0].input");
+    }
+
+    #[test]
+    fn bounds_and_alignment_errors() {
+        let buf = vec![0u8; 104];
+        let doc = json!({
+            "accessors": [{"bufferView": 2, "byteOffset": 40, "componentType": 5126, "type": "VEC3", "count": 8}],
+            "bufferViews": [{"buffer": 0, "byteLength": 4}, {"buffer": 0, "byteLength": 4}, {"buffer": 0, "byteOffset": 40, "byteLength": 64}]
+        });
+        let e = read1(&doc, &buf).unwrap_err();
+        assert_eq!(e.place, "accessors[0]");
+        assert_eq!(
+            e.message,
+            "needs 96 bytes at offset 40 but bufferViews[2] has 64"
+        );
+
+        // A count of 2^31 is refused from the sizes alone.
+        let doc = doc_with(
+            json!({"bufferView": 0, "componentType": 5126, "type": "MAT4", "count": 1u64 << 31}),
+            json!({"buffer": 0, "byteLength": 64}),
+        );
+        let e = read1(&doc, &buf).unwrap_err();
+        assert!(e.message.starts_with("needs 137438953472 bytes"), "{e}");
+        let doc = doc_with(
+            json!({"bufferView": 0, "componentType": 5126, "type": "MAT4", "count": u64::MAX / 2}),
+            json!({"buffer": 0, "byteLength": 64}),
+        );
+        assert!(read1(&doc, &buf).is_err());
+
+        let doc = doc_with(
+            json!({"bufferView": 0, "byteOffset": 2, "componentType": 5126, "type": "SCALAR", "count": 1}),
+            json!({"buffer": 0, "byteLength": 8}),
+        );
+        let e = read1(&doc, &buf).unwrap_err();
+        assert_eq!(e.place, "accessors[0].byteOffset");
+        assert!(
+            e.message.contains("not a multiple of the 4-byte FLOAT"),
+            "{e}"
+        );
+        let doc = doc_with(
+            json!({"bufferView": 0, "componentType": 5126, "type": "SCALAR", "count": 1}),
+            json!({"buffer": 0, "byteOffset": 1, "byteLength": 8}),
+        );
+        assert_eq!(
+            read1(&doc, &buf).unwrap_err().place,
+            "accessors[0].byteOffset"
+        );
+
+        let doc = doc_with(
+            json!({"bufferView": 0, "componentType": 5126, "type": "VEC3", "count": 2}),
+            json!({"buffer": 0, "byteLength": 24, "byteStride": 8}),
+        );
+        let e = read1(&doc, &buf).unwrap_err();
+        assert!(
+            e.message
+                .contains("smaller than one VEC3 FLOAT element (12 bytes)"),
+            "{e}"
+        );
+        let doc = doc_with(
+            json!({"bufferView": 0, "componentType": 5126, "type": "SCALAR", "count": 2}),
+            json!({"buffer": 0, "byteLength": 24, "byteStride": 6}),
+        );
+        assert_eq!(
+            read1(&doc, &buf).unwrap_err().place,
+            "bufferViews[0].byteStride"
+        );
+
+        let doc = doc_with(
+            json!({"bufferView": 0, "componentType": 5126, "type": "SCALAR", "count": 1}),
+            json!({"buffer": 0, "byteOffset": 100, "byteLength": 8}),
+        );
+        let e = read1(&doc, &buf).unwrap_err();
+        assert_eq!(e.place, "bufferViews[0]");
+        assert!(
+            e.message
+                .contains("exceeds buffers[0], which has 104 bytes"),
+            "{e}"
+        );
+
+        let doc = doc_with(
+            json!({"componentType": 5126, "type": "MAT4", "count": 1u64 << 31}),
+            json!({"buffer": 0, "byteLength": 8}),
+        );
+        let e = read1(&doc, &buf).unwrap_err();
+        assert_eq!(e.kind, ErrorKind::Limit);
+    }
+
+    fn sparse_doc(indices: &[u16]) -> (Value, Vec<u8>) {
+        // Base: 4 floats 1..4; sparse replaces given indices with 10, 20, ...
+        let mut buf = f32s(&[1.0, 2.0, 3.0, 4.0]);
+        let idx_at = buf.len();
+        buf.extend(indices.iter().flat_map(|i| i.to_le_bytes()));
+        while buf.len() % 4 != 0 {
+            buf.push(0);
+        }
+        let val_at = buf.len();
+        let vals: Vec<f32> = (1..=indices.len()).map(|k| 10.0 * k as f32).collect();
+        buf.extend(f32s(&vals));
+        let doc = json!({
+            "accessors": [{"bufferView": 0, "componentType": 5126, "type": "SCALAR", "count": 4,
+                "sparse": {"count": indices.len(),
+                    "indices": {"bufferView": 1, "componentType": 5123},
+                    "values": {"bufferView": 2}}}],
+            "bufferViews": [
+                {"buffer": 0, "byteLength": 16},
+                {"buffer": 0, "byteOffset": idx_at, "byteLength": 2 * indices.len()},
+                {"buffer": 0, "byteOffset": val_at, "byteLength": 4 * indices.len()}]
+        });
+        (doc, buf)
+    }
+
+    #[test]
+    fn sparse_substitution_and_errors() {
+        let (doc, buf) = sparse_doc(&[1, 3]);
+        assert_eq!(
+            read1(&doc, &buf).unwrap().values,
+            vec![1.0, 10.0, 3.0, 20.0]
+        );
+
+        let (mut doc, buf) = sparse_doc(&[2]);
+        doc["accessors"][0]
+            .as_object_mut()
+            .unwrap()
+            .remove("bufferView");
+        assert_eq!(read1(&doc, &buf).unwrap().values, vec![0.0, 0.0, 10.0, 0.0]);
+
+        let (doc, buf) = sparse_doc(&[2, 2]);
+        let e = read1(&doc, &buf).unwrap_err();
+        assert_eq!(e.place, "accessors[0].sparse.indices");
+        assert!(
+            e.message
+                .contains("strictly increasing: entry 1 is 2 after 2"),
+            "{e}"
+        );
+        let (doc, buf) = sparse_doc(&[1, 4]);
+        let e = read1(&doc, &buf).unwrap_err();
+        assert_eq!(e.place, "accessors[0].sparse.indices");
+        assert!(
+            e.message
+                .contains("index 4 (entry 1) is not below the accessor's count 4"),
+            "{e}"
+        );
+
+        let (mut doc, buf) = sparse_doc(&[1]);
+        doc["accessors"][0]["sparse"]["count"] = json!(3);
+        let e = read1(&doc, &buf).unwrap_err();
+        assert_eq!(e.place, "accessors[0].sparse.indices");
+        assert!(e.message.contains("needs 6 bytes"), "{e}");
+        doc["accessors"][0]["sparse"]["count"] = json!(9);
+        let e = read1(&doc, &buf).unwrap_err();
+        assert_eq!(e.place, "accessors[0].sparse.count");
+        doc["accessors"][0]["sparse"]["count"] = json!(1);
+        doc["accessors"][0]["sparse"]["indices"]["componentType"] = json!(5126);
+        let e = read1(&doc, &buf).unwrap_err();
+        assert_eq!(e.place, "accessors[0].sparse.indices.componentType");
+    }
+}

@@ -2,5 +2,8 @@
 
 pub mod accessor;
 pub mod animation;
+pub mod glb;
+pub mod json;
 pub mod source;
+pub mod uri;
 pub mod write;
