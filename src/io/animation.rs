@@ -65,7 +65,7 @@ fn read_animation(
 
     // Channels: resolve targets, refuse duplicates, group by sampler.
     let mut users: Vec<Vec<(usize, Target)>> = vec![Vec::new(); samplers.len()];
-    let mut seen: HashMap<String, usize> = HashMap::new();
+    let mut seen: HashMap<String, (usize, bool)> = HashMap::new();
     for (c, ch) in channels.iter().enumerate() {
         let cp = format!("{ap}.channels[{c}]");
         let ch = json::object(ch, &cp)?;
@@ -88,13 +88,16 @@ fn read_animation(
                 ),
             )
         })?;
-        if let Some(prev) = seen.insert(key.clone(), c) {
-            return Err(Error::input(
-                &tp,
-                format!(
-                    "animates {key}, which channels[{prev}] of this animation already animates"
-                ),
-            ));
+        if let Some((prev, prev_is_pointer)) = seen.insert(key.clone(), (c, t.node.is_none())) {
+            let message = format!(
+                "animates {key}, which channels[{prev}] of this animation already animates"
+            );
+            // glTF forbids a (node, path) target twice. Pointer duplicates are refused by the
+            // extension too, but real exporters (UnityGLTF) write them: warn, keep both.
+            if t.node.is_some() && !prev_is_pointer {
+                return Err(Error::input(&tp, message));
+            }
+            warnings.push(Warning::new(&tp, message));
         }
         slot.push((c, t));
     }
@@ -189,11 +192,10 @@ fn channel_target(
             "a pointer channel must not have a node; the node is ignored",
         ));
     }
-    let parent = pointer.rsplit_once('/').map_or("", |(p, _)| p);
-    if doc.pointer(parent).is_none() {
+    if let Some(missing) = missing_array_item(doc, pointer) {
         warnings.push(Warning::new(
             &pp,
-            format!("\"{pointer}\" points into an object that is not in the document"),
+            format!("\"{pointer}\" refers to {missing}, which is not in the document"),
         ));
     }
     let morph_count = pointer_morph_count(doc, pointer, &pp)?;
@@ -206,6 +208,32 @@ fn channel_target(
         },
         pointer.to_string(),
     )))
+}
+
+/// The first array element on the way to `pointer` that does not exist (`/materials/4`), if
+/// any, or a missing top-level property. Missing nested keys are fine: properties with
+/// defaults (`pbrMetallicRoughness`, …) may be absent.
+fn missing_array_item(doc: &Value, pointer: &str) -> Option<String> {
+    let mut cur = doc;
+    let mut walked = String::new();
+    for seg in pointer.split('/').skip(1) {
+        walked.push('/');
+        walked.push_str(seg);
+        cur = match cur {
+            Value::Array(items) => match seg.parse::<usize>().ok().and_then(|i| items.get(i)) {
+                Some(v) => v,
+                None => return Some(walked),
+            },
+            Value::Object(map) => match map.get(&seg.replace("~1", "/").replace("~0", "~")) {
+                Some(v) => v,
+                // Top-level arrays and extensions are never implied by defaults.
+                None if std::ptr::eq(cur, doc) => return Some(walked),
+                None => return None,
+            },
+            _ => return None,
+        };
+    }
+    None
 }
 
 /// Morph-target count of a `/nodes/N/weights` or `/meshes/M/weights` pointer, when it
@@ -565,4 +593,789 @@ fn check_quaternions(
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::source::{parse_asset, read_asset};
+    use base64::Engine;
+    use serde_json::json;
+    use std::path::{Path, PathBuf};
+
+    const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/corpus");
+
+    /// The corpus folder, or `None` (skip) when it is absent outside CI.
+    fn corpus() -> Option<PathBuf> {
+        let dir = PathBuf::from(CORPUS);
+        if dir.is_dir() {
+            return Some(dir);
+        }
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "corpus folder {CORPUS} is missing on CI"
+        );
+        eprintln!("skip: corpus folder {CORPUS} is absent");
+        None
+    }
+
+    /// `file -> (animations, channels)` from SOURCES.md's table.
+    fn stated_counts(dir: &Path) -> Vec<(String, usize, usize)> {
+        let text = std::fs::read_to_string(dir.join("SOURCES.md")).unwrap();
+        let mut out = Vec::new();
+        for line in text
+            .lines()
+            .filter(|l| l.starts_with("| ") && l.contains(".gltf"))
+        {
+            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+            let (a, c) = cells[4].split_once('/').unwrap();
+            out.push((
+                cells[1].to_string(),
+                a.trim().parse().unwrap(),
+                c.trim().parse().unwrap(),
+            ));
+        }
+        out
+    }
+
+    #[test]
+    fn corpus_loads_and_matches_sources_md() {
+        let Some(dir) = corpus() else { return };
+        let stated = stated_counts(&dir);
+        let mut files = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().and_then(|e| e.to_str()) != Some("gltf") {
+                continue;
+            }
+            files += 1;
+            let asset = read_asset(&path).unwrap_or_else(|e| panic!("{e}"));
+            let (set, warnings) = read_animations(&asset).unwrap_or_else(|e| panic!("{e}"));
+            for w in asset.warnings.iter().chain(&warnings) {
+                eprintln!("{}: warning: {w}", path.display());
+            }
+            let name = path.file_name().unwrap().to_str().unwrap();
+            let (_, anims, channels) = stated
+                .iter()
+                .find(|(f, _, _)| f == name)
+                .unwrap_or_else(|| panic!("{name} is not in SOURCES.md"));
+            assert_eq!(set.animations.len(), *anims, "{name}");
+            let tracks: usize = set.animations.iter().map(|a| a.tracks.len()).sum();
+            // Every corpus channel has its own sampler, so tracks = channels.
+            assert_eq!(tracks, *channels, "{name}");
+            for t in set.animations.iter().flat_map(|a| &a.tracks) {
+                let mult = if t.interpolation == Interpolation::CubicSpline {
+                    3
+                } else {
+                    1
+                };
+                assert_eq!(
+                    t.values.len(),
+                    t.times.len() * t.width * mult,
+                    "{name} {}",
+                    t.place()
+                );
+            }
+        }
+        assert_eq!(files, stated.len());
+    }
+
+    /// A document under construction: every accessor gets its own 4-aligned buffer view.
+    struct Doc {
+        json: Value,
+        buf: Vec<u8>,
+    }
+
+    impl Doc {
+        /// Node 0 without a mesh, node 1 with mesh 0 (2 morph targets), mesh 1 without targets.
+        fn new() -> Self {
+            Doc {
+                json: json!({
+                    "asset": {"version": "2.0"},
+                    "nodes": [{}, {"mesh": 0}, {"mesh": 1}],
+                    "meshes": [
+                        {"primitives": [{"attributes": {}, "targets": [{}, {}]}]},
+                        {"primitives": [{"attributes": {}}]}
+                    ],
+                    "accessors": [], "bufferViews": [],
+                    "animations": [{"channels": [], "samplers": []}]
+                }),
+                buf: Vec::new(),
+            }
+        }
+
+        fn raw(
+            &mut self,
+            ty: &str,
+            ct: u64,
+            normalized: bool,
+            count: usize,
+            bytes: &[u8],
+        ) -> usize {
+            let views = self.json["bufferViews"].as_array_mut().unwrap();
+            views.push(
+                json!({"buffer": 0, "byteOffset": self.buf.len(), "byteLength": bytes.len()}),
+            );
+            let view = views.len() - 1;
+            self.buf.extend_from_slice(bytes);
+            while self.buf.len() % 4 != 0 {
+                self.buf.push(0);
+            }
+            let accs = self.json["accessors"].as_array_mut().unwrap();
+            accs.push(json!({"bufferView": view, "componentType": ct, "normalized": normalized, "type": ty, "count": count}));
+            accs.len() - 1
+        }
+
+        fn floats(&mut self, ty: &str, v: &[f32]) -> usize {
+            let n = AccessorType::from_gltf(ty).unwrap().components();
+            let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
+            self.raw(ty, 5126, false, v.len() / n, &bytes)
+        }
+
+        /// Add a sampler and a channel using it; returns the sampler index.
+        fn channel(
+            &mut self,
+            target: Value,
+            interp: &str,
+            times: &[f32],
+            ty: &str,
+            values: &[f32],
+        ) -> usize {
+            let input = self.floats("SCALAR", times);
+            let output = self.floats(ty, values);
+            self.channel_with(target, interp, input, output)
+        }
+
+        fn channel_with(
+            &mut self,
+            target: Value,
+            interp: &str,
+            input: usize,
+            output: usize,
+        ) -> usize {
+            let anim = &mut self.json["animations"][0];
+            let samplers = anim["samplers"].as_array_mut().unwrap();
+            samplers.push(json!({"input": input, "output": output, "interpolation": interp}));
+            let s = samplers.len() - 1;
+            anim["channels"]
+                .as_array_mut()
+                .unwrap()
+                .push(json!({"sampler": s, "target": target}));
+            s
+        }
+
+        fn read(&self) -> Result<(AnimationSet, Vec<Warning>)> {
+            read_animations_in(&self.json, std::slice::from_ref(&self.buf))
+        }
+
+        fn err(&self) -> Error {
+            self.read().unwrap_err()
+        }
+    }
+
+    fn translation(node: usize) -> Value {
+        json!({"node": node, "path": "translation"})
+    }
+
+    fn assert_err(e: &Error, place: &str, msg: &str) {
+        assert_eq!(e.place, place, "{e}");
+        assert!(e.message.contains(msg), "wanted '{msg}' in: {e}");
+    }
+
+    #[test]
+    fn tracks_of_every_path() {
+        let mut d = Doc::new();
+        d.channel(
+            translation(0),
+            "LINEAR",
+            &[0.0, 1.0],
+            "VEC3",
+            &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+        );
+        // Rotation as normalized SHORT.
+        let q: Vec<u8> = [0i16, 0, 0, 32767, 0, 32767, 0, 0]
+            .iter()
+            .flat_map(|x| x.to_le_bytes())
+            .collect();
+        let input = d.floats("SCALAR", &[0.0, 0.5]);
+        let output = d.raw("VEC4", 5122, true, 2, &q);
+        d.channel_with(
+            json!({"node": 0, "path": "rotation"}),
+            "STEP",
+            input,
+            output,
+        );
+        d.channel(
+            json!({"node": 1, "path": "weights"}),
+            "LINEAR",
+            &[0.0, 1.0, 2.0],
+            "SCALAR",
+            &[0.0, 1.0, 0.5, 0.5, 1.0, 0.0],
+        );
+        d.channel(
+            json!({"node": 0, "path": "scale"}),
+            "CUBICSPLINE",
+            &[0.0, 1.0],
+            "VEC3",
+            &[
+                0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 2.0, 2.0, 0.0,
+                0.0, 0.0,
+            ],
+        );
+        d.channel(json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": "/materials/0/pbrMetallicRoughness/baseColorFactor"}}}),
+            "LINEAR", &[0.0], "VEC4", &[1.0, 0.5, 0.25, 1.0]);
+        d.json["materials"] = json!([{}]);
+        d.json["animations"][0]["name"] = json!("walk");
+        let (set, warnings) = d.read().unwrap();
+        assert!(warnings.is_empty(), "{warnings:?}");
+        let anim = &set.animations[0];
+        assert_eq!(anim.name.as_deref(), Some("walk"));
+        let t = &anim.tracks;
+        assert_eq!(t.len(), 5);
+        assert_eq!(
+            (t[0].path.clone(), t[0].width, t[0].node),
+            (TargetPath::Translation, 3, Some(0))
+        );
+        assert_eq!(t[0].values, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        assert_eq!(t[1].values, vec![0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0]);
+        assert_eq!(t[1].interpolation, Interpolation::Step);
+        assert_eq!(t[1].times, vec![0.0, 0.5]);
+        assert_eq!((t[2].path.clone(), t[2].width), (TargetPath::Weights, 2));
+        assert_eq!(t[2].key(1), &[0.5, 0.5]);
+        assert_eq!(t[3].interpolation, Interpolation::CubicSpline);
+        assert_eq!(t[3].key(1), &[2.0, 2.0, 2.0]);
+        assert_eq!(t[4].node, None);
+        assert_eq!(t[4].width, 4);
+        assert!(matches!(&t[4].path, TargetPath::Pointer(p) if p.ends_with("baseColorFactor")));
+        d.json["materials"] = json!([]);
+        let (_, w) = d.read().unwrap();
+        assert_eq!(w.len(), 1);
+        assert!(
+            w[0].message
+                .contains("refers to /materials/0, which is not"),
+            "{}",
+            w[0]
+        );
+        d.json.as_object_mut().unwrap().remove("materials");
+        assert!(d.read().unwrap().1[0]
+            .message
+            .contains("refers to /materials,"));
+        assert_eq!((t[4].sampler, t[4].channel), (4, 4));
+    }
+
+    #[test]
+    fn one_track_per_used_sampler_in_sampler_order() {
+        let mut d = Doc::new();
+        let s0 = d.channel(translation(2), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        d.channel(translation(0), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        // A channel on node 1 reusing sampler 1, listed before it in a new order.
+        let chans = d.json["animations"][0]["channels"].as_array_mut().unwrap();
+        chans.insert(0, json!({"sampler": 1, "target": translation(1)}));
+        // An unused sampler.
+        let input = d.floats("SCALAR", &[0.0]);
+        let output = d.floats("VEC3", &[0.0, 0.0, 0.0]);
+        d.json["animations"][0]["samplers"]
+            .as_array_mut()
+            .unwrap()
+            .push(json!({"input": input, "output": output}));
+        let (set, warnings) = d.read().unwrap();
+        let t = &set.animations[0].tracks;
+        assert_eq!(t.len(), 2);
+        assert_eq!((t[0].sampler, t[0].channel, t[0].node), (s0, 1, Some(2)));
+        assert_eq!((t[1].sampler, t[1].channel, t[1].node), (1, 0, Some(1)));
+        assert_eq!(t[0].interpolation, Interpolation::Linear);
+        assert_eq!(warnings.len(), 1);
+        assert_eq!(warnings[0].place, "animations[0].samplers[2]");
+    }
+
+    #[test]
+    fn channel_errors() {
+        let mut d = Doc::new();
+        d.channel(translation(0), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        let base = d;
+
+        let mut d = Doc {
+            json: base.json.clone(),
+            buf: base.buf.clone(),
+        };
+        d.json["animations"][0]["channels"][0]["sampler"] = json!(5);
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].sampler",
+            "samplers[5], but the animation has 1",
+        );
+
+        d.json["animations"][0]["channels"][0]["sampler"] = json!(-1);
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].sampler",
+            "non-negative integer",
+        );
+
+        let mut d = Doc {
+            json: base.json.clone(),
+            buf: base.buf.clone(),
+        };
+        d.json["animations"][0]["channels"][0]["target"]["node"] = json!(7);
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].target.node",
+            "nodes[7], but the document has 3",
+        );
+
+        d.json["animations"][0]["channels"][0]["target"] = json!({"node": 0, "path": "colour"});
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].target.path",
+            "unknown target path \"colour\"",
+        );
+
+        d.json["animations"][0]["channels"][0]["target"] = json!({"path": "pointer"});
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer",
+            "required",
+        );
+
+        d.json["animations"][0]["channels"][0]["target"] = json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": "nodes/0/translation"}}});
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer",
+            "not a JSON pointer",
+        );
+
+        // No node: ignored with a warning, no track.
+        d.json["animations"][0]["channels"][0]["target"] = json!({"path": "translation"});
+        let (set, w) = d.read().unwrap();
+        assert!(set.animations[0].tracks.is_empty());
+        assert_eq!(w[0].place, "animations[0].channels[0].target");
+
+        // Two channels on one (node, path).
+        let mut d = Doc {
+            json: base.json.clone(),
+            buf: base.buf.clone(),
+        };
+        d.channel(translation(0), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        assert_err(
+            &d.err(),
+            "animations[0].channels[1].target",
+            "animates /nodes/0/translation, which channels[0]",
+        );
+        // The same pointer twice: warned, both kept (a real exporter writes this).
+        let p = json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": "/nodes/0/translation"}}});
+        d.json["animations"][0]["channels"][0]["target"] = p.clone();
+        d.json["animations"][0]["channels"][1]["target"] = p;
+        let (set, w) = d.read().unwrap();
+        assert_eq!(set.animations[0].tracks.len(), 2);
+        assert_eq!(w.len(), 1);
+        // Other animations may animate the same target.
+        let mut d = Doc {
+            json: base.json.clone(),
+            buf: base.buf.clone(),
+        };
+        let second = d.json["animations"][0].clone();
+        d.json["animations"].as_array_mut().unwrap().push(second);
+        assert_eq!(d.read().unwrap().0.animations.len(), 2);
+    }
+
+    #[test]
+    fn sampler_errors() {
+        let mut d = Doc::new();
+        d.channel(
+            translation(0),
+            "LINEAR",
+            &[0.0, 1.0, 2.0],
+            "VEC3",
+            &[0.0; 9],
+        );
+        let base = d;
+        let fresh = || Doc {
+            json: base.json.clone(),
+            buf: base.buf.clone(),
+        };
+        let sp = "animations[0].samplers[0]";
+
+        let mut d = fresh();
+        d.json["animations"][0]["samplers"][0]["interpolation"] = json!("SMOOTH");
+        assert_err(
+            &d.err(),
+            &format!("{sp}.interpolation"),
+            "unknown interpolation \"SMOOTH\"",
+        );
+        d.json["animations"][0]["samplers"][0]
+            .as_object_mut()
+            .unwrap()
+            .remove("interpolation");
+        assert_eq!(
+            d.read().unwrap().0.animations[0].tracks[0].interpolation,
+            Interpolation::Linear
+        );
+
+        let mut d = fresh();
+        d.json["animations"][0]["samplers"][0]["input"] = json!(9);
+        assert_err(
+            &d.err(),
+            &format!("{sp}.input"),
+            "refers to accessors[9], but the document has 2",
+        );
+        let mut d = fresh();
+        d.json["animations"][0]["samplers"][0]
+            .as_object_mut()
+            .unwrap()
+            .remove("output");
+        assert_err(&d.err(), &format!("{sp}.output"), "required");
+
+        // Input: SCALAR FLOAT only.
+        let mut d = fresh();
+        d.json["accessors"][0]["type"] = json!("VEC3");
+        d.json["accessors"][0]["count"] = json!(1);
+        assert_err(
+            &d.err(),
+            &format!("{sp}.input"),
+            "key times must be SCALAR FLOAT, found VEC3 FLOAT",
+        );
+        let mut d = fresh();
+        d.json["accessors"][0]["componentType"] = json!(5123);
+        assert_err(&d.err(), &format!("{sp}.input"), "SCALAR UNSIGNED_SHORT");
+
+        // Output type and count.
+        let mut d = fresh();
+        d.json["accessors"][1]["type"] = json!("VEC4");
+        assert_err(
+            &d.err(),
+            &format!("{sp}.output"),
+            "is VEC4 FLOAT but translation (animations[0].channels[0].target) needs VEC3 FLOAT",
+        );
+        let mut d = fresh();
+        d.json["accessors"][1]["count"] = json!(2);
+        assert_err(
+            &d.err(),
+            &format!("{sp}.output"),
+            "has 2 elements but 3 keys need 3",
+        );
+        let mut d = fresh();
+        d.json["animations"][0]["samplers"][0]["interpolation"] = json!("CUBICSPLINE");
+        assert_err(
+            &d.err(),
+            &format!("{sp}.output"),
+            "has 3 elements but 3 keys × 3 (CUBICSPLINE) need 9",
+        );
+    }
+
+    #[test]
+    fn time_and_value_errors() {
+        let sp = "animations[0].samplers[0]";
+        for (times, msg) in [
+            (
+                vec![0.0, 1.0, 1.0],
+                "not strictly increasing: key 2 at 1 s does not come after key 1 at 1 s",
+            ),
+            (
+                vec![0.0, 2.0, 1.0],
+                "key 2 at 1 s does not come after key 1 at 2 s",
+            ),
+            (vec![-1.0, 0.0, 1.0], "key 0 time -1 is negative"),
+            (
+                vec![0.0, f32::NAN, 1.0],
+                "key 1 time is NaN, not a finite number",
+            ),
+            (vec![0.0, 1.0, f32::INFINITY], "key 2 time is inf"),
+        ] {
+            let mut d = Doc::new();
+            d.channel(translation(0), "LINEAR", &times, "VEC3", &[0.0; 9]);
+            assert_err(&d.err(), &format!("{sp}.input"), msg);
+        }
+        let mut d = Doc::new();
+        d.channel(
+            translation(0),
+            "LINEAR",
+            &[0.0, 1.0],
+            "VEC3",
+            &[0.0, 0.0, 0.0, 0.0, f32::NAN, 0.0],
+        );
+        assert_err(&d.err(), &format!("{sp}.output"), "value 4 (key 1) is NaN");
+
+        let mut d = Doc::new();
+        d.channel(translation(0), "CUBICSPLINE", &[0.0], "VEC3", &[0.0; 9]);
+        assert_err(
+            &d.err(),
+            sp,
+            "CUBICSPLINE needs at least 2 keys, the input has 1",
+        );
+    }
+
+    #[test]
+    fn rotation_checks() {
+        let sp = "animations[0].samplers[0]";
+        let rot = json!({"node": 0, "path": "rotation"});
+        let mut d = Doc::new();
+        d.channel(
+            rot.clone(),
+            "LINEAR",
+            &[0.0, 1.0],
+            "VEC4",
+            &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+        );
+        assert_err(
+            &d.err(),
+            &format!("{sp}.output"),
+            "key 1 is a zero quaternion",
+        );
+
+        let mut d = Doc::new();
+        d.channel(
+            rot.clone(),
+            "LINEAR",
+            &[0.0, 1.0],
+            "VEC4",
+            &[0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 1.0],
+        );
+        let (_, w) = d.read().unwrap();
+        assert_eq!(w.len(), 1);
+        assert_eq!(w[0].place, format!("{sp}.output"));
+        assert!(
+            w[0].message
+                .starts_with("1 of 2 rotation keys are not unit length"),
+            "{}",
+            w[0]
+        );
+
+        // CUBICSPLINE: tangents may be anything (zero), only values are checked.
+        let mut d = Doc::new();
+        let mut v = vec![0.0f32; 24];
+        v[7] = 1.0;
+        v[19] = 1.0;
+        d.channel(rot.clone(), "CUBICSPLINE", &[0.0, 1.0], "VEC4", &v);
+        let (set, w) = d.read().unwrap();
+        assert!(w.is_empty(), "{w:?}");
+        assert_eq!(set.animations[0].tracks[0].key(1), &[0.0, 0.0, 0.0, 1.0]);
+
+        // Normalized BYTE keys within quantization are not warned about.
+        let mut d = Doc::new();
+        let input = d.floats("SCALAR", &[0.0, 1.0]);
+        let output = d.raw("VEC4", 5120, true, 2, &[0, 0, 0, 127, 90, 0, 0, 90]);
+        d.channel_with(rot.clone(), "LINEAR", input, output);
+        let (_, w) = d.read().unwrap();
+        assert!(w.is_empty(), "{w:?}");
+        // Not normalized bytes are refused.
+        d.json["accessors"][1]["normalized"] = json!(false);
+        assert_err(
+            &d.err(),
+            &format!("{sp}.output"),
+            "is VEC4 BYTE but rotation",
+        );
+        // Translation must be FLOAT even when normalized.
+        let mut d = Doc::new();
+        let input = d.floats("SCALAR", &[0.0]);
+        let output = d.raw("VEC3", 5121, true, 1, &[1, 2, 3]);
+        d.channel_with(translation(0), "LINEAR", input, output);
+        assert_err(
+            &d.err(),
+            &format!("{sp}.output"),
+            "VEC3 UNSIGNED_BYTE normalized but translation",
+        );
+    }
+
+    #[test]
+    fn weights_checks() {
+        let sp = "animations[0].samplers[0]";
+        let tp = "animations[0].channels[0].target.node";
+        let mut d = Doc::new();
+        d.channel(
+            json!({"node": 0, "path": "weights"}),
+            "LINEAR",
+            &[0.0],
+            "SCALAR",
+            &[0.0, 1.0],
+        );
+        assert_err(
+            &d.err(),
+            tp,
+            "nodes[0] has no mesh, so it has no morph weights",
+        );
+        let mut d = Doc::new();
+        d.channel(
+            json!({"node": 2, "path": "weights"}),
+            "LINEAR",
+            &[0.0],
+            "SCALAR",
+            &[0.0],
+        );
+        assert_err(&d.err(), "nodes[2].mesh", "meshes[1] has no morph targets");
+        let mut d = Doc::new();
+        d.channel(
+            json!({"node": 1, "path": "weights"}),
+            "LINEAR",
+            &[0.0, 1.0],
+            "SCALAR",
+            &[0.0, 1.0, 0.5],
+        );
+        assert_err(
+            &d.err(),
+            &format!("{sp}.output"),
+            "has 3 elements but 2 keys × 2 morph targets need 4",
+        );
+        d.json["accessors"][1]["count"] = json!(4);
+        d.json["accessors"][1]["type"] = json!("VEC2");
+        d.json["accessors"][1]["count"] = json!(2);
+        assert_err(
+            &d.err(),
+            &format!("{sp}.output"),
+            "needs SCALAR FLOAT or a normalized",
+        );
+
+        let mut d = Doc::new();
+        d.channel(
+            json!({"node": 1, "path": "weights"}),
+            "LINEAR",
+            &[0.0],
+            "SCALAR",
+            &[0.0, 1.0],
+        );
+        d.json["meshes"][0]["weights"] = json!([0.0, 0.0, 0.0]);
+        assert_err(
+            &d.err(),
+            "meshes[0].weights",
+            "has 3 weights but the mesh has 2 morph targets",
+        );
+        d.json["meshes"][0]["weights"] = json!([0.0, 0.0]);
+        assert!(d.read().is_ok());
+        d.json["meshes"][0]["primitives"]
+            .as_array_mut()
+            .unwrap()
+            .push(json!({"attributes": {}, "targets": [{}]}));
+        assert_err(
+            &d.err(),
+            "meshes[0].primitives[1].targets",
+            "has 1 morph targets but primitives[0] has 2",
+        );
+
+        // A weights pointer takes its width from the node's mesh.
+        let mut d = Doc::new();
+        d.channel(json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": "/nodes/1/weights"}}}),
+            "LINEAR", &[0.0, 1.0], "SCALAR", &[0.0, 1.0, 1.0, 0.0]);
+        let (set, _) = d.read().unwrap();
+        assert_eq!(set.animations[0].tracks[0].width, 2);
+        d.json["animations"][0]["channels"][0]["target"]["extensions"]["KHR_animation_pointer"]
+            ["pointer"] = json!("/nodes/9/weights");
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer",
+            "nodes[9], which does not exist",
+        );
+    }
+
+    #[test]
+    fn shared_sampler_must_fit_every_channel() {
+        let mut d = Doc::new();
+        d.channel(translation(0), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        d.json["animations"][0]["channels"]
+            .as_array_mut()
+            .unwrap()
+            .push(json!({"sampler": 0, "target": {"node": 0, "path": "rotation"}}));
+        assert_err(&d.err(), "animations[0].samplers[0].output", "needs VEC4");
+        d.json["animations"][0]["channels"][1]["target"] = json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": "/materials/0/emissiveFactor"}}});
+        d.json["materials"] = json!([{}]);
+        let (set, _) = d.read().unwrap();
+        assert_eq!(set.animations[0].tracks.len(), 1);
+    }
+
+    #[test]
+    fn glb_end_to_end() {
+        let mut d = Doc::new();
+        d.channel(
+            translation(0),
+            "LINEAR",
+            &[0.0, 1.0],
+            "VEC3",
+            &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+        );
+        d.json["buffers"] = json!([{"byteLength": d.buf.len()}]);
+        let file = crate::io::glb::build(&serde_json::to_vec(&d.json).unwrap(), Some(&d.buf));
+        let asset = parse_asset(Path::new("walk.glb"), file).unwrap();
+        let (set, _) = read_animations(&asset).unwrap();
+        assert_eq!(
+            set.animations[0].tracks[0].values,
+            vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+        );
+
+        // The same as .gltf with a data: URI; errors carry the file name.
+        d.json["buffers"] = json!([{"byteLength": d.buf.len(), "uri": format!(
+            "data:application/gltf-buffer;base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(&d.buf))}]);
+        d.json["animations"][0]["samplers"][0]["interpolation"] = json!("HERMITE");
+        let asset =
+            parse_asset(Path::new("walk.gltf"), serde_json::to_vec(&d.json).unwrap()).unwrap();
+        let e = read_animations(&asset).unwrap_err();
+        assert_eq!(e.to_string(), "walk.gltf: animations[0].samplers[0].interpolation: unknown interpolation \"HERMITE\" (LINEAR, STEP or CUBICSPLINE)");
+    }
+
+    /// The `gltf` crate as an independent decoder of the corpus's node-path channels.
+    #[test]
+    fn corpus_matches_the_gltf_crate() {
+        use gltf::animation::util::ReadOutputs;
+        let Some(dir) = corpus() else { return };
+        let mut compared = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().and_then(|e| e.to_str()) != Some("gltf") {
+                continue;
+            }
+            let asset = read_asset(&path).unwrap();
+            // Our buffers, its accessor decoding (it has no data-URI loader without `import`).
+            let buffers = &asset.buffers;
+            let Ok(doc) = gltf::Gltf::from_slice(&std::fs::read(&path).unwrap()) else {
+                continue; // e.g. KHR_animation_pointer channels, which it cannot parse
+            };
+            let (set, _) = read_animations(&asset).unwrap();
+            for anim in doc.animations() {
+                let ours = &set.animations[anim.index()];
+                for ch in anim.channels() {
+                    let r = ch.reader(|b| Some(&buffers[b.index()]));
+                    let track = ours
+                        .tracks
+                        .iter()
+                        .find(|t| t.sampler == ch.sampler().index())
+                        .unwrap();
+                    let times: Vec<f64> = r.read_inputs().unwrap().map(f64::from).collect();
+                    assert_eq!(track.times, times);
+                    let values: Vec<f64> = match r.read_outputs().unwrap() {
+                        ReadOutputs::Translations(i) => i.flatten().map(f64::from).collect(),
+                        ReadOutputs::Scales(i) => i.flatten().map(f64::from).collect(),
+                        ReadOutputs::Rotations(i) => {
+                            i.into_f32().flatten().map(f64::from).collect()
+                        }
+                        ReadOutputs::MorphTargetWeights(i) => i.into_f32().map(f64::from).collect(),
+                    };
+                    assert_eq!(track.values, values, "{}", path.display());
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared > 100, "compared only {compared} channels");
+    }
+
+    #[test]
+    fn sparse_accessor_of_the_corpus() {
+        let Some(dir) = corpus() else { return };
+        let path = dir.join("SimpleSparseAccessor.gltf");
+        let asset = read_asset(&path).unwrap();
+        let ours = accessor::read(&asset, 1, "test").unwrap();
+        let buffers = &asset.buffers;
+        let doc = gltf::Gltf::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+        let acc = doc.accessors().nth(1).unwrap();
+        let theirs: Vec<f64> =
+            gltf::accessor::Iter::<[f32; 3]>::new(acc, |b| Some(&buffers[b.index()][..]))
+                .unwrap()
+                .flatten()
+                .map(f64::from)
+                .collect();
+        assert_eq!(ours.values, theirs);
+        // The sparse part replaces vertices 8, 10 and 12 of a 7 × 2 grid.
+        assert_eq!(&ours.values[8 * 3..9 * 3], &[1.0, 2.0, 0.0]);
+        assert_eq!(&ours.values[9 * 3..10 * 3], &[2.0, 1.0, 0.0]);
+        assert_eq!(&ours.values[10 * 3..11 * 3], &[3.0, 3.0, 0.0]);
+        assert_eq!(&ours.values[12 * 3..13 * 3], &[5.0, 4.0, 0.0]);
+        assert_eq!(&ours.values[13 * 3..14 * 3], &[6.0, 1.0, 0.0]);
+    }
 }

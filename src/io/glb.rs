@@ -189,7 +189,9 @@ mod tests {
         let mut f = build(b"{}", None);
         f.extend_from_slice(&[0; 4]);
         assert!(
-            err(&f).message.contains("total length of 24 bytes but the file has 28"),
+            err(&f)
+                .message
+                .contains("total length of 24 bytes but the file has 28"),
             "{}",
             err(&f)
         );
