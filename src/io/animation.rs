@@ -448,7 +448,7 @@ fn read_track(
         Some(u) => u,
         None => return Err(Error::input(&sp, "the sampler is not used by any channel")),
     };
-    let per_key = keys * mult;
+    let per_key = keys.saturating_mul(mult);
     let (width, elems_per_value) = output_shape(first, &output, &op, per_key)?;
     for (c, t) in users.iter().skip(1) {
         let shape = output_shape(t, &output, &op, per_key)?;
@@ -1308,6 +1308,146 @@ mod tests {
             parse_asset(Path::new("walk.gltf"), serde_json::to_vec(&d.json).unwrap()).unwrap();
         let e = read_animations(&asset).unwrap_err();
         assert_eq!(e.to_string(), "walk.gltf: animations[0].samplers[0].interpolation: unknown interpolation \"HERMITE\" (LINEAR, STEP or CUBICSPLINE)");
+    }
+
+    /// A document using every feature: node paths, normalized rotation, weights, CUBICSPLINE,
+    /// a pointer, a sparse output.
+    fn rich_doc() -> Doc {
+        let mut d = Doc::new();
+        d.channel(
+            translation(0),
+            "LINEAR",
+            &[0.0, 1.0],
+            "VEC3",
+            &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+        );
+        let q: Vec<u8> = [0i16, 0, 0, 32767]
+            .iter()
+            .flat_map(|x| x.to_le_bytes())
+            .collect();
+        let input = d.floats("SCALAR", &[0.0]);
+        let output = d.raw("VEC4", 5122, true, 1, &q);
+        d.channel_with(
+            json!({"node": 0, "path": "rotation"}),
+            "STEP",
+            input,
+            output,
+        );
+        d.channel(
+            json!({"node": 1, "path": "weights"}),
+            "LINEAR",
+            &[0.0],
+            "SCALAR",
+            &[0.0, 1.0],
+        );
+        d.channel(
+            json!({"node": 0, "path": "scale"}),
+            "CUBICSPLINE",
+            &[0.0, 1.0],
+            "VEC3",
+            &[1.0; 18],
+        );
+        let s = d.channel(
+            json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": "/nodes/2/translation"}}}),
+            "LINEAR", &[0.0, 1.0, 2.0], "VEC3", &[0.0; 9]);
+        let out = d.json["animations"][0]["samplers"][s]["output"]
+            .as_u64()
+            .unwrap() as usize;
+        let idx = d.raw("SCALAR", 5121, false, 1, &[1]);
+        let val = d.floats("VEC3", &[7.0, 8.0, 9.0]);
+        let views = (
+            d.json["accessors"][idx]["bufferView"].clone(),
+            d.json["accessors"][val]["bufferView"].clone(),
+        );
+        d.json["accessors"][out]["sparse"] = json!({"count": 1,
+            "indices": {"bufferView": views.0, "componentType": 5121},
+            "values": {"bufferView": views.1}});
+        d
+    }
+
+    fn leaf_pointers(v: &Value, at: String, out: &mut Vec<String>) {
+        match v {
+            Value::Object(m) => m
+                .iter()
+                .for_each(|(k, v)| leaf_pointers(v, format!("{at}/{k}"), out)),
+            Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .for_each(|(i, v)| leaf_pointers(v, format!("{at}/{i}"), out)),
+            _ => {}
+        }
+        out.push(at);
+    }
+
+    /// Whatever a property is replaced with, loading ends in a value or an error, never a panic.
+    #[test]
+    fn mutated_documents_never_panic() {
+        let d = rich_doc();
+        let (set, _) = d.read().unwrap();
+        assert_eq!(set.animations[0].tracks.len(), 5);
+        assert_eq!(set.animations[0].tracks[4].key(0), &[0.0, 0.0, 0.0]);
+        assert_eq!(set.animations[0].tracks[4].key(1), &[7.0, 8.0, 9.0]);
+        let mut doc = d.json.clone();
+        doc["buffers"] = json!([{"byteLength": d.buf.len(), "uri": format!(
+            "data:application/octet-stream;base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(&d.buf))}]);
+        let mut pointers = Vec::new();
+        leaf_pointers(&doc, String::new(), &mut pointers);
+        let replacements = [
+            json!(null),
+            json!(-1),
+            json!(0),
+            json!(1),
+            json!(3),
+            json!(-0.5),
+            json!(1e300),
+            json!(4294967296u64),
+            json!(u64::MAX),
+            json!("x"),
+            json!([]),
+            json!({}),
+            json!(true),
+            json!("data:application/octet-stream;base64,AA"),
+            json!("../x.bin"),
+        ];
+        let mut errors = 0;
+        for p in pointers.iter().filter(|p| !p.is_empty()) {
+            for r in replacements.iter().cloned() {
+                let mut m = doc.clone();
+                *m.pointer_mut(p).unwrap() = r;
+                let bytes = serde_json::to_vec(&m).unwrap();
+                match parse_asset(Path::new("m.gltf"), bytes) {
+                    Ok(asset) => errors += usize::from(read_animations(&asset).is_err()),
+                    Err(_) => errors += 1,
+                }
+            }
+        }
+        assert!(
+            errors > pointers.len(),
+            "only {errors} mutations were refused"
+        );
+    }
+
+    /// Truncating or flipping any byte of a GLB file never panics.
+    #[test]
+    fn mutated_glb_bytes_never_panic() {
+        let mut d = rich_doc();
+        d.json["buffers"] = json!([{"byteLength": d.buf.len()}]);
+        let file = crate::io::glb::build(&serde_json::to_vec(&d.json).unwrap(), Some(&d.buf));
+        let load = |bytes: Vec<u8>| {
+            parse_asset(Path::new("m.glb"), bytes).and_then(|a| read_animations(&a).map(|_| ()))
+        };
+        assert!(load(file.clone()).is_ok());
+        for len in 0..file.len() {
+            assert!(load(file[..len].to_vec()).is_err(), "truncated to {len}");
+        }
+        for at in 0..file.len() {
+            for x in [0x01u8, 0x80, 0xFF] {
+                let mut f = file.clone();
+                f[at] ^= x;
+                let _ = load(f);
+            }
+        }
     }
 
     /// The `gltf` crate as an independent decoder of the corpus's node-path channels.

@@ -48,9 +48,24 @@ pub struct Asset {
     pub warnings: Vec<Warning>,
 }
 
-/// Read and parse the asset at `path`, resolving its buffers.
+/// The largest input file [`read_asset`] reads: room for [`MAX_BUFFER_BYTES`] of base64
+/// `data:` URIs (4/3 larger) plus the JSON.
+pub const MAX_FILE_BYTES: u64 = MAX_BUFFER_BYTES / 3 * 4 + (64 << 20);
+
+/// Read and parse the asset at `path`, resolving its buffers. A file over
+/// [`MAX_FILE_BYTES`] is refused before it is read.
 pub fn read_asset(path: &Path) -> Result<Asset> {
-    let bytes = std::fs::read(path).map_err(|e| crate::error::Error::io(path, &e))?;
+    let size = std::fs::metadata(path)
+        .map_err(|e| Error::io(path, &e))?
+        .len();
+    if size > MAX_FILE_BYTES {
+        return Err(Error::limit(
+            "",
+            format!("the file has {size} bytes, over the limit of {MAX_FILE_BYTES}"),
+        )
+        .in_file(path));
+    }
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, &e))?;
     parse_asset(path, bytes)
 }
 
@@ -569,6 +584,42 @@ mod tests {
         let e = parse_asset(Path::new("m.glb"), glb::build(b"  ", None)).unwrap_err();
         assert_eq!(e.place, "GLB chunk 0");
         assert_eq!(e.message, "the JSON chunk is empty");
+    }
+
+    /// Every single-buffer corpus file, rewritten as a GLB with its buffer in the BIN chunk,
+    /// loads to the same buffers and tracks.
+    #[test]
+    fn corpus_as_glb_matches_gltf() {
+        let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/corpus"));
+        if !dir.is_dir() {
+            assert!(
+                std::env::var("CI").as_deref() != Ok("true"),
+                "corpus missing on CI"
+            );
+            eprintln!("skip: corpus folder {} is absent", dir.display());
+            return;
+        }
+        let mut converted = 0;
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().and_then(|e| e.to_str()) != Some("gltf") {
+                continue;
+            }
+            let gltf = read_asset(&path).unwrap();
+            if gltf.buffers.len() != 1 {
+                continue;
+            }
+            let mut doc = gltf.json.clone();
+            doc["buffers"][0].as_object_mut().unwrap().remove("uri");
+            let file = glb::build(&serde_json::to_vec(&doc).unwrap(), Some(&gltf.buffers[0]));
+            let glb = parse_asset(&path.with_extension("glb"), file).unwrap();
+            assert_eq!(glb.buffers, gltf.buffers);
+            let a = crate::io::animation::read_animations(&gltf).unwrap().0;
+            let b = crate::io::animation::read_animations(&glb).unwrap().0;
+            assert_eq!(a, b, "{}", path.display());
+            converted += 1;
+        }
+        assert!(converted >= 15, "{converted}");
     }
 
     #[test]
