@@ -2,5 +2,11 @@
 
 pub mod accessor;
 pub mod animation;
+pub mod glb;
+pub mod json;
 pub mod source;
+pub mod uri;
 pub mod write;
+
+#[cfg(test)]
+pub(crate) mod test_support;
