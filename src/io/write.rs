@@ -1,13 +1,50 @@
 //! Bytes out: the document edit (new animation storage, compaction, index remapping) and the
 //! `.glb` / `.gltf` + `.bin` / embedded encodings, written atomically.
 //!
-//! PHASE-0 SCAFFOLD: the public API below is fixed; the implementation is being written.
+//! [`encode`] works on the input's JSON (key order preserved) and never round-trips through
+//! a typed model, so everything it does not touch — nodes, meshes, materials, names, extras
+//! and extensions at every level, known or not — comes out as it went in. What it does:
+//!
+//! 1. Every baked sampler gets a new output accessor and every baked animation one shared
+//!    input accessor (FLOAT, each in its own new bufferView); the sampler object is rewritten
+//!    in place (`input`, `output`, `interpolation: "LINEAR"`), its other keys kept.
+//! 2. Accessors and bufferViews that only replaced samplers referenced are removed; every
+//!    index that points at a kept object is rewritten (see `compact`).
+//! 3. All kept bufferViews are copied verbatim into **one** output buffer, each starting at
+//!    the same offset modulo 4 as before (so at a multiple of 4 when the input's was; this
+//!    keeps every accessor's total-offset alignment), followed by the new animation views.
+//!    Every other buffer object is dropped; buffer 0's object keeps its other keys.
+//! 4. Images: in a `.glb`, base64 `data:` images move into the BIN chunk (`bufferView` +
+//!    `mimeType`); in `.gltf` output they stay `data:` URIs. Relative file images are never
+//!    copied: when the output goes to another folder than the input, their `uri` is rewritten
+//!    as a relative path from the output's folder to the original file, so nothing beside the
+//!    output is created or overwritten. A missing image file is a warning.
+//!
+//! The output is a pure function of the input (compact JSON in a `.glb`, pretty JSON with a
+//! final newline in a `.gltf`), so the same inputs give the same bytes every run.
 
+mod compact;
+mod uri;
+
+use std::collections::BTreeSet;
+use std::fs::{self, File, OpenOptions};
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use serde_json::{Map, Value};
 
 use crate::bake::BakedAnimation;
-use crate::error::{Result, Warning};
+use crate::error::{Error, Result, Warning};
 use crate::io::source::Asset;
+
+use compact::{index_of, SamplerId};
+
+/// `componentType` FLOAT.
+const FLOAT: u32 = 5126;
+
+/// The `asset.generator` written into every output.
+pub const GENERATOR: &str = concat!("gltf-resample ", env!("CARGO_PKG_VERSION"));
 
 /// The output encoding.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,9 +59,25 @@ pub enum OutputFormat {
 
 impl OutputFormat {
     /// The format an output name asks for: `.glb` → Glb, `.gltf` → Gltf (Embedded with `embed`).
+    /// The extension is matched case-insensitively; anything else is a usage error.
     pub fn from_path(out: &Path, embed: bool) -> Result<Self> {
-        let _ = (out, embed);
-        Err(crate::error::Error::usage("writer not written yet"))
+        let ext = out
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match (ext.as_deref(), embed) {
+            (Some("glb"), false) => Ok(OutputFormat::Glb),
+            (Some("glb"), true) => Err(Error::usage(format!(
+                "--embed applies to .gltf output only (a .glb always holds its buffers): {}",
+                out.display()
+            ))),
+            (Some("gltf"), false) => Ok(OutputFormat::Gltf),
+            (Some("gltf"), true) => Ok(OutputFormat::Embedded),
+            _ => Err(Error::usage(format!(
+                "the output must end in .glb or .gltf: {}",
+                out.display()
+            ))),
+        }
     }
 }
 
@@ -39,19 +92,620 @@ pub struct Encoded {
 }
 
 /// Build the output document for `asset` with the baked animations replacing their samplers.
+///
+/// Errors are [`Error::input`]s placed in the input document (a reference to an object that
+/// does not exist, a bufferView outside its buffer, a baked sampler that is not in the
+/// document), or a [`Error::limit`] when a `.glb` would exceed 4 GiB. The error carries no
+/// file; the caller attaches the input's.
 pub fn encode(
     asset: &Asset,
     baked: &[BakedAnimation],
     out: &Path,
     format: OutputFormat,
 ) -> Result<Encoded> {
-    let _ = (asset, baked, out, format);
-    Err(crate::error::Error::usage("writer not written yet"))
+    let mut doc = asset.json.clone();
+    if !doc.is_object() {
+        return Err(Error::input("", "the document is not a JSON object"));
+    }
+    let replaced = replaced_samplers(&doc, baked)?;
+    refuse_meshopt(&doc)?;
+
+    let plan = compact::plan(&mut doc, &replaced)?;
+    let mut bin = Vec::new();
+    copy_kept_views(&mut doc, &plan.views, &asset.buffers, &mut bin)?;
+    compact::apply(&mut doc, &replaced, &plan)?;
+    append_baked(&mut doc, baked, &mut bin)?;
+
+    let mut warnings = Vec::new();
+    rewrite_images(&mut doc, asset, out, format, &mut bin, &mut warnings)?;
+
+    let bin_path = match format {
+        OutputFormat::Gltf => Some(bin_path(out)?),
+        _ => None,
+    };
+    set_buffer(
+        &mut doc,
+        format,
+        bin_path.as_ref().map(|(_, uri)| uri.as_str()),
+        &bin,
+    );
+    set_generator(&mut doc)?;
+    for key in ["accessors", "bufferViews"] {
+        drop_if_empty(&mut doc, key);
+    }
+
+    let files = match format {
+        OutputFormat::Glb => vec![(out.to_path_buf(), glb(&doc, &bin)?)],
+        OutputFormat::Gltf => {
+            let mut files = vec![(out.to_path_buf(), pretty(&doc)?)];
+            if let Some((path, _)) = bin_path {
+                if !bin.is_empty() {
+                    files.push((path, bin));
+                }
+            }
+            files
+        }
+        OutputFormat::Embedded => vec![(out.to_path_buf(), pretty(&doc)?)],
+    };
+    Ok(Encoded { files, warnings })
+}
+
+/// The samplers `baked` replaces, each checked to exist and to be baked once.
+fn replaced_samplers(doc: &Value, baked: &[BakedAnimation]) -> Result<BTreeSet<SamplerId>> {
+    let mut set = BTreeSet::new();
+    for anim in baked {
+        for s in &anim.samplers {
+            let place = format!("animations[{}].samplers[{}]", anim.index, s.sampler);
+            let exists = doc
+                .get("animations")
+                .and_then(|a| a.get(anim.index))
+                .and_then(|a| a.get("samplers"))
+                .and_then(|a| a.get(s.sampler))
+                .is_some_and(Value::is_object);
+            if !exists {
+                return Err(Error::input(place, "baked sampler does not exist"));
+            }
+            if !set.insert((anim.index, s.sampler)) {
+                return Err(Error::input(place, "sampler baked twice"));
+            }
+        }
+    }
+    Ok(set)
+}
+
+/// Merging buffers would break `EXT_meshopt_compression`'s own buffer references.
+fn refuse_meshopt(doc: &Value) -> Result<()> {
+    let views = doc.get("bufferViews").and_then(Value::as_array);
+    for (i, view) in views.into_iter().flatten().enumerate() {
+        if view
+            .get("extensions")
+            .and_then(|e| e.get("EXT_meshopt_compression"))
+            .is_some()
+        {
+            return Err(Error::input(
+                format!("bufferViews[{i}].extensions.EXT_meshopt_compression"),
+                "meshopt-compressed buffers are not supported by the writer; decompress the asset first",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Append zeros until `bin.len() % 4 == residue % 4`.
+fn pad_to(bin: &mut Vec<u8>, residue: usize) {
+    while bin.len() % 4 != residue % 4 {
+        bin.push(0);
+    }
+}
+
+/// The `usize` at `obj[key]`, or `default` when absent.
+fn usize_field(obj: &Value, key: &str, default: Option<usize>, place: &str) -> Result<usize> {
+    match obj.get(key) {
+        None => default.ok_or_else(|| Error::input(place, format!("{key} is missing"))),
+        Some(v) => v
+            .as_u64()
+            .and_then(|n| usize::try_from(n).ok())
+            .ok_or_else(|| {
+                Error::input(format!("{place}.{key}"), format!("not a byte count: {v}"))
+            }),
+    }
+}
+
+/// Copy every kept bufferView's bytes into `bin` and point the view at them (buffer 0).
+fn copy_kept_views(
+    doc: &mut Value,
+    views_map: &[Option<usize>],
+    buffers: &[Vec<u8>],
+    bin: &mut Vec<u8>,
+) -> Result<()> {
+    let Some(views) = doc.get_mut("bufferViews").and_then(Value::as_array_mut) else {
+        return Ok(());
+    };
+    for (i, view) in views.iter_mut().enumerate() {
+        if views_map.get(i).copied().flatten().is_none() {
+            continue;
+        }
+        let place = format!("bufferViews[{i}]");
+        let b = index_of(
+            view.get("buffer").unwrap_or(&Value::Null),
+            &format!("{place}.buffer"),
+            "buffer",
+            buffers.len(),
+        )?;
+        let offset = usize_field(view, "byteOffset", Some(0), &place)?;
+        let length = usize_field(view, "byteLength", None, &place)?;
+        let src = buffers.get(b).map_or(&[][..], Vec::as_slice);
+        let bytes = offset
+            .checked_add(length)
+            .and_then(|end| src.get(offset..end))
+            .ok_or_else(|| {
+                Error::input(
+                    place.as_str(),
+                    format!(
+                        "bytes {offset}..{} are outside buffer {b} ({} bytes)",
+                        offset.saturating_add(length),
+                        src.len()
+                    ),
+                )
+            })?;
+        pad_to(bin, offset);
+        let new_offset = bin.len();
+        bin.extend_from_slice(bytes);
+        let Some(obj) = view.as_object_mut() else {
+            return Err(Error::input(place, "not an object"));
+        };
+        obj.insert("buffer".into(), Value::from(0));
+        obj.insert("byteOffset".into(), Value::from(new_offset));
+    }
+    Ok(())
+}
+
+/// The top-level array `key`, created when absent.
+fn array_mut<'a>(doc: &'a mut Value, key: &str) -> Result<&'a mut Vec<Value>> {
+    let obj = doc
+        .as_object_mut()
+        .ok_or_else(|| Error::input("", "the document is not a JSON object"))?;
+    obj.entry(key)
+        .or_insert_with(|| Value::Array(Vec::new()))
+        .as_array_mut()
+        .ok_or_else(|| Error::input(key, "not an array"))
+}
+
+/// Append `values` as a new bufferView (4-aligned, little-endian f32) and a FLOAT accessor
+/// over it; returns the accessor's index.
+fn push_floats(
+    doc: &mut Value,
+    bin: &mut Vec<u8>,
+    values: &[f32],
+    count: usize,
+    ty: &str,
+    min_max: Option<(f32, f32)>,
+) -> Result<usize> {
+    pad_to(bin, 0);
+    let offset = bin.len();
+    bin.reserve(values.len() * 4);
+    for v in values {
+        bin.extend_from_slice(&v.to_le_bytes());
+    }
+    let views = array_mut(doc, "bufferViews")?;
+    let view = views.len();
+    let mut v = Map::new();
+    v.insert("buffer".into(), Value::from(0));
+    v.insert("byteOffset".into(), Value::from(offset));
+    v.insert("byteLength".into(), Value::from(values.len() * 4));
+    views.push(Value::Object(v));
+
+    let accessors = array_mut(doc, "accessors")?;
+    let index = accessors.len();
+    let mut a = Map::new();
+    a.insert("bufferView".into(), Value::from(view));
+    a.insert("componentType".into(), Value::from(FLOAT));
+    a.insert("count".into(), Value::from(count));
+    a.insert("type".into(), Value::from(ty));
+    if let Some((min, max)) = min_max {
+        a.insert("min".into(), Value::from(vec![f64::from(min)]));
+        a.insert("max".into(), Value::from(vec![f64::from(max)]));
+    }
+    accessors.push(Value::Object(a));
+    Ok(index)
+}
+
+/// Write the baked animations' storage and point their samplers at it.
+fn append_baked(doc: &mut Value, baked: &[BakedAnimation], bin: &mut Vec<u8>) -> Result<()> {
+    for anim in baked {
+        if anim.samplers.is_empty() {
+            continue;
+        }
+        let place = format!("animations[{}]", anim.index);
+        let (Some(&first), Some(&last)) = (anim.times.first(), anim.times.last()) else {
+            return Err(Error::input(place, "baked animation has no sample times"));
+        };
+        let increasing = anim.times.windows(2).all(|w| matches!(w, [a, b] if a < b));
+        if !first.is_finite() || !last.is_finite() || !increasing {
+            return Err(Error::input(
+                place,
+                "baked sample times are not finite and strictly increasing",
+            ));
+        }
+        let n = anim.times.len();
+        let input = push_floats(doc, bin, &anim.times, n, "SCALAR", Some((first, last)))?;
+        for s in &anim.samplers {
+            let place = format!("animations[{}].samplers[{}]", anim.index, s.sampler);
+            let (count, ok_width) = match s.accessor_type {
+                "VEC3" => (n, s.width == 3),
+                "VEC4" => (n, s.width == 4),
+                "SCALAR" => (n.saturating_mul(s.width), s.width >= 1),
+                other => {
+                    return Err(Error::input(
+                        place,
+                        format!("unsupported baked accessor type {other}"),
+                    ))
+                }
+            };
+            if !ok_width || n.checked_mul(s.width) != Some(s.values.len()) {
+                return Err(Error::input(
+                    place,
+                    format!(
+                        "baked output has {} values, expected {n} times × {} ({})",
+                        s.values.len(),
+                        s.width,
+                        s.accessor_type
+                    ),
+                ));
+            }
+            if !s.values.iter().all(|v| v.is_finite()) {
+                return Err(Error::input(place, "baked output values are not finite"));
+            }
+            let output = push_floats(doc, bin, &s.values, count, s.accessor_type, None)?;
+            let sampler = doc
+                .get_mut("animations")
+                .and_then(|a| a.get_mut(anim.index))
+                .and_then(|a| a.get_mut("samplers"))
+                .and_then(|a| a.get_mut(s.sampler))
+                .and_then(Value::as_object_mut)
+                .ok_or_else(|| Error::input(place.as_str(), "baked sampler does not exist"))?;
+            sampler.insert("input".into(), Value::from(input));
+            sampler.insert("output".into(), Value::from(output));
+            sampler.insert("interpolation".into(), Value::from("LINEAR"));
+        }
+    }
+    Ok(())
+}
+
+/// The folder a file's relative URIs resolve against.
+fn folder_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+/// Move `data:` images into the BIN chunk (GLB) and keep relative image files reachable
+/// from the output's folder.
+fn rewrite_images(
+    doc: &mut Value,
+    asset: &Asset,
+    out: &Path,
+    format: OutputFormat,
+    bin: &mut Vec<u8>,
+    warnings: &mut Vec<Warning>,
+) -> Result<()> {
+    let n_images = compact::array_len(doc, "images");
+    let in_dir = uri::resolve(&asset.dir);
+    let out_dir = uri::resolve(folder_of(out));
+    for i in 0..n_images {
+        let place = format!("images[{i}].uri");
+        let Some(image_uri) = doc
+            .get("images")
+            .and_then(|a| a.get(i))
+            .and_then(|im| im.get("uri"))
+            .and_then(Value::as_str)
+            .map(str::to_owned)
+        else {
+            continue;
+        };
+        if image_uri.starts_with("data:") {
+            if format == OutputFormat::Glb {
+                embed_data_image(doc, i, &image_uri, bin, warnings)?;
+            }
+            continue;
+        }
+        if uri::has_scheme(&image_uri) || image_uri.starts_with('/') {
+            continue;
+        }
+        let Some(decoded) = uri::percent_decode(&image_uri) else {
+            warnings.push(Warning::new(
+                place,
+                "not a valid percent-encoded URI; kept as it is",
+            ));
+            continue;
+        };
+        let file = uri::absolute_lexical(&in_dir.join(&decoded));
+        if !file.is_file() {
+            warnings.push(Warning::new(
+                place.as_str(),
+                format!("file not found: {}", file.display()),
+            ));
+        }
+        if in_dir == out_dir {
+            continue;
+        }
+        let Some(rel) = uri::relative_path(&out_dir, &file) else {
+            warnings.push(Warning::new(
+                place,
+                "no relative path from the output's folder to the image; kept as it is",
+            ));
+            continue;
+        };
+        if let Some(obj) = doc
+            .get_mut("images")
+            .and_then(|a| a.get_mut(i))
+            .and_then(Value::as_object_mut)
+        {
+            obj.insert("uri".into(), Value::from(uri::percent_encode(&rel)));
+        }
+    }
+    Ok(())
+}
+
+/// Move the base64 `data:` image `i` into a new bufferView of `bin`.
+fn embed_data_image(
+    doc: &mut Value,
+    i: usize,
+    image_uri: &str,
+    bin: &mut Vec<u8>,
+    warnings: &mut Vec<Warning>,
+) -> Result<()> {
+    let place = format!("images[{i}].uri");
+    let Some(data) = uri::parse_data_uri(image_uri) else {
+        warnings.push(Warning::new(place, "not a base64 data: URI; kept as it is"));
+        return Ok(());
+    };
+    let declared = doc
+        .get("images")
+        .and_then(|a| a.get(i))
+        .and_then(|im| im.get("mimeType"))
+        .and_then(Value::as_str)
+        .map(str::to_owned);
+    let mime = declared.clone().or_else(|| {
+        if data.mime.starts_with("image/") {
+            Some(data.mime.clone())
+        } else {
+            uri::sniff_image_mime(&data.bytes).map(str::to_owned)
+        }
+    });
+    let Some(mime) = mime else {
+        warnings.push(Warning::new(
+            place,
+            "unknown image type; kept as a data: URI",
+        ));
+        return Ok(());
+    };
+    pad_to(bin, 0);
+    let offset = bin.len();
+    bin.extend_from_slice(&data.bytes);
+    let views = array_mut(doc, "bufferViews")?;
+    let view = views.len();
+    let mut v = Map::new();
+    v.insert("buffer".into(), Value::from(0));
+    v.insert("byteOffset".into(), Value::from(offset));
+    v.insert("byteLength".into(), Value::from(data.bytes.len()));
+    views.push(Value::Object(v));
+    if let Some(obj) = doc
+        .get_mut("images")
+        .and_then(|a| a.get_mut(i))
+        .and_then(Value::as_object_mut)
+    {
+        obj.shift_remove("uri");
+        obj.insert("bufferView".into(), Value::from(view));
+        if declared.is_none() {
+            obj.insert("mimeType".into(), Value::from(mime));
+        }
+    }
+    Ok(())
+}
+
+/// The `.bin` beside a `.gltf` output, and its URI.
+fn bin_path(out: &Path) -> Result<(PathBuf, String)> {
+    let stem = out.file_stem().and_then(|s| s.to_str()).ok_or_else(|| {
+        Error::usage(format!(
+            "the output name must be valid UTF-8 text: {}",
+            out.display()
+        ))
+    })?;
+    let name = format!("{stem}.bin");
+    let uri = uri::percent_encode(&name);
+    Ok((out.with_file_name(name), uri))
+}
+
+/// Make `buffers` the one merged buffer (or remove it when there is no data).
+fn set_buffer(doc: &mut Value, format: OutputFormat, bin_uri: Option<&str>, bin: &[u8]) {
+    let Some(obj) = doc.as_object_mut() else {
+        return;
+    };
+    if bin.is_empty() {
+        obj.shift_remove("buffers");
+        return;
+    }
+    let mut buf = obj
+        .get("buffers")
+        .and_then(|b| b.get(0))
+        .and_then(Value::as_object)
+        .cloned()
+        .unwrap_or_default();
+    let uri = match format {
+        OutputFormat::Glb => None,
+        OutputFormat::Gltf => bin_uri.map(str::to_owned),
+        OutputFormat::Embedded => Some(uri::data_uri("application/octet-stream", bin)),
+    };
+    match uri {
+        None => {
+            buf.shift_remove("uri");
+        }
+        Some(u) if buf.contains_key("uri") => {
+            buf.insert("uri".into(), Value::from(u));
+        }
+        Some(u) => {
+            buf.shift_insert(0, "uri".into(), Value::from(u));
+        }
+    }
+    buf.insert("byteLength".into(), Value::from(bin.len()));
+    obj.insert("buffers".into(), Value::Array(vec![Value::Object(buf)]));
+}
+
+/// `asset.generator` = this tool; every other key of `asset` stays.
+fn set_generator(doc: &mut Value) -> Result<()> {
+    let asset = doc
+        .get_mut("asset")
+        .and_then(Value::as_object_mut)
+        .ok_or_else(|| Error::input("asset", "missing or not an object"))?;
+    asset.insert("generator".into(), Value::from(GENERATOR));
+    Ok(())
+}
+
+/// glTF forbids empty top-level arrays.
+fn drop_if_empty(doc: &mut Value, key: &str) {
+    if let Some(obj) = doc.as_object_mut() {
+        if obj
+            .get(key)
+            .and_then(Value::as_array)
+            .is_some_and(Vec::is_empty)
+        {
+            obj.shift_remove(key);
+        }
+    }
+}
+
+/// Pretty JSON with a final newline.
+fn pretty(doc: &Value) -> Result<Vec<u8>> {
+    let mut bytes = serde_json::to_vec_pretty(doc).map_err(|e| Error::input("", e.to_string()))?;
+    bytes.push(b'\n');
+    Ok(bytes)
+}
+
+/// A binary glTF: header, JSON chunk (space-padded), BIN chunk (zero-padded) when there is data.
+fn glb(doc: &Value, bin: &[u8]) -> Result<Vec<u8>> {
+    let mut json = serde_json::to_vec(doc).map_err(|e| Error::input("", e.to_string()))?;
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let bin_padded = bin.len().div_ceil(4) * 4;
+    let total = 12 + 8 + json.len() + if bin.is_empty() { 0 } else { 8 + bin_padded };
+    let too_big = || Error::limit("", "the output exceeds the 4 GiB a .glb can hold");
+    let total32 = u32::try_from(total).map_err(|_| too_big())?;
+    let json32 = u32::try_from(json.len()).map_err(|_| too_big())?;
+    let bin32 = u32::try_from(bin_padded).map_err(|_| too_big())?;
+
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&total32.to_le_bytes());
+    out.extend_from_slice(&json32.to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    if !bin.is_empty() {
+        out.extend_from_slice(&bin32.to_le_bytes());
+        out.extend_from_slice(b"BIN\0");
+        out.extend_from_slice(bin);
+        out.resize(total, 0);
+    }
+    Ok(out)
+}
+
+/// Makes temporary names unique within this process.
+static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// Write `bytes` to a new temporary file beside `dest` and fsync it; returns its path.
+fn write_temp(dest: &Path, bytes: &[u8]) -> Result<PathBuf> {
+    let name = dest.file_name().ok_or_else(|| {
+        Error::io(
+            dest,
+            &std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"),
+        )
+    })?;
+    let dir = folder_of(dest);
+    let pid = std::process::id();
+    let mut attempts = 0;
+    loop {
+        let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
+        let tmp = dir.join(format!(".{}.tmp-{pid}-{n}", name.to_string_lossy()));
+        let mut file = match OpenOptions::new().write(true).create_new(true).open(&tmp) {
+            Ok(f) => f,
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempts < 100 => {
+                attempts += 1;
+                continue;
+            }
+            Err(e) => return Err(Error::io(dest, &e)),
+        };
+        let written = file.write_all(bytes).and_then(|()| file.sync_all());
+        drop(file);
+        return match written {
+            Ok(()) => Ok(tmp),
+            Err(e) => {
+                let _ = fs::remove_file(&tmp);
+                Err(Error::io(dest, &e))
+            }
+        };
+    }
 }
 
 /// Write every file of `encoded` (temporary file in the same folder, then rename).
 /// Returns the total bytes written.
+///
+/// All temporaries are written and synced before the first rename; the main file (the
+/// first) is renamed last, so a reader never sees a new `.gltf` pointing at an old `.bin`.
+/// On failure every temporary not yet renamed is removed and the error names the
+/// destination.
 pub fn write_atomic(encoded: &Encoded) -> Result<u64> {
-    let _ = encoded;
-    Err(crate::error::Error::usage("writer not written yet"))
+    let mut temps: Vec<(PathBuf, &Path)> = Vec::with_capacity(encoded.files.len());
+    let mut result = Ok(());
+    for (dest, bytes) in &encoded.files {
+        match write_temp(dest, bytes) {
+            Ok(tmp) => temps.push((tmp, dest)),
+            Err(e) => {
+                result = Err(e);
+                break;
+            }
+        }
+    }
+    if result.is_ok() {
+        while let Some((tmp, dest)) = temps.pop() {
+            if let Err(e) = fs::rename(&tmp, dest) {
+                let _ = fs::remove_file(&tmp);
+                result = Err(Error::io(dest, &e));
+                break;
+            }
+            // Best effort: make the rename itself durable.
+            if let Ok(d) = File::open(folder_of(dest)) {
+                let _ = d.sync_all();
+            }
+        }
+    }
+    for (tmp, _) in temps {
+        let _ = fs::remove_file(tmp);
+    }
+    result?;
+    Ok(encoded.files.iter().map(|(_, b)| b.len() as u64).sum())
 }
+
+/// Whether `a` and `b` name the same file: canonical paths (and on Unix the same device and
+/// inode, catching hard links) when both exist, resolved paths otherwise.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    if let (Ok(ca), Ok(cb)) = (a.canonicalize(), b.canonicalize()) {
+        if ca == cb {
+            return true;
+        }
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt as _;
+            if let (Ok(ma), Ok(mb)) = (fs::metadata(&ca), fs::metadata(&cb)) {
+                return ma.dev() == mb.dev() && ma.ino() == mb.ino();
+            }
+        }
+        return false;
+    }
+    uri::resolve(a) == uri::resolve(b)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,370 @@
+//! Compaction: which accessors and bufferViews the replaced samplers free, and the rewrite of
+//! every index that points at a kept object.
+//!
+//! Only objects referenced *solely* by replaced samplers are removed; anything else (also
+//! objects the input already left unreferenced) is kept. Kept objects keep their relative
+//! order, so the result depends only on the input.
+
+use std::collections::BTreeSet;
+
+use serde_json::Value;
+
+use crate::error::{Error, Result};
+
+/// A replaced sampler: `(animation, sampler)`.
+pub(crate) type SamplerId = (usize, usize);
+
+/// Old index → new index (`None` = removed) for accessors and bufferViews.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Plan {
+    /// `accessors[i]`'s new index.
+    pub accessors: Vec<Option<usize>>,
+    /// `bufferViews[i]`'s new index.
+    pub views: Vec<Option<usize>>,
+}
+
+/// The length of the top-level array `key` (0 when absent).
+pub(crate) fn array_len(doc: &Value, key: &str) -> usize {
+    doc.get(key).and_then(Value::as_array).map_or(0, Vec::len)
+}
+
+/// Read `v` as an index into an array of `len` objects of kind `what`.
+pub(crate) fn index_of(v: &Value, place: &str, what: &str, len: usize) -> Result<usize> {
+    let i = v
+        .as_u64()
+        .and_then(|i| usize::try_from(i).ok())
+        .ok_or_else(|| Error::input(place, format!("not a {what} index: {v}")))?;
+    if i >= len {
+        return Err(Error::input(place, format!("{what} {i} does not exist")));
+    }
+    Ok(i)
+}
+
+/// Call `f(value, place, replaced)` for every accessor reference in the document;
+/// `replaced` is true for the `input`/`output` of a sampler in `replaced`.
+pub(crate) fn visit_accessor_refs(
+    doc: &mut Value,
+    replaced: &BTreeSet<SamplerId>,
+    f: &mut dyn FnMut(&mut Value, &str, bool) -> Result<()>,
+) -> Result<()> {
+    if let Some(meshes) = doc.get_mut("meshes").and_then(Value::as_array_mut) {
+        for (m, mesh) in meshes.iter_mut().enumerate() {
+            let Some(prims) = mesh.get_mut("primitives").and_then(Value::as_array_mut) else {
+                continue;
+            };
+            for (p, prim) in prims.iter_mut().enumerate() {
+                let base = format!("meshes[{m}].primitives[{p}]");
+                if let Some(attrs) = prim.get_mut("attributes").and_then(Value::as_object_mut) {
+                    for (k, v) in attrs.iter_mut() {
+                        f(v, &format!("{base}.attributes.{k}"), false)?;
+                    }
+                }
+                if let Some(v) = prim.get_mut("indices") {
+                    f(v, &format!("{base}.indices"), false)?;
+                }
+                if let Some(targets) = prim.get_mut("targets").and_then(Value::as_array_mut) {
+                    for (t, target) in targets.iter_mut().enumerate() {
+                        if let Some(target) = target.as_object_mut() {
+                            for (k, v) in target.iter_mut() {
+                                f(v, &format!("{base}.targets[{t}].{k}"), false)?;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if let Some(skins) = doc.get_mut("skins").and_then(Value::as_array_mut) {
+        for (s, skin) in skins.iter_mut().enumerate() {
+            if let Some(v) = skin.get_mut("inverseBindMatrices") {
+                f(v, &format!("skins[{s}].inverseBindMatrices"), false)?;
+            }
+        }
+    }
+    if let Some(nodes) = doc.get_mut("nodes").and_then(Value::as_array_mut) {
+        for (n, node) in nodes.iter_mut().enumerate() {
+            let attrs = node
+                .get_mut("extensions")
+                .and_then(|e| e.get_mut("EXT_mesh_gpu_instancing"))
+                .and_then(|e| e.get_mut("attributes"))
+                .and_then(Value::as_object_mut);
+            if let Some(attrs) = attrs {
+                for (k, v) in attrs.iter_mut() {
+                    let place =
+                        format!("nodes[{n}].extensions.EXT_mesh_gpu_instancing.attributes.{k}");
+                    f(v, &place, false)?;
+                }
+            }
+        }
+    }
+    if let Some(anims) = doc.get_mut("animations").and_then(Value::as_array_mut) {
+        for (a, anim) in anims.iter_mut().enumerate() {
+            let Some(samplers) = anim.get_mut("samplers").and_then(Value::as_array_mut) else {
+                continue;
+            };
+            for (s, sampler) in samplers.iter_mut().enumerate() {
+                let is_replaced = replaced.contains(&(a, s));
+                for key in ["input", "output"] {
+                    if let Some(v) = sampler.get_mut(key) {
+                        f(
+                            v,
+                            &format!("animations[{a}].samplers[{s}].{key}"),
+                            is_replaced,
+                        )?;
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The callback of [`visit_view_refs`]: `(value, place, owning accessor)`.
+pub(crate) type ViewRefFn<'a> = dyn FnMut(&mut Value, &str, Option<usize>) -> Result<()> + 'a;
+
+/// Call `f(value, place, owner)` for every bufferView reference in the document; `owner` is
+/// the accessor holding the reference, if an accessor does.
+pub(crate) fn visit_view_refs(doc: &mut Value, f: &mut ViewRefFn<'_>) -> Result<()> {
+    if let Some(accessors) = doc.get_mut("accessors").and_then(Value::as_array_mut) {
+        for (i, acc) in accessors.iter_mut().enumerate() {
+            if let Some(v) = acc.get_mut("bufferView") {
+                f(v, &format!("accessors[{i}].bufferView"), Some(i))?;
+            }
+            if let Some(sparse) = acc.get_mut("sparse") {
+                for key in ["indices", "values"] {
+                    if let Some(v) = sparse.get_mut(key).and_then(|s| s.get_mut("bufferView")) {
+                        f(
+                            v,
+                            &format!("accessors[{i}].sparse.{key}.bufferView"),
+                            Some(i),
+                        )?;
+                    }
+                }
+            }
+        }
+    }
+    if let Some(images) = doc.get_mut("images").and_then(Value::as_array_mut) {
+        for (i, image) in images.iter_mut().enumerate() {
+            if let Some(v) = image.get_mut("bufferView") {
+                f(v, &format!("images[{i}].bufferView"), None)?;
+            }
+        }
+    }
+    if let Some(meshes) = doc.get_mut("meshes").and_then(Value::as_array_mut) {
+        for (m, mesh) in meshes.iter_mut().enumerate() {
+            let Some(prims) = mesh.get_mut("primitives").and_then(Value::as_array_mut) else {
+                continue;
+            };
+            for (p, prim) in prims.iter_mut().enumerate() {
+                let v = prim
+                    .get_mut("extensions")
+                    .and_then(|e| e.get_mut("KHR_draco_mesh_compression"))
+                    .and_then(|e| e.get_mut("bufferView"));
+                if let Some(v) = v {
+                    let place = format!(
+                        "meshes[{m}].primitives[{p}].extensions.KHR_draco_mesh_compression.bufferView"
+                    );
+                    f(v, &place, None)?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Old → new indices after removing the flagged entries, order kept.
+fn renumber(removed: &[bool]) -> Vec<Option<usize>> {
+    let mut next = 0;
+    removed
+        .iter()
+        .map(|&r| {
+            if r {
+                None
+            } else {
+                next += 1;
+                Some(next - 1)
+            }
+        })
+        .collect()
+}
+
+/// Decide what the replaced samplers free, checking every kept reference on the way.
+pub(crate) fn plan(doc: &mut Value, replaced: &BTreeSet<SamplerId>) -> Result<Plan> {
+    let n_acc = array_len(doc, "accessors");
+    let n_views = array_len(doc, "bufferViews");
+
+    let mut acc_other = vec![false; n_acc];
+    let mut acc_replaced = vec![false; n_acc];
+    visit_accessor_refs(doc, replaced, &mut |v, place, is_replaced| {
+        if is_replaced {
+            // The old storage of a replaced sampler: never read again, so an odd value here
+            // frees nothing rather than failing the write.
+            if let Some(flag) = v
+                .as_u64()
+                .and_then(|i| usize::try_from(i).ok())
+                .and_then(|i| acc_replaced.get_mut(i))
+            {
+                *flag = true;
+            }
+        } else {
+            let i = index_of(v, place, "accessor", n_acc)?;
+            if let Some(flag) = acc_other.get_mut(i) {
+                *flag = true;
+            }
+        }
+        Ok(())
+    })?;
+    let acc_removed: Vec<bool> = acc_replaced
+        .iter()
+        .zip(&acc_other)
+        .map(|(&r, &o)| r && !o)
+        .collect();
+
+    let mut view_other = vec![false; n_views];
+    let mut view_replaced = vec![false; n_views];
+    visit_view_refs(doc, &mut |v, place, owner| {
+        let freed = owner.is_some_and(|i| acc_removed.get(i).copied().unwrap_or(false));
+        if freed {
+            if let Some(flag) = v
+                .as_u64()
+                .and_then(|i| usize::try_from(i).ok())
+                .and_then(|i| view_replaced.get_mut(i))
+            {
+                *flag = true;
+            }
+        } else {
+            let i = index_of(v, place, "bufferView", n_views)?;
+            if let Some(flag) = view_other.get_mut(i) {
+                *flag = true;
+            }
+        }
+        Ok(())
+    })?;
+    let view_removed: Vec<bool> = view_replaced
+        .iter()
+        .zip(&view_other)
+        .map(|(&r, &o)| r && !o)
+        .collect();
+
+    Ok(Plan {
+        accessors: renumber(&acc_removed),
+        views: renumber(&view_removed),
+    })
+}
+
+/// Rewrite every kept reference to its new index and drop the removed accessors and
+/// bufferViews from their arrays. References of replaced samplers are left for the caller
+/// to overwrite.
+pub(crate) fn apply(doc: &mut Value, replaced: &BTreeSet<SamplerId>, plan: &Plan) -> Result<()> {
+    visit_accessor_refs(doc, replaced, &mut |v, place, is_replaced| {
+        if !is_replaced {
+            let i = index_of(v, place, "accessor", plan.accessors.len())?;
+            let new = plan.accessors.get(i).copied().flatten().ok_or_else(|| {
+                Error::input(
+                    place,
+                    format!("accessor {i} was removed while still in use"),
+                )
+            })?;
+            *v = Value::from(new);
+        }
+        Ok(())
+    })?;
+    visit_view_refs(doc, &mut |v, place, owner| {
+        let freed = owner.is_some_and(|i| plan.accessors.get(i).copied().flatten().is_none());
+        if !freed {
+            let i = index_of(v, place, "bufferView", plan.views.len())?;
+            let new = plan.views.get(i).copied().flatten().ok_or_else(|| {
+                Error::input(
+                    place,
+                    format!("bufferView {i} was removed while still in use"),
+                )
+            })?;
+            *v = Value::from(new);
+        }
+        Ok(())
+    })?;
+    retain(doc, "accessors", &plan.accessors);
+    retain(doc, "bufferViews", &plan.views);
+    Ok(())
+}
+
+/// Keep the entries of the top-level array `key` that `map` keeps.
+fn retain(doc: &mut Value, key: &str, map: &[Option<usize>]) {
+    if let Some(arr) = doc.get_mut(key).and_then(Value::as_array_mut) {
+        let old = std::mem::take(arr);
+        *arr = old
+            .into_iter()
+            .zip(map)
+            .filter_map(|(v, m)| m.map(|_| v))
+            .collect();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn doc() -> Value {
+        json!({
+            "accessors": [
+                {"bufferView": 0, "count": 1},
+                {"bufferView": 1, "count": 1},
+                {"bufferView": 1, "count": 1, "byteOffset": 4},
+                {"bufferView": 2, "count": 1},
+                {"count": 1, "sparse": {"count": 1,
+                    "indices": {"bufferView": 3}, "values": {"bufferView": 4}}},
+                {"bufferView": 5, "count": 1}
+            ],
+            "bufferViews": [{}, {}, {}, {}, {}, {}, {}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+            "animations": [{"samplers": [
+                {"input": 1, "output": 2},
+                {"input": 1, "output": 3},
+                {"input": 3, "output": 4}
+            ]}],
+            "images": [{"bufferView": 6}]
+        })
+    }
+
+    #[test]
+    fn frees_only_what_replaced_samplers_alone_used() {
+        let mut d = doc();
+        // Replace sampler 0 and 2; sampler 1 keeps accessors 1 and 3 alive.
+        let replaced: BTreeSet<SamplerId> = [(0, 0), (0, 2)].into();
+        let p = plan(&mut d, &replaced).expect("plan");
+        assert_eq!(
+            p.accessors,
+            vec![Some(0), Some(1), None, Some(2), None, Some(3)]
+        );
+        // View 1 is still used by accessor 1; views 3 and 4 were accessor 4's sparse data.
+        assert_eq!(
+            p.views,
+            vec![Some(0), Some(1), Some(2), None, None, Some(3), Some(4)]
+        );
+        apply(&mut d, &replaced, &p).expect("apply");
+        assert_eq!(d["accessors"].as_array().map(Vec::len), Some(4));
+        assert_eq!(d["bufferViews"].as_array().map(Vec::len), Some(5));
+        assert_eq!(
+            d["animations"][0]["samplers"][1],
+            json!({"input": 1, "output": 2})
+        );
+        assert_eq!(d["accessors"][3]["bufferView"], json!(3));
+        assert_eq!(d["images"][0]["bufferView"], json!(4));
+    }
+
+    #[test]
+    fn out_of_range_references_are_placed_errors() {
+        let mut d = json!({
+            "accessors": [{"count": 1}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}, {"attributes": {}, "indices": 99}]}]
+        });
+        let e = plan(&mut d, &BTreeSet::new()).expect_err("99 is out of range");
+        assert_eq!(e.place, "meshes[0].primitives[1].indices");
+        assert_eq!(e.message, "accessor 99 does not exist");
+
+        let mut d = json!({"accessors": [{"bufferView": -1}]});
+        let e = plan(&mut d, &BTreeSet::new()).expect_err("negative");
+        assert_eq!(e.place, "accessors[0].bufferView");
+    }
+}
