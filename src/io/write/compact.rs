@@ -367,4 +367,64 @@ mod tests {
         let e = plan(&mut d, &BTreeSet::new()).expect_err("negative");
         assert_eq!(e.place, "accessors[0].bufferView");
     }
+
+    #[test]
+    fn every_reference_kind_is_renumbered() {
+        // Accessor 0 and view 0 belong to the replaced sampler only; everything shifts by one.
+        let mut d = json!({
+            "accessors": [
+                {"bufferView": 0}, {"bufferView": 1}, {"bufferView": 2}, {"bufferView": 3},
+                {"bufferView": 4}, {"bufferView": 5}, {"bufferView": 6}
+            ],
+            "bufferViews": [{}, {}, {}, {}, {}, {}, {}, {}, {}],
+            "meshes": [{"primitives": [{
+                "attributes": {"POSITION": 1},
+                "indices": 2,
+                "targets": [{"POSITION": 3}],
+                "extensions": {"KHR_draco_mesh_compression": {
+                    "bufferView": 7, "attributes": {"POSITION": 0}}}
+            }]}],
+            "skins": [{"joints": [0], "inverseBindMatrices": 4}],
+            "nodes": [{"extensions": {"EXT_mesh_gpu_instancing": {
+                "attributes": {"TRANSLATION": 5}}}}],
+            "images": [{"bufferView": 8}],
+            "animations": [{"samplers": [{"input": 0, "output": 6}, {"input": 6, "output": 6}]}]
+        });
+        let replaced: BTreeSet<SamplerId> = [(0, 0)].into();
+        let p = plan(&mut d, &replaced).expect("plan");
+        apply(&mut d, &replaced, &p).expect("apply");
+        let prim = &d["meshes"][0]["primitives"][0];
+        assert_eq!(prim["attributes"]["POSITION"], json!(0));
+        assert_eq!(prim["indices"], json!(1));
+        assert_eq!(prim["targets"][0]["POSITION"], json!(2));
+        let draco = &prim["extensions"]["KHR_draco_mesh_compression"];
+        // Draco's attribute ids are not accessor indices: untouched.
+        assert_eq!(
+            draco,
+            &json!({"bufferView": 6, "attributes": {"POSITION": 0}})
+        );
+        assert_eq!(d["skins"][0]["inverseBindMatrices"], json!(3));
+        assert_eq!(
+            d["nodes"][0]["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["TRANSLATION"],
+            json!(4)
+        );
+        assert_eq!(d["images"][0]["bufferView"], json!(7));
+        assert_eq!(
+            d["animations"][0]["samplers"][1],
+            json!({"input": 5, "output": 5})
+        );
+        let views: Vec<Value> = (0..6)
+            .map(|i| d["accessors"][i]["bufferView"].clone())
+            .collect();
+        assert_eq!(views, (0..6).map(|i| json!(i)).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn nothing_replaced_changes_nothing() {
+        let mut d = doc();
+        let before = d.clone();
+        let p = plan(&mut d, &BTreeSet::new()).expect("plan");
+        apply(&mut d, &BTreeSet::new(), &p).expect("apply");
+        assert_eq!(d, before);
+    }
 }

@@ -9,10 +9,10 @@ use serde_json::json;
 
 use base64::Engine as _;
 
-/// A tiny "PNG": the signature and a few bytes, 14 bytes long (not a multiple of 4).
-const PNG: &[u8] = b"\x89PNG\r\n\x1a\nIHDR!!";
-/// Another one, carried as a data: URI.
-const PNG2: &[u8] = b"\x89PNG\r\n\x1a\nDATA";
+/// A 1×1 red PNG, 69 bytes long (not a multiple of 4).
+const PNG: &[u8] = b"\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x01\x00\x00\x00\x01\x08\x02\x00\x00\x00\x90\x77\x53\xde\x00\x00\x00\x0c\x49\x44\x41\x54\x78\x9c\x63\xf8\xcf\xc0\x00\x00\x03\x01\x01\x00\xc9\xfe\x92\xef\x00\x00\x00\x00\x49\x45\x4e\x44\xae\x42\x60\x82";
+/// A 1×1 green PNG, carried as a data: URI.
+const PNG2: &[u8] = b"\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x01\x00\x00\x00\x01\x08\x02\x00\x00\x00\x90\x77\x53\xde\x00\x00\x00\x0c\x49\x44\x41\x54\x78\x9c\x63\x60\xf8\xcf\x00\x00\x02\x02\x01\x00\x7b\x09\x81\x78\x00\x00\x00\x00\x49\x45\x4e\x44\xae\x42\x60\x82";
 
 fn f32s(v: &[f32]) -> Vec<u8> {
     v.iter().flat_map(|x| x.to_le_bytes()).collect()
@@ -32,22 +32,25 @@ const A1S0: [f32; 8] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0];
 fn asset(dir: &Path) -> Asset {
     let mut b0 = Vec::new();
     let mut views = Vec::new();
-    let mut push = |b0: &mut Vec<u8>, bytes: &[u8]| {
+    fn push(b0: &mut Vec<u8>, views: &mut Vec<Value>, bytes: &[u8]) {
         while b0.len() % 4 != 0 {
             b0.push(0);
         }
         views.push(json!({"buffer": 0, "byteOffset": b0.len(), "byteLength": bytes.len()}));
         b0.extend_from_slice(bytes);
-    };
-    push(&mut b0, &f32s(&POSITIONS)); // view 0
-    push(&mut b0, &[0, 0, 1, 0, 2, 0]); // view 1: u16 indices
-    push(&mut b0, &f32s(&IBM)); // view 2
-    push(&mut b0, &f32s(&T0)); // view 3
-    push(&mut b0, &f32s(&A0S0)); // view 4
-    push(&mut b0, &f32s(&A0S1)); // view 5
-    push(&mut b0, &f32s(&T1)); // view 6
-    push(&mut b0, &f32s(&A1S0)); // view 7
+    }
+    push(&mut b0, &mut views, &f32s(&POSITIONS)); // view 0
+    push(&mut b0, &mut views, &[0, 0, 1, 0, 2, 0]); // view 1: u16 indices
+    push(&mut b0, &mut views, &f32s(&IBM)); // view 2
+    push(&mut b0, &mut views, &f32s(&T0)); // view 3
+    push(&mut b0, &mut views, &f32s(&A0S0)); // view 4
+    push(&mut b0, &mut views, &f32s(&A0S1)); // view 5
+    push(&mut b0, &mut views, &f32s(&T1)); // view 6
+    push(&mut b0, &mut views, &f32s(&A1S0)); // view 7
     views.push(json!({"buffer": 1, "byteLength": PNG.len(), "name": "png view"})); // view 8
+    push(&mut b0, &mut views, &[0u8, 0, 0, 0].repeat(3)); // view 9: JOINTS_0 (u8)
+    push(&mut b0, &mut views, &f32s(&[1.0, 0.0, 0.0, 0.0].repeat(3))); // view 10: WEIGHTS_0
+    push(&mut b0, &mut views, &f32s(&[0.0; 6])); // view 11: TEXCOORD_0
     let b1 = PNG.to_vec();
     let png2 = base64::engine::general_purpose::STANDARD.encode(PNG2);
 
@@ -64,7 +67,8 @@ fn asset(dir: &Path) -> Asset {
              "extensions": {"EXT_unknown_thing": {"on": "node"}}}
         ],
         "meshes": [{"primitives": [{
-            "attributes": {"POSITION": 0}, "indices": 1, "material": 0,
+            "attributes": {"POSITION": 0, "JOINTS_0": 8, "WEIGHTS_0": 9, "TEXCOORD_0": 10},
+            "indices": 1, "material": 0,
             "extras": {"prim": true}
         }], "name": "tri"}],
         "skins": [{"joints": [1], "inverseBindMatrices": 2}],
@@ -87,7 +91,10 @@ fn asset(dir: &Path) -> Asset {
             {"bufferView": 5, "componentType": 5126, "count": 3, "type": "VEC3"},
             {"bufferView": 6, "componentType": 5126, "count": 2, "type": "SCALAR",
              "min": [0.0], "max": [2.0]},
-            {"bufferView": 7, "componentType": 5126, "count": 2, "type": "VEC4"}
+            {"bufferView": 7, "componentType": 5126, "count": 2, "type": "VEC4"},
+            {"bufferView": 9, "componentType": 5121, "count": 3, "type": "VEC4"},
+            {"bufferView": 10, "componentType": 5126, "count": 3, "type": "VEC4"},
+            {"bufferView": 11, "componentType": 5126, "count": 3, "type": "VEC2"}
         ],
         "bufferViews": views,
         "buffers": [
@@ -244,13 +251,19 @@ fn assert_untouched(input: &Value, out: &Value) {
         "scene",
         "scenes",
         "nodes",
-        "meshes",
         "skins",
         "materials",
         "textures",
     ] {
         assert_eq!(input[key], out[key], "{key} changed");
     }
+    // The mesh changed only in its renumbered accessors (8, 9, 10 → 5, 6, 7).
+    let mut meshes = input["meshes"].clone();
+    let attrs = &mut meshes[0]["primitives"][0]["attributes"];
+    for (k, v) in [("JOINTS_0", 5), ("WEIGHTS_0", 6), ("TEXCOORD_0", 7)] {
+        attrs[k] = json!(v);
+    }
+    assert_eq!(out["meshes"], meshes);
     let mut asset = input["asset"].clone();
     asset["generator"] = json!(GENERATOR);
     assert_eq!(out["asset"], asset);
@@ -266,6 +279,8 @@ fn assert_untouched(input: &Value, out: &Value) {
     assert_eq!(a0["channels"], input["animations"][0]["channels"]);
     assert_eq!(a0["extensions"], input["animations"][0]["extensions"]);
     assert_eq!(a0["samplers"][0]["extras"], json!({"keep": "me"}));
+    let keys: Vec<&String> = a0["samplers"][0].as_object().unwrap().keys().collect();
+    assert_eq!(keys, ["input", "output", "interpolation", "extras"]);
     assert_eq!(
         out["buffers"][0]["extras"],
         json!({"b": 0}),
@@ -278,15 +293,16 @@ fn assert_untouched(input: &Value, out: &Value) {
 /// Baked and kept samplers, mesh and skin bytes, from our own reading of the output.
 fn assert_animation_and_data(input: &Asset, json: &Value, bin: &[u8]) {
     let b = baked();
-    // Accessors: kept 0,1,2,3,5 → 0..=4; new: 5 (times 0), 6 (out 0), 7 (times 1), 8 (out 1).
-    assert_eq!(json["accessors"].as_array().unwrap().len(), 9);
+    // Accessors: kept 0,1,2,3,5,8,9,10 → 0..=7; new: 8 (times 0), 9 (out 0), 10 (times 1),
+    // 11 (out 1).
+    assert_eq!(json["accessors"].as_array().unwrap().len(), 12);
     let s00 = &json["animations"][0]["samplers"][0];
     assert_eq!(s00["interpolation"], json!("LINEAR"));
     let (inp, outp) = (
         s00["input"].as_u64().unwrap(),
         s00["output"].as_u64().unwrap(),
     );
-    assert_eq!((inp, outp), (5, 6));
+    assert_eq!((inp, outp), (8, 9));
     let ia = &json["accessors"][inp as usize];
     assert_eq!(ia["type"], json!("SCALAR"));
     assert_eq!(ia["count"], json!(11));
@@ -313,15 +329,15 @@ fn assert_animation_and_data(input: &Asset, json: &Value, bin: &[u8]) {
     let s10 = &json["animations"][1]["samplers"][0];
     assert_eq!(
         s10,
-        &json!({"output": 8, "input": 7, "interpolation": "LINEAR"})
+        &json!({"output": 11, "input": 10, "interpolation": "LINEAR"})
     );
-    let ia = &json["accessors"][7];
+    let ia = &json["accessors"][10];
     assert_eq!(ia["count"], json!(4));
     assert_eq!(ia["min"], json!([0.0]));
     assert_eq!(ia["max"], json!([2.0]));
-    assert_eq!(json["accessors"][8]["count"], json!(4));
-    assert_eq!(json["accessors"][8]["type"], json!("VEC4"));
-    assert_eq!(floats(json, bin, 8), b[1].samplers[0].values);
+    assert_eq!(json["accessors"][11]["count"], json!(4));
+    assert_eq!(json["accessors"][11]["type"], json!("VEC4"));
+    assert_eq!(floats(json, bin, 11), b[1].samplers[0].values);
     // min/max round-trip to the exact f32.
     let t = 0.7f32;
     assert_eq!(json!(f64::from(t)).as_f64().unwrap() as f32, t);
@@ -347,7 +363,8 @@ fn assert_animation_and_data(input: &Asset, json: &Value, bin: &[u8]) {
     for (i, v) in json["bufferViews"].as_array().unwrap().iter().enumerate() {
         assert_eq!(v["byteOffset"].as_u64().unwrap() % 4, 0, "view {i}");
     }
-    for v in &json["bufferViews"].as_array().unwrap()[6..] {
+    // Kept views 0,1,2,3,5,8,9,10,11 → 0..=8; the new ones follow.
+    for v in &json["bufferViews"].as_array().unwrap()[9..] {
         assert!(v.get("byteStride").is_none() && v.get("target").is_none());
     }
 }
@@ -624,9 +641,9 @@ fn weights_count_is_times_times_width() {
     };
     let enc = encode(&a, &b, &dir.path().join("o.glb"), OutputFormat::Glb).unwrap();
     let (json, bin) = split_glb(&enc.files[0].1);
-    assert_eq!(json["accessors"][8]["count"], json!(8));
-    assert_eq!(json["accessors"][8]["type"], json!("SCALAR"));
-    assert_eq!(floats(&json, &bin, 8), b[1].samplers[0].values);
+    assert_eq!(json["accessors"][11]["count"], json!(8));
+    assert_eq!(json["accessors"][11]["type"], json!("SCALAR"));
+    assert_eq!(floats(&json, &bin, 11), b[1].samplers[0].values);
 }
 
 #[test]
@@ -743,5 +760,34 @@ fn same_file_sees_through_spellings() {
         let link = dir.path().join("hard.glb");
         fs::hard_link(&a, &link).unwrap();
         assert!(same_file(&a, &link));
+    }
+}
+
+/// Not a check: writes the fixture's outputs to `$GLTF_RESAMPLE_DUMP` for a manual run of
+/// the Khronos validator (`node tests/validator/validate.mjs DIR/*.gl*`).
+#[test]
+#[ignore]
+fn dump_outputs_for_the_validator() {
+    let Some(dir) = std::env::var_os("GLTF_RESAMPLE_DUMP").map(PathBuf::from) else {
+        return;
+    };
+    let input = dir.join("in");
+    fs::create_dir_all(input.join("tex")).unwrap();
+    fs::write(input.join("tex").join("wood grain.png"), PNG).unwrap();
+    let a = asset(&input);
+    fs::write(
+        input.join("in.gltf"),
+        serde_json::to_vec_pretty(&a.json).unwrap(),
+    )
+    .unwrap();
+    fs::write(input.join("in.bin"), &a.buffers[0]).unwrap();
+    fs::write(input.join("img.bin"), &a.buffers[1]).unwrap();
+    for (name, format) in [
+        ("out.glb", OutputFormat::Glb),
+        ("out.gltf", OutputFormat::Gltf),
+        ("embedded.gltf", OutputFormat::Embedded),
+    ] {
+        let enc = encode(&a, &baked(), &dir.join(name), format).unwrap();
+        write_atomic(&enc).unwrap();
     }
 }
