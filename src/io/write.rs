@@ -147,7 +147,55 @@ pub fn encode(
         }
         OutputFormat::Embedded => vec![(out.to_path_buf(), pretty(&doc)?)],
     };
+    refuse_overwriting_inputs(asset, &files)?;
     Ok(Encoded { files, warnings })
+}
+
+/// The files the input reads besides itself: relative buffer and image URIs, with their
+/// places (`buffers[0].uri`).
+fn input_resources(asset: &Asset) -> Vec<(String, PathBuf)> {
+    let mut found = Vec::new();
+    for key in ["buffers", "images"] {
+        let items = asset.json.get(key).and_then(Value::as_array);
+        for (i, item) in items.into_iter().flatten().enumerate() {
+            let Some(u) = item.get("uri").and_then(Value::as_str) else {
+                continue;
+            };
+            if uri::has_scheme(u) || u.starts_with('/') {
+                continue;
+            }
+            if let Some(decoded) = uri::percent_decode(u) {
+                found.push((format!("{key}[{i}].uri"), asset.dir.join(decoded)));
+            }
+        }
+    }
+    found
+}
+
+/// A `.bin` (or any output file) must not replace a file the input still uses: writing
+/// `data.gltf` beside an `a.gltf` whose buffer is `data.bin` would break `a.gltf`.
+/// (The main file replacing the input itself is the caller's decision.)
+fn refuse_overwriting_inputs(asset: &Asset, files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    let mut resources = input_resources(asset);
+    for (n, (path, _)) in files.iter().enumerate() {
+        if n > 0 {
+            resources.push(("the input file".to_string(), asset.path.clone()));
+        }
+        for (place, file) in &resources {
+            if same_file(path, file) {
+                return Err(Error::usage(format!(
+                    "{} would overwrite {} ({}), which the input uses; choose another output name",
+                    path.display(),
+                    file.display(),
+                    place
+                )));
+            }
+        }
+        if n > 0 {
+            resources.pop();
+        }
+    }
+    Ok(())
 }
 
 /// The samplers `baked` replaces, each checked to exist and to be baked once.

@@ -791,3 +791,34 @@ fn dump_outputs_for_the_validator() {
         write_atomic(&enc).unwrap();
     }
 }
+
+#[test]
+fn outputs_never_overwrite_files_the_input_uses() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = asset(dir.path());
+    fs::write(dir.path().join("in.bin"), b"input buffer").unwrap();
+    // `in.gltf` as output would write `in.bin`, the input's buffer 0.
+    let e = encode(
+        &a,
+        &baked(),
+        &dir.path().join("in.gltf"),
+        OutputFormat::Gltf,
+    )
+    .unwrap_err();
+    assert_eq!(e.kind, crate::ErrorKind::Usage);
+    assert!(e.message.contains("buffers[0].uri"), "{}", e.message);
+    // A .bin that would replace the input file itself.
+    let mut b = asset(dir.path());
+    b.path = dir.path().join("x.bin");
+    fs::write(&b.path, b"x").unwrap();
+    let e = encode(&b, &baked(), &dir.path().join("x.gltf"), OutputFormat::Gltf).unwrap_err();
+    assert!(e.message.contains("the input file"), "{}", e.message);
+    // Embedded output writes no .bin: fine.
+    encode(
+        &a,
+        &baked(),
+        &dir.path().join("in.gltf"),
+        OutputFormat::Embedded,
+    )
+    .unwrap();
+}

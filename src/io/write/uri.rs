@@ -126,6 +126,12 @@ pub(crate) fn sniff_image_mime(bytes: &[u8]) -> Option<&'static str> {
 
 /// `path` made absolute (against the current folder) with `.` and `..` removed lexically.
 pub(crate) fn absolute_lexical(path: &Path) -> PathBuf {
+    // An empty path (the folder of a bare file name) is the current folder.
+    let path = if path.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        path
+    };
     let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
     let mut out = PathBuf::new();
     for c in abs.components() {
@@ -231,6 +237,9 @@ mod tests {
             absolute_lexical(Path::new("/a/./b/../c")),
             PathBuf::from("/a/c")
         );
+        let cwd = std::env::current_dir().expect("cwd");
+        assert_eq!(resolve(Path::new("")), resolve(&cwd));
+        assert_eq!(resolve(Path::new(".")), resolve(&cwd));
     }
 
     #[test]
