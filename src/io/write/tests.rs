@@ -822,3 +822,36 @@ fn outputs_never_overwrite_files_the_input_uses() {
     )
     .unwrap();
 }
+
+#[test]
+fn numbers_survive_verbatim() {
+    // Numbers the default serde_json parser reads 1 ULP off (it needs `float_roundtrip`).
+    let text = r#"{"asset": {"version": "2.0"}, "nodes": [{"translation":
+        [9.754608154296875, 0.18540644645690918, 29.236623764038086],
+        "rotation": [-0.00015345455876803163, 0.014013739873997781, 0.0, 0.9998484004655261],
+        "extras": {"big": 18446744073709551615, "neg": -3, "tiny": 5e-324}}]}"#;
+    let a = Asset {
+        path: PathBuf::from("in.gltf"),
+        dir: PathBuf::from("."),
+        container: Container::Gltf,
+        json: serde_json::from_str(text).unwrap(),
+        buffers: Vec::new(),
+        byte_len: 0,
+        warnings: Vec::new(),
+    };
+    let enc = encode(&a, &[], Path::new("o.gltf"), OutputFormat::Gltf).unwrap();
+    let out = String::from_utf8(enc.files[0].1.clone()).unwrap();
+    for n in [
+        "9.754608154296875",
+        "0.18540644645690918",
+        "29.236623764038086",
+        "-0.00015345455876803163",
+        "0.014013739873997781",
+        "0.9998484004655261",
+        "18446744073709551615",
+        "-3",
+        "5e-324",
+    ] {
+        assert!(out.contains(n), "{n} not in {out}");
+    }
+}
