@@ -152,10 +152,13 @@ pub fn encode(
 }
 
 /// The files the input reads besides itself: relative buffer and image URIs, with their
-/// places (`buffers[0].uri`).
-fn input_resources(asset: &Asset) -> Vec<(String, PathBuf)> {
+/// places (`buffers[0].uri`). Buffers are left out when `with_buffers` is false.
+fn input_resources(asset: &Asset, with_buffers: bool) -> Vec<(String, PathBuf)> {
     let mut found = Vec::new();
     for key in ["buffers", "images"] {
+        if key == "buffers" && !with_buffers {
+            continue;
+        }
         let items = asset.json.get(key).and_then(Value::as_array);
         for (i, item) in items.into_iter().flatten().enumerate() {
             let Some(u) = item.get("uri").and_then(Value::as_str) else {
@@ -172,11 +175,16 @@ fn input_resources(asset: &Asset) -> Vec<(String, PathBuf)> {
     found
 }
 
-/// A `.bin` (or any output file) must not replace a file the input still uses: writing
-/// `data.gltf` beside an `a.gltf` whose buffer is `data.bin` would break `a.gltf`.
-/// (The main file replacing the input itself is the caller's decision.)
+/// An output file must not replace a file the input still uses: writing `data.gltf` beside
+/// an `a.gltf` whose buffer is `data.bin` would break `a.gltf`. Replacing the input file
+/// itself is the caller's decision; when the caller lets the main output replace it, the
+/// input's own buffer files may be replaced too (the new document no longer uses them).
+/// Image files are never replaced: the output still refers to them.
 fn refuse_overwriting_inputs(asset: &Asset, files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
-    let mut resources = input_resources(asset);
+    let in_place = files
+        .first()
+        .is_some_and(|(main, _)| same_file(main, &asset.path));
+    let mut resources = input_resources(asset, !in_place);
     for (n, (path, _)) in files.iter().enumerate() {
         if n > 0 {
             resources.push(("the input file".to_string(), asset.path.clone()));

@@ -795,9 +795,10 @@ fn dump_outputs_for_the_validator() {
 #[test]
 fn outputs_never_overwrite_files_the_input_uses() {
     let dir = tempfile::tempdir().unwrap();
-    let a = asset(dir.path());
+    let mut a = asset(dir.path());
+    a.path = dir.path().join("a.gltf");
     fs::write(dir.path().join("in.bin"), b"input buffer").unwrap();
-    // `in.gltf` as output would write `in.bin`, the input's buffer 0.
+    // `in.gltf` as output would write `in.bin`, a.gltf's buffer 0.
     let e = encode(
         &a,
         &baked(),
