@@ -22,6 +22,29 @@
 //!
 //! The output is a pure function of the input (compact JSON in a `.glb`, pretty JSON with a
 //! final newline in a `.gltf`), so the same inputs give the same bytes every run.
+//!
+//! Refusals: an index that points nowhere, a bufferView outside its buffer (placed
+//! [`Error::input`]s); `EXT_meshopt_compression` bufferViews, whose own buffer references a
+//! merge would break; and an output file (the `.bin`) that would replace a file the input
+//! still uses ([`Error::usage`]). References inside extensions the writer does not know are
+//! carried verbatim and not renumbered; the known ones are listed in `compact`.
+//!
+//! ```no_run
+//! # fn main() -> gltf_resample::Result<()> {
+//! use std::path::Path;
+//! use gltf_resample::io::{source, write};
+//! let asset = source::read_asset(Path::new("walk.gltf"))?;
+//! let out = Path::new("walk.baked.glb");
+//! let format = write::OutputFormat::from_path(out, false)?;
+//! let baked = Vec::new(); // from crate::bake
+//! let encoded = write::encode(&asset, &baked, out, format)?;
+//! for w in &encoded.warnings {
+//!     eprintln!("warning: {}: {w}", asset.path.display());
+//! }
+//! write::write_atomic(&encoded)?;
+//! # Ok(())
+//! # }
+//! ```
 
 mod compact;
 mod uri;

@@ -1,6 +1,13 @@
 //! Compaction: which accessors and bufferViews the replaced samplers free, and the rewrite of
 //! every index that points at a kept object.
 //!
+//! References followed: accessors in `meshes[].primitives[].attributes / indices /
+//! targets[]`, `skins[].inverseBindMatrices`, `animations[].samplers[].input / output` and
+//! `nodes[].extensions.EXT_mesh_gpu_instancing.attributes`; bufferViews in
+//! `accessors[].bufferView`, `accessors[].sparse.indices / values.bufferView`,
+//! `images[].bufferView` and `meshes[].primitives[].extensions.KHR_draco_mesh_compression
+//! .bufferView` (draco's own `attributes` are attribute ids, not accessor indices).
+//!
 //! Only objects referenced *solely* by replaced samplers are removed; anything else (also
 //! objects the input already left unreferenced) is kept. Kept objects keep their relative
 //! order, so the result depends only on the input.
