@@ -5,8 +5,10 @@
 //! targets[]`, `skins[].inverseBindMatrices`, `animations[].samplers[].input / output` and
 //! `nodes[].extensions.EXT_mesh_gpu_instancing.attributes`; bufferViews in
 //! `accessors[].bufferView`, `accessors[].sparse.indices / values.bufferView`,
-//! `images[].bufferView` and `meshes[].primitives[].extensions.KHR_draco_mesh_compression
-//! .bufferView` (draco's own `attributes` are attribute ids, not accessor indices).
+//! `images[].bufferView`, `meshes[].primitives[].extensions.KHR_draco_mesh_compression
+//! .bufferView` (draco's own `attributes` are attribute ids, not accessor indices) and
+//! `extensions.EXT_structural_metadata.propertyTables[].properties.*.values / arrayOffsets /
+//! stringOffsets`.
 //!
 //! Only objects referenced *solely* by replaced samplers are removed; anything else (also
 //! objects the input already left unreferenced) is kept. Kept objects keep their relative
@@ -170,6 +172,26 @@ pub(crate) fn visit_view_refs(doc: &mut Value, f: &mut ViewRefFn<'_>) -> Result<
                 if let Some(v) = v {
                     let place = format!(
                         "meshes[{m}].primitives[{p}].extensions.KHR_draco_mesh_compression.bufferView"
+                    );
+                    f(v, &place, None)?;
+                }
+            }
+        }
+    }
+    let tables = doc
+        .get_mut("extensions")
+        .and_then(|e| e.get_mut("EXT_structural_metadata"))
+        .and_then(|e| e.get_mut("propertyTables"))
+        .and_then(Value::as_array_mut);
+    for (t, table) in tables.into_iter().flatten().enumerate() {
+        let Some(props) = table.get_mut("properties").and_then(Value::as_object_mut) else {
+            continue;
+        };
+        for (name, prop) in props.iter_mut() {
+            for key in ["values", "arrayOffsets", "stringOffsets"] {
+                if let Some(v) = prop.get_mut(key) {
+                    let place = format!(
+                        "extensions.EXT_structural_metadata.propertyTables[{t}].properties.{name}.{key}"
                     );
                     f(v, &place, None)?;
                 }
@@ -395,7 +417,9 @@ mod tests {
             "nodes": [{"extensions": {"EXT_mesh_gpu_instancing": {
                 "attributes": {"TRANSLATION": 5}}}}],
             "images": [{"bufferView": 8}],
-            "animations": [{"samplers": [{"input": 0, "output": 6}, {"input": 6, "output": 6}]}]
+            "animations": [{"samplers": [{"input": 0, "output": 6}, {"input": 6, "output": 6}]}],
+            "extensions": {"EXT_structural_metadata": {"propertyTables": [{"count": 1,
+                "properties": {"name": {"values": 8, "stringOffsets": 7}}}]}}
         });
         let replaced: BTreeSet<SamplerId> = [(0, 0)].into();
         let p = plan(&mut d, &replaced).expect("plan");
@@ -416,6 +440,8 @@ mod tests {
             json!(4)
         );
         assert_eq!(d["images"][0]["bufferView"], json!(7));
+        let prop = &d["extensions"]["EXT_structural_metadata"]["propertyTables"][0]["properties"];
+        assert_eq!(prop["name"], json!({"values": 7, "stringOffsets": 6}));
         assert_eq!(
             d["animations"][0]["samplers"][1],
             json!({"input": 5, "output": 5})
