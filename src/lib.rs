@@ -15,6 +15,7 @@ pub mod error;
 pub mod grid;
 pub mod io;
 pub mod options;
+pub mod plot;
 pub mod process;
 pub mod spline;
 pub mod track;

@@ -1,0 +1,213 @@
+//! A review page: every channel's chart with its metrics, in one self-contained file.
+//!
+//! The page is HTML5 written in XML syntax, so that both a browser and an XML parser read
+//! it: every element closed, attributes quoted, text escaped, no named entities. It needs
+//! nothing from the network (inline CSS, inline SVGs, no scripts, fonts or images), and
+//! the only URI in it is the SVG namespace of the inlined charts.
+
+use std::fmt::Write as _;
+
+use super::{channel_svg, escape_xml, ChannelChart};
+
+/// The size of each chart on the review page, pixels.
+pub const HTML_CHART_SIZE: (u32, u32) = (720, 260);
+
+/// The page's style sheet.
+const CSS: &str = "\
+body{margin:16px;font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;color:#222;background:#f6f6f6}
+header{margin-bottom:12px}
+h1{font-size:18px;margin:0 0 4px 0;word-break:break-all}
+header p{margin:0;color:#555}
+section.channel{display:flex;flex-wrap:wrap;align-items:flex-start;gap:12px;background:#fff;border:1px solid #ddd;border-radius:4px;padding:8px;margin:0 0 12px 0}
+section.channel svg{max-width:100%;height:auto;flex:0 1 auto}
+table.metrics{border-collapse:collapse;font-size:13px;margin-top:8px}
+table.metrics th{text-align:left;font-weight:normal;color:#555;padding:2px 12px 2px 0;white-space:nowrap}
+table.metrics td{text-align:right;font-variant-numeric:tabular-nums;padding:2px 0;white-space:nowrap}
+";
+
+/// One page with a chart for every channel, in the order given (the caller sorts, e.g.
+/// worst first), each with its metrics (`(label, value)` pairs, shown as given) beside it;
+/// a header with `title` (the file name) and the number of channels.
+///
+/// Each chart is [`channel_svg`] at [`HTML_CHART_SIZE`], inlined. The result is
+/// deterministic and well-formed XML (see the module documentation).
+pub fn review_html(title: &str, charts: &[(ChannelChart<'_>, Vec<(String, String)>)]) -> String {
+    let title = escape_xml(title);
+    let count = charts.len();
+    let noun = if count == 1 { "channel" } else { "channels" };
+    let mut s = String::with_capacity(4096 + count * 24 * 1024);
+    let _ = write!(
+        s,
+        concat!(
+            "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n",
+            "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n",
+            "<title>{title} — animation review</title>\n<style>\n{css}</style>\n</head>\n",
+            "<body>\n<header>\n<h1>{title}</h1>\n<p class=\"count\">{count} {noun}</p>\n",
+            "</header>\n<main>\n"
+        ),
+        title = title,
+        css = CSS,
+        count = count,
+        noun = noun,
+    );
+    for (i, (chart, metrics)) in charts.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "<section class=\"channel\" id=\"channel-{i}\" title=\"{}\">",
+            escape_xml(chart.title)
+        );
+        s.push_str(&channel_svg(chart, HTML_CHART_SIZE));
+        s.push_str("<table class=\"metrics\">\n");
+        for (label, value) in metrics {
+            let _ = writeln!(
+                s,
+                "<tr><th>{}</th><td>{}</td></tr>",
+                escape_xml(label),
+                escape_xml(value)
+            );
+        }
+        s.push_str("</table>\n</section>\n");
+    }
+    s.push_str("</main>\n</body>\n</html>\n");
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_curves::*;
+    use super::*;
+    use crate::track::Track;
+
+    /// Parse as XML; `<!DOCTYPE html>` is a DTD to roxmltree, so allow that.
+    fn parse(html: &str) -> roxmltree::Document<'_> {
+        let opts = roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..roxmltree::ParsingOptions::default()
+        };
+        roxmltree::Document::parse_with_options(html, opts).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    struct Owned {
+        track: Track,
+        source: Polyline,
+        smooth: Eased,
+        times: Vec<f64>,
+        values: Vec<f32>,
+    }
+
+    fn owned(track: Track) -> Owned {
+        let source = Polyline::of(&track);
+        let smooth = Eased(Polyline::of(&track));
+        let (times, values) = bake(&smooth, 30.0);
+        Owned {
+            track,
+            source,
+            smooth,
+            times,
+            values,
+        }
+    }
+
+    fn page(title: &str) -> String {
+        let parts = [owned(spin()), owned(translation()), owned(weights())];
+        let names = [
+            "walk / Hips / rotation",
+            "walk / Hips / translation",
+            "face / <weights>",
+        ];
+        let charts: Vec<(ChannelChart<'_>, Vec<(String, String)>)> = parts
+            .iter()
+            .zip(names)
+            .enumerate()
+            .map(|(i, (o, name))| {
+                (
+                    ChannelChart {
+                        title: name,
+                        track: &o.track,
+                        smooth: &o.smooth,
+                        source: &o.source,
+                        baked_times: &o.times,
+                        baked_values: &o.values,
+                    },
+                    vec![
+                        ("max error".to_string(), format!("{:.3}°", i as f64 * 0.25)),
+                        ("samples".to_string(), o.times.len().to_string()),
+                        ("note".to_string(), "a & b < c".to_string()),
+                    ],
+                )
+            })
+            .collect();
+        review_html(title, &charts)
+    }
+
+    #[test]
+    fn page_parses_and_has_one_svg_per_channel() {
+        let html = page("walk & run.glb");
+        let doc = parse(&html);
+        let svg_ns = "http://www.w3.org/2000/svg";
+        let svgs: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name((svg_ns, "svg")))
+            .collect();
+        assert_eq!(svgs.len(), 3);
+        // In the order given, each with its metrics beside it.
+        let sections: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("section"))
+            .collect();
+        assert_eq!(sections.len(), 3);
+        assert_eq!(sections[2].attribute("title"), Some("face / <weights>"));
+        for s in &sections {
+            let rows = s.descendants().filter(|n| n.has_tag_name("tr")).count();
+            assert_eq!(rows, 3);
+            assert_eq!(
+                s.descendants()
+                    .filter(|n| n.has_tag_name((svg_ns, "svg")))
+                    .count(),
+                1
+            );
+        }
+        let h1 = doc
+            .descendants()
+            .find(|n| n.has_tag_name("h1"))
+            .and_then(|n| n.text());
+        assert_eq!(h1, Some("walk & run.glb"));
+        let count = doc
+            .descendants()
+            .find(|n| n.attribute("class") == Some("count"))
+            .and_then(|n| n.text());
+        assert_eq!(count, Some("3 channels"));
+        let td = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("td"))
+            .filter_map(|n| n.text())
+            .nth(2);
+        assert_eq!(td, Some("a & b < c"));
+    }
+
+    #[test]
+    fn page_needs_no_network() {
+        let html = page("x.gltf");
+        let without_ns = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
+        assert!(!without_ns.contains("http://"));
+        assert!(!without_ns.contains("https://"));
+        assert!(!without_ns.contains("<script"));
+        assert!(!without_ns.contains("<img"));
+        assert!(!without_ns.contains("@import"));
+        assert!(!without_ns.contains("url("));
+        assert!(!without_ns.contains("<link"));
+    }
+
+    #[test]
+    fn empty_page_and_determinism() {
+        let html = review_html("none.glb", &[]);
+        let doc = parse(&html);
+        assert_eq!(
+            doc.descendants()
+                .find(|n| n.attribute("class") == Some("count"))
+                .and_then(|n| n.text()),
+            Some("0 channels")
+        );
+        assert_eq!(page("a.glb"), page("a.glb"));
+    }
+}
