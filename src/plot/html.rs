@@ -198,6 +198,38 @@ mod tests {
         assert!(!without_ns.contains("<link"));
     }
 
+    /// With `GLTF_RESAMPLE_PLOT_DUMP=DIR`, write the test page and charts there to look at.
+    #[test]
+    fn dump_for_eyes() {
+        let Some(dir) = std::env::var_os("GLTF_RESAMPLE_PLOT_DUMP") else {
+            return;
+        };
+        let dir = std::path::PathBuf::from(dir);
+        let write = |name: &str, text: &str| {
+            std::fs::write(dir.join(name), text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        };
+        write("review.html", &page("walk.glb"));
+        for (name, track) in [
+            ("rotation", spin()),
+            ("translation", translation()),
+            ("weights", weights()),
+        ] {
+            let o = owned(track);
+            let chart = ChannelChart {
+                title: name,
+                track: &o.track,
+                smooth: &o.smooth,
+                source: &o.source,
+                baked_times: &o.times,
+                baked_values: &o.values,
+            };
+            write(
+                &format!("{name}.svg"),
+                &super::channel_svg(&chart, (800, 300)),
+            );
+        }
+    }
+
     #[test]
     fn empty_page_and_determinism() {
         let html = review_html("none.glb", &[]);

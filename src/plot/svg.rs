@@ -13,8 +13,8 @@
 //! | `source cN`      | `<polyline>` | the source as an engine plays it (thin, dashed)       |
 //! | `smooth cN`      | `<polyline>` | the smooth curve, about one point per 4 px            |
 //! | `baked cN`       | `<polyline>` | the baked samples joined (thin)                       |
-//! | `baked-dots cN`  | `<path>`     | a dot at each baked sample                            |
-//! | `keys cN`        | `<path>`     | a ring at each key (with `keys-inner cN` inside it)   |
+//! | `baked-dots cN`  | `<path>`     | a dot at each baked sample (empty when under 5 px apart) |
+//! | `keys cN`        | `<path>`     | a ring at each key (`keys-inner cN` is its white centre; plain dots when keys are dense) |
 //!
 //! Dots are zero-length subpaths with round caps (`M x y h0`): one element for any number
 //! of them.
@@ -22,6 +22,7 @@
 use std::fmt::Write as _;
 
 use super::{escape_xml, ChannelChart, ChartData, Component, Point};
+use crate::track::Interpolation;
 
 /// Smallest drawn size; smaller requests are enlarged to it.
 const MIN_SIZE: (u32, u32) = (240, 140);
@@ -75,23 +76,24 @@ fn coord(v: f64) -> String {
     fixed(v, 2)
 }
 
-/// 1, 2 or 5 × 10^k, the smallest at least `raw` (1 for a non-positive or non-finite `raw`).
+/// 1, 2 or 5 × 10^k, the nearest to `raw` on a log scale (1 for a non-positive or
+/// non-finite `raw`): about as many ticks as asked for.
 pub(crate) fn nice_step(raw: f64) -> f64 {
     if !(raw.is_finite() && raw > 0.0) {
         return 1.0;
     }
     let base = 10f64.powf(raw.log10().floor());
-    let f = raw / base;
-    let m = if f <= 1.0 + 1e-9 {
-        1.0
-    } else if f <= 2.0 + 1e-9 {
-        2.0
-    } else if f <= 5.0 + 1e-9 {
-        5.0
+    let mut best = base;
+    for m in [2.0, 5.0, 10.0] {
+        if (m * base / raw).ln().abs() < (best / raw).ln().abs() {
+            best = m * base;
+        }
+    }
+    if best.is_finite() && best > 0.0 {
+        best
     } else {
-        10.0
-    };
-    m * base
+        1.0
+    }
 }
 
 /// Decimals that show a multiple of `step` exactly (0 for steps of 1 and up, at most 12).
@@ -115,8 +117,9 @@ fn ticks(lo: f64, hi: f64, step: f64) -> Vec<f64> {
     (0..count).map(|i| (first + i as f64) * step).collect()
 }
 
-/// The y range over all finite values, widened to tick multiples: `(lo, hi, step)`.
-/// A constant series gets ±5 % of its value (±0.5 around zero); nothing at all `0..1`.
+/// The y range over all finite values with 4 % room at each end, and its tick step:
+/// `(lo, hi, step)`. A constant series gets ±5 % of its value (±0.5 around zero), nothing
+/// at all `0..1`, a range too wide for f64 `-1..1`.
 pub(crate) fn value_range(data: &ChartData, target_ticks: f64) -> (f64, f64, f64) {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
@@ -155,13 +158,10 @@ pub(crate) fn value_range(data: &ChartData, target_ticks: f64) -> (f64, f64, f64
         let pad = span * 0.04;
         (lo, hi) = (lo - pad, hi + pad);
     }
-    let step = nice_step((hi - lo) / target_ticks.max(1.0));
-    let (a, b) = ((lo / step).floor() * step, (hi / step).ceil() * step);
-    if a.is_finite() && b.is_finite() && b > a {
-        (a, b, step)
-    } else {
-        (lo, hi, step)
+    if !((hi - lo).is_finite() && hi > lo) {
+        (lo, hi) = (-1.0, 1.0);
     }
+    (lo, hi, nice_step((hi - lo) / target_ticks.max(1.0)))
 }
 
 /// One legend entry.
@@ -238,7 +238,15 @@ fn render(title: &str, data: &ChartData, w: f64, h_asked: f64) -> String {
         (Swatch::Series("keys"), format!("keys ({})", data.key_count)),
         (
             Swatch::Series("source"),
-            format!("source, {} as played", data.interpolation.as_gltf()),
+            format!(
+                "source, {}{} as played",
+                data.interpolation.as_gltf(),
+                if data.rotation && data.interpolation == Interpolation::Linear {
+                    " (slerp)"
+                } else {
+                    ""
+                }
+            ),
         ),
         (Swatch::Series("smooth"), "smooth curve".to_string()),
         (
@@ -250,7 +258,7 @@ fn render(title: &str, data: &ChartData, w: f64, h_asked: f64) -> String {
         legend.push((Swatch::Colour(colour(c)), comp.label.clone()));
     }
     if data.rotation {
-        legend.push((Swatch::Note, "Euler XYZ extrinsic".to_string()));
+        legend.push((Swatch::Note, "angles: Euler XYZ, extrinsic".to_string()));
     }
     let mut placed: Vec<(f64, f64, &Swatch, &str)> = Vec::with_capacity(legend.len());
     let (mut lx, mut ly) = (10.0, 34.0);
@@ -343,6 +351,7 @@ fn render(title: &str, data: &ChartData, w: f64, h_asked: f64) -> String {
                         "keys",
                         &format!("M{} {}h0", coord(x + 10.0), ymc),
                         INK,
+                        false,
                     )),
                     "source" => s.push_str(&line(source_style())),
                     "smooth" => s.push_str(&line(smooth_style())),
@@ -485,17 +494,22 @@ fn render(title: &str, data: &ChartData, w: f64, h_asked: f64) -> String {
             colour(c),
             baked_style()
         );
-        s.push_str(&baked_dots(
-            &format!("baked-dots c{c}"),
-            &f.dots(&comp.baked),
-            colour(c),
-        ));
+        // Dots closer than 5 px would merge into a band over the smooth curve.
+        let sparse = comp.baked.len() as f64 <= plot_w / 5.0;
+        let d = if sparse {
+            f.dots(&comp.baked)
+        } else {
+            String::new()
+        };
+        s.push_str(&baked_dots(&format!("baked-dots c{c}"), &d, colour(c)));
     });
     layer(&mut s, "keys", &|s, c, comp| {
+        let dense = comp.keys.len() as f64 > plot_w / 8.0;
         s.push_str(&key_dots(
             &format!("keys c{c}"),
             &f.dots(&comp.keys),
             colour(c),
+            dense,
         ));
     });
     s.push_str("</svg>\n");
@@ -524,11 +538,13 @@ fn baked_dots(class: &str, d: &str, stroke: &str) -> String {
     )
 }
 
-/// Rings at the keys: a coloured dot with a white centre.
-fn key_dots(class: &str, d: &str, stroke: &str) -> String {
+/// Rings at the keys: a coloured dot with a white centre; plain small dots (and an empty
+/// centre path) when the keys are `dense`.
+fn key_dots(class: &str, d: &str, stroke: &str, dense: bool) -> String {
     let inner = class.replacen("keys", "keys-inner", 1);
+    let (outer_w, inner_d) = if dense { ("4", "") } else { ("7.5", d) };
     format!(
-        "<path class=\"{class}\" d=\"{d}\" stroke=\"{stroke}\" stroke-width=\"7.5\" stroke-linecap=\"round\"/>\n<path class=\"{inner}\" d=\"{d}\" stroke=\"#ffffff\" stroke-width=\"3.5\" stroke-linecap=\"round\"/>\n"
+        "<path class=\"{class}\" d=\"{d}\" stroke=\"{stroke}\" stroke-width=\"{outer_w}\" stroke-linecap=\"round\"/>\n<path class=\"{inner}\" d=\"{inner_d}\" stroke=\"#ffffff\" stroke-width=\"3.5\" stroke-linecap=\"round\"/>\n"
     )
 }
 
@@ -775,6 +791,64 @@ mod tests {
     }
 
     #[test]
+    fn dense_samples_drop_dots_and_step_sources_stand_upright() {
+        // A minute of keys every 0.1 s, baked at 30 fps: 601 keys and 1801 samples on 800 px.
+        let times: Vec<f64> = (0..=600).map(|i| i as f64 * 0.1).collect();
+        let values: Vec<f64> = times.iter().map(|t| (t * 0.7).sin()).collect();
+        let mut long = track(TargetPath::Pointer("/x/weight".into()), 1, times, values);
+        long.interpolation = Interpolation::Step;
+        let svg = svg_of(&long, "long", SIZE);
+        check(&svg, 1);
+        let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{e}"));
+        let attr = |class: &str, name: &str| -> String {
+            doc.descendants()
+                .find(|n| n.attribute("class") == Some(class))
+                .and_then(|n| n.attribute(name))
+                .unwrap_or("missing")
+                .to_string()
+        };
+        assert_eq!(attr("baked-dots c0", "d"), "");
+        assert_eq!(attr("keys-inner c0", "d"), "");
+        assert_eq!(attr("keys c0", "stroke-width"), "4");
+        assert!(svg.contains("source, STEP as played"));
+        // Held keys: the source polyline has vertical jumps (same x, different y).
+        let pts: Vec<(String, String)> = attr("source c0", "points")
+            .split_whitespace()
+            .filter_map(|p| p.split_once(','))
+            .map(|(x, y)| (x.to_string(), y.to_string()))
+            .collect();
+        let jumps = pts
+            .windows(2)
+            .filter(|w| w[0].0 == w[1].0 && w[0].1 != w[1].1)
+            .count();
+        assert!(jumps > 100, "{jumps}");
+    }
+
+    #[test]
+    fn cubic_spline_keys_are_the_value_elements() {
+        let mut cubic = track(
+            TargetPath::Translation,
+            1,
+            vec![0.0, 1.0],
+            vec![9.0, 1.0, 9.0, -9.0, 2.0, -9.0],
+        );
+        cubic.interpolation = Interpolation::CubicSpline;
+        let d = super::super::ChartData::from_chart(
+            &ChannelChart {
+                title: "cubic",
+                track: &cubic,
+                smooth: &Nan(1),
+                source: &Nan(1),
+                baked_times: &[],
+                baked_values: &[],
+            },
+            10,
+        );
+        assert_eq!(d.components[0].keys, [[0.0, 1.0], [1.0, 2.0]]);
+        assert_eq!(d.components[0].label, "value");
+    }
+
+    #[test]
     fn titles_are_escaped() {
         let nasty = "a<b>&\"c\" 'd' \u{7}";
         let svg = svg_of(&translation(), nasty, SIZE);
@@ -794,10 +868,14 @@ mod tests {
 
     #[test]
     fn nice_steps_and_labels() {
-        assert_eq!(nice_step(0.3), 0.5);
+        assert_eq!(nice_step(0.3), 0.2);
+        assert_eq!(nice_step(0.4), 0.5);
         assert_eq!(nice_step(1.0), 1.0);
-        assert_eq!(nice_step(1.2), 2.0);
-        assert_eq!(nice_step(7.0), 10.0);
+        assert_eq!(nice_step(1.2), 1.0);
+        assert_eq!(nice_step(1.6), 2.0);
+        assert_eq!(nice_step(7.0), 5.0);
+        assert_eq!(nice_step(8.0), 10.0);
+        assert_eq!(nice_step(0.0015), 0.002);
         assert_eq!(nice_step(0.0), 1.0);
         assert_eq!(nice_step(f64::NAN), 1.0);
         assert_eq!(decimals(0.5), 1);
