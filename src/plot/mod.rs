@@ -353,7 +353,11 @@ fn reference_at(reference: &[(f64, [f64; 3])], t: f64) -> Option<[f64; 3]> {
     match (before, after) {
         (Some((t0, a)), Some((t1, b))) if t1 > t0 => {
             let u = (t - t0) / (t1 - t0);
-            Some([0, 1, 2].map(|c| a[c] + (b[c] - a[c]) * u))
+            let mut out = *a;
+            for (o, (p, q)) in out.iter_mut().zip(a.iter().zip(b.iter())) {
+                *o = p + (q - p) * u;
+            }
+            Some(out)
         }
         (_, Some((_, b))) => Some(*b),
         (Some((_, a)), None) => Some(*a),
@@ -631,6 +635,38 @@ mod tests {
         }
         let last = z.baked.last().map(|p| p[1]).unwrap_or(f64::NAN);
         assert!((last - 540.0).abs() < 1e-3, "{last}");
+    }
+
+    #[test]
+    fn rotation_through_gimbal_lock_stays_continuous() {
+        // Keys 0, 90, 180 degrees about y (plus a little x): y passes the lock at 90.
+        let mut values = Vec::new();
+        for (deg, x) in [(0.0f64, 0.0f64), (90.0, 5.0), (180.0, 10.0)] {
+            let (sy, cy) = (deg.to_radians() / 2.0).sin_cos();
+            let (sx, cx) = (x.to_radians() / 2.0).sin_cos();
+            // Ry · Rx, x y z w.
+            values.extend_from_slice(&[cy * sx, sy * cx, -sy * sx, cy * cx]);
+        }
+        let t = track(TargetPath::Rotation, 4, vec![0.0, 1.0, 2.0], values);
+        let d = data(&t);
+        for comp in &d.components {
+            for s in [&comp.smooth, &comp.source, &comp.baked] {
+                for w in s.windows(2) {
+                    assert!(
+                        (w[1][1] - w[0][1]).abs() < 20.0,
+                        "{} {:?} {:?}",
+                        comp.label,
+                        w[0],
+                        w[1]
+                    );
+                }
+            }
+        }
+        let y_keys: Vec<f64> = d.components[1].keys.iter().map(|p| p[1]).collect();
+        assert_eq!(y_keys.len(), 3);
+        for (k, want) in y_keys.iter().zip([0.0, 90.0, 180.0]) {
+            assert!((k - want).abs() < 1e-6, "{y_keys:?}");
+        }
     }
 
     #[test]
