@@ -76,7 +76,7 @@ pub fn review_html(title: &str, charts: &[(ChannelChart<'_>, Vec<(String, String
 mod tests {
     use super::super::test_curves::*;
     use super::*;
-    use crate::track::Track;
+    use crate::track::{TargetPath, Track};
 
     /// Parse as XML; `<!DOCTYPE html>` is a DTD to roxmltree, so allow that.
     fn parse(html: &str) -> roxmltree::Document<'_> {
@@ -209,10 +209,12 @@ mod tests {
             std::fs::write(dir.join(name), text).unwrap_or_else(|e| panic!("{name}: {e}"));
         };
         write("review.html", &page("walk.glb"));
+        let one_key = track(TargetPath::Scale, 3, vec![0.4], vec![1.0, 1.0, 2.0]);
         for (name, track) in [
             ("rotation", spin()),
             ("translation", translation()),
             ("weights", weights()),
+            ("one-key", one_key),
         ] {
             let o = owned(track);
             let chart = ChannelChart {
