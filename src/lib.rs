@@ -13,6 +13,7 @@ pub mod bake;
 pub mod batch;
 pub mod error;
 pub mod grid;
+pub mod inspect;
 pub mod io;
 pub mod options;
 pub mod process;

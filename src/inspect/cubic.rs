@@ -1,0 +1,192 @@
+//! Closed forms on piecewise cubics in power form, the shape every vector curve of the tool
+//! takes (Catmull-Rom, glTF CUBICSPLINE, lerp): per segment and component
+//! `p(s) = c0 + c1 s + c2 s² + c3 s³` with `s = (t - t_i) / Δ_i`.
+//!
+//! Extremes, derivatives in time units and the bake error of a straight chord are exact
+//! here (roots of quadratics), not sampled.
+
+use crate::options::{LinearMode, SplineOptions};
+use crate::spline::hermite::VectorSpline;
+use crate::track::{Interpolation, Track};
+
+/// A vector track as a piecewise cubic in power form.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Piecewise {
+    /// Key times, `n`.
+    pub times: Vec<f64>,
+    /// Components.
+    pub width: usize,
+    /// Per segment, per component `[c0, c1, c2, c3]`: `(n - 1) * width` entries.
+    pub coeffs: Vec<[f64; 4]>,
+}
+
+impl Piecewise {
+    /// The smooth curve a vector track becomes under `opts` (the curve `bake` samples),
+    /// or `None` for STEP tracks and tracks that do not build (the bake reports those).
+    pub fn of_track(track: &Track, opts: &SplineOptions) -> Option<Self> {
+        let w = track.width;
+        let n = track.len();
+        if n == 0 || w == 0 {
+            return None;
+        }
+        let mut coeffs = Vec::with_capacity(n.saturating_sub(1) * w);
+        match (track.interpolation, opts.linear) {
+            (Interpolation::Step, _) => return None,
+            (Interpolation::Linear, LinearMode::Smooth) => {
+                let s =
+                    VectorSpline::new(&track.times, &track.values, w, opts.ends, opts.overshoot)
+                        .ok()?;
+                for i in 0..n.saturating_sub(1) {
+                    coeffs.extend_from_slice(s.segment_coefficients(i)?);
+                }
+            }
+            (Interpolation::Linear, LinearMode::Keep) => {
+                for i in 0..n.saturating_sub(1) {
+                    for c in 0..w {
+                        let p0 = *track.values.get(i * w + c)?;
+                        let p1 = *track.values.get((i + 1) * w + c)?;
+                        coeffs.push([p0, p1 - p0, 0.0, 0.0]);
+                    }
+                }
+            }
+            (Interpolation::CubicSpline, _) => {
+                let v = &track.values;
+                for i in 0..n.saturating_sub(1) {
+                    let dt = track.times.get(i + 1)? - track.times.get(i)?;
+                    for c in 0..w {
+                        let p0 = *v.get((3 * i + 1) * w + c)?;
+                        let d0 = dt * v.get((3 * i + 2) * w + c)?;
+                        let p1 = *v.get((3 * (i + 1) + 1) * w + c)?;
+                        let d1 = dt * v.get((3 * (i + 1)) * w + c)?;
+                        coeffs.push(hermite_to_power(p0, d0, p1, d1));
+                    }
+                }
+            }
+        }
+        Some(Piecewise {
+            times: track.times.clone(),
+            width: w,
+            coeffs,
+        })
+    }
+
+    /// Number of segments.
+    pub fn segments(&self) -> usize {
+        self.times.len().saturating_sub(1)
+    }
+
+    /// Segment `i`'s coefficients per component.
+    pub fn segment(&self, i: usize) -> Option<&[[f64; 4]]> {
+        self.coeffs.get(i * self.width..(i + 1) * self.width)
+    }
+
+    /// Segment `i`'s duration `Δ_i`.
+    pub fn dt(&self, i: usize) -> f64 {
+        match (self.times.get(i), self.times.get(i + 1)) {
+            (Some(a), Some(b)) => b - a,
+            _ => 0.0,
+        }
+    }
+
+    /// The segment containing `t` (the last segment for `t` at or after the last key).
+    pub fn locate(&self, t: f64) -> usize {
+        let k = self.times.partition_point(|&x| x <= t);
+        k.saturating_sub(1).min(self.segments().saturating_sub(1))
+    }
+}
+
+/// Power-form coefficients of the Hermite segment `[p0, Δ m0, p1, Δ m1]`.
+pub fn hermite_to_power(p0: f64, d0: f64, p1: f64, d1: f64) -> [f64; 4] {
+    [
+        p0,
+        d0,
+        3.0 * (p1 - p0) - 2.0 * d0 - d1,
+        2.0 * (p0 - p1) + d0 + d1,
+    ]
+}
+
+/// `c0 + c1 s + c2 s² + c3 s³`.
+#[inline]
+pub fn eval(c: &[f64; 4], s: f64) -> f64 {
+    c[0] + s * (c[1] + s * (c[2] + s * c[3]))
+}
+
+/// Roots of `a + b s + c s²` strictly inside `(lo, hi)` (at most two), stable form.
+pub fn quadratic_roots_in(a: f64, b: f64, c: f64, lo: f64, hi: f64) -> ([f64; 2], usize) {
+    let mut out = [0.0; 2];
+    let mut k = 0;
+    let mut push = |r: f64| {
+        if r.is_finite() && r > lo && r < hi && k < 2 {
+            out[k] = r;
+            k += 1;
+        }
+    };
+    let scale = a.abs().max(b.abs()).max(c.abs());
+    if scale == 0.0 {
+        return (out, 0);
+    }
+    if c.abs() <= 1e-14 * scale {
+        if b.abs() > 1e-14 * scale {
+            push(-a / b);
+        }
+        return (out, k);
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return (out, 0);
+    }
+    let q = -0.5 * (b + b.signum() * disc.sqrt());
+    if q != 0.0 {
+        push(q / c);
+        push(a / q);
+    } else {
+        push(0.0);
+    }
+    (out, k)
+}
+
+/// The smallest and largest value of one component's cubic on `s ∈ [lo, hi]`.
+pub fn range_on(c: &[f64; 4], lo: f64, hi: f64) -> (f64, f64) {
+    let (mut mn, mut mx) = (eval(c, lo).min(eval(c, hi)), eval(c, lo).max(eval(c, hi)));
+    let (roots, k) = quadratic_roots_in(c[1], 2.0 * c[2], 3.0 * c[3], lo, hi);
+    for r in roots.iter().take(k) {
+        let v = eval(c, *r);
+        mn = mn.min(v);
+        mx = mx.max(v);
+    }
+    (mn, mx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn range_finds_interior_extreme() {
+        // p(s) = 4 s (1 - s) = 4s - 4s²: max 1 at s = 0.5.
+        let (mn, mx) = range_on(&[0.0, 4.0, -4.0, 0.0], 0.0, 1.0);
+        assert!((mx - 1.0).abs() < 1e-15 && mn.abs() < 1e-15);
+    }
+
+    #[test]
+    fn quadratic_roots_are_stable() {
+        let (r, k) = quadratic_roots_in(1e-8, -1.0, 1.0, -10.0, 10.0);
+        assert_eq!(k, 2);
+        let small = r[0].min(r[1]);
+        // The small root (≈ 1e-8 + 1e-16) keeps full relative precision.
+        assert!(((small - 1e-8) / 1e-8).abs() < 1e-7, "{small}");
+    }
+
+    #[test]
+    fn hermite_to_power_matches_the_basis() {
+        let c = hermite_to_power(1.0, 0.5, 3.0, -2.0);
+        for s in [0.0, 0.3, 0.7, 1.0] {
+            let h00 = 2.0 * s * s * s - 3.0 * s * s + 1.0;
+            let h10 = s * s * s - 2.0 * s * s + s;
+            let h01 = -2.0 * s * s * s + 3.0 * s * s;
+            let h11 = s * s * s - s * s;
+            let want = h00 * 1.0 + h10 * 0.5 + h01 * 3.0 + h11 * -2.0;
+            assert!((eval(&c, s) - want).abs() < 1e-14);
+        }
+    }
+}

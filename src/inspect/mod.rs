@@ -1,0 +1,383 @@
+//! `inspect`: how smooth each channel is, and what a bake does to it.
+//!
+//! [`inspect_file`] reads an asset and measures every channel ([`metrics`]); [`select`]
+//! applies the `--animation` / `--channel` filters; [`report`] renders the table and JSON
+//! and checks the CI thresholds.
+
+pub mod cubic;
+pub mod metrics;
+pub mod report;
+
+use std::path::Path;
+
+use rayon::prelude::*;
+use serde_json::Value;
+
+use crate::bake::is_baked;
+use crate::error::{Result, Warning};
+use crate::io::animation::read_animations;
+use crate::io::source::read_asset;
+use crate::options::SplineOptions;
+use crate::track::{Interpolation, TargetPath, Track};
+use metrics::{measure, ChannelMetrics, Kind, MetricOptions};
+
+/// A value per [`Kind`] (thresholds and tolerances): `None` means "not set".
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PerKind {
+    /// Translation (scene units).
+    pub translation: Option<f64>,
+    /// Rotation (degrees).
+    pub rotation: Option<f64>,
+    /// Scale (relative for bake error; units otherwise).
+    pub scale: Option<f64>,
+    /// Morph weights.
+    pub weights: Option<f64>,
+    /// Other float targets.
+    pub other: Option<f64>,
+}
+
+impl PerKind {
+    /// The same value for every kind.
+    pub fn all(v: f64) -> Self {
+        PerKind {
+            translation: Some(v),
+            rotation: Some(v),
+            scale: Some(v),
+            weights: Some(v),
+            other: Some(v),
+        }
+    }
+
+    /// The value for `kind`.
+    pub fn get(&self, kind: Kind) -> Option<f64> {
+        match kind {
+            Kind::Translation => self.translation,
+            Kind::Rotation => self.rotation,
+            Kind::Scale => self.scale,
+            Kind::Weights => self.weights,
+            Kind::Other => self.other,
+        }
+    }
+
+    fn slot(&mut self, kind: Kind) -> &mut Option<f64> {
+        match kind {
+            Kind::Translation => &mut self.translation,
+            Kind::Rotation => &mut self.rotation,
+            Kind::Scale => &mut self.scale,
+            Kind::Weights => &mut self.weights,
+            Kind::Other => &mut self.other,
+        }
+    }
+
+    /// Parse `VALUE` (every kind) or `KIND=VALUE[,KIND=VALUE...]`, applied over `self`.
+    /// Kinds: translation, rotation, scale, weights, other.
+    pub fn parse_over(mut self, text: &str) -> std::result::Result<Self, String> {
+        for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+            let (kind, value) = match part.split_once('=') {
+                Some((k, v)) => (Some(k.trim()), v.trim()),
+                None => (None, part),
+            };
+            let v: f64 = value
+                .parse()
+                .map_err(|_| format!("`{value}` is not a number"))?;
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("`{value}` must be a finite number >= 0"));
+            }
+            match kind {
+                None => {
+                    for k in Kind::ALL {
+                        *self.slot(k) = Some(v);
+                    }
+                }
+                Some(name) => {
+                    let k = Kind::ALL
+                        .into_iter()
+                        .find(|k| k.name() == name)
+                        .ok_or_else(|| {
+                            format!(
+                                "unknown kind `{name}` (translation, rotation, scale, weights, other)"
+                            )
+                        })?;
+                    *self.slot(k) = Some(v);
+                }
+            }
+        }
+        Ok(self)
+    }
+
+    /// The default tolerances of the lowest-fps search: 1 mm-scale (0.001) for translation,
+    /// scale (relative) and weights, 0.1° for rotation.
+    pub fn default_tolerance() -> Self {
+        PerKind {
+            translation: Some(1e-3),
+            rotation: Some(0.1),
+            scale: Some(1e-3),
+            weights: Some(1e-3),
+            other: Some(1e-3),
+        }
+    }
+}
+
+/// The CI gates: a channel exceeding any of them makes `inspect` exit 1.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Gates {
+    /// `--max-bake-error`.
+    pub bake_error: PerKind,
+    /// `--max-overshoot`.
+    pub overshoot: PerKind,
+    /// `--max-kink`.
+    pub kink: PerKind,
+}
+
+/// Options of `inspect`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InspectOptions {
+    /// The curve the bake would build.
+    pub spline: SplineOptions,
+    /// The fps of the bake error.
+    pub fps: f64,
+    /// Tolerances of the lowest-fps search.
+    pub tolerance: PerKind,
+    /// The CI thresholds.
+    pub gates: Gates,
+}
+
+impl Default for InspectOptions {
+    fn default() -> Self {
+        InspectOptions {
+            spline: SplineOptions::default(),
+            fps: 30.0,
+            tolerance: PerKind::default_tolerance(),
+            gates: Gates::default(),
+        }
+    }
+}
+
+/// One channel's row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelReport {
+    /// Animation index.
+    pub animation: usize,
+    /// Animation name.
+    pub animation_name: Option<String>,
+    /// Index of the (first) channel using the sampler.
+    pub channel: usize,
+    /// Sampler index.
+    pub sampler: usize,
+    /// Target node.
+    pub node: Option<usize>,
+    /// Target node's name.
+    pub node_name: Option<String>,
+    /// KHR_animation_pointer target.
+    pub pointer: Option<String>,
+    /// `translation`, `rotation`, `scale`, `weights`, `pointer`.
+    pub path: String,
+    /// The kind (units).
+    pub kind: Kind,
+    /// Source interpolation.
+    pub interpolation: Interpolation,
+    /// Whether `bake` replaces this sampler (false: carried through).
+    pub baked: bool,
+    /// The measurements.
+    pub metrics: ChannelMetrics,
+    /// The gates this channel exceeds (`bake-error`, `overshoot`, `kink`).
+    pub exceeded: Vec<&'static str>,
+}
+
+impl ChannelReport {
+    /// `animation` shown as its name, or its index.
+    pub fn animation_label(&self) -> String {
+        self.animation_name
+            .clone()
+            .unwrap_or_else(|| self.animation.to_string())
+    }
+
+    /// The target shown as the node's name (or index), or the pointer.
+    pub fn target_label(&self) -> String {
+        match (&self.pointer, &self.node_name, self.node) {
+            (Some(p), _, _) => p.clone(),
+            (None, Some(n), _) => n.clone(),
+            (None, None, Some(i)) => format!("node {i}"),
+            _ => "?".into(),
+        }
+    }
+
+    /// How bad the channel is, for sorting worst first: exceeded gates first, then the
+    /// bake error relative to its tolerance.
+    pub fn severity(&self) -> f64 {
+        let bake = self
+            .metrics
+            .bake
+            .as_ref()
+            .map(|b| {
+                if b.tolerance > 0.0 {
+                    b.max_error / b.tolerance
+                } else {
+                    b.max_error
+                }
+            })
+            .unwrap_or(0.0);
+        self.exceeded.len() as f64 * 1e12 + bake
+    }
+}
+
+/// One file's inspection.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FileInspection {
+    /// The file.
+    pub file: std::path::PathBuf,
+    /// Channel rows, worst first.
+    pub channels: Vec<ChannelReport>,
+    /// Warnings from reading.
+    pub warnings: Vec<Warning>,
+    /// Animations in the file.
+    pub animations: usize,
+}
+
+/// Which channels to show.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Filter {
+    /// `--animation NAME|INDEX`.
+    pub animation: Option<String>,
+    /// `--channel SEL`: a node name or index, a path, `NODE/PATH`, or a pointer substring.
+    pub channel: Option<String>,
+}
+
+impl Filter {
+    /// Whether `r` passes.
+    pub fn matches(&self, r: &ChannelReport) -> bool {
+        if let Some(a) = &self.animation {
+            let by_index = a.parse::<usize>().ok() == Some(r.animation);
+            if !by_index && r.animation_name.as_deref() != Some(a.as_str()) {
+                return false;
+            }
+        }
+        match &self.channel {
+            None => true,
+            Some(sel) => select(sel, r),
+        }
+    }
+}
+
+/// `--channel` matching: `NODE/PATH` (node name or index, then the path), a path alone, a
+/// node name or index alone, or a substring of a pointer.
+pub fn select(sel: &str, r: &ChannelReport) -> bool {
+    let node_is = |s: &str| {
+        r.node_name.as_deref() == Some(s)
+            || s.parse::<usize>().ok().is_some_and(|i| r.node == Some(i))
+    };
+    if let Some(p) = &r.pointer {
+        if p.contains(sel) {
+            return true;
+        }
+    }
+    if let Some((node, path)) = sel.rsplit_once('/') {
+        if !node.is_empty() && path == r.path && node_is(node) {
+            return true;
+        }
+    }
+    sel == r.path || node_is(sel)
+}
+
+fn node_name(json: &Value, node: Option<usize>) -> Option<String> {
+    let n = node?;
+    json.get("nodes")?
+        .get(n)?
+        .get("name")?
+        .as_str()
+        .map(str::to_string)
+}
+
+fn check_gates(kind: Kind, m: &ChannelMetrics, g: &Gates) -> Vec<&'static str> {
+    let mut out = Vec::new();
+    if let (Some(t), Some(b)) = (g.bake_error.get(kind), &m.bake) {
+        if b.max_error > t {
+            out.push("bake-error");
+        }
+    }
+    if let (Some(t), Some(o)) = (
+        g.overshoot.get(kind),
+        m.smooth.as_ref().and_then(|s| s.overshoot),
+    ) {
+        if o > t {
+            out.push("overshoot");
+        }
+    }
+    if let (Some(t), Some(k)) = (g.kink.get(kind), m.source.max_kink) {
+        if k > t {
+            out.push("kink");
+        }
+    }
+    out
+}
+
+/// Read `path` and measure every channel that passes `filter`, in parallel on the current
+/// rayon pool; rows sorted worst first (ties in document order).
+pub fn inspect_file(path: &Path, opts: &InspectOptions, filter: &Filter) -> Result<FileInspection> {
+    let run = || -> Result<FileInspection> {
+        let asset = read_asset(path)?;
+        let (set, mut warnings) = read_animations(&asset)?;
+        let mut all = asset.warnings.clone();
+        all.append(&mut warnings);
+        let mut rows: Vec<(ChannelReport, &Track, (f64, f64))> = Vec::new();
+        for anim in &set.animations {
+            let t0 = anim
+                .tracks
+                .iter()
+                .filter_map(|t| t.times.first())
+                .fold(f64::INFINITY, |a, b| a.min(*b));
+            let t1 = anim
+                .tracks
+                .iter()
+                .filter_map(|t| t.times.last())
+                .fold(f64::NEG_INFINITY, |a, b| a.max(*b));
+            for track in &anim.tracks {
+                let pointer = match &track.path {
+                    TargetPath::Pointer(p) => Some(p.clone()),
+                    _ => None,
+                };
+                let r = ChannelReport {
+                    animation: anim.index,
+                    animation_name: anim.name.clone(),
+                    channel: track.channel,
+                    sampler: track.sampler,
+                    node: track.node,
+                    node_name: node_name(&asset.json, track.node),
+                    pointer,
+                    path: track.path.as_gltf().to_string(),
+                    kind: Kind::of(track),
+                    interpolation: track.interpolation,
+                    baked: is_baked(track),
+                    metrics: ChannelMetrics::empty(),
+                    exceeded: Vec::new(),
+                };
+                if filter.matches(&r) {
+                    rows.push((r, track, (t0, t1)));
+                }
+            }
+        }
+        let mut channels: Vec<ChannelReport> = rows
+            .into_par_iter()
+            .map(|(mut r, track, range)| {
+                let tol = opts.tolerance.get(r.kind).unwrap_or(1e-3);
+                let mo = MetricOptions {
+                    spline: opts.spline,
+                    fps: opts.fps,
+                    tolerance: tol,
+                };
+                r.metrics = measure(track, range, r.baked, &mo);
+                r.exceeded = check_gates(r.kind, &r.metrics, &opts.gates);
+                r
+            })
+            .collect();
+        // Stable: equal severities keep document order.
+        channels.sort_by(|a, b| b.severity().total_cmp(&a.severity()));
+        Ok(FileInspection {
+            file: path.to_path_buf(),
+            channels,
+            warnings: all,
+            animations: set.animations.len(),
+        })
+    };
+    run().map_err(|e| e.in_file(path))
+}
