@@ -601,23 +601,9 @@ mod tests {
     use crate::io::source::{parse_asset, read_asset};
     use base64::Engine;
     use serde_json::json;
-    use std::path::{Path, PathBuf};
+    use std::path::Path;
 
-    const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/corpus");
-
-    /// The corpus folder, or `None` (skip) when it is absent outside CI.
-    fn corpus() -> Option<PathBuf> {
-        let dir = PathBuf::from(CORPUS);
-        if dir.is_dir() {
-            return Some(dir);
-        }
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "corpus folder {CORPUS} is missing on CI"
-        );
-        eprintln!("skip: corpus folder {CORPUS} is absent");
-        None
-    }
+    use crate::io::test_support::{corpus_dir as corpus, corpus_files};
 
     /// `file -> (animations, channels)` from SOURCES.md's table.
     fn stated_counts(dir: &Path) -> Vec<(String, usize, usize)> {
@@ -643,11 +629,7 @@ mod tests {
         let Some(dir) = corpus() else { return };
         let stated = stated_counts(&dir);
         let mut files = 0;
-        for entry in std::fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.extension().and_then(|e| e.to_str()) != Some("gltf") {
-                continue;
-            }
+        for path in corpus_files(&dir) {
             files += 1;
             let asset = read_asset(&path).unwrap_or_else(|e| panic!("{e}"));
             let (set, warnings) = read_animations(&asset).unwrap_or_else(|e| panic!("{e}"));
@@ -1456,11 +1438,7 @@ mod tests {
         use gltf::animation::util::ReadOutputs;
         let Some(dir) = corpus() else { return };
         let mut compared = 0;
-        for entry in std::fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.extension().and_then(|e| e.to_str()) != Some("gltf") {
-                continue;
-            }
+        for path in corpus_files(&dir) {
             let asset = read_asset(&path).unwrap();
             // Our buffers, its accessor decoding (it has no data-URI loader without `import`).
             let buffers = &asset.buffers;

@@ -7,3 +7,6 @@ pub mod json;
 pub mod source;
 pub mod uri;
 pub mod write;
+
+#[cfg(test)]
+pub(crate) mod test_support;

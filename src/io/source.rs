@@ -1,9 +1,9 @@
 //! Bytes in: `.gltf` / `.glb` containers and their buffers (data: URIs and files, folder-confined).
 //!
 //! [`parse_asset`] owns everything between a file's bytes and an [`Asset`]: the container
-//! ([`glb`](crate::io::glb) or JSON text), the document's version and required extensions
+//! ([`glb`] or JSON text), the document's version and required extensions
 //! ([`check_required_extensions`]), and every buffer's bytes, loaded fully and cut to
-//! `byteLength`. File URIs may not leave the asset's folder ([`uri`](crate::io::uri)); buffer
+//! `byteLength`. File URIs may not leave the asset's folder ([`uri`]); buffer
 //! sizes are checked against [`MAX_BUFFER_BYTES`] before anything is allocated.
 
 use std::path::{Path, PathBuf};
@@ -445,6 +445,16 @@ mod tests {
         assert_eq!(a.buffers, vec![vec![1, 2, 3]]);
         assert!(a.warnings.is_empty(), "{:?}", a.warnings);
         assert!(a.dir.is_absolute());
+
+        let a =
+            parse(&json!({"buffers": [{"byteLength": 1, "uri": "data:image/png;base64,AA=="}]}))
+                .unwrap();
+        let w = a
+            .warnings
+            .iter()
+            .find(|w| w.place == "buffers[0].uri")
+            .unwrap();
+        assert!(w.message.contains("'image/png'"), "{w}");
     }
 
     #[test]
@@ -529,6 +539,12 @@ mod tests {
         assert_eq!(a.dir, dir.canonicalize().unwrap());
         assert_eq!(a.byte_len, std::fs::metadata(&path).unwrap().len());
 
+        // `..` that stays inside the folder is fine.
+        let doc =
+            json!({"buffers": [{"byteLength": 2, "uri": "sub%20dir/../sub%20dir/a%20b.bin"}]});
+        std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
+        assert_eq!(read_asset(&path).unwrap().buffers, vec![vec![7, 8]]);
+
         let doc = json!({"buffers": [{"byteLength": 5, "uri": "sub%20dir/a%20b.bin"}]});
         std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
         let e = read_asset(&path).unwrap_err();
@@ -590,21 +606,11 @@ mod tests {
     /// loads to the same buffers and tracks.
     #[test]
     fn corpus_as_glb_matches_gltf() {
-        let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/corpus"));
-        if !dir.is_dir() {
-            assert!(
-                std::env::var("CI").as_deref() != Ok("true"),
-                "corpus missing on CI"
-            );
-            eprintln!("skip: corpus folder {} is absent", dir.display());
+        let Some(dir) = crate::io::test_support::corpus_dir() else {
             return;
-        }
+        };
         let mut converted = 0;
-        for entry in std::fs::read_dir(dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.extension().and_then(|e| e.to_str()) != Some("gltf") {
-                continue;
-            }
+        for path in crate::io::test_support::corpus_files(&dir) {
             let gltf = read_asset(&path).unwrap();
             if gltf.buffers.len() != 1 {
                 continue;
