@@ -472,6 +472,10 @@ mod tests {
         let e = parse_asset(Path::new("x.gltf"), b"{\n  \"a\": tru }".to_vec()).unwrap_err();
         assert!(e.message.starts_with("invalid JSON"), "{e}");
         assert!(e.message.contains("line 2 column"), "{e}");
+        // Deep nesting is an error (serde_json's recursion limit), not a stack overflow.
+        let deep = format!("{{\"a\": {}{}}}", "[".repeat(100_000), "]".repeat(100_000));
+        let e = parse_asset(Path::new("x.gltf"), deep.into_bytes()).unwrap_err();
+        assert!(e.message.contains("recursion limit"), "{e}");
         let e = parse_asset(Path::new("x.gltf"), b"[1]".to_vec()).unwrap_err();
         assert!(e.message.contains("must be a JSON object"), "{e}");
         let e = err(&json!({"asset": {"version": "1.0"}}));
