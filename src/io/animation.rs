@@ -273,15 +273,7 @@ fn node_morph_count(doc: &Value, n: usize, place: &str) -> Result<usize> {
         ));
     };
     let count = mesh_morph_count(doc, m, &json::join(&np, "mesh"))?;
-    if let Some(w) = node.get("weights") {
-        let len = w.as_array().map_or(0, Vec::len);
-        if len != count {
-            return Err(Error::input(
-                json::join(&np, "weights"),
-                format!("has {len} weights but meshes[{m}] has {count} morph targets"),
-            ));
-        }
-    }
+    check_default_weights(node, &np, count, &format!("meshes[{m}]"))?;
     Ok(count)
 }
 
@@ -313,16 +305,23 @@ fn mesh_morph_count(doc: &Value, m: usize, place: &str) -> Result<usize> {
             format!("meshes[{m}] has no morph targets, so it has no weights to animate"),
         ));
     }
-    if let Some(w) = mesh.get("weights") {
-        let len = w.as_array().map_or(0, Vec::len);
-        if len != count {
-            return Err(Error::input(
-                json::join(&mp, "weights"),
-                format!("has {len} weights but the mesh has {count} morph targets"),
-            ));
-        }
-    }
+    check_default_weights(mesh, &mp, count, "the mesh")?;
     Ok(count)
+}
+
+/// A node's or mesh's default `weights`, when present, must have one entry per morph target
+/// (`owner` names the mesh in the message).
+fn check_default_weights(obj: &Value, place: &str, count: usize, owner: &str) -> Result<()> {
+    match obj.get("weights") {
+        Some(w) if w.as_array().map_or(0, Vec::len) != count => Err(Error::input(
+            json::join(place, "weights"),
+            format!(
+                "has {} weights but {owner} has {count} morph targets",
+                w.as_array().map_or(0, Vec::len)
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// Whether `info` is FLOAT or a normalized 8-/16-bit integer.
@@ -1222,6 +1221,16 @@ mod tests {
         );
         d.json["meshes"][0]["weights"] = json!([0.0, 0.0]);
         assert!(d.read().is_ok());
+        d.json["nodes"][1]["weights"] = json!([0.0]);
+        assert_err(
+            &d.err(),
+            "nodes[1].weights",
+            "has 1 weights but meshes[0] has 2 morph targets",
+        );
+        d.json["nodes"][1]
+            .as_object_mut()
+            .unwrap()
+            .remove("weights");
         d.json["meshes"][0]["primitives"]
             .as_array_mut()
             .unwrap()
