@@ -18,7 +18,7 @@ use crate::error::{Result, Warning};
 use crate::io::animation::read_animations;
 use crate::io::source::read_asset;
 use crate::options::SplineOptions;
-use crate::track::{Interpolation, TargetPath, Track};
+use crate::track::{Animation, AnimationSet, Interpolation, TargetPath, Track};
 use metrics::{measure, ChannelMetrics, Kind, MetricOptions};
 
 /// A value per [`Kind`] (thresholds and tolerances): `None` means "not set".
@@ -319,65 +319,83 @@ pub fn inspect_file(path: &Path, opts: &InspectOptions, filter: &Filter) -> Resu
         let (set, mut warnings) = read_animations(&asset)?;
         let mut all = asset.warnings.clone();
         all.append(&mut warnings);
-        let mut rows: Vec<(ChannelReport, &Track, (f64, f64))> = Vec::new();
-        for anim in &set.animations {
-            let t0 = anim
-                .tracks
-                .iter()
-                .filter_map(|t| t.times.first())
-                .fold(f64::INFINITY, |a, b| a.min(*b));
-            let t1 = anim
-                .tracks
-                .iter()
-                .filter_map(|t| t.times.last())
-                .fold(f64::NEG_INFINITY, |a, b| a.max(*b));
-            for track in &anim.tracks {
-                let pointer = match &track.path {
-                    TargetPath::Pointer(p) => Some(p.clone()),
-                    _ => None,
-                };
-                let r = ChannelReport {
-                    animation: anim.index,
-                    animation_name: anim.name.clone(),
-                    channel: track.channel,
-                    sampler: track.sampler,
-                    node: track.node,
-                    node_name: node_name(&asset.json, track.node),
-                    pointer,
-                    path: track.path.as_gltf().to_string(),
-                    kind: Kind::of(track),
-                    interpolation: track.interpolation,
-                    baked: is_baked(track),
-                    metrics: ChannelMetrics::empty(),
-                    exceeded: Vec::new(),
-                };
-                if filter.matches(&r) {
-                    rows.push((r, track, (t0, t1)));
-                }
-            }
-        }
-        let mut channels: Vec<ChannelReport> = rows
-            .into_par_iter()
-            .map(|(mut r, track, range)| {
-                let tol = opts.tolerance.get(r.kind).unwrap_or(1e-3);
-                let mo = MetricOptions {
-                    spline: opts.spline,
-                    fps: opts.fps,
-                    tolerance: tol,
-                };
-                r.metrics = measure(track, range, r.baked, &mo);
-                r.exceeded = check_gates(r.kind, &r.metrics, &opts.gates);
-                r
-            })
-            .collect();
-        // Stable: equal severities keep document order.
-        channels.sort_by(|a, b| b.severity().total_cmp(&a.severity()));
-        Ok(FileInspection {
-            file: path.to_path_buf(),
-            channels,
-            warnings: all,
-            animations: set.animations.len(),
-        })
+        Ok(inspect_set(path, &asset.json, &set, all, opts, filter))
     };
     run().map_err(|e| e.in_file(path))
+}
+
+/// The earliest and latest key time over an animation's tracks (its grid's `T0..T1`).
+pub fn animation_range(anim: &Animation) -> (f64, f64) {
+    let t0 = anim
+        .tracks
+        .iter()
+        .filter_map(|t| t.times.first())
+        .fold(f64::INFINITY, |a, b| a.min(*b));
+    let t1 = anim
+        .tracks
+        .iter()
+        .filter_map(|t| t.times.last())
+        .fold(f64::NEG_INFINITY, |a, b| a.max(*b));
+    (t0, t1)
+}
+
+/// Measure the decoded animations `set` of the document `json` (see [`inspect_file`]).
+pub fn inspect_set(
+    path: &Path,
+    json: &Value,
+    set: &AnimationSet,
+    warnings: Vec<Warning>,
+    opts: &InspectOptions,
+    filter: &Filter,
+) -> FileInspection {
+    let mut rows: Vec<(ChannelReport, &Track, (f64, f64))> = Vec::new();
+    for anim in &set.animations {
+        let range = animation_range(anim);
+        for track in &anim.tracks {
+            let pointer = match &track.path {
+                TargetPath::Pointer(p) => Some(p.clone()),
+                _ => None,
+            };
+            let r = ChannelReport {
+                animation: anim.index,
+                animation_name: anim.name.clone(),
+                channel: track.channel,
+                sampler: track.sampler,
+                node: track.node,
+                node_name: node_name(json, track.node),
+                pointer,
+                path: track.path.as_gltf().to_string(),
+                kind: Kind::of(track),
+                interpolation: track.interpolation,
+                baked: is_baked(track),
+                metrics: ChannelMetrics::empty(),
+                exceeded: Vec::new(),
+            };
+            if filter.matches(&r) {
+                rows.push((r, track, range));
+            }
+        }
+    }
+    let mut channels: Vec<ChannelReport> = rows
+        .into_par_iter()
+        .map(|(mut r, track, range)| {
+            let tol = opts.tolerance.get(r.kind).unwrap_or(1e-3);
+            let mo = MetricOptions {
+                spline: opts.spline,
+                fps: opts.fps,
+                tolerance: tol,
+            };
+            r.metrics = measure(track, range, r.baked, &mo);
+            r.exceeded = check_gates(r.kind, &r.metrics, &opts.gates);
+            r
+        })
+        .collect();
+    // Stable: equal severities keep document order.
+    channels.sort_by(|a, b| b.severity().total_cmp(&a.severity()));
+    FileInspection {
+        file: path.to_path_buf(),
+        channels,
+        warnings,
+        animations: set.animations.len(),
+    }
 }

@@ -188,6 +188,21 @@ fn row(r: &ChannelReport) -> Vec<String> {
     ]
 }
 
+/// The row of `r` as `(column, value)` pairs, as the table shows it (for the review page).
+pub fn labelled_row(r: &ChannelReport) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = HEADER
+        .iter()
+        .map(|h| h.to_string())
+        .zip(row(r))
+        .skip(3)
+        .collect();
+    let f = flags(r);
+    if !f.is_empty() {
+        out.push(("FLAGS".into(), f.join(", ")));
+    }
+    out
+}
+
 /// The table of one file: a header line, the aligned rows (worst first) with a FLAGS column,
 /// and a summary line.
 pub fn table(f: &FileInspection, opts: &InspectOptions) -> String {

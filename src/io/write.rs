@@ -88,7 +88,9 @@ impl OutputFormat {
         }
         let buffers = asset.json.get("buffers").and_then(|b| b.as_array());
         let all_data = buffers.into_iter().flatten().all(|b| {
-            b.get("uri").and_then(|u| u.as_str()).is_some_and(|u| u.starts_with("data:"))
+            b.get("uri")
+                .and_then(|u| u.as_str())
+                .is_some_and(|u| u.starts_with("data:"))
         });
         if all_data {
             OutputFormat::Embedded

@@ -29,9 +29,11 @@
 //! ```
 
 pub mod euler;
+pub mod file;
 mod html;
 mod svg;
 
+pub use file::{plot_file, PlotKind};
 pub use html::{review_html, HTML_CHART_SIZE};
 pub use svg::channel_svg;
 
