@@ -179,7 +179,11 @@ fn put_f32(doc: &Value, bin: &mut [u8], view: usize, index: usize, x: f32) {
 fn move_view(doc: &mut Value, bin: &mut Vec<u8>, view: usize, data: &[u8]) {
     let at = append(bin, data);
     set(doc, &format!("/bufferViews/{view}/byteOffset"), json!(at));
-    set(doc, &format!("/bufferViews/{view}/byteLength"), json!(data.len()));
+    set(
+        doc,
+        &format!("/bufferViews/{view}/byteLength"),
+        json!(data.len()),
+    );
 }
 
 /// Add a bufferView over new data; returns its index.
@@ -511,11 +515,7 @@ pub fn fixtures() -> Vec<Fixture> {
     }
     {
         let mut d = doc.clone();
-        set(
-            &mut d,
-            "/bufferViews/4/byteOffset",
-            json!(u64::MAX - 3),
-        );
+        set(&mut d, "/bufferViews/4/byteOffset", json!(u64::MAX - 3));
         add(
             "view_offset_overflow.gltf",
             "bufferViews[4].byteOffset 2^64 - 4: offset + length overflows u64",
@@ -895,10 +895,8 @@ fn readme(fixtures: &[Fixture]) -> String {
 pub fn write_all(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
     let fixtures = fixtures();
     let mut written = Vec::new();
-    let mut files: Vec<(&str, Vec<u8>)> = fixtures
-        .iter()
-        .map(|f| (f.name, f.bytes.clone()))
-        .collect();
+    let mut files: Vec<(&str, Vec<u8>)> =
+        fixtures.iter().map(|f| (f.name, f.bytes.clone())).collect();
     files.push(("README.md", readme(&fixtures).into_bytes()));
     for (name, bytes) in files {
         let path = dir.join(name);

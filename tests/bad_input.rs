@@ -1,0 +1,656 @@
+//! The bad-input contract of the `gltf-resample` binary: every malformed or hostile input in
+//! `fixtures/bad/` (made by `examples/make_bad_fixtures.rs`), and every usage error, ends in
+//! exit code 2 and ONE line `error: FILE: where: what` on stderr (`warning:` lines may come
+//! first), never a panic, a hang, a huge allocation or a read outside the asset's folder, and
+//! leaves nothing in the output folder (no output, no temporary file).
+//!
+//! Each input runs the real binary under a 10 s timeout and, on Unix, a 1 GiB address-space
+//! limit (`ulimit -v`), so an unbounded allocation or loop fails the test instead of the machine.
+//!
+//! The expected place and message keyword of every fixture live in ONE table, [`CASES`]
+//! (the `cases!` invocation below): adjust it there when the loader's wording settles. A
+//! keyword is a `|`-separated list of alternatives matched case-insensitively; a place is
+//! matched exactly (an empty place checks the file name only).
+
+use std::collections::BTreeMap;
+use std::ffi::OsString;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+#[path = "../examples/make_bad_fixtures.rs"]
+#[allow(dead_code)]
+mod make_bad_fixtures;
+
+/// How long one run of the binary may take.
+const TIMEOUT: Duration = Duration::from_secs(10);
+/// Address-space limit of one run, in KiB (Unix): far below what a count of 2^31 would need.
+const MEMORY_LIMIT_KIB: u64 = 1 << 20;
+
+/// How a fixture is put in place before the run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Setup {
+    /// Run the checked-in file where it is.
+    AsIs,
+    /// Copy it into a temporary folder next to `link.bin`, a symlink to a valid buffer outside
+    /// that folder.
+    SymlinkOutside,
+}
+
+/// One bad fixture and what its error line must contain.
+#[derive(Debug)]
+struct Case {
+    /// Path under `fixtures/bad/`.
+    file: &'static str,
+    /// Substring of the error line naming where the fault is (after the file name).
+    place: &'static str,
+    /// Alternatives (`a|b`), one of which the line must contain, case-insensitively.
+    keyword: &'static str,
+    /// Output file name inside the (empty) output folder.
+    out: &'static str,
+    /// Extra arguments after `-o OUT`.
+    args: &'static [&'static str],
+    setup: Setup,
+}
+
+/// The table: `test_name: "file", "place", "keyword" [, out = "x.gltf"] [, args = [..]] [, setup = X];`
+/// becomes one row of [`CASES`] and one `#[test]`.
+macro_rules! cases {
+    ($($test:ident: $file:literal, $place:literal, $keyword:literal
+       $(, out = $out:literal)? $(, args = [$($arg:literal),*])? $(, setup = $setup:ident)?;)*) => {
+        const CASES: &[Case] = &[$(Case {
+            file: $file,
+            place: $place,
+            keyword: $keyword,
+            out: cases!(@out $($out)?),
+            args: &[$($($arg),*)?],
+            setup: cases!(@setup $($setup)?),
+        }),*];
+        $(#[test]
+        fn $test() {
+            check_case($file);
+        })*
+    };
+    (@out) => { "out.glb" };
+    (@out $o:literal) => { $o };
+    (@setup) => { Setup::AsIs };
+    (@setup $s:ident) => { Setup::$s };
+}
+
+cases! {
+    // ---- Container ----
+    empty_file: "empty.gltf", "", "empty|JSON|EOF", out = "out.gltf";
+    not_json: "not_json.gltf", "", "JSON|UTF-8|utf8";
+    truncated_json: "truncated.gltf", "", "JSON|EOF|line";
+    glb_bad_magic: "glb_bad_magic.glb", "GLB", "magic", out = "out.gltf";
+    glb_version1: "glb_version1.glb", "GLB", "version";
+    glb_length_too_long: "glb_length_too_long.glb", "GLB", "length";
+    glb_length_too_short: "glb_length_too_short.glb", "GLB", "length";
+    glb_chunk_past_end: "glb_chunk_past_end.glb", "GLB", "past|beyond|exceed|end|length";
+    glb_no_json_chunk: "glb_no_json_chunk.glb", "GLB", "JSON";
+    glb_bin_short: "glb_bin_short.glb", "buffers[0]", "BIN|byteLength|short";
+    // ---- Buffers ----
+    buffer_bytelength_too_big: "buffer_bytelength_too_big.gltf", "buffers[0]", "byteLength|short|bytes";
+    buffer_bytelength_too_big_file: "buffer_bytelength_too_big_file.gltf", "buffers[0]", "byteLength|short|bytes";
+    buffer_bad_base64: "buffer_bad_base64.gltf", "buffers[0].uri", "base64";
+    buffer_uri_http: "buffer_uri_http.gltf", "buffers[0].uri", "http|scheme";
+    buffer_uri_file_scheme: "buffer_uri_file_scheme.gltf", "buffers[0].uri", "file:|scheme";
+    buffer_uri_absolute: "buffer_uri_absolute.gltf", "buffers[0].uri", "absolute|outside", out = "out.gltf";
+    buffer_dotdot: "escape/buffer_dotdot.gltf", "buffers[0].uri", "outside|leave|escape|folder";
+    buffer_dotdot_encoded: "escape/buffer_dotdot_encoded.gltf", "buffers[0].uri", "outside|leave|escape|folder";
+    buffer_dotdot_nested: "escape/buffer_dotdot_nested.gltf", "buffers[0].uri", "outside|leave|escape|folder";
+    buffer_symlink_outside: "buffer_symlink.gltf", "buffers[0].uri", "outside|leave|escape|folder|symlink", setup = SymlinkOutside;
+    buffer_missing_bin: "buffer_missing_bin.gltf", "buffers[0].uri", "no such|not found|does not exist|cannot";
+    // ---- Buffer views and accessors ----
+    view_offset_past_buffer: "view_offset_past_buffer.gltf", "bufferViews[4]", "past|beyond|exceed|outside|end|fit";
+    view_length_past_buffer: "view_length_past_buffer.gltf", "bufferViews[4]", "past|beyond|exceed|outside|end|fit";
+    view_offset_overflow: "view_offset_overflow.gltf", "bufferViews[4]", "past|beyond|exceed|outside|end|fit|overflow";
+    accessor_misaligned: "accessor_misaligned.gltf", "accessors[4]", "align|multiple";
+    accessor_bytestride_animation: "accessor_bytestride_animation.gltf", "bufferViews[4]", "stride";
+    accessor_count_huge: "accessor_count_huge.gltf", "accessors[3]", "count|fit|large|limit|exceed", out = "out.gltf";
+    accessor_count_huge_sparse: "accessor_count_huge_sparse.gltf", "accessors[3]", "count|large|limit|too many|exceed";
+    sparse_indices_out_of_range: "sparse_indices_out_of_range.gltf", "accessors[10]", "sparse|indices|index|range";
+    sparse_indices_not_increasing: "sparse_indices_not_increasing.gltf", "accessors[10]", "increasing|order";
+    translation_vec4: "translation_vec4.gltf", "animations[0].samplers[0].output", "VEC3|VEC4";
+    rotation_unsigned_int: "rotation_unsigned_int.gltf", "animations[0].samplers[1].output", "componentType|UNSIGNED_INT|5125";
+    times_not_float: "times_not_float.gltf", "animations[0].samplers[0].input", "FLOAT|componentType";
+    sampler_input_missing: "sampler_input_missing.gltf", "animations[0].samplers[0].input", "99|accessor";
+    // ---- Animation ----
+    times_decreasing: "times_decreasing.gltf", "animations[0].samplers[1].input", "increasing";
+    times_repeated: "times_repeated.gltf", "animations[0].samplers[1].input", "increasing";
+    times_negative: "times_negative.gltf", "animations[0].samplers[2].input", "negative|< 0|before 0";
+    times_nan: "times_nan.gltf", "animations[0].samplers[3].input", "NaN|finite";
+    value_infinite: "value_infinite.gltf", "animations[0].samplers[0].output", "finite|inf";
+    output_count_mismatch: "output_count_mismatch.gltf", "animations[0].samplers[0]", "count";
+    output_count_cubic: "output_count_cubic.gltf", "animations[0].samplers[1]", "count";
+    output_count_weights: "output_count_weights.gltf", "animations[0].samplers[3]", "count|morph|targets|weights";
+    cubic_one_key: "cubic_one_key.gltf", "animations[0].samplers[0]", "two|2 keys|at least|one key";
+    rotation_zero_quaternion: "rotation_zero_quaternion.gltf", "animations[0].samplers[1].output", "zero|quaternion|normaliz|length";
+    channel_node_missing: "channel_node_missing.gltf", "animations[0].channels[0].target.node", "node|exist|range";
+    channel_sampler_missing: "channel_sampler_missing.gltf", "animations[0].channels[1].sampler", "sampler|exist|range";
+    weights_no_morph_targets: "weights_no_morph_targets.gltf", "animations[0].channels[3]", "morph|targets|mesh";
+    channel_duplicate_target: "channel_duplicate_target.gltf", "animations[0].channels[4]", "same|twice|duplicate|more than once|already";
+    interpolation_unknown: "interpolation_unknown.gltf", "animations[0].samplers[2].interpolation", "QUADRATIC|interpolation|unknown";
+    // ---- Required extensions ----
+    ext_meshopt_required: "ext_meshopt_required.gltf", "extensionsRequired", "EXT_meshopt_compression";
+    ext_unknown_required: "ext_unknown_required.gltf", "extensionsRequired", "EXT_totally_unknown";
+    // ---- Limits ----
+    huge_time_range: "huge_time_range.gltf", "animations[0]", "samples|limit|grid", out = "out.gltf", args = ["--fps", "1000"];
+}
+
+/// The valid controls: each must bake (they prove every bad file has one thing wrong).
+const CONTROLS: &[&str] = &[
+    "ok_base.gltf",
+    "ok_base.glb",
+    "ok_external.gltf",
+    "ok_sparse.gltf",
+];
+
+fn fixtures_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/bad")
+}
+
+fn fixture(name: &str) -> PathBuf {
+    fixtures_dir().join(name)
+}
+
+/// The outcome of one run of the binary.
+struct Run {
+    /// Exit code (`None`: killed by a signal, e.g. an abort on a failed allocation).
+    code: Option<i32>,
+    stdout: String,
+    stderr: String,
+    elapsed: Duration,
+    timed_out: bool,
+    /// The command line, for failure messages.
+    shown: String,
+}
+
+impl Run {
+    fn describe(&self) -> String {
+        format!(
+            "command: {}\nexit: {:?}{}\nelapsed: {:.2?}\nstdout:\n{}\nstderr:\n{}",
+            self.shown,
+            self.code,
+            if self.timed_out {
+                " (timed out, killed)"
+            } else {
+                ""
+            },
+            self.elapsed,
+            self.stdout,
+            self.stderr
+        )
+    }
+}
+
+/// Run the binary with `args` under [`TIMEOUT`] and (on Unix) [`MEMORY_LIMIT_KIB`].
+fn run_bin(args: &[OsString]) -> Run {
+    let bin = env!("CARGO_BIN_EXE_gltf-resample");
+    let shown = std::iter::once(bin.to_string())
+        .chain(args.iter().map(|a| a.to_string_lossy().into_owned()))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let mut cmd = if cfg!(unix) {
+        // `ulimit -v` caps the address space; `exec` keeps the exit code the binary's own.
+        let mut c = Command::new("/bin/sh");
+        c.arg("-c")
+            .arg(format!(
+                "ulimit -v {MEMORY_LIMIT_KIB} || exit 97; exec \"$0\" \"$@\""
+            ))
+            .arg(bin)
+            .args(args);
+        c
+    } else {
+        let mut c = Command::new(bin);
+        c.args(args);
+        c
+    };
+    // Bound the reservations that scale with the machine (threads, malloc arenas), so the
+    // address-space limit measures the input, not the core count.
+    cmd.env("RAYON_NUM_THREADS", "2")
+        .env("MALLOC_ARENA_MAX", "2")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    let started = Instant::now();
+    let mut child = cmd.spawn().expect("spawn the binary");
+    let mut out_pipe = child.stdout.take().expect("piped stdout");
+    let mut err_pipe = child.stderr.take().expect("piped stderr");
+    let out_reader = std::thread::spawn(move || {
+        let mut s = Vec::new();
+        let _ = out_pipe.read_to_end(&mut s);
+        s
+    });
+    let err_reader = std::thread::spawn(move || {
+        let mut s = Vec::new();
+        let _ = err_pipe.read_to_end(&mut s);
+        s
+    });
+    let mut timed_out = false;
+    let status = loop {
+        if let Some(st) = child.try_wait().expect("wait for the binary") {
+            break st;
+        }
+        if started.elapsed() > TIMEOUT {
+            timed_out = true;
+            let _ = child.kill();
+            break child.wait().expect("wait for the killed binary");
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let elapsed = started.elapsed();
+    let stdout = String::from_utf8_lossy(&out_reader.join().unwrap_or_default()).into_owned();
+    let stderr = String::from_utf8_lossy(&err_reader.join().unwrap_or_default()).into_owned();
+    assert_ne!(
+        status.code(),
+        Some(97),
+        "`ulimit -v` failed in /bin/sh:\n{stderr}"
+    );
+    Run {
+        code: status.code(),
+        stdout,
+        stderr,
+        elapsed,
+        timed_out,
+        shown,
+    }
+}
+
+/// Every file under `dir` with its bytes (directories as `None`), relative paths as keys.
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Option<Vec<u8>>> {
+    fn walk(root: &Path, dir: &Path, out: &mut BTreeMap<PathBuf, Option<Vec<u8>>>) {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            let rel = p.strip_prefix(root).unwrap_or(&p).to_path_buf();
+            let meta = std::fs::symlink_metadata(&p).expect("stat");
+            if meta.is_dir() {
+                out.insert(rel, None);
+                walk(root, &p, out);
+            } else {
+                out.insert(rel, Some(std::fs::read(&p).unwrap_or_default()));
+            }
+        }
+    }
+    let mut out = BTreeMap::new();
+    walk(dir, dir, &mut out);
+    out
+}
+
+/// The error line of a refused run: exit 2, no panic, in time, and stderr is `warning:`
+/// lines then exactly one line starting with `error: `. Returns that line.
+fn assert_refused(run: &Run) -> String {
+    let ctx = run.describe();
+    assert!(
+        !run.timed_out,
+        "the run did not finish in {TIMEOUT:?}\n{ctx}"
+    );
+    assert!(
+        !run.stderr.contains("panicked"),
+        "the binary panicked\n{ctx}"
+    );
+    assert_eq!(run.code, Some(2), "exit code must be 2\n{ctx}");
+    let lines: Vec<&str> = run
+        .stderr
+        .lines()
+        .skip_while(|l| l.starts_with("warning:"))
+        .collect();
+    assert_eq!(
+        lines.len(),
+        1,
+        "stderr must be exactly one error line (after any warning: lines)\n{ctx}"
+    );
+    let line = lines[0];
+    assert!(
+        line.starts_with("error: "),
+        "the line must start with `error: `\n{ctx}"
+    );
+    line.to_string()
+}
+
+/// Whether `line` contains one of the `|`-separated `alternatives`, ignoring case.
+fn has_keyword(line: &str, alternatives: &str) -> bool {
+    let l = line.to_lowercase();
+    alternatives
+        .split('|')
+        .any(|k| l.contains(&k.to_lowercase()))
+}
+
+/// Copy `name` from the fixtures into `dir` under `as_name`.
+fn copy_fixture(name: &str, dir: &Path, as_name: &str) -> PathBuf {
+    let to = dir.join(as_name);
+    std::fs::copy(fixture(name), &to).expect("copy fixture");
+    to
+}
+
+#[cfg(unix)]
+fn symlink_file(target: &Path, link: &Path) {
+    std::os::unix::fs::symlink(target, link).expect("create symlink");
+}
+
+#[cfg(windows)]
+fn symlink_file(target: &Path, link: &Path) {
+    std::os::windows::fs::symlink_file(target, link).expect("create symlink");
+}
+
+/// The input path of `case`, set up under `scratch` if needed.
+fn prepare(case: &Case, scratch: &Path) -> PathBuf {
+    match case.setup {
+        Setup::AsIs => fixture(case.file),
+        Setup::SymlinkOutside => {
+            let asset = scratch.join("asset");
+            let outside = scratch.join("outside");
+            std::fs::create_dir_all(&asset).expect("mkdir");
+            std::fs::create_dir_all(&outside).expect("mkdir");
+            let target = copy_fixture("base.bin", &outside, "base.bin");
+            symlink_file(&target, &asset.join("link.bin"));
+            copy_fixture(case.file, &asset, case.file)
+        }
+    }
+}
+
+/// Run one row of [`CASES`] and check everything the contract promises.
+fn check_case(file: &str) {
+    let case = CASES
+        .iter()
+        .find(|c| c.file == file)
+        .expect("the case is in the table");
+    let scratch = tempfile::tempdir().expect("tempdir");
+    let input = prepare(case, scratch.path());
+    let out_dir = tempfile::tempdir().expect("tempdir");
+    let out = out_dir.path().join(case.out);
+    let mut args: Vec<OsString> =
+        vec!["bake".into(), input.clone().into(), "-o".into(), out.into()];
+    args.extend(case.args.iter().map(OsString::from));
+    let run = run_bin(&args);
+    let line = assert_refused(&run);
+    let ctx = run.describe();
+    let name = Path::new(case.file)
+        .file_name()
+        .and_then(|n| n.to_str())
+        .expect("file name");
+    let after_name = line
+        .find(&format!("{name}: "))
+        .map(|i| &line[i + name.len() + 2..]);
+    let Some(rest) = after_name else {
+        panic!("the error line must name the file `{name}: `\n{ctx}");
+    };
+    assert!(
+        rest.contains(case.place),
+        "after the file name, the line must name the place `{}`\n{ctx}",
+        case.place
+    );
+    assert!(
+        has_keyword(rest, case.keyword),
+        "the message must say one of `{}`\n{ctx}",
+        case.keyword
+    );
+    let left = snapshot(out_dir.path());
+    assert!(
+        left.is_empty(),
+        "nothing may be written to the output folder, found {:?}\n{ctx}",
+        left.keys().collect::<Vec<_>>()
+    );
+}
+
+// ---------------------------------------------------------------------------------------
+// The harness itself: the table, the fixtures and the README agree (these pass today).
+
+/// Every file under `fixtures/bad/` (relative, `/`-separated).
+fn checked_in_files() -> Vec<String> {
+    snapshot(&fixtures_dir())
+        .into_iter()
+        .filter(|(_, bytes)| bytes.is_some())
+        .map(|(p, _)| p.to_string_lossy().replace('\\', "/"))
+        .collect()
+}
+
+#[test]
+fn table_covers_every_bad_fixture_once() {
+    let mut in_table: Vec<&str> = CASES.iter().map(|c| c.file).collect();
+    in_table.sort_unstable();
+    let before = in_table.len();
+    in_table.dedup();
+    assert_eq!(before, in_table.len(), "a fixture is in the table twice");
+    let support = ["README.md", "base.bin"];
+    let mut bad: Vec<String> = checked_in_files()
+        .into_iter()
+        .filter(|f| !support.contains(&f.as_str()) && !CONTROLS.contains(&f.as_str()))
+        .collect();
+    bad.sort_unstable();
+    assert_eq!(
+        bad, in_table,
+        "fixtures/bad/ and the CASES table must list the same files"
+    );
+    for c in CONTROLS {
+        assert!(fixture(c).is_file(), "control {c} is missing");
+    }
+}
+
+#[test]
+fn fixtures_are_what_the_generator_writes() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    make_bad_fixtures::write_all(dir.path()).expect("generate");
+    let fresh = snapshot(dir.path());
+    let checked_in = snapshot(&fixtures_dir());
+    let names = |m: &BTreeMap<PathBuf, Option<Vec<u8>>>| m.keys().cloned().collect::<Vec<_>>();
+    assert_eq!(
+        names(&fresh),
+        names(&checked_in),
+        "run `cargo run --example make_bad_fixtures` (and remove stale files)"
+    );
+    for (path, bytes) in &fresh {
+        assert!(
+            checked_in.get(path) == Some(bytes),
+            "{} differs from the generator's output: run `cargo run --example make_bad_fixtures`",
+            path.display()
+        );
+    }
+    // Deterministic: a second run gives the same bytes.
+    let again = tempfile::tempdir().expect("tempdir");
+    make_bad_fixtures::write_all(again.path()).expect("generate");
+    assert!(
+        snapshot(again.path()) == fresh,
+        "the generator is not deterministic"
+    );
+}
+
+#[test]
+fn readme_lists_every_fixture() {
+    let readme = std::fs::read_to_string(fixture("README.md")).expect("README.md");
+    for f in checked_in_files() {
+        if f != "README.md" {
+            assert!(
+                readme.contains(&format!("`{f}`")),
+                "README.md does not list {f}"
+            );
+        }
+    }
+}
+
+#[test]
+fn fixtures_are_small() {
+    for (path, bytes) in snapshot(&fixtures_dir()) {
+        if let Some(b) = bytes {
+            assert!(
+                b.len() < 16 * 1024,
+                "{} is {} bytes",
+                path.display(),
+                b.len()
+            );
+        }
+    }
+}
+
+/// The buffer of a control, as an independent reader sees it.
+fn control_buffer(doc: &gltf::Gltf, dir: &Path) -> Vec<u8> {
+    use base64::Engine;
+    let buffer = doc.buffers().next().expect("one buffer");
+    match buffer.source() {
+        gltf::buffer::Source::Bin => doc.blob.clone().expect("GLB BIN chunk"),
+        gltf::buffer::Source::Uri(uri) => match uri.split_once(";base64,") {
+            Some((_, data)) => base64::engine::general_purpose::STANDARD
+                .decode(data)
+                .expect("base64"),
+            None => std::fs::read(dir.join(uri)).expect("buffer file"),
+        },
+    }
+}
+
+/// The controls are valid glTF with the animation the generator meant, read by the `gltf`
+/// crate: the bad files differ from them in one place only, so this pins what "valid" is.
+#[test]
+fn controls_are_valid_gltf_read_independently() {
+    use gltf::animation::util::ReadOutputs;
+    for name in CONTROLS {
+        let bytes = std::fs::read(fixture(name)).expect("read control");
+        let doc = gltf::Gltf::from_slice(&bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let bin = control_buffer(&doc, &fixtures_dir());
+        let anim = doc.animations().next().expect("one animation");
+        let mut seen = Vec::new();
+        for ch in anim.channels() {
+            let r = ch.reader(|_| Some(&bin[..]));
+            let times: Vec<f32> = r.read_inputs().expect("inputs").collect();
+            assert_eq!(times, [0.0, 0.5, 1.0], "{name}");
+            let n = match r.read_outputs().expect("outputs") {
+                ReadOutputs::Translations(it) => it.count(),
+                ReadOutputs::Rotations(it) => it.into_f32().count(),
+                ReadOutputs::Scales(it) => it.count(),
+                ReadOutputs::MorphTargetWeights(it) => it.into_f32().count(),
+            };
+            seen.push((ch.target().property(), n));
+        }
+        use gltf::animation::Property::*;
+        assert_eq!(
+            seen,
+            [
+                (Translation, 3),
+                (Rotation, 3),
+                (Scale, 3),
+                (MorphTargetWeights, 6)
+            ],
+            "{name}"
+        );
+        let mesh = doc.meshes().next().expect("mesh");
+        let prim = mesh.primitives().next().expect("primitive");
+        assert_eq!(prim.morph_targets().count(), 2, "{name}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The controls bake (they fail until the loader, spline and writer land).
+
+#[test]
+fn controls_bake() {
+    for name in CONTROLS {
+        let out_dir = tempfile::tempdir().expect("tempdir");
+        let out = out_dir.path().join("out.glb");
+        let run = run_bin(&[
+            "bake".into(),
+            fixture(name).into(),
+            "-o".into(),
+            out.clone().into(),
+        ]);
+        let ctx = run.describe();
+        assert!(!run.timed_out && !run.stderr.contains("panicked"), "{ctx}");
+        assert_eq!(run.code, Some(0), "{name} must bake\n{ctx}");
+        assert!(out.is_file(), "{name}: no output\n{ctx}");
+        let left: Vec<_> = snapshot(out_dir.path()).into_keys().collect();
+        assert_eq!(
+            left,
+            [PathBuf::from("out.glb")],
+            "only the output is left\n{ctx}"
+        );
+    }
+}
+
+/// The symlink case's harness, with `link.bin` a plain file instead: it must bake, so the
+/// symlink is the only fault of `buffer_symlink_outside`.
+#[test]
+fn symlink_fixture_with_a_plain_file_bakes() {
+    let scratch = tempfile::tempdir().expect("tempdir");
+    copy_fixture("base.bin", scratch.path(), "link.bin");
+    let input = copy_fixture("buffer_symlink.gltf", scratch.path(), "buffer_symlink.gltf");
+    let out_dir = tempfile::tempdir().expect("tempdir");
+    let out = out_dir.path().join("out.glb");
+    let run = run_bin(&["bake".into(), input.into(), "-o".into(), out.clone().into()]);
+    assert_eq!(run.code, Some(0), "{}", run.describe());
+    assert!(out.is_file(), "{}", run.describe());
+}
+
+// ---------------------------------------------------------------------------------------
+// Usage errors: exit 2, one error line, nothing written.
+
+/// What a usage case puts in the scratch folder before the run.
+#[derive(Debug, Clone, Copy)]
+enum Pre {
+    Nothing,
+    /// An empty directory of this name.
+    Dir(&'static str),
+    /// A copy of this fixture under this name.
+    Copy(&'static str, &'static str),
+}
+
+/// Placeholders in usage arguments: `{in}` / `{in2}` the valid controls, `{tmp}` the scratch
+/// folder (the only place anything could be written).
+fn expand(arg: &str, tmp: &Path) -> OsString {
+    let s = arg
+        .replace("{in2}", &fixture("ok_base.glb").to_string_lossy())
+        .replace("{in}", &fixture("ok_base.gltf").to_string_lossy())
+        .replace("{tmp}", &tmp.to_string_lossy());
+    OsString::from(s)
+}
+
+fn check_usage(args: &[&str], pre: Pre, keyword: &str) {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    match pre {
+        Pre::Nothing => {}
+        Pre::Dir(d) => std::fs::create_dir(tmp.path().join(d)).expect("mkdir"),
+        Pre::Copy(from, to) => {
+            copy_fixture(from, tmp.path(), to);
+        }
+    }
+    let before = snapshot(tmp.path());
+    let args: Vec<OsString> = args.iter().map(|a| expand(a, tmp.path())).collect();
+    let run = run_bin(&args);
+    let line = assert_refused(&run);
+    let ctx = run.describe();
+    assert!(
+        has_keyword(&line, keyword),
+        "the message must say one of `{keyword}`\n{ctx}"
+    );
+    assert!(
+        snapshot(tmp.path()) == before,
+        "the scratch folder changed (something was written or removed)\n{ctx}"
+    );
+}
+
+macro_rules! usage {
+    ($($test:ident: [$($arg:literal),*], $pre:expr, $keyword:literal;)*) => {
+        $(#[test]
+        fn $test() {
+            check_usage(&[$($arg),*], $pre, $keyword);
+        })*
+    };
+}
+
+usage! {
+    usage_fps_zero: ["bake", "{in}", "-o", "{tmp}/out.glb", "--fps", "0"], Pre::Nothing, "fps";
+    usage_fps_over_1000: ["bake", "{in}", "-o", "{tmp}/out.glb", "--fps", "1001"], Pre::Nothing, "fps";
+    usage_fps_nan: ["bake", "{in}", "-o", "{tmp}/out.glb", "--fps", "nan"], Pre::Nothing, "fps";
+    usage_fps_infinite: ["bake", "{in}", "-o", "{tmp}/out.glb", "--fps", "inf"], Pre::Nothing, "fps";
+    // --out-dir, not -o: the check must not depend on how an output name is parsed.
+    usage_jobs_zero: ["bake", "{in}", "--out-dir", "{tmp}/baked", "-j", "0"], Pre::Nothing, "jobs";
+    usage_embed_with_glb_output: ["bake", "{in}", "-o", "{tmp}/out.glb", "--embed"], Pre::Nothing, "embed";
+    usage_two_inputs_with_o: ["bake", "{in}", "{in2}", "-o", "{tmp}/out.glb"], Pre::Nothing, "-o";
+    usage_no_destination: ["bake", "{in}"], Pre::Nothing, "destination";
+    usage_output_is_a_directory: ["bake", "{in}", "-o", "{tmp}/outdir"], Pre::Dir("outdir"), "director|.glb|.gltf";
+    usage_output_is_a_directory_named_glb: ["bake", "{in}", "-o", "{tmp}/out.glb"], Pre::Dir("out.glb"), "director";
+    usage_output_is_the_input: ["bake", "{tmp}/in.gltf", "-o", "{tmp}/in.gltf"], Pre::Copy("ok_base.gltf", "in.gltf"), "input";
+    usage_output_is_the_input_spelled_differently: ["bake", "{tmp}/in.gltf", "-o", "{tmp}/./in.gltf"], Pre::Copy("ok_base.gltf", "in.gltf"), "input";
+    usage_output_is_the_input_glb: ["bake", "{tmp}/in.glb", "-o", "{tmp}/in.glb"], Pre::Copy("ok_base.glb", "in.glb"), "input";
+}
