@@ -169,18 +169,16 @@ struct Run {
 
 impl Run {
     fn describe(&self) -> String {
+        let why = if self.timed_out {
+            " (timed out, killed)"
+        } else if self.code.is_none() {
+            " (killed by a signal: an allocation over the memory cap aborts)"
+        } else {
+            ""
+        };
         format!(
-            "command: {}\nexit: {:?}{}\nelapsed: {:.2?}\nstdout:\n{}\nstderr:\n{}",
-            self.shown,
-            self.code,
-            if self.timed_out {
-                " (timed out, killed)"
-            } else {
-                ""
-            },
-            self.elapsed,
-            self.stdout,
-            self.stderr
+            "command: {}\nexit: {:?}{why}\nelapsed: {:.2?}\nstdout:\n{}\nstderr:\n{}",
+            self.shown, self.code, self.elapsed, self.stdout, self.stderr
         )
     }
 }
@@ -653,4 +651,75 @@ usage! {
     usage_output_is_the_input: ["bake", "{tmp}/in.gltf", "-o", "{tmp}/in.gltf"], Pre::Copy("ok_base.gltf", "in.gltf"), "input";
     usage_output_is_the_input_spelled_differently: ["bake", "{tmp}/in.gltf", "-o", "{tmp}/./in.gltf"], Pre::Copy("ok_base.gltf", "in.gltf"), "input";
     usage_output_is_the_input_glb: ["bake", "{tmp}/in.glb", "-o", "{tmp}/in.glb"], Pre::Copy("ok_base.glb", "in.glb"), "input";
+}
+
+#[cfg(unix)]
+fn mkfifo(path: &Path) {
+    let made = Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .expect("run mkfifo");
+    assert!(made.success(), "mkfifo {} failed", path.display());
+}
+
+/// The message of a refused FIFO: it is not a regular file.
+const NOT_REGULAR: &str = "regular|not a file|fifo|pipe|special";
+
+/// A FIFO named like an asset in a folder being walked: reading it would wait forever for a
+/// writer. It must be refused (not a regular file) within the timeout, and the batch must
+/// still end in one error line and exit 2.
+#[cfg(unix)]
+#[test]
+fn fifo_asset_in_a_walked_folder_is_refused_not_waited_on() {
+    let scratch = tempfile::tempdir().expect("tempdir");
+    let assets = scratch.path().join("assets");
+    std::fs::create_dir(&assets).expect("mkdir");
+    mkfifo(&assets.join("pipe.gltf"));
+    let out_dir = scratch.path().join("baked");
+    let run = run_bin(&[
+        "bake".into(),
+        assets.into(),
+        "--out-dir".into(),
+        out_dir.clone().into(),
+    ]);
+    let line = assert_refused(&run);
+    let ctx = run.describe();
+    assert!(
+        line.contains("pipe.gltf: "),
+        "the line must name the file\n{ctx}"
+    );
+    assert!(
+        has_keyword(&line, NOT_REGULAR),
+        "the message must say it is not a regular file\n{ctx}"
+    );
+    assert!(
+        snapshot(&out_dir).is_empty(),
+        "nothing may be written\n{ctx}"
+    );
+}
+
+/// A buffer URI naming a FIFO next to the asset: refused at `buffers[0].uri`, not waited on.
+#[cfg(unix)]
+#[test]
+fn fifo_buffer_is_refused_not_waited_on() {
+    let scratch = tempfile::tempdir().expect("tempdir");
+    let input = copy_fixture("buffer_symlink.gltf", scratch.path(), "fifo_buffer.gltf");
+    mkfifo(&scratch.path().join("link.bin"));
+    let out_dir = tempfile::tempdir().expect("tempdir");
+    let out = out_dir.path().join("out.glb");
+    let run = run_bin(&["bake".into(), input.into(), "-o".into(), out.into()]);
+    let line = assert_refused(&run);
+    let ctx = run.describe();
+    assert!(
+        line.contains("fifo_buffer.gltf: buffers[0].uri"),
+        "the line must name the file and buffers[0].uri\n{ctx}"
+    );
+    assert!(
+        has_keyword(&line, NOT_REGULAR),
+        "the message must say it is not a regular file\n{ctx}"
+    );
+    assert!(
+        snapshot(out_dir.path()).is_empty(),
+        "nothing may be written\n{ctx}"
+    );
 }
