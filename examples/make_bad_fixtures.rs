@@ -898,6 +898,8 @@ pub fn write_all(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
     let mut files: Vec<(&str, Vec<u8>)> =
         fixtures.iter().map(|f| (f.name, f.bytes.clone())).collect();
     files.push(("README.md", readme(&fixtures).into_bytes()));
+    // No end-of-line conversion on checkout (autocrlf would change the bytes under test).
+    files.push((".gitattributes", b"* -text\n".to_vec()));
     for (name, bytes) in files {
         let path = dir.join(name);
         if let Some(parent) = path.parent() {

@@ -414,7 +414,7 @@ fn table_covers_every_bad_fixture_once() {
     let before = in_table.len();
     in_table.dedup();
     assert_eq!(before, in_table.len(), "a fixture is in the table twice");
-    let support = ["README.md", "base.bin"];
+    let support = ["README.md", ".gitattributes", "base.bin"];
     let mut bad: Vec<String> = checked_in_files()
         .into_iter()
         .filter(|f| !support.contains(&f.as_str()) && !CONTROLS.contains(&f.as_str()))
@@ -461,7 +461,7 @@ fn fixtures_are_what_the_generator_writes() {
 fn readme_lists_every_fixture() {
     let readme = std::fs::read_to_string(fixture("README.md")).expect("README.md");
     for f in checked_in_files() {
-        if f != "README.md" {
+        if f != "README.md" && f != ".gitattributes" {
             assert!(
                 readme.contains(&format!("`{f}`")),
                 "README.md does not list {f}"
