@@ -361,8 +361,7 @@ fn check_case(file: &str) {
     let input = prepare(case, scratch.path());
     let out_dir = tempfile::tempdir().expect("tempdir");
     let out = out_dir.path().join(case.out);
-    let mut args: Vec<OsString> =
-        vec!["bake".into(), input.clone().into(), "-o".into(), out.into()];
+    let mut args: Vec<OsString> = vec!["bake".into(), input.into(), "-o".into(), out.into()];
     args.extend(case.args.iter().map(OsString::from));
     let run = run_bin(&args);
     let line = assert_refused(&run);
