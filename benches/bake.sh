@@ -4,9 +4,9 @@
 # Builds release, generates (and caches under target/bench-assets/) the reference asset
 # with examples/gen_asset, then times `gltf-resample bake IN -o OUT --fps 30 -q -j N` for
 # each format {.gltf+.bin, .glb} x jobs {1, 2}: RUNS runs under /usr/bin/time -v after one
-# untimed warm-up, reporting the median wall time, median peak RSS, the median bake phase
-# (from --timings, when the CLI has it) and a "copy floor" (cp the input + write as many
-# bytes as the output has). Prints a markdown table.
+# untimed warm-up, reporting the median wall time (ns clock around the run), median peak
+# RSS (time -v), the median bake phase (from --timings, when the CLI has it) and a "copy
+# floor" (cp the input + write as many bytes as the output has). Prints a markdown table.
 #
 #   benches/bake.sh             the table above
 #   benches/bake.sh --scaling   K, 2K and 4K keys (-j SCALING_JOBS): time and RSS ratios
@@ -82,12 +82,13 @@ mkdir -p "$ASSETS" "$WORK"
 
 # --- helpers ---------------------------------------------------------------------------
 
-# median < numbers (one a line) -> the median (mean of the middle two for an even count)
+# median [PRINTF_FORMAT] < numbers (one a line) -> the median (mean of the middle two for
+# an even count), printed with PRINTF_FORMAT (default %.3f)
 median() {
-	sort -g | awk '{ v[NR] = $1 } END {
+	sort -g | awk -v fmt="${1:-%.3f}\n" '{ v[NR] = $1 } END {
 		if (NR == 0) { print "nan"; exit }
-		if (NR % 2) printf "%.6g\n", v[(NR + 1) / 2]
-		else printf "%.6g\n", (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
+		if (NR % 2) printf fmt, v[(NR + 1) / 2]
+		else printf fmt, (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
 }
 
 # ratio A B -> A / B with 2 decimals ("n/a" when either is missing)
@@ -129,7 +130,8 @@ bytes_of() {
 	echo "$total"
 }
 
-# bench IN FMT JOBS -> sets R_WALL (s), R_RSS (MB), R_BAKE (ms or n/a), R_OUTBYTES
+# bench IN FMT JOBS -> sets R_WALL (s), R_RSS (MB), R_BAKE (ms or n/a; R_BAKE_RAW unrounded),
+# R_OUTBYTES
 bench() {
 	local in=$1 fmt=$2 jobs=$3
 	local out="$WORK/out.$fmt" log="$WORK/time.log" err="$WORK/stderr.log"
@@ -160,11 +162,12 @@ bench() {
 		fi
 	done
 	R_WALL=$(printf '%s\n' "${walls[@]}" | median)
-	R_RSS=$(printf '%s\n' "${rsss[@]}" | median)
+	R_RSS=$(printf '%s\n' "${rsss[@]}" | median %.1f)
 	if ((${#bakes[@]} == RUNS)); then
-		R_BAKE=$(printf '%s\n' "${bakes[@]}" | median)
+		R_BAKE_RAW=$(printf '%s\n' "${bakes[@]}" | median %.6g)
+		R_BAKE=$(printf '%.1f' "$R_BAKE_RAW")
 	else
-		R_BAKE=n/a
+		R_BAKE=n/a R_BAKE_RAW=n/a
 	fi
 	R_OUTBYTES=$(bytes_of "$out")
 }
@@ -183,6 +186,8 @@ copy_floor() {
 	rm -rf "$WORK/copy"
 	printf '%s\n' "${times[@]}" | median
 }
+
+fmt1() { if [[ $1 == n/a ]]; then echo n/a; else printf '%.1f\n' "$1"; fi; }
 
 mb() { awk -v b="$1" 'BEGIN { printf (b < 1e7 ? "%.3f\n" : "%.1f\n"), b / 1e6 }'; }
 
@@ -209,7 +214,7 @@ table() {
 			echo "bake.sh: $fmt -j $jobs ..." >&2
 			bench "$in" "$fmt" "$jobs"
 			[[ -n $floor ]] || floor=$(copy_floor "$in" "$R_OUTBYTES")
-			BAKE_MS[$fmt.$jobs]=$R_BAKE
+			BAKE_MS[$fmt.$jobs]=$R_BAKE_RAW
 			rows+=("| .$fmt | $jobs | $(mb "$(bytes_of "$in")") | $(mb "$R_OUTBYTES") | $R_WALL | $floor | $(ratio "$R_WALL" "$floor") | $R_RSS | $R_BAKE |")
 		done
 	done
@@ -226,7 +231,7 @@ table() {
 		echo "|---|---:|---:|---:|"
 		for fmt in $FORMATS; do
 			local a=${BAKE_MS[$fmt.$first]} b=${BAKE_MS[$fmt.$last]}
-			echo "| .$fmt | $a | $b | $(ratio "$a" "$b") |"
+			echo "| .$fmt | $(fmt1 "$a") | $(fmt1 "$b") | $(ratio "$a" "$b") |"
 		done
 	fi
 	if ((${#TIMINGS_FLAG[@]} == 0)); then
