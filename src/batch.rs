@@ -35,6 +35,8 @@ pub struct Job {
     pub output: PathBuf,
     /// The output encoding; `None` keeps the input's (GLB, `.gltf` + `.bin`, or embedded).
     pub format: Option<OutputFormat>,
+    /// `--in-place`: the output replaces the input (otherwise OUT = IN is refused).
+    pub in_place: bool,
 }
 
 /// The inputs a PATH stands for: itself if it is a file, or every `*.gltf` / `*.glb` below
@@ -124,11 +126,13 @@ pub fn plan(
         discover(p, skip, &mut found)?;
     }
     // The same input named twice (a file and its folder) is one job.
-    let mut by_input: BTreeMap<PathBuf, PathBuf> = BTreeMap::new();
+    let mut by_key: BTreeMap<PathBuf, (PathBuf, PathBuf)> = BTreeMap::new();
     for (input, rel) in found {
         let key = input.canonicalize().unwrap_or_else(|_| input.clone());
-        by_input.entry(key).or_insert(rel);
+        by_key.entry(key).or_insert((input, rel));
     }
+    // Inputs as the user named them (for messages), in a stable order.
+    let by_input: BTreeMap<PathBuf, PathBuf> = by_key.into_values().collect();
     let mut jobs = Vec::with_capacity(by_input.len());
     match dest {
         Destination::File(out) => {
@@ -156,6 +160,7 @@ pub fn plan(
                 input,
                 output: out.clone(),
                 format: Some(fmt),
+                in_place: false,
             });
         }
         Destination::OutDir(dir) => {
@@ -170,6 +175,7 @@ pub fn plan(
                     input,
                     output,
                     format,
+                    in_place: false,
                 });
             }
         }
@@ -185,6 +191,7 @@ pub fn plan(
                     output: input.clone(),
                     input,
                     format: None,
+                    in_place: true,
                 });
             }
         }
@@ -266,7 +273,7 @@ pub fn run_one(
         input: &job.input,
         output: &job.output,
         format: job.format,
-        in_place: job.input == job.output,
+        in_place: job.in_place,
     };
     match bake_to_memory(&fj, opts) {
         Err(e) => (Err(e), None),

@@ -447,7 +447,8 @@ pub fn read_accessor(
                 return Err(Error::input(
                     &place,
                     format!(
-                        "needs {} bytes at offset {offset} but bufferViews[{vi}] has {}",
+                        "count {} needs {} bytes at offset {offset} but bufferViews[{vi}] has {}",
+                        info.count,
                         needed.map_or_else(|| "more than 2^64".to_string(), |n| n.to_string()),
                         v.bytes.len()
                     ),
@@ -785,7 +786,7 @@ mod tests {
         assert_eq!(e.place, "accessors[0]");
         assert_eq!(
             e.message,
-            "needs 96 bytes at offset 40 but bufferViews[2] has 64"
+            "count 8 needs 96 bytes at offset 40 but bufferViews[2] has 64"
         );
 
         // A count of 2^31 is refused from the sizes alone.
@@ -794,7 +795,7 @@ mod tests {
             json!({"buffer": 0, "byteLength": 64}),
         );
         let e = read1(&doc, &buf).unwrap_err();
-        assert!(e.message.starts_with("needs 137438953472 bytes"), "{e}");
+        assert!(e.message.contains("needs 137438953472 bytes"), "{e}");
         let doc = doc_with(
             json!({"bufferView": 0, "componentType": 5126, "type": "MAT4", "count": u64::MAX / 2}),
             json!({"buffer": 0, "byteLength": 64}),

@@ -428,6 +428,11 @@ fn read_track(
             ),
         ));
     }
+    check_packed(doc, &input, &ip)?;
+    // Decoded first: its bounds are checked before anything is allocated, so a huge count
+    // is refused as what it is, not as a mismatch with the output.
+    let times = accessor::read_accessor(doc, buffers, input.index, &ip)?.values;
+    check_times(&times, &ip)?;
     let keys = input.count;
     let mult = if interpolation == Interpolation::CubicSpline {
         3
@@ -441,6 +446,7 @@ fn read_track(
         ));
     }
     let output = accessor_info(doc, sampler, "output", &sp)?;
+    check_packed(doc, &output, &op)?;
 
     // Every channel using the sampler must agree on what the values are.
     let (first_c, first) = match users.first() {
@@ -477,15 +483,13 @@ fn read_track(
         return Err(Error::input(
             &op,
             format!(
-                "has {} elements but {keys} keys{cubic}{morph} need {}",
+                "output count {} does not match the input: {keys} keys{cubic}{morph} need {}",
                 output.count,
                 expected.map_or_else(|| "more than 2^64".to_string(), |n| n.to_string())
             ),
         ));
     }
 
-    let times = accessor::read_accessor(doc, buffers, input.index, &ip)?.values;
-    check_times(&times, &ip)?;
     let values = accessor::read_accessor(doc, buffers, output.index, &op)?.values;
     if let Some(j) = values.iter().position(|v| !v.is_finite()) {
         return Err(Error::input(
@@ -512,6 +516,34 @@ fn read_track(
         width,
         values,
     })
+}
+
+/// Animation data must be tightly packed: glTF 2.0 allows `byteStride` only on buffer views
+/// of vertex attributes. A stride equal to the element size changes nothing and is accepted;
+/// any other is refused rather than guessed at.
+fn check_packed(doc: &Value, info: &AccessorInfo, user: &str) -> Result<()> {
+    let view = doc
+        .get("accessors")
+        .and_then(|a| a.get(info.index))
+        .and_then(|a| a.get("bufferView"))
+        .and_then(Value::as_u64);
+    let Some(v) = view else { return Ok(()) };
+    let stride = doc
+        .get("bufferViews")
+        .and_then(|b| b.get(v as usize))
+        .and_then(|b| b.get("byteStride"))
+        .and_then(Value::as_u64);
+    match stride {
+        Some(s) if s as usize != info.element_size() => Err(Error::input(
+            format!("bufferViews[{v}].byteStride"),
+            format!(
+                "byteStride {s} on animation data ({user} reads accessors[{}]): keyframe data must be tightly packed ({} bytes per element)",
+                info.index,
+                info.element_size()
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// The header of the accessor `sampler[key]` refers to.
@@ -1032,14 +1064,14 @@ mod tests {
         assert_err(
             &d.err(),
             &format!("{sp}.output"),
-            "has 2 elements but 3 keys need 3",
+            "output count 2 does not match the input: 3 keys need 3",
         );
         let mut d = fresh();
         d.json["animations"][0]["samplers"][0]["interpolation"] = json!("CUBICSPLINE");
         assert_err(
             &d.err(),
             &format!("{sp}.output"),
-            "has 3 elements but 3 keys × 3 (CUBICSPLINE) need 9",
+            "output count 3 does not match the input: 3 keys × 3 (CUBICSPLINE) need 9",
         );
     }
 
@@ -1194,7 +1226,7 @@ mod tests {
         assert_err(
             &d.err(),
             &format!("{sp}.output"),
-            "has 3 elements but 2 keys × 2 morph targets need 4",
+            "output count 3 does not match the input: 2 keys × 2 morph targets need 4",
         );
         d.json["accessors"][1]["count"] = json!(4);
         d.json["accessors"][1]["type"] = json!("VEC2");

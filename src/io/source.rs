@@ -55,9 +55,14 @@ pub const MAX_FILE_BYTES: u64 = MAX_BUFFER_BYTES / 3 * 4 + (64 << 20);
 /// Read and parse the asset at `path`, resolving its buffers. A file over
 /// [`MAX_FILE_BYTES`] is refused before it is read.
 pub fn read_asset(path: &Path) -> Result<Asset> {
-    let size = std::fs::metadata(path)
-        .map_err(|e| Error::io(path, &e))?
-        .len();
+    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, &e))?;
+    if !meta.is_file() {
+        // A FIFO or device would block or never end; a folder is a usage slip.
+        return Err(
+            Error::input("", "not a regular file (a folder, FIFO or device)").in_file(path),
+        );
+    }
+    let size = meta.len();
     if size > MAX_FILE_BYTES {
         return Err(Error::limit(
             "",
