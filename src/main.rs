@@ -9,9 +9,12 @@ use std::time::{Duration, Instant};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use gltf_resample::batch::{plan, run, Destination, Freshness, Mode, Outcome};
+use gltf_resample::inspect::{inspect_file, report, Filter, Gates, InspectOptions, PerKind};
+use gltf_resample::io::write::{write_atomic, Encoded};
 use gltf_resample::options::{
     BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions,
 };
+use gltf_resample::plot::{plot_file, PlotKind};
 use gltf_resample::process::human_bytes;
 use gltf_resample::{Error, OutputFormat};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -28,6 +31,82 @@ struct Cli {
 enum Command {
     /// Bake every LINEAR and CUBICSPLINE sampler into dense LINEAR samples of the smooth curve.
     Bake(BakeArgs),
+    /// Measure each channel: the source's kinks, the smooth curve, the bake error (a table or JSON).
+    Inspect(InspectArgs),
+    /// Draw a channel as SVG, or every channel on one HTML review page.
+    Plot(PlotArgs),
+}
+
+/// Which channels: shared by inspect and plot.
+#[derive(Args, Debug, Clone)]
+struct FilterArgs {
+    /// Only the animation with this name or index.
+    #[arg(long, value_name = "NAME|INDEX")]
+    animation: Option<String>,
+    /// Only channels matching: a node name or index, a path, NODE/PATH, or a pointer substring.
+    #[arg(long, value_name = "SELECTOR")]
+    channel: Option<String>,
+}
+
+#[derive(Args, Debug)]
+struct InspectArgs {
+    /// Assets to inspect (.gltf, .glb).
+    #[arg(required = true, value_name = "FILE")]
+    files: Vec<PathBuf>,
+    /// Write one JSON document to stdout instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Bake-error tolerance for the lowest-fps column: VALUE, or KIND=VALUE,... with kinds
+    /// translation (units), rotation (degrees), scale (relative), weights, other.
+    #[arg(
+        long,
+        value_name = "SPEC",
+        default_value = "translation=0.001,rotation=0.1,scale=0.001,weights=0.001,other=0.001"
+    )]
+    tolerance: String,
+    /// Exit 1 when a channel's bake error exceeds this (VALUE or KIND=VALUE,...).
+    #[arg(long, value_name = "SPEC")]
+    max_bake_error: Vec<String>,
+    /// Exit 1 when a channel's smooth curve overshoots its keys by more than this (units).
+    #[arg(long, value_name = "SPEC")]
+    max_overshoot: Vec<String>,
+    /// Exit 1 when a LINEAR source kinks more than this at a key (units/s; rotation deg/s).
+    #[arg(long, value_name = "SPEC")]
+    max_kink: Vec<String>,
+    #[command(flatten)]
+    filter: FilterArgs,
+    /// Worker threads (default: all cores).
+    #[arg(short, long, value_name = "N")]
+    jobs: Option<usize>,
+    #[command(flatten)]
+    curve: CurveArgs,
+}
+
+#[derive(Args, Debug)]
+#[command(group(clap::ArgGroup::new("plot_out").args(["output", "html"]).required(true)))]
+struct PlotArgs {
+    /// The asset (.gltf, .glb).
+    file: PathBuf,
+    /// Write one channel's chart as SVG (--channel must select exactly one).
+    #[arg(short, long, value_name = "OUT.svg")]
+    output: Option<PathBuf>,
+    /// Write a self-contained review page with a chart per channel, worst first.
+    #[arg(long, value_name = "OUT.html")]
+    html: Option<PathBuf>,
+    /// SVG size in pixels, WIDTHxHEIGHT.
+    #[arg(long, default_value = "900x360", value_name = "WxH")]
+    size: String,
+    #[command(flatten)]
+    filter: FilterArgs,
+    /// Bake-error tolerance for the lowest-fps metric (as in inspect).
+    #[arg(
+        long,
+        value_name = "SPEC",
+        default_value = "translation=0.001,rotation=0.1,scale=0.001,weights=0.001,other=0.001"
+    )]
+    tolerance: String,
+    #[command(flatten)]
+    curve: CurveArgs,
 }
 
 /// The curve options shared by every command that builds curves.
@@ -171,10 +250,40 @@ const EXIT_FINDINGS: u8 = 1;
 const EXIT_ERROR: u8 = 2;
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match cli.command {
-        Command::Bake(args) => run_bake(&args),
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_error(&e),
+    };
+    let outcome = match cli.command {
+        Command::Bake(args) => bake_command(&args),
+        Command::Inspect(args) => inspect_command(&args),
+        Command::Plot(args) => plot_command(&args),
+    };
+    match outcome {
+        Ok(code) => code,
+        Err(e) => {
+            print_error(&e);
+            ExitCode::from(EXIT_ERROR)
+        }
     }
+}
+
+/// Help and version as clap prints them (exit 0); any parse error as one line (exit 2).
+fn clap_error(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+        let _ = e.print();
+        return ExitCode::from(EXIT_ERROR);
+    }
+    let text = e.render().to_string();
+    let first = text.lines().next().unwrap_or("invalid arguments");
+    let first = first.strip_prefix("error: ").unwrap_or(first);
+    let _ = writeln!(std::io::stderr(), "error: {first} (see --help)");
+    ExitCode::from(EXIT_ERROR)
 }
 
 fn print_error(err: &Error) {
@@ -192,16 +301,6 @@ fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, Error> {
     }
     b.build()
         .map_err(|e| Error::usage(format!("cannot start {jobs:?} threads: {e}")))
-}
-
-fn run_bake(args: &BakeArgs) -> ExitCode {
-    match bake_command(args) {
-        Ok(code) => code,
-        Err(e) => {
-            print_error(&e);
-            ExitCode::from(EXIT_ERROR)
-        }
-    }
 }
 
 /// Plan, run, report. Errors here are usage errors (nothing was processed).
@@ -484,4 +583,129 @@ fn file_json(o: &Outcome) -> serde_json::Value {
         m.insert("differs".into(), json!(p));
     }
     v
+}
+
+fn per_kind(base: PerKind, specs: &[String], flag: &str) -> Result<PerKind, Error> {
+    specs.iter().try_fold(base, |acc, s| {
+        acc.parse_over(s)
+            .map_err(|m| Error::usage(format!("{flag} {s}: {m}")))
+    })
+}
+
+fn inspect_options(curve: &CurveArgs, tolerance: &str) -> Result<InspectOptions, Error> {
+    let bake = curve.options()?;
+    Ok(InspectOptions {
+        spline: bake.spline,
+        fps: bake.fps,
+        tolerance: per_kind(PerKind::default(), &[tolerance.to_string()], "--tolerance")?,
+        gates: Gates::default(),
+    })
+}
+
+fn filter(f: &FilterArgs) -> Filter {
+    Filter {
+        animation: f.animation.clone(),
+        channel: f.channel.clone(),
+    }
+}
+
+/// `inspect`: every file reported (an unreadable one as an error line), exit 2 if any could
+/// not be read, else 1 if any channel exceeds a threshold, else 0.
+fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
+    let mut opts = inspect_options(&args.curve, &args.tolerance)?;
+    opts.gates = Gates {
+        bake_error: per_kind(PerKind::default(), &args.max_bake_error, "--max-bake-error")?,
+        overshoot: per_kind(PerKind::default(), &args.max_overshoot, "--max-overshoot")?,
+        kink: per_kind(PerKind::default(), &args.max_kink, "--max-kink")?,
+    };
+    let filter = filter(&args.filter);
+    let pool = pool(args.jobs)?;
+    let (mut failed, mut exceeded) = (0usize, 0usize);
+    let mut docs = Vec::new();
+    let mut out = std::io::stdout().lock();
+    for file in &args.files {
+        match pool.install(|| inspect_file(file, &opts, &filter)) {
+            Ok(f) => {
+                for w in &f.warnings {
+                    let _ = writeln!(std::io::stderr(), "warning: {}: {w}", file.display());
+                }
+                exceeded += f.channels.iter().filter(|r| !r.exceeded.is_empty()).count();
+                if args.json {
+                    docs.push(report::file_json(&f));
+                } else {
+                    let _ = write!(out, "{}", report::table(&f, &opts));
+                }
+            }
+            Err(e) => {
+                failed += 1;
+                print_error(&e);
+                if args.json {
+                    docs.push(report::error_json(file, &e));
+                }
+            }
+        }
+    }
+    if args.json {
+        let doc = report::document_json(docs, &opts);
+        let text = serde_json::to_string_pretty(&doc).map_err(|e| Error::usage(e.to_string()))?;
+        let _ = writeln!(out, "{text}");
+    } else if args.files.len() > 1 {
+        let _ = writeln!(
+            out,
+            "{} files ({} unreadable), {} channels exceed thresholds",
+            args.files.len(),
+            failed,
+            exceeded
+        );
+    }
+    Ok(if failed > 0 {
+        ExitCode::from(EXIT_ERROR)
+    } else if exceeded > 0 {
+        ExitCode::from(EXIT_FINDINGS)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), Error> {
+    let bad = || Error::usage(format!("--size {s}: expected WIDTHxHEIGHT, e.g. 900x360"));
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u32, u32) = (
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    );
+    if !(64..=10_000).contains(&w) || !(64..=10_000).contains(&h) {
+        return Err(Error::usage(format!(
+            "--size {s}: each side must be 64..10000 pixels"
+        )));
+    }
+    Ok((w, h))
+}
+
+/// `plot`: one SVG or one HTML page, written atomically.
+fn plot_command(args: &PlotArgs) -> Result<ExitCode, Error> {
+    let opts = inspect_options(&args.curve, &args.tolerance)?;
+    let filter = filter(&args.filter);
+    let (kind, out) = match (&args.output, &args.html) {
+        (Some(o), _) => {
+            if args.filter.channel.is_none() {
+                return Err(Error::usage(
+                    "an SVG shows one channel: give --channel SELECTOR (or use --html)",
+                ));
+            }
+            (
+                PlotKind::Svg(parse_size(&args.size)?.0, parse_size(&args.size)?.1),
+                o,
+            )
+        }
+        (None, Some(h)) => (PlotKind::Html, h),
+        (None, None) => return Err(Error::usage("give -o OUT.svg or --html OUT.html")),
+    };
+    let text = plot_file(&args.file, &opts, &filter, kind)?;
+    let encoded = Encoded {
+        files: vec![(out.clone(), text.into_bytes())],
+        warnings: Vec::new(),
+    };
+    write_atomic(&encoded)?;
+    Ok(ExitCode::SUCCESS)
 }
