@@ -11,6 +11,7 @@
 //! `linear.rs` (lerp, hold), `locate.rs` (segment search).
 
 pub mod cubic;
+mod fastmath;
 pub mod hermite;
 pub mod linear;
 mod locate;

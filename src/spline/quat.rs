@@ -2,6 +2,8 @@
 //! half-angle rotation vector, normalization, hemisphere alignment, and great-circle arcs
 //! (slerp with precomputed bases).
 
+use super::fastmath;
+
 /// A quaternion `[x, y, z, w]`.
 pub type Quat = [f64; 4];
 
@@ -104,12 +106,14 @@ pub fn angle_between(a: &Quat, b: &Quat) -> f64 {
 /// The great-circle arc from unit `p` to unit `q`, precomputed so that a point on it costs
 /// one `sin_cos`: `slerp(p, q, s) = p cos(s φ) + r sin(s φ)` with `r` the unit vector
 /// orthogonal to `p` in the plane of `p, q`. No sign flip: the arc may be the long way.
+/// A (nearly) degenerate arc is its chord, `p + s (q - p)`; both forms are evaluated by the
+/// same branch-free expression `p cos(sφ) + r sin(sφ) + s chord`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Arc {
     p: Quat,
     r: Quat,
     phi: f64,
-    /// `q - p` for the degenerate (near-zero) arc, lerped instead.
+    /// `q - p` for the degenerate arc (then `r = 0`, `φ = 0`), else zero.
     chord: Quat,
 }
 
@@ -124,53 +128,34 @@ impl Arc {
             q[3] - p[3] * d,
         ];
         let len = dot(&perp, &perp).sqrt();
-        let chord = [q[0] - p[0], q[1] - p[1], q[2] - p[2], q[3] - p[3]];
-        if len < 1e-12 && d > 0.0 {
-            // p and q (nearly) coincide: the chord is the arc.
+        // Coinciding ends (the chord is the arc), or antipodal ends without a defined
+        // plane (no meaningful arc; the chord, normalized later, is the fallback).
+        if (len < 1e-12 && d > 0.0) || len < 1e-300 {
             return Arc {
                 p: *p,
                 r: [0.0; 4],
                 phi: 0.0,
-                chord,
-            };
-        }
-        if len < 1e-300 {
-            // Antipodal without a defined plane: no meaningful arc; lerp (then normalize).
-            return Arc {
-                p: *p,
-                r: [0.0; 4],
-                phi: 0.0,
-                chord,
+                chord: [q[0] - p[0], q[1] - p[1], q[2] - p[2], q[3] - p[3]],
             };
         }
         Arc {
             p: *p,
             r: perp.map(|x| x / len),
             phi: len.atan2(d),
-            chord,
+            chord: [0.0; 4],
         }
     }
 
     /// The point at fraction `s` of the arc.
     #[inline(always)]
     pub fn at(&self, s: f64) -> Quat {
-        let p = &self.p;
-        if self.phi == 0.0 {
-            let c = &self.chord;
-            return [
-                p[0] + s * c[0],
-                p[1] + s * c[1],
-                p[2] + s * c[2],
-                p[3] + s * c[3],
-            ];
-        }
-        let (sn, cs) = (s * self.phi).sin_cos();
-        let r = &self.r;
+        let (sn, cs) = fastmath::sin_cos(s * self.phi);
+        let (p, r, c) = (&self.p, &self.r, &self.chord);
         [
-            p[0] * cs + r[0] * sn,
-            p[1] * cs + r[1] * sn,
-            p[2] * cs + r[2] * sn,
-            p[3] * cs + r[3] * sn,
+            p[0] * cs + r[0] * sn + s * c[0],
+            p[1] * cs + r[1] * sn + s * c[1],
+            p[2] * cs + r[2] * sn + s * c[2],
+            p[3] * cs + r[3] * sn + s * c[3],
         ]
     }
 }
@@ -186,7 +171,7 @@ pub fn slerp(p: &Quat, q: &Quat, s: f64) -> Quat {
         (1.0 - s, s)
     } else {
         // sin((1 - s)φ) / sin φ = cos(sφ) - cos φ sin(sφ) / sin φ
-        let (ss, cs) = (s * d.acos()).sin_cos();
+        let (ss, cs) = fastmath::sin_cos(s * fastmath::acos(d));
         let b = ss / sin;
         (cs - d * b, b)
     };

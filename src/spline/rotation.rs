@@ -189,10 +189,74 @@ impl Curve for RotationSpline {
     }
     fn sample_grid(&self, times: &[f64], out: &mut [f32]) {
         let mut walk = Walk::new(&self.times);
-        for (&t, o) in times.iter().zip(out.chunks_exact_mut(4)) {
+        let mut t_chunks = times.chunks_exact(LANES);
+        let mut o_chunks = out.chunks_exact_mut(4 * LANES);
+        // LANES samples at a time: their (independent) work overlaps in the CPU.
+        for (tc, oc) in (&mut t_chunks).zip(&mut o_chunks) {
+            let mut t = [0.0; LANES];
+            t.copy_from_slice(tc);
+            let at = t.map(|t| walk.at(t));
+            let qs = self.eval_lanes(at, t);
+            for (o, q) in oc.chunks_exact_mut(4).zip(qs) {
+                o.iter_mut().zip(q).for_each(|(o, v)| *o = v as f32);
+            }
+        }
+        let rest = t_chunks.remainder();
+        for (&t, o) in rest
+            .iter()
+            .zip(o_chunks.into_remainder().chunks_exact_mut(4))
+        {
             let q = self.eval(walk.at(t), t);
             o.iter_mut().zip(q).for_each(|(o, v)| *o = v as f32);
         }
+    }
+}
+
+/// Samples evaluated together by [`RotationSpline`]'s `sample_grid`.
+const LANES: usize = 4;
+
+impl RotationSpline {
+    /// [`RotationSpline::eval`] for `LANES` samples, level by level across the samples so
+    /// the dependency chains of different samples interleave.
+    #[inline(always)]
+    fn eval_lanes(&self, at: [At; LANES], t: [f64; LANES]) -> [Quat; LANES] {
+        let Some(first) = self.segments.first() else {
+            return at.map(|a| self.eval(a, 0.0));
+        };
+        let mut seg = [first; LANES];
+        let mut s = [0.0; LANES];
+        for l in 0..LANES {
+            if let At::Segment(i) = at[l] {
+                if let Some(sg) = self.segments.get(i) {
+                    seg[l] = sg;
+                    s[l] = (t[l] - sg.t0) * sg.inv_dt;
+                }
+            }
+        }
+        let mut a = [[0.0; 4]; LANES];
+        let mut b = [[0.0; 4]; LANES];
+        let mut c = [[0.0; 4]; LANES];
+        for l in 0..LANES {
+            a[l] = seg[l].arcs[0].at(s[l]);
+            b[l] = seg[l].arcs[1].at(s[l]);
+            c[l] = seg[l].arcs[2].at(s[l]);
+        }
+        let mut d = [[0.0; 4]; LANES];
+        let mut e = [[0.0; 4]; LANES];
+        for l in 0..LANES {
+            d[l] = quat::slerp(&a[l], &b[l], s[l]);
+            e[l] = quat::slerp(&b[l], &c[l], s[l]);
+        }
+        let mut out = [[0.0; 4]; LANES];
+        for l in 0..LANES {
+            out[l] = match at[l] {
+                At::Segment(_) => {
+                    quat::normalized(&quat::slerp(&d[l], &e[l], s[l])).unwrap_or(a[l])
+                }
+                other => self.eval(other, t[l]),
+            };
+        }
+        out
     }
 }
 

@@ -326,14 +326,23 @@ fn inspect_accessors() {
 #[ignore]
 fn throughput() {
     use std::time::Instant;
+    // The fastest of many short runs (20 000 samples each), so time slices lost to other
+    // processes on a shared machine do not count; scaled to the whole grid.
     fn best(c: &dyn Curve, times: &[f64], out: &mut [f32]) -> f64 {
-        (0..7)
-            .map(|_| {
-                let start = Instant::now();
-                c.sample_grid(times, out);
-                start.elapsed().as_secs_f64()
-            })
-            .fold(f64::INFINITY, f64::min)
+        let w = c.width();
+        let chunk = 20_000.min(times.len());
+        let mut total = 0.0;
+        for (tc, oc) in times.chunks(chunk).zip(out.chunks_mut(chunk * w)) {
+            let fastest = (0..15)
+                .map(|_| {
+                    let start = Instant::now();
+                    c.sample_grid(tc, oc);
+                    start.elapsed().as_secs_f64()
+                })
+                .fold(f64::INFINITY, f64::min);
+            total += fastest;
+        }
+        total
     }
     let n = 2000;
     let times: Vec<f64> = (0..n)

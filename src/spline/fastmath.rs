@@ -1,0 +1,173 @@
+//! Inline `sin_cos` and `acos` for the rotation curves' inner loop, where library calls
+//! dominate the cost: short polynomials, no calls, almost no branches, so the work of
+//! neighbouring samples overlaps. Accurate to a few ulps; the tests hold them to the
+//! standard library within 5e-16.
+
+// The constants keep the digits they were derived with (fdlibm's split of π/2, a 40-digit
+// Chebyshev fit); f64 rounds them.
+#![allow(clippy::excessive_precision)]
+
+use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, PI};
+
+/// π/2 in two parts: the high part has 33 significant bits, so `k * PIO2_HI` is exact for
+/// the small quotients `k` used here.
+const PIO2_HI: f64 = 1.570_796_326_734_125_614_17;
+const PIO2_LO: f64 = 6.077_100_506_506_192_249_32e-11;
+/// 1.5 * 2^52: adding and subtracting it rounds to the nearest integer.
+const ROUND: f64 = 6_755_399_441_055_744.0;
+
+/// `(sin x, cos x)`; arguments beyond ±1e5 (never met here) go to the standard library.
+#[inline(always)]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() > 1.0e5 || x.is_nan() {
+        return x.sin_cos();
+    }
+    let k = (x * FRAC_2_PI + ROUND) - ROUND;
+    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let (s, c) = kernel(r);
+    let q = k as i64;
+    let (s, c) = if q & 1 == 1 { (c, -s) } else { (s, c) };
+    if q & 2 == 2 {
+        (-s, -c)
+    } else {
+        (s, c)
+    }
+}
+
+/// sin and cos on |r| <= π/4 (plus rounding): Taylor series to r^17 and r^18, whose
+/// truncation error there is below 1e-19.
+#[inline(always)]
+fn kernel(r: f64) -> (f64, f64) {
+    const S: [f64; 8] = [
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 6_227_020_800.0,
+        -1.0 / 1_307_674_368_000.0,
+        1.0 / 355_687_428_096_000.0,
+    ];
+    const C: [f64; 8] = [
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 87_178_291_200.0,
+        1.0 / 20_922_789_888_000.0,
+        -1.0 / 6_402_373_705_728_000.0,
+    ];
+    let r2 = r * r;
+    let ps = poly(r2, &S);
+    let pc = poly(r2, &C);
+    (r + r * r2 * ps, 1.0 - 0.5 * r2 + r2 * r2 * pc)
+}
+
+/// `c[0] + c[1] u + c[2] u² + …` by Estrin's scheme: pairs first, so the dependency chain
+/// is logarithmic in the degree (the loops unroll; `N` is a constant).
+#[inline(always)]
+fn poly<const N: usize>(u: f64, c: &[f64; N]) -> f64 {
+    let mut buf = *c;
+    let mut len = N;
+    let mut p = u;
+    while len > 1 {
+        let half = len.div_ceil(2);
+        for i in 0..half {
+            let hi = if 2 * i + 1 < len { buf[2 * i + 1] } else { 0.0 };
+            buf[i] = buf[2 * i] + hi * p;
+        }
+        len = half;
+        p *= p;
+    }
+    buf[0]
+}
+
+/// `(asin(x) / x - 1) / x²` as a polynomial in `u = x²` on [0, 1/4]: a Chebyshev fit of
+/// degree 12 with error below 2e-17.
+const ASIN: [f64; 13] = [
+    0.166_666_666_666_666_678_27,
+    0.074_999_999_999_984_329_332,
+    0.044_642_857_146_355_429_783,
+    0.030_381_944_138_531_247_287,
+    0.022_372_172_942_149_887_875,
+    0.017_352_392_720_869_972_942,
+    0.013_971_212_973_552_933_304,
+    0.011_479_177_415_184_905_896,
+    0.010_322_814_350_185_779_287,
+    0.005_457_506_718_640_358_300_4,
+    0.017_400_879_442_694_022_443,
+    -0.014_851_887_071_247_203_224,
+    0.028_757_851_367_421_564_708,
+];
+
+/// asin on |x| <= 1/2.
+#[inline(always)]
+fn asin_small(x: f64) -> f64 {
+    let u = x * x;
+    x + x * u * poly(u, &ASIN)
+}
+
+/// `acos d` for `d` in [-1, 1] (clamped).
+#[inline(always)]
+pub(crate) fn acos(d: f64) -> f64 {
+    let d = d.clamp(-1.0, 1.0);
+    let a = d.abs();
+    if a < 0.5 {
+        FRAC_PI_2 - asin_small(d)
+    } else {
+        // acos a = 2 asin(sqrt((1 - a) / 2)); 1 - a is exact here.
+        let t = 2.0 * asin_small(((1.0 - a) * 0.5).sqrt());
+        if d < 0.0 {
+            PI - t
+        } else {
+            t
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sin_cos_matches_std() {
+        assert_eq!(PIO2_HI + PIO2_LO, FRAC_PI_2);
+        let mut worst: f64 = 0.0;
+        for i in -200_000..=200_000 {
+            let x = i as f64 * 1.7e-4 + (i as f64 * 0.61).sin() * 1e-5;
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max((s - s0).abs()).max((c - c0).abs());
+        }
+        assert!(worst < 5e-16, "{worst}");
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        assert_eq!(sin_cos(3.0e6), 3.0e6f64.sin_cos());
+        assert!(sin_cos(f64::NAN).0.is_nan());
+    }
+
+    #[test]
+    fn acos_matches_std() {
+        let mut worst: f64 = 0.0;
+        let mut worst_rel: f64 = 0.0;
+        for i in -400_000..=400_000 {
+            let d = i as f64 / 400_000.0;
+            let (a, a0) = (acos(d), d.acos());
+            worst = worst.max((a - a0).abs());
+            if a0 > 0.0 {
+                worst_rel = worst_rel.max((a - a0).abs() / a0);
+            }
+        }
+        // Near d = 1 (tiny angles), relative accuracy matters.
+        for k in 1..200 {
+            let d = 1.0 - (k as f64) * 1e-14 * (k as f64);
+            let (a, a0) = (acos(d), d.acos());
+            worst_rel = worst_rel.max((a - a0).abs() / a0);
+        }
+        assert!(worst < 5e-16, "{worst}");
+        assert!(worst_rel < 5e-16, "{worst_rel}");
+        assert_eq!(acos(1.0), 0.0);
+        assert_eq!(acos(-1.0), PI);
+        assert_eq!(acos(2.0), 0.0);
+    }
+}
