@@ -15,7 +15,8 @@ pub struct Grid {
     pub times: Vec<f32>,
     /// The same times widened to f64: where the curves are evaluated.
     pub eval: Vec<f64>,
-    /// Warnings (times dropped because they collide after f32 rounding).
+    /// Warnings (times dropped because they collide after f32 rounding), with an empty
+    /// place: the caller knows which animation the grid is for.
     pub warnings: Vec<Warning>,
 }
 

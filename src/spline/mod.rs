@@ -267,10 +267,11 @@ pub(crate) fn check_keys(
         } else {
             ""
         };
+        let want = want.map_or_else(|| "too many".to_string(), |w| w.to_string());
         return Err(Error::input(
             "output",
             format!(
-                "expected {n} keys × {width} components{each} values, found {}",
+                "expected {want} values ({n} keys × {width} components{each}), found {}",
                 values.len()
             ),
         ));
