@@ -126,9 +126,63 @@ pub(crate) fn acos(d: f64) -> f64 {
     }
 }
 
+/// [`sin_cos`] of `N` arguments with |x| <= 1e5 at once, branch-free so the lanes can be
+/// computed side by side (the quadrant comes from the rounding trick's low bits).
+#[inline(always)]
+pub(crate) fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    for l in 0..N {
+        let shifted = x[l] * FRAC_2_PI + ROUND;
+        let k = shifted - ROUND;
+        // ROUND + k lies in [2^52, 2^53), whose ulp is 1: the low bits are k mod 4.
+        let q = shifted.to_bits() & 3;
+        let r = (x[l] - k * PIO2_HI) - k * PIO2_LO;
+        let (s, c) = kernel(r);
+        let (s, c) = if q & 1 == 1 { (c, -s) } else { (s, c) };
+        let (s, c) = if q & 2 == 2 { (-s, -c) } else { (s, c) };
+        sin[l] = s;
+        cos[l] = c;
+    }
+    (sin, cos)
+}
+
+/// [`acos`] of `N` arguments at once, branch-free (one polynomial on the argument that
+/// applies in each lane).
+#[inline(always)]
+pub(crate) fn acos_lanes<const N: usize>(d: [f64; N]) -> [f64; N] {
+    let mut out = [0.0; N];
+    for l in 0..N {
+        let d = d[l].clamp(-1.0, 1.0);
+        let a = d.abs();
+        let big = a >= 0.5;
+        let z = ((1.0 - a) * 0.5).sqrt();
+        let x = if big { z } else { d };
+        let s = asin_small(x);
+        let t = 2.0 * s;
+        let wide = if d < 0.0 { PI - t } else { t };
+        out[l] = if big { wide } else { FRAC_PI_2 - s };
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lanes_equal_scalar() {
+        for i in -1000..=1000 {
+            let x = i as f64 * 0.0037;
+            let (s, c) = sin_cos_lanes([x, -x, x * 0.5, 3.0 * x]);
+            for (l, v) in [x, -x, x * 0.5, 3.0 * x].into_iter().enumerate() {
+                assert_eq!((s[l], c[l]), sin_cos(v), "{v}");
+            }
+            let d = i as f64 / 1000.0;
+            let a = acos_lanes([d, -d]);
+            assert_eq!(a, [acos(d), acos(-d)]);
+        }
+    }
 
     #[test]
     fn sin_cos_matches_std() {

@@ -146,6 +146,24 @@ impl Arc {
         }
     }
 
+    /// The angle φ of the arc (0 for the degenerate chord).
+    #[inline(always)]
+    pub(crate) fn phi(&self) -> f64 {
+        self.phi
+    }
+
+    /// The point at fraction `s`, given `(sin sφ, cos sφ)`.
+    #[inline(always)]
+    pub(crate) fn point(&self, s: f64, sn: f64, cs: f64) -> Quat {
+        let (p, r, c) = (&self.p, &self.r, &self.chord);
+        [
+            p[0] * cs + r[0] * sn + s * c[0],
+            p[1] * cs + r[1] * sn + s * c[1],
+            p[2] * cs + r[2] * sn + s * c[2],
+            p[3] * cs + r[3] * sn + s * c[3],
+        ]
+    }
+
     /// The point at fraction `s` of the arc.
     #[inline(always)]
     pub fn at(&self, s: f64) -> Quat {
@@ -183,6 +201,36 @@ pub fn slerp(p: &Quat, q: &Quat, s: f64) -> Quat {
     ]
 }
 
+/// [`slerp`] of `N` pairs at once, branch-free, so the lanes are computed side by side.
+#[inline(always)]
+pub(crate) fn slerp_lanes<const N: usize>(p: &[Quat; N], q: &[Quat; N], s: &[f64; N]) -> [Quat; N] {
+    let mut d = [0.0; N];
+    for l in 0..N {
+        d[l] = dot(&p[l], &q[l]).clamp(-1.0, 1.0);
+    }
+    let phi = fastmath::acos_lanes(d);
+    let mut x = [0.0; N];
+    for l in 0..N {
+        x[l] = s[l] * phi[l];
+    }
+    let (ss, cs) = fastmath::sin_cos_lanes(x);
+    let mut out = [[0.0; 4]; N];
+    for l in 0..N {
+        let sin = ((1.0 - d[l]) * (1.0 + d[l])).sqrt();
+        let small = sin < 1e-9;
+        let b = ss[l] / sin;
+        let (a, b) = if small {
+            (1.0 - s[l], s[l])
+        } else {
+            (cs[l] - d[l] * b, b)
+        };
+        for c in 0..4 {
+            out[l][c] = a * p[l][c] + b * q[l][c];
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -198,6 +246,21 @@ mod tests {
         let id = mul(&q, &conj(&q));
         assert!(angle_between(&id, &IDENTITY) < 1e-14);
         assert_eq!(log(&IDENTITY), [0.0; 3]);
+    }
+
+    #[test]
+    fn slerp_lanes_equal_slerp() {
+        let p = [exp(&[0.1, 0.2, 0.3]), exp(&[0.0; 3]), exp(&[1.0, 0.0, 0.0])];
+        let q = [
+            exp(&[-0.4, 0.2, 0.9]),
+            exp(&[0.0; 3]),
+            exp(&[1.0, 1e-13, 0.0]),
+        ];
+        let s = [0.3, 0.7, 0.5];
+        let lanes = slerp_lanes(&p, &q, &s);
+        for l in 0..3 {
+            assert_eq!(lanes[l], slerp(&p[l], &q[l], s[l]));
+        }
     }
 
     #[test]

@@ -9,6 +9,7 @@
 //! bases are precomputed per segment ([`quat::Arc`]), so a sample costs three `sin_cos`
 //! plus three general slerps.
 
+use super::fastmath;
 use super::hermite::{Hermite, VectorSpline};
 use super::locate::{locate, At, Walk};
 use super::quat::{self, Arc, Quat};
@@ -233,26 +234,42 @@ impl RotationSpline {
                 }
             }
         }
+        // Level 1: three fixed arcs per sample, their sin_cos computed side by side.
+        let mut x = [0.0; 3 * LANES];
+        for l in 0..LANES {
+            for j in 0..3 {
+                x[3 * l + j] = s[l] * seg[l].arcs[j].phi();
+            }
+        }
+        let (sn, cs) = fastmath::sin_cos_lanes(x);
         let mut a = [[0.0; 4]; LANES];
         let mut b = [[0.0; 4]; LANES];
         let mut c = [[0.0; 4]; LANES];
         for l in 0..LANES {
-            a[l] = seg[l].arcs[0].at(s[l]);
-            b[l] = seg[l].arcs[1].at(s[l]);
-            c[l] = seg[l].arcs[2].at(s[l]);
+            let k = 3 * l;
+            a[l] = seg[l].arcs[0].point(s[l], sn[k], cs[k]);
+            b[l] = seg[l].arcs[1].point(s[l], sn[k + 1], cs[k + 1]);
+            c[l] = seg[l].arcs[2].point(s[l], sn[k + 2], cs[k + 2]);
         }
+        // Levels 2 and 3.
+        let mut p = [[0.0; 4]; 2 * LANES];
+        let mut q = [[0.0; 4]; 2 * LANES];
+        let mut s2 = [0.0; 2 * LANES];
+        for l in 0..LANES {
+            (p[2 * l], q[2 * l], p[2 * l + 1], q[2 * l + 1]) = (a[l], b[l], b[l], c[l]);
+            (s2[2 * l], s2[2 * l + 1]) = (s[l], s[l]);
+        }
+        let de = quat::slerp_lanes(&p, &q, &s2);
         let mut d = [[0.0; 4]; LANES];
         let mut e = [[0.0; 4]; LANES];
         for l in 0..LANES {
-            d[l] = quat::slerp(&a[l], &b[l], s[l]);
-            e[l] = quat::slerp(&b[l], &c[l], s[l]);
+            (d[l], e[l]) = (de[2 * l], de[2 * l + 1]);
         }
+        let f = quat::slerp_lanes(&d, &e, &s);
         let mut out = [[0.0; 4]; LANES];
         for l in 0..LANES {
             out[l] = match at[l] {
-                At::Segment(_) => {
-                    quat::normalized(&quat::slerp(&d[l], &e[l], s[l])).unwrap_or(a[l])
-                }
+                At::Segment(_) => quat::normalized(&f[l]).unwrap_or(a[l]),
                 other => self.eval(other, t[l]),
             };
         }
