@@ -8,7 +8,8 @@
 //!
 //! Files: `tangents.rs` (tangent rules), `hermite.rs` (Hermite segments, vector spline),
 //! `quat.rs` (quaternion math), `rotation.rs` (rotation curves), `cubic.rs` (CUBICSPLINE),
-//! `linear.rs` (lerp, hold), `locate.rs` (segment search).
+//! `linear.rs` (lerp, hold), `locate.rs` (segment search), `fastmath.rs` (inline trigonometry
+//! for the rotation inner loop).
 
 pub mod cubic;
 mod fastmath;

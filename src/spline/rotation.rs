@@ -7,7 +7,9 @@
 //! `c2 = exp(-Δ_i ω_{i+1} / 3) q_{i+1}`, `c3 = q_{i+1}`, evaluated by De Casteljau with
 //! slerp and normalized. The first De Casteljau level runs along three fixed arcs, whose
 //! bases are precomputed per segment ([`quat::Arc`]), so a sample costs three `sin_cos`
-//! plus three general slerps.
+//! plus three general slerps. `sample_grid` evaluates four samples at a time with the
+//! branch-free inline trigonometry of `fastmath.rs`, so their work overlaps; it gives the
+//! same bits as `sample_clamped`.
 
 use super::fastmath;
 use super::hermite::{Hermite, VectorSpline};
