@@ -1,6 +1,6 @@
 //! Cubic Hermite segments and the vector Catmull-Rom spline (SPLINES.md "Vector tracks").
 //!
-//! [`Hermite`] is the evaluator: per segment and component the cubic in `s = (t - t_i) / Δ_i`
+//! `Hermite` is the evaluator: per segment and component the cubic in `s = (t - t_i) / Δ_i`
 //! is precomputed as four coefficients, so a sample costs three multiply-adds per component.
 //! It also serves glTF CUBICSPLINE (`cubic.rs`) and `--linear keep` lerp (`linear.rs`).
 //! [`VectorSpline`] is the smoothed LINEAR track: key tangents from `tangents.rs`, end
