@@ -8,9 +8,11 @@
 //!
 //! Files: `tangents.rs` (tangent rules), `hermite.rs` (Hermite segments, vector spline),
 //! `quat.rs` (quaternion math), `rotation.rs` (rotation curves), `cubic.rs` (CUBICSPLINE),
-//! `linear.rs` (lerp, hold), `locate.rs` (segment search).
+//! `linear.rs` (lerp, hold), `locate.rs` (segment search), `fastmath.rs` (inline trigonometry
+//! for the rotation inner loop).
 
 pub mod cubic;
+mod fastmath;
 pub mod hermite;
 pub mod linear;
 mod locate;
@@ -266,10 +268,11 @@ pub(crate) fn check_keys(
         } else {
             ""
         };
+        let want = want.map_or_else(|| "too many".to_string(), |w| w.to_string());
         return Err(Error::input(
             "output",
             format!(
-                "expected {n} keys × {width} components{each} values, found {}",
+                "expected {want} values ({n} keys × {width} components{each}), found {}",
                 values.len()
             ),
         ));

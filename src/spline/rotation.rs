@@ -7,8 +7,11 @@
 //! `c2 = exp(-Δ_i ω_{i+1} / 3) q_{i+1}`, `c3 = q_{i+1}`, evaluated by De Casteljau with
 //! slerp and normalized. The first De Casteljau level runs along three fixed arcs, whose
 //! bases are precomputed per segment ([`quat::Arc`]), so a sample costs three `sin_cos`
-//! plus three general slerps.
+//! plus three general slerps. `sample_grid` evaluates four samples at a time with the
+//! branch-free inline trigonometry of `fastmath.rs`, so their work overlaps; it gives the
+//! same bits as `sample_clamped`.
 
+use super::fastmath;
 use super::hermite::{Hermite, VectorSpline};
 use super::locate::{locate, At, Walk};
 use super::quat::{self, Arc, Quat};
@@ -189,10 +192,90 @@ impl Curve for RotationSpline {
     }
     fn sample_grid(&self, times: &[f64], out: &mut [f32]) {
         let mut walk = Walk::new(&self.times);
-        for (&t, o) in times.iter().zip(out.chunks_exact_mut(4)) {
+        let mut t_chunks = times.chunks_exact(LANES);
+        let mut o_chunks = out.chunks_exact_mut(4 * LANES);
+        // LANES samples at a time: their (independent) work overlaps in the CPU.
+        for (tc, oc) in (&mut t_chunks).zip(&mut o_chunks) {
+            let mut t = [0.0; LANES];
+            t.copy_from_slice(tc);
+            let at = t.map(|t| walk.at(t));
+            let qs = self.eval_lanes(at, t);
+            for (o, q) in oc.chunks_exact_mut(4).zip(qs) {
+                o.iter_mut().zip(q).for_each(|(o, v)| *o = v as f32);
+            }
+        }
+        let rest = t_chunks.remainder();
+        for (&t, o) in rest
+            .iter()
+            .zip(o_chunks.into_remainder().chunks_exact_mut(4))
+        {
             let q = self.eval(walk.at(t), t);
             o.iter_mut().zip(q).for_each(|(o, v)| *o = v as f32);
         }
+    }
+}
+
+/// Samples evaluated together by [`RotationSpline`]'s `sample_grid`.
+const LANES: usize = 4;
+
+impl RotationSpline {
+    /// [`RotationSpline::eval`] for `LANES` samples, level by level across the samples so
+    /// the dependency chains of different samples interleave.
+    #[inline(always)]
+    fn eval_lanes(&self, at: [At; LANES], t: [f64; LANES]) -> [Quat; LANES] {
+        let Some(first) = self.segments.first() else {
+            return at.map(|a| self.eval(a, 0.0));
+        };
+        let mut seg = [first; LANES];
+        let mut s = [0.0; LANES];
+        for l in 0..LANES {
+            if let At::Segment(i) = at[l] {
+                if let Some(sg) = self.segments.get(i) {
+                    seg[l] = sg;
+                    s[l] = (t[l] - sg.t0) * sg.inv_dt;
+                }
+            }
+        }
+        // Level 1: three fixed arcs per sample, their sin_cos computed side by side.
+        let mut x = [0.0; 3 * LANES];
+        for l in 0..LANES {
+            for j in 0..3 {
+                x[3 * l + j] = s[l] * seg[l].arcs[j].phi();
+            }
+        }
+        let (sn, cs) = fastmath::sin_cos_lanes(x);
+        let mut a = [[0.0; 4]; LANES];
+        let mut b = [[0.0; 4]; LANES];
+        let mut c = [[0.0; 4]; LANES];
+        for l in 0..LANES {
+            let k = 3 * l;
+            a[l] = seg[l].arcs[0].point(s[l], sn[k], cs[k]);
+            b[l] = seg[l].arcs[1].point(s[l], sn[k + 1], cs[k + 1]);
+            c[l] = seg[l].arcs[2].point(s[l], sn[k + 2], cs[k + 2]);
+        }
+        // Levels 2 and 3.
+        let mut p = [[0.0; 4]; 2 * LANES];
+        let mut q = [[0.0; 4]; 2 * LANES];
+        let mut s2 = [0.0; 2 * LANES];
+        for l in 0..LANES {
+            (p[2 * l], q[2 * l], p[2 * l + 1], q[2 * l + 1]) = (a[l], b[l], b[l], c[l]);
+            (s2[2 * l], s2[2 * l + 1]) = (s[l], s[l]);
+        }
+        let de = quat::slerp_lanes(&p, &q, &s2);
+        let mut d = [[0.0; 4]; LANES];
+        let mut e = [[0.0; 4]; LANES];
+        for l in 0..LANES {
+            (d[l], e[l]) = (de[2 * l], de[2 * l + 1]);
+        }
+        let f = quat::slerp_lanes(&d, &e, &s);
+        let mut out = [[0.0; 4]; LANES];
+        for l in 0..LANES {
+            out[l] = match at[l] {
+                At::Segment(_) => quat::normalized(&f[l]).unwrap_or(a[l]),
+                other => self.eval(other, t[l]),
+            };
+        }
+        out
     }
 }
 
