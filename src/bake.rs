@@ -76,6 +76,9 @@ pub struct Baked {
     pub per_animation: Vec<AnimationStats>,
 }
 
+/// The most sample bytes one document's bake may produce (4 GiB), checked before work starts.
+pub const MAX_BAKED_BYTES: u64 = 4 << 30;
+
 /// Whether the bake replaces this track's sampler (STEP and pointer targets are carried through).
 pub fn is_baked(track: &Track) -> bool {
     !matches!(track.path, TargetPath::Pointer(_)) && track.interpolation != Interpolation::Step
@@ -132,6 +135,25 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
                 .map(move |t| (ai, t))
         })
         .collect();
+
+    // Refuse before any sample is computed: the output must stay a sane size.
+    let mut out_bytes: u64 = 0;
+    for &(ai, track) in &jobs {
+        let n = grids
+            .get(ai)
+            .and_then(Option::as_ref)
+            .map_or(0, |g| g.eval.len());
+        out_bytes = out_bytes.saturating_add((n as u64).saturating_mul(track.width as u64 * 4));
+    }
+    if out_bytes > MAX_BAKED_BYTES {
+        return Err(crate::error::Error::limit(
+            "animations",
+            format!(
+                "the bake at {} fps would write {out_bytes} bytes of samples, over the limit of {MAX_BAKED_BYTES} (4 GiB); lower --fps",
+                opts.fps
+            ),
+        ));
+    }
 
     let results: Vec<Result<(BakedSampler, Vec<Warning>)>> = jobs
         .par_iter()
