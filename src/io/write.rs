@@ -134,7 +134,20 @@ pub fn encode(
     refuse_meshopt(&doc)?;
 
     let plan = compact::plan(&mut doc, &replaced)?;
-    let mut bin = Vec::new();
+    // At most everything the input holds plus the new samples: one allocation, no regrowth.
+    let baked_bytes: usize = baked
+        .iter()
+        .map(|a| a.times.len() + a.samplers.iter().map(|s| s.values.len()).sum::<usize>())
+        .sum::<usize>()
+        .saturating_mul(4);
+    let mut bin = Vec::with_capacity(
+        asset
+            .buffers
+            .iter()
+            .map(Vec::len)
+            .sum::<usize>()
+            .saturating_add(baked_bytes),
+    );
     copy_kept_views(&mut doc, &plan.views, &asset.buffers, &mut bin)?;
     compact::apply(&mut doc, &replaced, &plan)?;
     append_baked(&mut doc, baked, &mut bin)?;
