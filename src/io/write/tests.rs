@@ -856,3 +856,70 @@ fn numbers_survive_verbatim() {
         assert!(out.contains(n), "{n} not in {out}");
     }
 }
+
+#[test]
+fn odd_images_are_kept_as_they_are() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut a = asset(dir.path());
+    let gif = base64::engine::general_purpose::STANDARD.encode(b"GIF89a....");
+    a.json["images"] = json!([
+        {"bufferView": 8, "mimeType": "image/png"},
+        {"uri": format!("data:application/octet-stream;base64,{gif}")},
+        {"uri": "data:image/png,not-base64"},
+        {"uri": "https://example.com/a.png"},
+        {"uri": "/abs/a.png"},
+        {"uri": "bad%zz.png"},
+        // No media type in the URI, but a declared mimeType: moved.
+        {"uri": format!("data:;base64,{}", base64::engine::general_purpose::STANDARD.encode(PNG2)),
+         "mimeType": "image/png"}
+    ]);
+    let out_dir = dir.path().join("elsewhere");
+    fs::create_dir(&out_dir).unwrap();
+    let enc = encode(&a, &baked(), &out_dir.join("o.glb"), OutputFormat::Glb).unwrap();
+    let (json, bin) = split_glb(&enc.files[0].1);
+    for i in 1..6 {
+        assert_eq!(json["images"][i], a.json["images"][i], "image {i}");
+    }
+    let places: Vec<&str> = enc.warnings.iter().map(|w| w.place.as_str()).collect();
+    assert_eq!(places, ["images[1].uri", "images[2].uri", "images[5].uri"]);
+    let im = &json["images"][6];
+    assert_eq!(im["mimeType"], json!("image/png"));
+    assert_eq!(
+        view_bytes(&json, &bin, im["bufferView"].as_u64().unwrap()),
+        PNG2
+    );
+    assert_no_orphans(&json);
+}
+
+#[test]
+fn glb_input_to_gltf_output_gets_a_bin_uri() {
+    let a = Asset {
+        path: PathBuf::from("in.glb"),
+        dir: PathBuf::from("."),
+        container: Container::Glb,
+        json: json!({"asset": {"version": "2.0"},
+                     "buffers": [{"byteLength": 5, "name": "bin chunk"}],
+                     "bufferViews": [{"buffer": 0, "byteLength": 5}],
+                     "images": [{"bufferView": 0, "mimeType": "image/png"}]}),
+        buffers: vec![vec![1, 2, 3, 4, 5]],
+        byte_len: 0,
+        warnings: Vec::new(),
+    };
+    let enc = encode(&a, &[], Path::new("o.gltf"), OutputFormat::Gltf).unwrap();
+    let json: Value = serde_json::from_slice(&enc.files[0].1).unwrap();
+    assert_eq!(
+        json["buffers"],
+        json!([{"uri": "o.bin", "byteLength": 5, "name": "bin chunk"}])
+    );
+    let keys: Vec<&String> = json["buffers"][0].as_object().unwrap().keys().collect();
+    assert_eq!(keys, ["uri", "byteLength", "name"]);
+    assert_eq!(enc.files[1], (PathBuf::from("o.bin"), vec![1, 2, 3, 4, 5]));
+    // And back to a GLB: no uri, BIN padded to 8.
+    let enc = encode(&a, &[], Path::new("o.glb"), OutputFormat::Glb).unwrap();
+    let (json, bin) = split_glb(&enc.files[0].1);
+    assert_eq!(
+        json["buffers"],
+        json!([{"byteLength": 5, "name": "bin chunk"}])
+    );
+    assert_eq!(bin, [1, 2, 3, 4, 5]);
+}
