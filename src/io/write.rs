@@ -106,12 +106,27 @@ impl OutputFormat {
 
 /// The files an output consists of, in memory: the main file first, then a `.bin` and any
 /// copied images. Nothing is on disk until [`write_atomic`].
-#[derive(Debug, Clone)]
+#[derive(Clone, PartialEq, Eq)]
 pub struct Encoded {
     /// `(path, bytes)` of every file to write.
     pub files: Vec<(PathBuf, Vec<u8>)>,
     /// Warnings (e.g. an external image that could not be found).
     pub warnings: Vec<Warning>,
+}
+
+/// Paths and sizes, not the (possibly huge) bytes.
+impl std::fmt::Debug for Encoded {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let files: Vec<(&Path, usize)> = self
+            .files
+            .iter()
+            .map(|(p, b)| (p.as_path(), b.len()))
+            .collect();
+        f.debug_struct("Encoded")
+            .field("files", &files)
+            .field("warnings", &self.warnings)
+            .finish()
+    }
 }
 
 /// Build the output document for `asset` with the baked animations replacing their samplers.

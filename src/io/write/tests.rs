@@ -710,6 +710,9 @@ fn write_atomic_replaces_and_leaves_no_temporaries() {
     let enc = encode(&a, &baked(), &out, OutputFormat::Glb).unwrap();
     write_atomic(&enc).unwrap();
     assert_eq!(fs::read(&out).unwrap(), enc.files[0].1);
+    // Debug shows paths and sizes, not megabytes of bytes.
+    let shown = format!("{enc:?}");
+    assert!(shown.contains("r.glb") && shown.len() < 300, "{shown}");
 }
 
 #[test]
