@@ -81,6 +81,33 @@ pub enum OutputFormat {
 }
 
 impl OutputFormat {
+    /// The encoding `asset` itself is in: GLB, embedded (every buffer a data: URI), or `.gltf`.
+    pub fn of_asset(asset: &Asset) -> Self {
+        if asset.container == crate::io::source::Container::Glb {
+            return OutputFormat::Glb;
+        }
+        let buffers = asset.json.get("buffers").and_then(|b| b.as_array());
+        let all_data = buffers.into_iter().flatten().all(|b| {
+            b.get("uri")
+                .and_then(|u| u.as_str())
+                .is_some_and(|u| u.starts_with("data:"))
+        });
+        if all_data {
+            OutputFormat::Embedded
+        } else {
+            OutputFormat::Gltf
+        }
+    }
+
+    /// The `--format` name: `glb`, `gltf`, `embedded`.
+    pub fn name(self) -> &'static str {
+        match self {
+            OutputFormat::Glb => "glb",
+            OutputFormat::Gltf => "gltf",
+            OutputFormat::Embedded => "embedded",
+        }
+    }
+
     /// The format an output name asks for: `.glb` → Glb, `.gltf` → Gltf (Embedded with `embed`).
     /// The extension is matched case-insensitively; anything else is a usage error.
     pub fn from_path(out: &Path, embed: bool) -> Result<Self> {

@@ -926,3 +926,15 @@ fn glb_input_to_gltf_output_gets_a_bin_uri() {
     );
     assert_eq!(bin, [1, 2, 3, 4, 5]);
 }
+
+#[test]
+fn the_format_an_asset_is_in() {
+    let mut a = asset(Path::new("."));
+    assert_eq!(OutputFormat::of_asset(&a), OutputFormat::Gltf);
+    a.json["buffers"] =
+        json!([{"byteLength": 1, "uri": "data:application/octet-stream;base64,AA=="}]);
+    assert_eq!(OutputFormat::of_asset(&a), OutputFormat::Embedded);
+    a.container = Container::Glb;
+    assert_eq!(OutputFormat::of_asset(&a), OutputFormat::Glb);
+    assert_eq!(OutputFormat::Embedded.name(), "embedded");
+}
