@@ -23,9 +23,12 @@
 //! The output is a pure function of the input (compact JSON in a `.glb`, pretty JSON with a
 //! final newline in a `.gltf`), so the same inputs give the same bytes every run.
 //!
+//! `EXT_meshopt_compression` / `KHR_meshopt_compression` views keep working: their
+//! compressed bytes are merged too and the extension re-pointed at buffer 0. (A view of a
+//! data-less fallback buffer cannot be copied; the loader refuses such assets already.)
+//!
 //! Refusals: an index that points nowhere, a bufferView outside its buffer (placed
-//! [`Error::input`]s); `EXT_meshopt_compression` bufferViews, whose own buffer references a
-//! merge would break; and an output file (the `.bin`) that would replace a file the input
+//! [`Error::input`]s); and an output file (the `.bin`) that would replace a file the input
 //! still uses ([`Error::usage`]). References inside extensions the writer does not know are
 //! carried verbatim and not renumbered; the known ones are listed in `compact`.
 //!
@@ -173,7 +176,6 @@ pub fn encode(
         return Err(Error::input("", "the document is not a JSON object"));
     }
     let replaced = replaced_samplers(&doc, baked)?;
-    refuse_meshopt(&doc)?;
 
     let plan = compact::plan(&mut doc, &replaced)?;
     // At most everything the input holds plus the new samples: one allocation, no regrowth.
@@ -307,24 +309,6 @@ fn replaced_samplers(doc: &Value, baked: &[BakedAnimation]) -> Result<BTreeSet<S
     Ok(set)
 }
 
-/// Merging buffers would break `EXT_meshopt_compression`'s own buffer references.
-fn refuse_meshopt(doc: &Value) -> Result<()> {
-    let views = doc.get("bufferViews").and_then(Value::as_array);
-    for (i, view) in views.into_iter().flatten().enumerate() {
-        if view
-            .get("extensions")
-            .and_then(|e| e.get("EXT_meshopt_compression"))
-            .is_some()
-        {
-            return Err(Error::input(
-                format!("bufferViews[{i}].extensions.EXT_meshopt_compression"),
-                "meshopt-compressed buffers are not supported by the writer; decompress the asset first",
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// Append zeros until `bin.len() % 4 == residue % 4`.
 fn pad_to(bin: &mut Vec<u8>, residue: usize) {
     while bin.len() % 4 != residue % 4 {
@@ -345,7 +329,49 @@ fn usize_field(obj: &Value, key: &str, default: Option<usize>, place: &str) -> R
     }
 }
 
+/// The extensions whose bufferView object carries its own `buffer` / `byteOffset` /
+/// `byteLength` (the compressed bytes; the view's own range is the uncompressed fallback).
+const MESHOPT: [&str; 2] = ["EXT_meshopt_compression", "KHR_meshopt_compression"];
+
+/// Copy the `byteOffset` / `byteLength` range of `buffers[obj.buffer]` to the end of `bin`
+/// (keeping its offset modulo 4) and point `obj` at the copy in buffer 0.
+fn copy_range(obj: &mut Value, place: &str, buffers: &[Vec<u8>], bin: &mut Vec<u8>) -> Result<()> {
+    let b = index_of(
+        obj.get("buffer").unwrap_or(&Value::Null),
+        &format!("{place}.buffer"),
+        "buffer",
+        buffers.len(),
+    )?;
+    let offset = usize_field(obj, "byteOffset", Some(0), place)?;
+    let length = usize_field(obj, "byteLength", None, place)?;
+    let src = buffers.get(b).map_or(&[][..], Vec::as_slice);
+    let bytes = offset
+        .checked_add(length)
+        .and_then(|end| src.get(offset..end))
+        .ok_or_else(|| {
+            Error::input(
+                place,
+                format!(
+                    "bytes {offset}..{} are outside buffer {b} ({} bytes)",
+                    offset.saturating_add(length),
+                    src.len()
+                ),
+            )
+        })?;
+    pad_to(bin, offset);
+    let new_offset = bin.len();
+    bin.extend_from_slice(bytes);
+    let Some(map) = obj.as_object_mut() else {
+        return Err(Error::input(place, "not an object"));
+    };
+    map.insert("buffer".into(), Value::from(0));
+    map.insert("byteOffset".into(), Value::from(new_offset));
+    Ok(())
+}
+
 /// Copy every kept bufferView's bytes into `bin` and point the view at them (buffer 0).
+/// A meshopt-compressed view's compressed bytes are copied right after its own, and its
+/// extension object re-pointed the same way.
 fn copy_kept_views(
     doc: &mut Value,
     views_map: &[Option<usize>],
@@ -360,36 +386,12 @@ fn copy_kept_views(
             continue;
         }
         let place = format!("bufferViews[{i}]");
-        let b = index_of(
-            view.get("buffer").unwrap_or(&Value::Null),
-            &format!("{place}.buffer"),
-            "buffer",
-            buffers.len(),
-        )?;
-        let offset = usize_field(view, "byteOffset", Some(0), &place)?;
-        let length = usize_field(view, "byteLength", None, &place)?;
-        let src = buffers.get(b).map_or(&[][..], Vec::as_slice);
-        let bytes = offset
-            .checked_add(length)
-            .and_then(|end| src.get(offset..end))
-            .ok_or_else(|| {
-                Error::input(
-                    place.as_str(),
-                    format!(
-                        "bytes {offset}..{} are outside buffer {b} ({} bytes)",
-                        offset.saturating_add(length),
-                        src.len()
-                    ),
-                )
-            })?;
-        pad_to(bin, offset);
-        let new_offset = bin.len();
-        bin.extend_from_slice(bytes);
-        let Some(obj) = view.as_object_mut() else {
-            return Err(Error::input(place, "not an object"));
-        };
-        obj.insert("buffer".into(), Value::from(0));
-        obj.insert("byteOffset".into(), Value::from(new_offset));
+        copy_range(view, &place, buffers, bin)?;
+        for ext in MESHOPT {
+            if let Some(obj) = view.get_mut("extensions").and_then(|e| e.get_mut(ext)) {
+                copy_range(obj, &format!("{place}.extensions.{ext}"), buffers, bin)?;
+            }
+        }
     }
     Ok(())
 }

@@ -619,9 +619,14 @@ fn odd_documents_give_placed_errors() {
     assert!(encode(&a, &b, &out, OutputFormat::Glb).is_err());
 
     let mut a = asset(dir.path());
-    a.json["bufferViews"][3]["extensions"] = json!({"EXT_meshopt_compression": {}});
+    a.json["bufferViews"][3]["extensions"] =
+        json!({"EXT_meshopt_compression": {"buffer": 7, "byteLength": 4}});
     let e = encode(&a, &baked(), &out, OutputFormat::Glb).unwrap_err();
-    assert!(e.place.starts_with("bufferViews[3]"));
+    assert_eq!(
+        e.place,
+        "bufferViews[3].extensions.EXT_meshopt_compression.buffer"
+    );
+    assert_eq!(e.message, "buffer 7 does not exist");
 
     let mut a = asset(dir.path());
     a.json = json!([1, 2]);
@@ -937,4 +942,39 @@ fn the_format_an_asset_is_in() {
     a.container = Container::Glb;
     assert_eq!(OutputFormat::of_asset(&a), OutputFormat::Glb);
     assert_eq!(OutputFormat::Embedded.name(), "embedded");
+}
+
+#[test]
+fn meshopt_views_keep_their_compressed_bytes() {
+    // A view whose uncompressed data is in buffer 0 and whose "compressed" copy is in buffer 1
+    // (the extension is optional, so both are real data).
+    let a = Asset {
+        path: PathBuf::from("in.gltf"),
+        dir: PathBuf::from("."),
+        container: Container::Gltf,
+        json: json!({
+            "asset": {"version": "2.0"},
+            "extensionsUsed": ["EXT_meshopt_compression"],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 1, "type": "SCALAR"}],
+            "bufferViews": [{"buffer": 0, "byteOffset": 4, "byteLength": 4,
+                "extensions": {"EXT_meshopt_compression": {
+                    "buffer": 1, "byteOffset": 1, "byteLength": 3, "byteStride": 4,
+                    "count": 1, "mode": "ATTRIBUTES"}}}],
+            "buffers": [{"byteLength": 8, "uri": "a.bin"}, {"byteLength": 4, "uri": "b.bin"}],
+            "meshes": [{"primitives": [{"attributes": {"_X": 0}}]}]
+        }),
+        buffers: vec![vec![0, 0, 0, 0, 0, 0, 0x80, 0x3F], vec![9, 7, 8, 6]],
+        byte_len: 0,
+        warnings: Vec::new(),
+    };
+    let enc = encode(&a, &[], Path::new("o.glb"), OutputFormat::Glb).unwrap();
+    let (json, bin) = split_glb(&enc.files[0].1);
+    assert_eq!(floats(&json, &bin, 0), [1.0]);
+    let ext = &json["bufferViews"][0]["extensions"]["EXT_meshopt_compression"];
+    assert_eq!(ext["buffer"], json!(0));
+    let off = ext["byteOffset"].as_u64().unwrap() as usize;
+    assert_eq!(&bin[off..off + 3], [7, 8, 6]);
+    assert_eq!(off % 4, 1, "offset modulo 4 kept");
+    assert_eq!(ext["mode"], json!("ATTRIBUTES"));
+    assert_eq!(json["buffers"].as_array().unwrap().len(), 1);
 }
