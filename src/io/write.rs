@@ -163,8 +163,10 @@ impl std::fmt::Debug for Encoded {
 ///
 /// Errors are [`Error::input`]s placed in the input document (a reference to an object that
 /// does not exist, a bufferView outside its buffer, a baked sampler that is not in the
-/// document), or a [`Error::limit`] when a `.glb` would exceed 4 GiB. The error carries no
-/// file; the caller attaches the input's.
+/// document, baked data that is not what [`BakedAnimation`] promises), an [`Error::limit`]
+/// when a `.glb` would exceed 4 GiB, or an [`Error::usage`] when an output file would
+/// replace a file the input still uses. Input errors carry no file; the caller attaches the
+/// input's. Nothing is written here: see [`write_atomic`].
 pub fn encode(
     asset: &Asset,
     baked: &[BakedAnimation],
