@@ -619,9 +619,14 @@ fn odd_documents_give_placed_errors() {
     assert!(encode(&a, &b, &out, OutputFormat::Glb).is_err());
 
     let mut a = asset(dir.path());
-    a.json["bufferViews"][3]["extensions"] = json!({"EXT_meshopt_compression": {}});
+    a.json["bufferViews"][3]["extensions"] =
+        json!({"EXT_meshopt_compression": {"buffer": 7, "byteLength": 4}});
     let e = encode(&a, &baked(), &out, OutputFormat::Glb).unwrap_err();
-    assert!(e.place.starts_with("bufferViews[3]"));
+    assert_eq!(
+        e.place,
+        "bufferViews[3].extensions.EXT_meshopt_compression.buffer"
+    );
+    assert_eq!(e.message, "buffer 7 does not exist");
 
     let mut a = asset(dir.path());
     a.json = json!([1, 2]);
@@ -710,6 +715,9 @@ fn write_atomic_replaces_and_leaves_no_temporaries() {
     let enc = encode(&a, &baked(), &out, OutputFormat::Glb).unwrap();
     write_atomic(&enc).unwrap();
     assert_eq!(fs::read(&out).unwrap(), enc.files[0].1);
+    // Debug shows paths and sizes, not megabytes of bytes.
+    let shown = format!("{enc:?}");
+    assert!(shown.contains("r.glb") && shown.len() < 300, "{shown}");
 }
 
 #[test]
@@ -855,4 +863,118 @@ fn numbers_survive_verbatim() {
     ] {
         assert!(out.contains(n), "{n} not in {out}");
     }
+}
+
+#[test]
+fn odd_images_are_kept_as_they_are() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut a = asset(dir.path());
+    let gif = base64::engine::general_purpose::STANDARD.encode(b"GIF89a....");
+    a.json["images"] = json!([
+        {"bufferView": 8, "mimeType": "image/png"},
+        {"uri": format!("data:application/octet-stream;base64,{gif}")},
+        {"uri": "data:image/png,not-base64"},
+        {"uri": "https://example.com/a.png"},
+        {"uri": "/abs/a.png"},
+        {"uri": "bad%zz.png"},
+        // No media type in the URI, but a declared mimeType: moved.
+        {"uri": format!("data:;base64,{}", base64::engine::general_purpose::STANDARD.encode(PNG2)),
+         "mimeType": "image/png"}
+    ]);
+    let out_dir = dir.path().join("elsewhere");
+    fs::create_dir(&out_dir).unwrap();
+    let enc = encode(&a, &baked(), &out_dir.join("o.glb"), OutputFormat::Glb).unwrap();
+    let (json, bin) = split_glb(&enc.files[0].1);
+    for i in 1..6 {
+        assert_eq!(json["images"][i], a.json["images"][i], "image {i}");
+    }
+    let places: Vec<&str> = enc.warnings.iter().map(|w| w.place.as_str()).collect();
+    assert_eq!(places, ["images[1].uri", "images[2].uri", "images[5].uri"]);
+    let im = &json["images"][6];
+    assert_eq!(im["mimeType"], json!("image/png"));
+    assert_eq!(
+        view_bytes(&json, &bin, im["bufferView"].as_u64().unwrap()),
+        PNG2
+    );
+    assert_no_orphans(&json);
+}
+
+#[test]
+fn glb_input_to_gltf_output_gets_a_bin_uri() {
+    let a = Asset {
+        path: PathBuf::from("in.glb"),
+        dir: PathBuf::from("."),
+        container: Container::Glb,
+        json: json!({"asset": {"version": "2.0"},
+                     "buffers": [{"byteLength": 5, "name": "bin chunk"}],
+                     "bufferViews": [{"buffer": 0, "byteLength": 5}],
+                     "images": [{"bufferView": 0, "mimeType": "image/png"}]}),
+        buffers: vec![vec![1, 2, 3, 4, 5]],
+        byte_len: 0,
+        warnings: Vec::new(),
+    };
+    let enc = encode(&a, &[], Path::new("o.gltf"), OutputFormat::Gltf).unwrap();
+    let json: Value = serde_json::from_slice(&enc.files[0].1).unwrap();
+    assert_eq!(
+        json["buffers"],
+        json!([{"uri": "o.bin", "byteLength": 5, "name": "bin chunk"}])
+    );
+    let keys: Vec<&String> = json["buffers"][0].as_object().unwrap().keys().collect();
+    assert_eq!(keys, ["uri", "byteLength", "name"]);
+    assert_eq!(enc.files[1], (PathBuf::from("o.bin"), vec![1, 2, 3, 4, 5]));
+    // And back to a GLB: no uri, BIN padded to 8.
+    let enc = encode(&a, &[], Path::new("o.glb"), OutputFormat::Glb).unwrap();
+    let (json, bin) = split_glb(&enc.files[0].1);
+    assert_eq!(
+        json["buffers"],
+        json!([{"byteLength": 5, "name": "bin chunk"}])
+    );
+    assert_eq!(bin, [1, 2, 3, 4, 5]);
+}
+
+#[test]
+fn the_format_an_asset_is_in() {
+    let mut a = asset(Path::new("."));
+    assert_eq!(OutputFormat::of_asset(&a), OutputFormat::Gltf);
+    a.json["buffers"] =
+        json!([{"byteLength": 1, "uri": "data:application/octet-stream;base64,AA=="}]);
+    assert_eq!(OutputFormat::of_asset(&a), OutputFormat::Embedded);
+    a.container = Container::Glb;
+    assert_eq!(OutputFormat::of_asset(&a), OutputFormat::Glb);
+    assert_eq!(OutputFormat::Embedded.name(), "embedded");
+}
+
+#[test]
+fn meshopt_views_keep_their_compressed_bytes() {
+    // A view whose uncompressed data is in buffer 0 and whose "compressed" copy is in buffer 1
+    // (the extension is optional, so both are real data).
+    let a = Asset {
+        path: PathBuf::from("in.gltf"),
+        dir: PathBuf::from("."),
+        container: Container::Gltf,
+        json: json!({
+            "asset": {"version": "2.0"},
+            "extensionsUsed": ["EXT_meshopt_compression"],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 1, "type": "SCALAR"}],
+            "bufferViews": [{"buffer": 0, "byteOffset": 4, "byteLength": 4,
+                "extensions": {"EXT_meshopt_compression": {
+                    "buffer": 1, "byteOffset": 1, "byteLength": 3, "byteStride": 4,
+                    "count": 1, "mode": "ATTRIBUTES"}}}],
+            "buffers": [{"byteLength": 8, "uri": "a.bin"}, {"byteLength": 4, "uri": "b.bin"}],
+            "meshes": [{"primitives": [{"attributes": {"_X": 0}}]}]
+        }),
+        buffers: vec![vec![0, 0, 0, 0, 0, 0, 0x80, 0x3F], vec![9, 7, 8, 6]],
+        byte_len: 0,
+        warnings: Vec::new(),
+    };
+    let enc = encode(&a, &[], Path::new("o.glb"), OutputFormat::Glb).unwrap();
+    let (json, bin) = split_glb(&enc.files[0].1);
+    assert_eq!(floats(&json, &bin, 0), [1.0]);
+    let ext = &json["bufferViews"][0]["extensions"]["EXT_meshopt_compression"];
+    assert_eq!(ext["buffer"], json!(0));
+    let off = ext["byteOffset"].as_u64().unwrap() as usize;
+    assert_eq!(&bin[off..off + 3], [7, 8, 6]);
+    assert_eq!(off % 4, 1, "offset modulo 4 kept");
+    assert_eq!(ext["mode"], json!("ATTRIBUTES"));
+    assert_eq!(json["buffers"].as_array().unwrap().len(), 1);
 }
