@@ -7,6 +7,8 @@
 //! must actually run these checks.
 #![allow(dead_code)] // each test binary uses a different subset of these helpers
 
+pub mod gltf_io;
+
 use std::collections::HashMap;
 use std::fmt;
 use std::io::Write as _;
