@@ -1,0 +1,218 @@
+//! The baked numbers: read back from the written file by the independent `gltf` crate
+//! reader, they equal the project's own curve evaluation at the grid times (SPLINES.md),
+//! pass through the keys that fall on the grid, are unit quaternions for rotations, and
+//! leave STEP samplers untouched.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::gltf_io;
+use gltf_resample::grid::grid;
+use gltf_resample::options::{BakeOptions, Ends, Overshoot, RotationMode, SplineOptions};
+use gltf_resample::spline::curve;
+use gltf_resample::{read_animations, read_asset, Interpolation, TargetPath};
+
+fn inputs() -> Vec<PathBuf> {
+    let mut v = common::corpus_files();
+    for name in ["walk.gltf", "morph.glb", "cubic.gltf", "mixed.gltf"] {
+        v.push(common::fixtures_dir().join(name));
+    }
+    v
+}
+
+fn bake(input: &Path, output: &Path, args: &[&str]) {
+    let out = Command::new(common::bin())
+        .arg("bake")
+        .arg(input)
+        .arg("-o")
+        .arg(output)
+        .arg("-q")
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn json_index(v: &serde_json::Value, key: &str) -> usize {
+    v.get(key).and_then(|x| x.as_u64()).unwrap() as usize
+}
+
+/// Bake every input under `opts` (given as CLI args too) and check every sampler.
+fn check_all(args: &[&str], opts: &BakeOptions) {
+    let dir = tempfile::tempdir().unwrap();
+    let mut checked = 0;
+    for input in inputs() {
+        let out = dir.path().join(format!(
+            "{}.glb",
+            input.file_stem().unwrap().to_string_lossy()
+        ));
+        bake(&input, &out, args);
+        let asset = read_asset(&input).unwrap();
+        let (set, _) = read_animations(&asset).unwrap();
+        let doc = gltf_io::load(&out);
+        for anim in &set.animations {
+            let t0 = anim
+                .tracks
+                .iter()
+                .map(|t| t.times[0])
+                .fold(f64::INFINITY, f64::min);
+            let t1 = anim
+                .tracks
+                .iter()
+                .map(|t| *t.times.last().unwrap())
+                .fold(f64::NEG_INFINITY, f64::max);
+            let g = grid(t0, t1, opts.fps).unwrap();
+            let samplers = &doc.json["animations"][anim.index]["samplers"];
+            for track in &anim.tracks {
+                let s = &samplers[track.sampler];
+                let what = format!("{} {}", input.display(), track.place());
+                let times = doc.floats(json_index(s, "input"));
+                let values = doc.floats(json_index(s, "output"));
+                let baked = !matches!(track.path, TargetPath::Pointer(_))
+                    && track.interpolation != Interpolation::Step;
+                if !baked {
+                    // Carried through: same interpolation, same times and values.
+                    assert_eq!(
+                        s["interpolation"].as_str().unwrap_or("LINEAR"),
+                        track.interpolation.as_gltf(),
+                        "{what}"
+                    );
+                    let want_t: Vec<f32> = track.times.iter().map(|t| *t as f32).collect();
+                    assert_eq!(times, want_t, "{what}: kept sampler's times changed");
+                    let want_v: Vec<f32> = track.values.iter().map(|v| *v as f32).collect();
+                    if track.path == TargetPath::Rotation
+                        || matches!(track.path, TargetPath::Pointer(_))
+                    {
+                        // Normalized-integer rotations decode to the same floats only when stored as float.
+                        assert_eq!(values.len(), want_v.len(), "{what}");
+                    } else {
+                        assert_eq!(values, want_v, "{what}: kept sampler's values changed");
+                    }
+                    continue;
+                }
+                checked += 1;
+                assert_eq!(s["interpolation"], "LINEAR", "{what}");
+                // The grid, exactly, as f32.
+                assert_eq!(times, g.times, "{what}: times are not the animation's grid");
+                let (c, _) = curve(track, &opts.spline).unwrap();
+                let w = track.width;
+                assert_eq!(values.len(), g.eval.len() * w, "{what}: output count");
+                let mut want = vec![0.0; w];
+                for (k, t) in g.eval.iter().enumerate() {
+                    c.sample_clamped(*t, &mut want);
+                    for comp in 0..w {
+                        let got = values[k * w + comp] as f64;
+                        let tol = 1e-6 * want[comp].abs().max(1.0);
+                        assert!(
+                            (got - want[comp]).abs() <= tol,
+                            "{what}: sample {k} (t = {t}) component {comp}: {got} vs curve {}",
+                            want[comp]
+                        );
+                    }
+                    if track.is_rotation() {
+                        let q = &values[k * 4..k * 4 + 4];
+                        let n = q.iter().map(|x| (*x as f64).powi(2)).sum::<f64>().sqrt();
+                        assert!(
+                            (n - 1.0).abs() < 1e-6,
+                            "{what}: sample {k} is not unit length ({n})"
+                        );
+                    }
+                }
+                // Keys that fall on the grid are passed through (the curve interpolates keys).
+                for i in 0..track.len() {
+                    let tk = track.times[i];
+                    if let Some(k) = g.eval.iter().position(|t| *t == tk) {
+                        let mut key: Vec<f64> = track.key(i).to_vec();
+                        if track.is_rotation() {
+                            let n = key.iter().map(|x| x * x).sum::<f64>().sqrt();
+                            key.iter_mut().for_each(|x| *x /= n);
+                            // Up to sign: q and -q are one rotation.
+                            let dot: f64 = (0..4).map(|c| key[c] * values[k * 4 + c] as f64).sum();
+                            assert!(
+                                dot.abs() > 1.0 - 1e-6,
+                                "{what}: key {i} at t = {tk} not passed through"
+                            );
+                            continue;
+                        }
+                        for comp in 0..w {
+                            let got = values[k * w + comp] as f64;
+                            assert!(
+                                (got - key[comp]).abs() <= 1e-6 * key[comp].abs().max(1.0),
+                                "{what}: key {i} at t = {tk}: {got} vs {}",
+                                key[comp]
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 5, "only {checked} baked samplers checked");
+}
+
+#[test]
+fn baked_values_follow_the_default_curve() {
+    check_all(&[], &BakeOptions::default());
+}
+
+#[test]
+fn baked_values_follow_the_curve_under_other_options() {
+    let spline = SplineOptions {
+        ends: Ends::Natural,
+        overshoot: Overshoot::Allow,
+        rotation: RotationMode::Componentwise,
+        ..Default::default()
+    };
+    check_all(
+        &[
+            "--fps",
+            "24",
+            "--ends",
+            "natural",
+            "--overshoot",
+            "allow",
+            "--rotation",
+            "componentwise",
+        ],
+        &BakeOptions { spline, fps: 24.0 },
+    );
+}
+
+/// The walk fixture stores sign flips between keys: the baked rotation must not flip
+/// (neighbouring samples in one hemisphere, no 360° detour).
+#[test]
+fn stored_sign_flips_do_not_reach_the_bake() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("walk.glb");
+    bake(&common::fixtures_dir().join("walk.gltf"), &out, &[]);
+    let doc = gltf_io::load(&out);
+    let mut rotations = 0;
+    for (si, s) in doc.json["animations"][0]["samplers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+    {
+        let acc = &doc.json["accessors"][json_index(s, "output")];
+        if acc["type"] != "VEC4" {
+            continue;
+        }
+        rotations += 1;
+        let v = doc.floats(json_index(s, "output"));
+        for (k, p) in v.chunks(4).collect::<Vec<_>>().windows(2).enumerate() {
+            let dot: f32 = (0..4).map(|c| p[0][c] * p[1][c]).sum();
+            assert!(
+                dot > 0.9,
+                "sampler {si}: samples {k} and {} are {dot} apart (a flip or a jump)",
+                k + 1
+            );
+        }
+    }
+    assert_eq!(rotations, 3);
+}
