@@ -61,9 +61,11 @@ fi
 
 # --- build -----------------------------------------------------------------------------
 if [[ -n ${BAKE_CMD:-} ]]; then
-	echo "bake.sh: using stand-in BAKE_CMD=$BAKE_CMD" >&2
+	echo "bake.sh: timing BAKE_CMD=$BAKE_CMD (not built here)" >&2
 	cargo build --release --quiet --example gen_asset || die "cargo build failed"
+	BAKE_NOTE=" bake: BAKE_CMD=$BAKE_CMD"
 else
+	BAKE_NOTE=""
 	cargo build --release --quiet --bin gltf-resample --example gen_asset ||
 		die "cargo build failed"
 	BAKE_CMD=$ROOT/target/release/gltf-resample
@@ -110,8 +112,15 @@ asset() {
 	local out="$ASSETS/$stem.$fmt"
 	if [[ ! -e $out || $GEN -nt $out || ($fmt == gltf && ! -e $ASSETS/$stem.bin) ]]; then
 		echo "bake.sh: generating $out" >&2
+		# Into a scratch folder first, so an interrupted run leaves no half-written asset
+		# that looks cached; the .bin (named after the stem) moves before its .gltf.
+		local tmp="$ASSETS/.gen.$$"
+		rm -rf "$tmp" && mkdir -p "$tmp"
 		"$GEN" --joints "$JOINTS" --keys "$keys" --seed "$SEED" --inputs "$INPUTS" \
-			-o "$out" >&2 || die "gen_asset failed"
+			-o "$tmp/$stem.$fmt" >&2 || die "gen_asset failed"
+		if [[ $fmt == gltf ]]; then mv -f "$tmp/$stem.bin" "$ASSETS/"; fi
+		mv -f "$tmp/$stem.$fmt" "$out"
+		rmdir "$tmp"
 	fi
 	echo "$out"
 }
@@ -196,7 +205,7 @@ header() {
 	in=$(asset "$KEYS" glb)
 	echo
 	echo "gltf-resample bake, $(nproc) cores, RUNS=$RUNS (median), $(date -u +%Y-%m-%dT%H:%MZ)," \
-		"commit $(git describe --always --dirty 2>/dev/null || echo '?')"
+		"commit $(git describe --always --dirty 2>/dev/null || echo '?')$BAKE_NOTE"
 	echo "asset: gen_asset --joints $JOINTS --keys $KEYS --seed $SEED --inputs $INPUTS" \
 		"($((3 * JOINTS)) channels, $((3 * JOINTS * KEYS)) keys, .glb $(mb "$(bytes_of "$in")") MB)"
 	echo
@@ -241,22 +250,22 @@ table() {
 }
 
 scaling() {
-	local fmt k in prev_wall prev_rss rows=()
+	local fmt k in prev_wall prev_rss prev_bake rows=()
 	for fmt in $FORMATS; do
-		prev_wall="" prev_rss=""
+		prev_wall="" prev_rss="" prev_bake=""
 		for k in "$KEYS" $((2 * KEYS)) $((4 * KEYS)); do
 			in=$(asset "$k" "$fmt")
 			echo "bake.sh: scaling $fmt K=$k -j $SCALING_JOBS ..." >&2
 			bench "$in" "$fmt" "$SCALING_JOBS"
-			rows+=("| .$fmt | $k | $(mb "$(bytes_of "$in")") | $R_WALL | $(ratio "$R_WALL" "$prev_wall") | $R_BAKE | $R_RSS | $(ratio "$R_RSS" "$prev_rss") |")
-			prev_wall=$R_WALL prev_rss=$R_RSS
+			rows+=("| .$fmt | $k | $(mb "$(bytes_of "$in")") | $R_WALL | $(ratio "$R_WALL" "$prev_wall") | $R_BAKE | $(ratio "$R_BAKE_RAW" "$prev_bake") | $R_RSS | $(ratio "$R_RSS" "$prev_rss") |")
+			prev_wall=$R_WALL prev_rss=$R_RSS prev_bake=$R_BAKE_RAW
 		done
 	done
 	header
 	echo "Scaling, -j $SCALING_JOBS: each ratio is against the row above (linear: 2.00)."
 	echo
-	echo "| format | keys/channel | in MB | wall s | wall ratio | bake phase ms | peak RSS MB | RSS ratio |"
-	echo "|---|---:|---:|---:|---:|---:|---:|---:|"
+	echo "| format | keys/channel | in MB | wall s | wall ratio | bake phase ms | bake ratio | peak RSS MB | RSS ratio |"
+	echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"
 	printf '%s\n' "${rows[@]}"
 }
 
