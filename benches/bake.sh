@@ -201,13 +201,14 @@ fmt1() { if [[ $1 == n/a ]]; then echo n/a; else printf '%.1f\n' "$1"; fi; }
 mb() { awk -v b="$1" 'BEGIN { printf (b < 1e7 ? "%.3f\n" : "%.1f\n"), b / 1e6 }'; }
 
 header() {
-	local in
-	in=$(asset "$KEYS" glb)
+	local in fmt
+	read -r fmt _ <<<"$FORMATS"
+	in=$(asset "$KEYS" "$fmt")
 	echo
 	echo "gltf-resample bake, $(nproc) cores, RUNS=$RUNS (median), $(date -u +%Y-%m-%dT%H:%MZ)," \
 		"commit $(git describe --always --dirty 2>/dev/null || echo '?')$BAKE_NOTE"
 	echo "asset: gen_asset --joints $JOINTS --keys $KEYS --seed $SEED --inputs $INPUTS" \
-		"($((3 * JOINTS)) channels, $((3 * JOINTS * KEYS)) keys, .glb $(mb "$(bytes_of "$in")") MB)"
+		"($((3 * JOINTS)) channels, $((3 * JOINTS * KEYS)) keys, .$fmt $(mb "$(bytes_of "$in")") MB)"
 	echo
 }
 
