@@ -115,14 +115,15 @@ impl Track {
         self.path.is_rotation() && self.width == 4
     }
 
-    /// The value of key `i` (for CUBICSPLINE, the value element, not a tangent).
-    /// Panics if `i >= len()`; callers iterate `0..len()`.
+    /// The value of key `i` (for CUBICSPLINE, the value element, not a tangent); empty when
+    /// `i >= len()` or the values are shorter than the track says.
     pub fn key(&self, i: usize) -> &[f64] {
         let w = self.width;
-        match self.interpolation {
-            Interpolation::CubicSpline => &self.values[(3 * i + 1) * w..(3 * i + 2) * w],
-            _ => &self.values[i * w..(i + 1) * w],
-        }
+        let range = match self.interpolation {
+            Interpolation::CubicSpline => (3 * i + 1) * w..(3 * i + 2) * w,
+            _ => i * w..(i + 1) * w,
+        };
+        self.values.get(range).unwrap_or(&[])
     }
 
     /// `document`-style location of this track's sampler, for messages.

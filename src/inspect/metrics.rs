@@ -360,8 +360,9 @@ fn source_metrics(track: &Track, rotation: bool) -> SourceMetrics {
                 for i in 0..n - 1 {
                     let dt = track.times.get(i + 1).copied().unwrap_or(1.0)
                         - track.times.get(i).copied().unwrap_or(0.0);
+                    let val = |k: usize| keys.get(k).copied().unwrap_or(0.0);
                     let s: Vec<f64> = (0..w)
-                        .map(|c| (keys[(i + 1) * w + c] - keys[i * w + c]) / dt)
+                        .map(|c| (val((i + 1) * w + c) - val(i * w + c)) / dt)
                         .collect();
                     if let Some(p) = &prev {
                         let d: Vec<f64> = s.iter().zip(p).map(|(a, b)| a - b).collect();
@@ -607,7 +608,9 @@ fn rotation_smooth(track: &Track, opts: &SplineOptions) -> Option<SmoothMetrics>
     let steps = ROTATION_STEPS;
     let mut prev_end_acc: Option<[f64; 3]> = None;
     for i in 0..track.len().saturating_sub(1) {
-        let (t0, t1) = (track.times[i], track.times[i + 1]);
+        let (Some(&t0), Some(&t1)) = (track.times.get(i), track.times.get(i + 1)) else {
+            break;
+        };
         let h = (t1 - t0) / steps as f64;
         let q: Vec<Quat> = (0..=steps)
             .map(|k| sample_quat(c.as_ref(), t0 + h * k as f64))
