@@ -5,7 +5,9 @@
 //! the current rayon pool, at most one file per worker thread in memory at once, and hands
 //! each outcome to a callback in input order.
 
-use std::collections::BTreeMap;
+#![warn(missing_docs)]
+
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -52,9 +54,13 @@ fn discover(path: &Path, skip: Option<&Path>, out: &mut Vec<(PathBuf, PathBuf)>)
         return Ok(());
     }
     let skip = skip.and_then(|s| s.canonicalize().ok());
+    // Every folder entered, by canonical path: a symlink back up the tree (or two links to
+    // one folder) is entered once, so the walk ends and no file is found twice.
+    let mut visited: BTreeSet<PathBuf> = BTreeSet::new();
     let mut stack = vec![path.to_path_buf()];
     while let Some(dir) = stack.pop() {
-        if skip.is_some() && dir.canonicalize().ok() == skip {
+        let canonical = dir.canonicalize().map_err(|e| Error::io(&dir, &e))?;
+        if skip.as_ref() == Some(&canonical) || !visited.insert(canonical) {
             continue;
         }
         let mut entries: Vec<_> = std::fs::read_dir(&dir)
@@ -298,11 +304,12 @@ pub fn run_one(
     }
 }
 
-/// Run every job on the current rayon pool: `slots` files at most in memory at once (one
-/// per worker), per-channel work shared on the same pool. `on_done` sees each outcome in
-/// plan order, as soon as it and all before it are done. With `fail_fast`, no new file is
-/// started after the first error. Returns the outcomes in plan order (jobs never started
-/// are left out).
+/// Run every job on the current rayon pool: `slots` files at most in memory at once,
+/// per-channel work shared on the same pool. `on_start` sees each job as it starts;
+/// `on_done` sees each outcome in plan order, as soon as it and all before it are done
+/// (both may be called from any worker thread, never two `on_done` at once). With
+/// `fail_fast`, no new file is started after the first error. Returns the outcomes in plan
+/// order (jobs never started are left out).
 pub fn run(
     jobs: &[Job],
     mode: Mode,
@@ -312,47 +319,107 @@ pub fn run(
     on_start: &(dyn Fn(&Job) + Sync),
     on_done: &(dyn Fn(&Outcome) + Sync),
 ) -> Vec<Outcome> {
-    let next = AtomicUsize::new(0);
-    let stop = AtomicBool::new(false);
-    // Finished outcomes waiting for their predecessors, and the next index to hand out.
-    let pending: Mutex<(usize, BTreeMap<usize, Outcome>, Vec<Outcome>)> =
-        Mutex::new((0, BTreeMap::new(), Vec::new()));
+    let state = RunState {
+        jobs,
+        mode,
+        opts,
+        fail_fast,
+        on_start,
+        on_done,
+        next: AtomicUsize::new(0),
+        stop: AtomicBool::new(false),
+        pending: Mutex::new(Pending::default()),
+    };
+    // The memory bound. A file is only ever processed inside a *slot task*, and there are
+    // exactly `slots` of them alive at any moment: each task takes one job, processes it,
+    // and as its very last act spawns its successor (the same slot) for the next job. A
+    // task holds one file; the spawn happens after the file's data is dropped.
+    //
+    // Work stealing cannot break this. While a file's per-channel `par_iter` waits for its
+    // pieces, the waiting worker may steal any queued rayon job, including a queued slot
+    // task, and run it on top of its stack, so one thread can hold two files. But that
+    // stolen task is one of the `slots` tokens, not a new one: the total number of slot
+    // tasks (queued or running, on whatever stack) never grows, so at most `slots` files
+    // are in memory, whatever the batch size and however the pool schedules. Because a
+    // slot task is one file, not a loop over the remaining files, a stolen slot returns
+    // after that one file and the file beneath it resumes soon (a loop would pin the
+    // suspended file in memory until the whole batch is done).
     let slots = slots.clamp(1, jobs.len().max(1));
     rayon::scope(|s| {
         for _ in 0..slots {
-            s.spawn(|_| loop {
-                if stop.load(Ordering::SeqCst) {
-                    break;
-                }
-                let i = next.fetch_add(1, Ordering::SeqCst);
-                let Some(job) = jobs.get(i) else { break };
-                on_start(job);
-                let (result, freshness) = run_one(job, mode, opts);
-                if result.is_err() && fail_fast {
-                    stop.store(true, Ordering::SeqCst);
-                }
-                let outcome = Outcome {
-                    index: i,
-                    job: job.clone(),
-                    result,
-                    freshness,
-                };
-                let Ok(mut guard) = pending.lock() else { break };
-                let (ref mut want, ref mut waiting, ref mut done) = *guard;
-                waiting.insert(i, outcome);
-                while let Some(o) = waiting.remove(want) {
-                    on_done(&o);
-                    done.push(o);
-                    *want += 1;
-                }
-            });
+            s.spawn(|s| state.slot(s));
         }
     });
-    let (_, waiting, mut done) = pending.into_inner().unwrap_or_else(|p| p.into_inner());
+    let pending = state
+        .pending
+        .into_inner()
+        .unwrap_or_else(|p| p.into_inner());
+    let mut done = pending.done;
     // Under --fail-fast, later jobs may have finished while an earlier one was never started.
-    for (_, o) in waiting {
+    for (_, o) in pending.waiting {
         on_done(&o);
         done.push(o);
     }
     done
+}
+
+/// Outcomes waiting for their predecessors, and those already handed to `on_done`.
+#[derive(Default)]
+struct Pending {
+    /// The index `on_done` wants next.
+    want: usize,
+    /// Finished outcomes whose predecessors are not all finished.
+    waiting: BTreeMap<usize, Outcome>,
+    /// Outcomes handed to `on_done`, in plan order.
+    done: Vec<Outcome>,
+}
+
+/// What the slot tasks of one [`run`] share.
+struct RunState<'a> {
+    jobs: &'a [Job],
+    mode: Mode,
+    opts: &'a BakeOptions,
+    fail_fast: bool,
+    on_start: &'a (dyn Fn(&Job) + Sync),
+    on_done: &'a (dyn Fn(&Outcome) + Sync),
+    next: AtomicUsize,
+    stop: AtomicBool,
+    pending: Mutex<Pending>,
+}
+
+impl<'a> RunState<'a> {
+    /// One slot task: process the next job, then hand the slot on to a new task.
+    fn slot<'s>(&'s self, scope: &rayon::Scope<'s>) {
+        if self.stop.load(Ordering::SeqCst) {
+            return;
+        }
+        let i = self.next.fetch_add(1, Ordering::SeqCst);
+        let Some(job) = self.jobs.get(i) else { return };
+        (self.on_start)(job);
+        // Everything this file holds in memory lives inside run_one and is dropped when it
+        // returns; only the small report travels on.
+        let (result, freshness) = run_one(job, self.mode, self.opts);
+        if result.is_err() && self.fail_fast {
+            self.stop.store(true, Ordering::SeqCst);
+        }
+        let outcome = Outcome {
+            index: i,
+            job: job.clone(),
+            result,
+            freshness,
+        };
+        {
+            let Ok(mut guard) = self.pending.lock() else {
+                return;
+            };
+            let p = &mut *guard;
+            p.waiting.insert(i, outcome);
+            while let Some(o) = p.waiting.remove(&p.want) {
+                (self.on_done)(&o);
+                p.done.push(o);
+                p.want += 1;
+            }
+        }
+        scope.spawn(move |s| self.slot(s));
+    }
 }

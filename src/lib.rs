@@ -6,8 +6,86 @@
 //! io::source (bytes, buffers) ─► io::animation (tracks) ─► spline (curves) ─► bake (grid, rayon) ─► io::write
 //! ```
 //!
-//! [`process::bake_file`] runs that chain for one file; it is what the `gltf-resample bake`
-//! command calls for each input.
+//! [`process::bake_file`] runs that chain for one file; [`batch::plan`] and [`batch::run`] are
+//! what the `gltf-resample bake` command does with its PATHs: find the inputs, decide each
+//! output, then bake them in parallel with at most a few files in memory, reporting each
+//! file in input order. Outputs are byte-identical whatever the thread count or input order.
+//!
+//! # Example: one file, step by step
+//!
+//! ```
+//! use gltf_resample::{bake, encode, read_animations, read_asset, write_atomic};
+//! use gltf_resample::{BakeOptions, OutputFormat};
+//! use std::path::Path;
+//!
+//! # fn main() -> gltf_resample::Result<()> {
+//! let input = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/walk.gltf"));
+//! let out_dir = std::env::temp_dir().join(format!("gltf-resample-doc-{}", std::process::id()));
+//! std::fs::create_dir_all(&out_dir).map_err(|e| gltf_resample::Error::io(&out_dir, &e))?;
+//!
+//! // Load: the container, its buffers, then the animation tracks.
+//! let asset = read_asset(input)?;
+//! let (tracks, _warnings) = read_animations(&asset)?;
+//!
+//! // Bake with options: 60 samples per second instead of the default 30.
+//! let opts = BakeOptions { fps: 60.0, ..BakeOptions::default() };
+//! let baked = bake(&tracks, &opts)?;
+//! assert!(baked.stats.samples > baked.stats.keys);
+//!
+//! // Write: encode into output files (a .glb here), then write them atomically.
+//! let out = out_dir.join("walk.glb");
+//! let encoded = encode(&asset, &baked.animations, &out, OutputFormat::Glb)?;
+//! let bytes = write_atomic(&encoded)?;
+//! assert_eq!(std::fs::metadata(&out).map(|m| m.len()).ok(), Some(bytes));
+//! # let _ = std::fs::remove_dir_all(&out_dir);
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! # Example: what the CLI does
+//!
+//! ```
+//! use gltf_resample::batch::{plan, run, Destination, Mode};
+//! use gltf_resample::process::bake_file;
+//! use gltf_resample::BakeOptions;
+//! use std::path::Path;
+//!
+//! # fn main() -> gltf_resample::Result<()> {
+//! let input = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/walk.gltf"));
+//! let out_dir = std::env::temp_dir().join(format!("gltf-resample-doc-cli-{}", std::process::id()));
+//! let opts = BakeOptions::default();
+//!
+//! // One file: the output name picks the format (.gltf here, so a walk.bin lands beside it).
+//! std::fs::create_dir_all(&out_dir).map_err(|e| gltf_resample::Error::io(&out_dir, &e))?;
+//! let report = bake_file(input, &out_dir.join("single.gltf"), &opts)?;
+//! println!("{}", report.summary());
+//! assert!(out_dir.join("single.bin").is_file());
+//!
+//! // A batch: PATHs (files or folders) and a destination become jobs, run on rayon's pool.
+//! let jobs = plan(
+//!     &[input.to_path_buf()],
+//!     &Destination::OutDir(out_dir.join("baked")),
+//!     None,  // --format: keep each input's
+//!     false, // --embed
+//! )?;
+//! let outcomes = run(&jobs, Mode::Write, &opts, 2, false, &|_job| {}, &|outcome| {
+//!     if let Err(e) = &outcome.result {
+//!         eprintln!("error: {e}");
+//!     }
+//! });
+//! assert!(outcomes.iter().all(|o| o.result.is_ok()));
+//! assert!(out_dir.join("baked/walk.gltf").is_file());
+//!
+//! // Mode::Check bakes in memory and compares: the output just written is up to date.
+//! let checked = run(&jobs, Mode::Check, &opts, 1, false, &|_| {}, &|_| {});
+//! assert_eq!(
+//!     checked[0].freshness,
+//!     Some(gltf_resample::batch::Freshness::UpToDate)
+//! );
+//! # let _ = std::fs::remove_dir_all(&out_dir);
+//! # Ok(())
+//! # }
+//! ```
 
 pub mod bake;
 pub mod batch;

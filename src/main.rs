@@ -157,7 +157,8 @@ struct BakeArgs {
     /// 1 if any is missing or differs. Writes nothing.
     #[arg(long)]
     check: bool,
-    /// List what would be written, and write nothing.
+    /// List what would be written (with the .bin of a .gltf output: certain with --format
+    /// gltf, "if its buffers are external" when a .gltf keeps its format), and write nothing.
     #[arg(long)]
     dry_run: bool,
     /// One JSON object per file on stdout (JSON Lines), then a summary object.
@@ -330,11 +331,22 @@ fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
     if args.dry_run {
         let mut out = std::io::stdout().lock();
         for j in &jobs {
+            let bin = dry_run_bin(j);
             let line = if args.json {
-                serde_json::json!({"input": j.input, "output": j.output, "status": "would-write"})
-                    .to_string()
+                let mut v = serde_json::json!({"input": j.input, "output": j.output,
+                                               "status": "would-write"});
+                if let (Some((bin, sure)), Some(m)) = (&bin, v.as_object_mut()) {
+                    let key = if *sure { "bin" } else { "bin_if_external" };
+                    m.insert(key.into(), serde_json::json!(bin));
+                }
+                v.to_string()
             } else {
-                format!("{} -> {}", j.input.display(), j.output.display())
+                let extra = match &bin {
+                    Some((b, true)) => format!(" + {}", b.display()),
+                    Some((b, false)) => format!(" (+ {} if its buffers are external)", b.display()),
+                    None => String::new(),
+                };
+                format!("{} -> {}{extra}", j.input.display(), j.output.display())
             };
             let _ = writeln!(out, "{line}");
         }
@@ -377,6 +389,23 @@ fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// The `.bin` a job's `.gltf` output would get, without reading the input: `(path, true)`
+/// with `--format gltf` (written whenever the asset has any binary data), `(path, false)` when
+/// a `.gltf` input keeps its format (written only if its buffers are external, which only
+/// reading it would tell), `None` for GLB and embedded outputs.
+fn dry_run_bin(j: &gltf_resample::batch::Job) -> Option<(PathBuf, bool)> {
+    let stem = j.output.file_stem()?.to_str()?;
+    let bin = j.output.with_file_name(format!("{stem}.bin"));
+    match j.format {
+        Some(OutputFormat::Gltf) => Some((bin, true)),
+        Some(_) => None,
+        None if OutputFormat::from_path(&j.input, false).ok() == Some(OutputFormat::Gltf) => {
+            Some((bin, false))
+        }
+        None => None,
+    }
 }
 
 /// Totals over a batch.

@@ -1,6 +1,8 @@
 //! One file, end to end: read → decode tracks → bake → encode → write. The function the CLI
 //! calls for every input, and the one a build script calls.
 
+#![warn(missing_docs)]
+
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 

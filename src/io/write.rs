@@ -755,6 +755,21 @@ fn write_temp(dest: &Path, bytes: &[u8]) -> Result<PathBuf> {
     }
 }
 
+/// The environment variable of the fault-injection hook in [`write_atomic`].
+pub const FAULT_ENV: &str = "GLTF_RESAMPLE_FAULT";
+
+/// Fault injection for tests of the kill guarantee: with `GLTF_RESAMPLE_FAULT=abort-before-rename`
+/// the process aborts (`std::process::abort`, as abrupt as a `kill -9`: no destructors, no
+/// clean-up) once every temporary file of a [`write_atomic`] call is written and synced and
+/// before the first rename. What is left is what a kill at the worst moment leaves: the
+/// destinations untouched and `.NAME.tmp-PID-N` files beside them. Any other value, or no
+/// variable, does nothing.
+fn fault_before_rename() {
+    if std::env::var_os(FAULT_ENV).is_some_and(|v| v == "abort-before-rename") {
+        std::process::abort();
+    }
+}
+
 /// Write every file of `encoded` (temporary file in the same folder, then rename).
 /// Returns the total bytes written.
 ///
@@ -762,6 +777,11 @@ fn write_temp(dest: &Path, bytes: &[u8]) -> Result<PathBuf> {
 /// first) is renamed last, so a reader never sees a new `.gltf` pointing at an old `.bin`.
 /// On failure every temporary not yet renamed is removed and the error names the
 /// destination.
+///
+/// Temporary files are named `.NAME.tmp-PID-N` (NAME the destination's file name, PID this
+/// process, N a counter). If the process is killed before a rename, such a file may be left
+/// beside the destination, which itself is untouched; the leftover is safe to delete. Files
+/// of that name from other runs are never touched. See [`FAULT_ENV`] for the test hook.
 pub fn write_atomic(encoded: &Encoded) -> Result<u64> {
     let mut temps: Vec<(PathBuf, &Path)> = Vec::with_capacity(encoded.files.len());
     let mut result = Ok(());
@@ -775,6 +795,7 @@ pub fn write_atomic(encoded: &Encoded) -> Result<u64> {
         }
     }
     if result.is_ok() {
+        fault_before_rename();
         while let Some((tmp, dest)) = temps.pop() {
             if let Err(e) = fs::rename(&tmp, dest) {
                 let _ = fs::remove_file(&tmp);
