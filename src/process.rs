@@ -93,6 +93,9 @@ pub fn bake_to_memory(job: &FileJob<'_>, opts: &BakeOptions) -> Result<(Encoded,
         let encoded = encode(&asset, &baked.animations, output, format)?;
         all.extend(encoded.warnings.iter().cloned());
         timings.encode = t.elapsed();
+        if job.in_place {
+            refuse_clobbering_beside(&asset, &encoded)?;
+        }
 
         let bytes_out = encoded.files.iter().map(|(_, b)| b.len() as u64).sum();
         let report = FileReport {
@@ -108,6 +111,34 @@ pub fn bake_to_memory(job: &FileJob<'_>, opts: &BakeOptions) -> Result<(Encoded,
         Ok((encoded, report))
     };
     run().map_err(|e| e.in_file(input))
+}
+
+/// `--in-place` must replace the input and nothing else by surprise: a `.gltf` whose buffer
+/// is `data.bin` gets a new `NAME.bin` beside it, and if a `NAME.bin` already exists that
+/// the input does not read (another asset's buffer, say), replacing it would break that
+/// other file. The input's own buffer files may be replaced (the new document is their only
+/// reader here).
+fn refuse_clobbering_beside(asset: &crate::io::source::Asset, encoded: &Encoded) -> Result<()> {
+    let own: Vec<PathBuf> = asset
+        .json
+        .get("buffers")
+        .and_then(serde_json::Value::as_array)
+        .into_iter()
+        .flatten()
+        .filter_map(|b| b.get("uri").and_then(serde_json::Value::as_str))
+        .filter(|u| !crate::io::uri::is_data_uri(u))
+        .filter_map(|u| crate::io::uri::resolve_relative(&asset.dir, u).ok())
+        .collect();
+    for (path, _) in encoded.files.iter().skip(1) {
+        if path.exists() && !own.iter().any(|o| same_file(o, path)) {
+            return Err(Error::usage(format!(
+                "--in-place would replace {}, which this asset does not read (another asset's \
+                 buffer?); bake it with --out-dir instead",
+                path.display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Bake `input` and write the result to `output` atomically (nothing is written on error).

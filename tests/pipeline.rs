@@ -755,3 +755,19 @@ fn kill_during_in_place_leaves_the_original_intact() {
         );
     }
 }
+
+/// `--in-place` on a `.gltf` whose buffer is not `NAME.bin` would write a new `NAME.bin`; if
+/// that file exists and is not the asset's own buffer, it is refused and nothing is written.
+#[test]
+fn in_place_does_not_replace_another_assets_bin() {
+    let t = tree(false);
+    let a = t.path().join("assets/chars");
+    // other.gltf reads walk.bin; baking it in place would write other.bin.
+    copy(&fixture("walk.gltf"), &a.join("other.gltf"));
+    std::fs::write(a.join("other.bin"), b"someone else's data").expect("write");
+    let before = snapshot(t.path());
+    let r = run(t.path(), &["bake", "assets/chars/other.gltf", "--in-place"]);
+    assert_eq!(r.code, Some(2), "{}", r.describe());
+    assert!(r.stderr.contains("does not read"), "{}", r.describe());
+    assert_eq!(before, snapshot(t.path()), "nothing written");
+}
