@@ -208,6 +208,7 @@ pub fn plan(
                     in_place: true,
                 });
             }
+            refuse_shared_bins(&jobs)?;
         }
     }
     // Two inputs that would write the same output (a.gltf and a.glb with --format glb).
@@ -223,6 +224,82 @@ pub fn plan(
         }
     }
     Ok(jobs)
+}
+
+/// Largest `.gltf` whose JSON [`refuse_shared_bins`] reads; bigger ones are left to the bake
+/// (which reads them under its own limits) and simply not looked at here.
+const PEEK_MAX_BYTES: u64 = 64 << 20;
+
+/// The buffer files a `.gltf` reads, canonical; empty when it cannot be read or parsed (the
+/// bake reports that) or is not a plain `.gltf`.
+fn gltf_buffer_files(input: &Path) -> Vec<PathBuf> {
+    let is_gltf = input
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf"));
+    let small_file =
+        std::fs::metadata(input).is_ok_and(|m| m.is_file() && m.len() <= PEEK_MAX_BYTES);
+    if !is_gltf || !small_file {
+        return Vec::new();
+    }
+    let Some(dir) = input
+        .canonicalize()
+        .ok()
+        .and_then(|c| c.parent().map(Path::to_path_buf))
+    else {
+        return Vec::new();
+    };
+    let Ok(text) = std::fs::read(input) else {
+        return Vec::new();
+    };
+    let Ok(doc) = serde_json::from_slice::<serde_json::Value>(&text) else {
+        return Vec::new();
+    };
+    doc.get("buffers")
+        .and_then(serde_json::Value::as_array)
+        .into_iter()
+        .flatten()
+        .filter_map(|b| b.get("uri").and_then(serde_json::Value::as_str))
+        .filter(|u| !crate::io::uri::is_data_uri(u))
+        .filter_map(|u| crate::io::uri::resolve_relative(&dir, u).ok())
+        .collect()
+}
+
+/// `--in-place` on `a.gltf` rewrites `a.bin` with a new layout. If another input of the
+/// batch also reads `a.bin`, it would be baked from the old or the new bytes depending on
+/// timing, and left pointing at a file that no longer matches it. Refused before anything
+/// is written, naming both assets. (Assets outside the batch that share the `.bin` cannot
+/// be seen; `--out-dir` is the safe choice for shared buffers.)
+fn refuse_shared_bins(jobs: &[Job]) -> Result<()> {
+    let mut readers: BTreeMap<PathBuf, Vec<&Path>> = BTreeMap::new();
+    for j in jobs {
+        for b in gltf_buffer_files(&j.input) {
+            readers.entry(b).or_default().push(&j.input);
+        }
+    }
+    for j in jobs {
+        let Some(stem) = j.output.file_stem() else {
+            continue;
+        };
+        let mut name = stem.to_os_string();
+        name.push(".bin");
+        let Ok(bin) = j.output.with_file_name(name).canonicalize() else {
+            continue;
+        };
+        let Some(users) = readers.get(&bin) else {
+            continue;
+        };
+        if let Some(other) = users.iter().find(|u| **u != j.input.as_path()) {
+            return Err(Error::usage(format!(
+                "--in-place would rewrite {} for {}, but {} reads it too; bake shared buffers \
+                 with --out-dir",
+                bin.display(),
+                j.input.display(),
+                other.display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// What to do with each job.

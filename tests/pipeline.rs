@@ -771,3 +771,25 @@ fn in_place_does_not_replace_another_assets_bin() {
     assert!(r.stderr.contains("does not read"), "{}", r.describe());
     assert_eq!(before, snapshot(t.path()), "nothing written");
 }
+
+/// Two assets sharing one `.bin`: baking `walk.gltf` in place rewrites `walk.bin`, which
+/// `other.gltf` reads too. The batch is refused before anything is written.
+#[test]
+fn in_place_refuses_a_bin_shared_by_two_inputs() {
+    let t = tree(false);
+    let a = t.path().join("assets/chars");
+    copy(&fixture("walk.gltf"), &a.join("other.gltf"));
+    let before = snapshot(t.path());
+    let r = run(t.path(), &["bake", "assets/chars", "--in-place"]);
+    assert_eq!(r.code, Some(2), "{}", r.describe());
+    assert!(r.stderr.contains("reads it too"), "{}", r.describe());
+    assert_eq!(before, snapshot(t.path()), "nothing written");
+    // With --out-dir the same tree is fine: each output gets its own .bin.
+    let r = run(
+        t.path(),
+        &["bake", "assets/chars", "--out-dir", "out", "-q"],
+    );
+    assert_eq!(r.code, Some(0), "{}", r.describe());
+    assert!(t.path().join("out/other.bin").is_file());
+    assert!(t.path().join("out/walk.bin").is_file());
+}
