@@ -61,7 +61,7 @@ struct InspectArgs {
     #[arg(
         long,
         value_name = "SPEC",
-        default_value = "translation=0.001,rotation=0.1,scale=0.001,weights=0.001,other=0.001"
+        default_value = DEFAULT_TOLERANCE
     )]
     tolerance: String,
     /// Exit 1 when a channel's bake error exceeds this (VALUE or KIND=VALUE,...).
@@ -102,7 +102,7 @@ struct PlotArgs {
     #[arg(
         long,
         value_name = "SPEC",
-        default_value = "translation=0.001,rotation=0.1,scale=0.001,weights=0.001,other=0.001"
+        default_value = DEFAULT_TOLERANCE
     )]
     tolerance: String,
     #[command(flatten)]
@@ -244,6 +244,10 @@ impl CurveArgs {
         })
     }
 }
+
+/// `--tolerance` when not given: 1 mm-scale for translation, scale and weights, 0.1° rotation.
+const DEFAULT_TOLERANCE: &str =
+    "translation=0.001,rotation=0.1,scale=0.001,weights=0.001,other=0.001";
 
 /// Exit code of a run whose check found something (a stale output, a threshold exceeded).
 const EXIT_FINDINGS: u8 = 1;

@@ -6,41 +6,8 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use common::gltf_io;
-
-/// Every input: the corpus (when present) and the project's own fixtures.
-fn inputs() -> Vec<PathBuf> {
-    let mut v = common::corpus_files();
-    if v.is_empty() {
-        common::skip_note("shared corpus absent: baking only fixtures/");
-    }
-    for name in ["walk.gltf", "morph.glb", "cubic.gltf", "mixed.gltf"] {
-        v.push(common::fixtures_dir().join(name));
-    }
-    v
-}
-
-fn bake(input: &Path, output: &Path, extra: &[&str]) {
-    let out = Command::new(common::bin())
-        .arg("bake")
-        .arg(input)
-        .arg("-o")
-        .arg(output)
-        .arg("-q")
-        .args(extra)
-        .output()
-        .expect("run gltf-resample");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success(),
-        "bake {} -> {} failed:\n{stderr}",
-        input.display(),
-        output.display()
-    );
-    assert!(!stderr.contains("panicked"), "{stderr}");
-}
 
 fn stem(p: &Path) -> String {
     p.file_stem().unwrap().to_string_lossy().into_owned()
@@ -53,7 +20,7 @@ fn every_output_is_validator_clean_relative_to_its_input() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let inputs = inputs();
+    let inputs = common::bake_inputs();
     let mut pairs: Vec<(PathBuf, PathBuf)> = Vec::new();
     for input in &inputs {
         let s = stem(input);
@@ -63,12 +30,12 @@ fn every_output_is_validator_clean_relative_to_its_input() {
             (format!("{s}_embedded.gltf"), vec!["--embed"]),
         ] {
             let out = dir.path().join(&name);
-            bake(input, &out, &extra);
+            common::bake_ok(input, &out, &extra);
             pairs.push((input.clone(), out));
         }
         // A second option set, so the validator sees every curve kind's output.
         let out = dir.path().join(format!("{s}_opts.glb"));
-        bake(
+        common::bake_ok(
             input,
             &out,
             &[
@@ -212,11 +179,11 @@ fn image_meta(doc: &serde_json::Value) -> Vec<serde_json::Value> {
 #[test]
 fn everything_but_the_animation_is_unchanged() {
     let dir = tempfile::tempdir().unwrap();
-    for input in inputs() {
+    for input in common::bake_inputs() {
         let before = gltf_io::load(&input);
         for ext in ["glb", "gltf"] {
             let out = dir.path().join(format!("{}.{ext}", stem(&input)));
-            bake(&input, &out, &[]);
+            common::bake_ok(&input, &out, &[]);
             let after = gltf_io::load(&out);
             let what = format!("{} -> {}", input.display(), out.display());
             let (a, b) = (
@@ -270,9 +237,9 @@ fn everything_but_the_animation_is_unchanged() {
 #[test]
 fn no_orphans_after_a_bake() {
     let dir = tempfile::tempdir().unwrap();
-    for input in inputs() {
+    for input in common::bake_inputs() {
         let out = dir.path().join(format!("{}.glb", stem(&input)));
-        bake(&input, &out, &[]);
+        common::bake_ok(&input, &out, &[]);
         let d = gltf_io::load(&out);
         let baked_json = &d.json;
         // Every accessor and bufferView of the output is referenced (the validator warns on
@@ -390,14 +357,14 @@ fn output_files(dir: &Path) -> Vec<(String, Vec<u8>)> {
 
 #[test]
 fn the_same_bytes_for_any_job_count() {
-    for input in inputs() {
+    for input in common::bake_inputs() {
         for ext in ["glb", "gltf"] {
             let name = format!("{}.{ext}", stem(&input));
             let runs: Vec<Vec<(String, Vec<u8>)>> = ["1", "2", "2"]
                 .iter()
                 .map(|j| {
                     let d = tempfile::tempdir().unwrap();
-                    bake(&input, &d.path().join(&name), &["-j", j]);
+                    common::bake_ok(&input, &d.path().join(&name), &["-j", j]);
                     output_files(d.path())
                 })
                 .collect();

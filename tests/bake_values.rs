@@ -5,39 +5,11 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
 use common::gltf_io;
 use gltf_resample::grid::grid;
 use gltf_resample::options::{BakeOptions, Ends, Overshoot, RotationMode, SplineOptions};
 use gltf_resample::spline::curve;
 use gltf_resample::{read_animations, read_asset, Interpolation, TargetPath};
-
-fn inputs() -> Vec<PathBuf> {
-    let mut v = common::corpus_files();
-    for name in ["walk.gltf", "morph.glb", "cubic.gltf", "mixed.gltf"] {
-        v.push(common::fixtures_dir().join(name));
-    }
-    v
-}
-
-fn bake(input: &Path, output: &Path, args: &[&str]) {
-    let out = Command::new(common::bin())
-        .arg("bake")
-        .arg(input)
-        .arg("-o")
-        .arg(output)
-        .arg("-q")
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
 
 fn json_index(v: &serde_json::Value, key: &str) -> usize {
     v.get(key).and_then(|x| x.as_u64()).unwrap() as usize
@@ -47,12 +19,12 @@ fn json_index(v: &serde_json::Value, key: &str) -> usize {
 fn check_all(args: &[&str], opts: &BakeOptions) {
     let dir = tempfile::tempdir().unwrap();
     let mut checked = 0;
-    for input in inputs() {
+    for input in common::bake_inputs() {
         let out = dir.path().join(format!(
             "{}.glb",
             input.file_stem().unwrap().to_string_lossy()
         ));
-        bake(&input, &out, args);
+        common::bake_ok(&input, &out, args);
         let asset = read_asset(&input).unwrap();
         let (set, _) = read_animations(&asset).unwrap();
         let doc = gltf_io::load(&out);
@@ -190,7 +162,7 @@ fn baked_values_follow_the_curve_under_other_options() {
 fn stored_sign_flips_do_not_reach_the_bake() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("walk.glb");
-    bake(&common::fixtures_dir().join("walk.gltf"), &out, &[]);
+    common::bake_ok(&common::fixtures_dir().join("walk.gltf"), &out, &[]);
     let doc = gltf_io::load(&out);
     let mut rotations = 0;
     for (si, s) in doc.json["animations"][0]["samplers"]

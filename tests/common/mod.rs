@@ -319,3 +319,36 @@ pub fn assert_no_new_findings(input: &Report, output: &Report) {
         );
     }
 }
+
+/// Every asset the bake tests run over: the corpus (when present) and the project's fixtures.
+pub fn bake_inputs() -> Vec<PathBuf> {
+    let mut v = corpus_files();
+    if v.is_empty() {
+        skip_note("shared corpus absent: baking only fixtures/");
+    }
+    for name in ["walk.gltf", "morph.glb", "cubic.gltf", "mixed.gltf"] {
+        v.push(fixtures_dir().join(name));
+    }
+    v
+}
+
+/// Run `gltf-resample bake INPUT -o OUTPUT -q EXTRA...` and require success without a panic.
+pub fn bake_ok(input: &Path, output: &Path, extra: &[&str]) {
+    let out = Command::new(bin())
+        .arg("bake")
+        .arg(input)
+        .arg("-o")
+        .arg(output)
+        .arg("-q")
+        .args(extra)
+        .output()
+        .expect("run gltf-resample");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success(),
+        "bake {} -> {} failed:\n{stderr}",
+        input.display(),
+        output.display()
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
