@@ -234,41 +234,74 @@ fn everything_but_the_animation_is_unchanged() {
     }
 }
 
+fn count(doc: &serde_json::Value, key: &str) -> usize {
+    doc.get(key).and_then(|a| a.as_array()).map_or(0, Vec::len)
+}
+
+/// bufferViews referenced by accessors (and their sparse parts) and images.
+fn used_views(doc: &serde_json::Value) -> std::collections::BTreeSet<u64> {
+    let mut used = std::collections::BTreeSet::new();
+    for a in doc
+        .get("accessors")
+        .and_then(|a| a.as_array())
+        .into_iter()
+        .flatten()
+    {
+        for v in [
+            a.get("bufferView"),
+            a.pointer("/sparse/indices/bufferView"),
+            a.pointer("/sparse/values/bufferView"),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            used.extend(v.as_u64());
+        }
+    }
+    for i in doc
+        .get("images")
+        .and_then(|a| a.as_array())
+        .into_iter()
+        .flatten()
+    {
+        used.extend(i.get("bufferView").and_then(|v| v.as_u64()));
+    }
+    used
+}
+
+/// The old animation storage is gone: an output has no more unused accessors or bufferViews
+/// than its input already had (upstream files may carry unused ones of their own).
 #[test]
 fn no_orphans_after_a_bake() {
     let dir = tempfile::tempdir().unwrap();
     for input in common::bake_inputs() {
         let out = dir.path().join(format!("{}.glb", stem(&input)));
         common::bake_ok(&input, &out, &[]);
-        let d = gltf_io::load(&out);
-        let baked_json = &d.json;
-        // Every accessor and bufferView of the output is referenced (the validator warns on
-        // unused objects only as infos, so check it here).
-        let text = baked_json.to_string();
-        let n_acc = baked_json
-            .get("accessors")
-            .and_then(|a| a.as_array())
-            .map_or(0, Vec::len);
-        let n_view = baked_json
-            .get("bufferViews")
-            .and_then(|a| a.as_array())
-            .map_or(0, Vec::len);
-        let before = gltf_io::load(&input);
-        let before_acc = before
-            .json
-            .get("accessors")
-            .and_then(|a| a.as_array())
-            .map_or(0, Vec::len);
-        // Upstream files may carry unused accessors of their own: never more than they had.
-        let used_acc = used_accessors(baked_json);
-        let unused_before = before_acc - used_accessors(&before.json).len();
+        let after = gltf_io::load(&out).json;
+        let before = gltf_io::load(&input).json;
+        let unused_acc = |d: &serde_json::Value| count(d, "accessors") - used_accessors(d).len();
+        let unused_views = |d: &serde_json::Value| count(d, "bufferViews") - used_views(d).len();
         assert!(
-            n_acc - used_acc.len() <= unused_before,
-            "{}: {} unused accessors (input had {unused_before})",
+            unused_acc(&after) <= unused_acc(&before),
+            "{}: {} unused accessors (input had {})",
             out.display(),
-            n_acc - used_acc.len()
+            unused_acc(&after),
+            unused_acc(&before)
         );
-        assert!(n_view >= 1 || text.len() > 0);
+        assert!(
+            unused_views(&after) <= unused_views(&before),
+            "{}: {} unused bufferViews (input had {})",
+            out.display(),
+            unused_views(&after),
+            unused_views(&before)
+        );
+        // And no index points past its array.
+        assert!(used_accessors(&after)
+            .iter()
+            .all(|i| (*i as usize) < count(&after, "accessors")));
+        assert!(used_views(&after)
+            .iter()
+            .all(|i| (*i as usize) < count(&after, "bufferViews")));
     }
 }
 
