@@ -14,8 +14,6 @@ use crate::track::{Interpolation, TargetPath, Track};
 
 /// Samples per key segment where rotation metrics are measured numerically.
 pub const ROTATION_STEPS: usize = 32;
-/// Sub-steps per grid interval where the rotation bake error is measured.
-pub const ROTATION_BAKE_STEPS: usize = 8;
 /// Keys closer than this (seconds) are flagged.
 pub const CLOSE_KEYS: f64 = 1e-3;
 /// A rotation key whose length differs from 1 by more than this is "not unit".
@@ -489,6 +487,8 @@ fn vector_bake_error(
     };
     let mut prev = vec![0.0; w];
     let mut cur = vec![0.0; w];
+    // Candidate extremes of one piece: its ends and up to two roots per component.
+    let mut cands: Vec<f64> = Vec::with_capacity(2 + 2 * w);
     let mut e = vec![0.0; w];
     let mut p = vec![0.0; w];
     let (mut worst, mut at) = (0.0f64, anim.0);
@@ -513,7 +513,8 @@ fn vector_bake_error(
                     if dt > 0.0 {
                         let (s0, s1) = ((a - pw.times[i]) / dt, (t_end - pw.times[i]) / dt);
                         // Chord L(t) = prev + (cur - prev) (t - ta) / (tb - ta) = α + β s.
-                        let mut cands: Vec<f64> = vec![s0, s1];
+                        cands.clear();
+                        cands.extend_from_slice(&[s0, s1]);
                         for (c, co) in seg.iter().enumerate() {
                             let slope = (cur[c] - prev[c]) / (tb - ta);
                             let beta = slope * dt;
@@ -521,7 +522,7 @@ fn vector_bake_error(
                                 quadratic_roots_in(co[1] - beta, 2.0 * co[2], 3.0 * co[3], s0, s1);
                             cands.extend_from_slice(&r[..k]);
                         }
-                        for s in cands {
+                        for &s in &cands {
                             let t = pw.times[i] + s * dt;
                             let u = (t - ta) / (tb - ta);
                             for c in 0..w {
@@ -571,25 +572,34 @@ fn vector_bake(
     })
 }
 
-/// The smallest whole fps in 1..=MAX_FPS whose error is within `tol` (bisection: the error
-/// falls as the grid gets finer).
+/// The lowest whole fps in 1..=MAX_FPS whose measured error is within `tol`, searched
+/// upward from 1 fps.
+///
+/// The chord error of a smooth curve sampled every `h` falls as `h²` (`h² max|p''| / 8` for a
+/// parabola), so from a failing `fps` the search jumps to `fps · sqrt(error / tol)`, which
+/// lands on the answer for such curves and short of it where the error falls more slowly
+/// (a track that stops between two samples costs `O(h)`); it never jumps past an fps whose
+/// error it has not measured as too large by that law. The result does not depend on `--fps`;
+/// every fps it reports was measured.
 fn lowest_fps(tol: f64, error: impl Fn(f64) -> Option<f64>) -> Option<u32> {
-    if error(MAX_FPS as f64)? > tol {
-        return None;
-    }
-    let (mut lo, mut hi) = (1u32, MAX_FPS);
-    if error(1.0)? <= tol {
-        return Some(1);
-    }
-    while hi - lo > 1 {
-        let mid = (lo + hi) / 2;
-        if error(mid as f64)? <= tol {
-            hi = mid;
-        } else {
-            lo = mid;
+    let mut f = 1u32;
+    for _ in 0..64 {
+        let e = error(f as f64)?;
+        if e <= tol {
+            return Some(f);
         }
+        if f == MAX_FPS || !(tol > 0.0) {
+            return None;
+        }
+        let jump = (f as f64 * (e / tol).sqrt()).floor();
+        let next = if jump.is_finite() {
+            jump.min(MAX_FPS as f64) as u32
+        } else {
+            MAX_FPS
+        };
+        f = next.max(f + 1).min(MAX_FPS);
     }
-    Some(hi)
+    None
 }
 
 fn sample_quat(c: &dyn Curve, t: f64) -> Quat {
@@ -650,34 +660,68 @@ fn rotation_smooth(track: &Track, opts: &SplineOptions) -> Option<SmoothMetrics>
     Some(m)
 }
 
-fn rotation_bake_error(c: &dyn Curve, anim: (f64, f64), fps: f64) -> Option<(f64, f64, usize)> {
+/// The rotation bake error at `fps`: the largest angle between the slerp of neighbouring
+/// baked samples and the curve. Inside each grid interval it is measured where a chord strays
+/// most: at a quarter, half and three quarters of it (the smooth pieces' extremes), and at
+/// every key time and domain end inside it (where the curve bends or stops).
+fn rotation_bake_error(
+    c: &dyn Curve,
+    key_times: &[f64],
+    anim: (f64, f64),
+    fps: f64,
+) -> Option<(f64, f64, usize)> {
     let g = grid(anim.0, anim.1, fps).ok()?;
     let mut baked = vec![0f32; g.eval.len() * 4];
     c.sample_grid(&g.eval, &mut baked);
-    let (mut worst, mut at) = (0.0f64, anim.0);
     let (d0, d1) = c.domain();
-    for j in 1..g.eval.len() {
-        let (ta, tb) = (g.eval[j - 1], g.eval[j]);
+    // Probe times, ascending, each with its interval's index.
+    let mut probes: Vec<(usize, f64)> = Vec::with_capacity(g.eval.len() * 3 + key_times.len());
+    let mut k = 0;
+    for (j, p) in g.eval.windows(2).enumerate() {
+        let (ta, tb) = (p[0], p[1]);
         if tb <= d0 || ta >= d1 {
             continue;
         }
+        let mut inside: Vec<f64> = vec![
+            ta + 0.25 * (tb - ta),
+            ta + 0.5 * (tb - ta),
+            ta + 0.75 * (tb - ta),
+        ];
+        while k < key_times.len() && key_times[k] <= ta {
+            k += 1;
+        }
+        let mut kk = k;
+        while kk < key_times.len() && key_times[kk] < tb {
+            inside.push(key_times[kk]);
+            kk += 1;
+        }
+        inside.sort_by(f64::total_cmp);
+        probes.extend(inside.into_iter().map(|t| (j + 1, t)));
+    }
+    let times: Vec<f64> = probes.iter().map(|p| p.1).collect();
+    let mut truth = vec![0f32; times.len() * 4];
+    c.sample_grid(&times, &mut truth);
+    let (mut worst, mut at) = (0.0f64, anim.0);
+    for (n, &(j, t)) in probes.iter().enumerate() {
+        let (Some(&ta), Some(&tb)) = (g.eval.get(j - 1), g.eval.get(j)) else {
+            continue;
+        };
         let qa = quat::normalized(&quat_at_f32(&baked, j - 1))?;
         let qb = quat::normalized(&quat_at_f32(&baked, j))?;
-        for k in 1..ROTATION_BAKE_STEPS {
-            let u = k as f64 / ROTATION_BAKE_STEPS as f64;
-            let t = ta + (tb - ta) * u;
-            // What an engine plays: slerp along the shortest path.
-            let qb_short = if quat::dot(&qa, &qb) < 0.0 {
-                qb.map(|x| -x)
-            } else {
-                qb
-            };
-            let played = quat::slerp(&qa, &qb_short, u);
-            let err = rotation_angle(&played, &sample_quat(c, t)).to_degrees();
-            if err > worst {
-                worst = err;
-                at = t;
-            }
+        // What an engine plays: slerp along the shortest path.
+        let qb = if quat::dot(&qa, &qb) < 0.0 {
+            qb.map(|x| -x)
+        } else {
+            qb
+        };
+        let played = quat::slerp(&qa, &qb, (t - ta) / (tb - ta));
+        let Some(q) = quat::normalized(&quat_at_f32(&truth, n)) else {
+            continue;
+        };
+        let err = rotation_angle(&played, &q).to_degrees();
+        if err > worst {
+            worst = err;
+            at = t;
         }
     }
     Some((worst, at, g.eval.len()))
@@ -695,9 +739,10 @@ fn quat_at_f32(v: &[f32], i: usize) -> Quat {
 
 fn rotation_bake(track: &Track, anim: (f64, f64), opts: &MetricOptions) -> Option<BakeMetrics> {
     let (c, _) = curve(track, &opts.spline).ok()?;
-    let (max_error, at_time, samples) = rotation_bake_error(c.as_ref(), anim, opts.fps)?;
+    let (max_error, at_time, samples) =
+        rotation_bake_error(c.as_ref(), &track.times, anim, opts.fps)?;
     let min_fps = lowest_fps(opts.tolerance, |fps| {
-        rotation_bake_error(c.as_ref(), anim, fps).map(|r| r.0)
+        rotation_bake_error(c.as_ref(), &track.times, anim, fps).map(|r| r.0)
     });
     Some(BakeMetrics {
         fps: opts.fps,
