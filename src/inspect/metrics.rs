@@ -588,7 +588,7 @@ fn lowest_fps(tol: f64, error: impl Fn(f64) -> Option<f64>) -> Option<u32> {
         if e <= tol {
             return Some(f);
         }
-        if f == MAX_FPS || !(tol > 0.0) {
+        if f == MAX_FPS || tol.is_nan() || tol <= 0.0 {
             return None;
         }
         let jump = (f as f64 * (e / tol).sqrt()).floor();
