@@ -28,7 +28,7 @@ pub struct BakedSampler {
 use rayon::prelude::*;
 
 use crate::error::{Result, Warning};
-use crate::grid::{grid, Grid};
+use crate::grid::{grid, grid_len, Grid};
 use crate::options::BakeOptions;
 use crate::spline::curve;
 use crate::track::{AnimationSet, Interpolation, TargetPath, Track};
@@ -97,21 +97,58 @@ fn accessor_type(track: &Track) -> &'static str {
 /// sampled on it. Tracks are baked in parallel on the current rayon pool; the result is
 /// assembled in document order, so it is the same for any number of threads.
 pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
+    // The time range of every animation that has anything to bake.
+    let ranges: Vec<Option<(f64, f64)>> = set
+        .animations
+        .iter()
+        .map(|anim| {
+            if !anim.tracks.iter().any(is_baked) {
+                return None;
+            }
+            let (mut t0, mut t1) = (f64::INFINITY, f64::NEG_INFINITY);
+            for t in &anim.tracks {
+                if let (Some(first), Some(last)) = (t.times.first(), t.times.last()) {
+                    t0 = t0.min(*first);
+                    t1 = t1.max(*last);
+                }
+            }
+            Some((t0, t1))
+        })
+        .collect();
+
+    // Refuse before any grid is allocated or sample computed: the output must stay a sane
+    // size. Grid lengths are upper bounds (collisions after f32 rounding only drop times).
+    let mut out_bytes: u64 = 0;
+    for (anim, range) in set.animations.iter().zip(&ranges) {
+        let Some((t0, t1)) = *range else { continue };
+        let n =
+            grid_len(t0, t1, opts.fps).map_err(|e| e.at(&format!("animations[{}]", anim.index)))?;
+        let width: u64 = anim
+            .tracks
+            .iter()
+            .filter(|t| is_baked(t))
+            .map(|t| t.width as u64)
+            .fold(0, u64::saturating_add);
+        out_bytes = out_bytes.saturating_add((n as u64).saturating_mul(width.saturating_mul(4)));
+    }
+    if out_bytes > MAX_BAKED_BYTES {
+        return Err(crate::error::Error::limit(
+            "animations",
+            format!(
+                "the bake at {} fps would write {out_bytes} bytes of samples, over the limit of {MAX_BAKED_BYTES} (4 GiB); lower --fps",
+                opts.fps
+            ),
+        ));
+    }
+
     // One grid per animation that has anything to bake.
     let mut grids: Vec<Option<Grid>> = Vec::with_capacity(set.animations.len());
     let mut warnings = Vec::new();
-    for anim in &set.animations {
-        if !anim.tracks.iter().any(is_baked) {
+    for (anim, range) in set.animations.iter().zip(&ranges) {
+        let Some((t0, t1)) = *range else {
             grids.push(None);
             continue;
-        }
-        let (mut t0, mut t1) = (f64::INFINITY, f64::NEG_INFINITY);
-        for t in &anim.tracks {
-            if let (Some(first), Some(last)) = (t.times.first(), t.times.last()) {
-                t0 = t0.min(*first);
-                t1 = t1.max(*last);
-            }
-        }
+        };
         let g = grid(t0, t1, opts.fps).map_err(|e| e.at(&format!("animations[{}]", anim.index)))?;
         for w in &g.warnings {
             warnings.push(Warning::new(
@@ -135,25 +172,6 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
                 .map(move |t| (ai, t))
         })
         .collect();
-
-    // Refuse before any sample is computed: the output must stay a sane size.
-    let mut out_bytes: u64 = 0;
-    for &(ai, track) in &jobs {
-        let n = grids
-            .get(ai)
-            .and_then(Option::as_ref)
-            .map_or(0, |g| g.eval.len());
-        out_bytes = out_bytes.saturating_add((n as u64).saturating_mul(track.width as u64 * 4));
-    }
-    if out_bytes > MAX_BAKED_BYTES {
-        return Err(crate::error::Error::limit(
-            "animations",
-            format!(
-                "the bake at {} fps would write {out_bytes} bytes of samples, over the limit of {MAX_BAKED_BYTES} (4 GiB); lower --fps",
-                opts.fps
-            ),
-        ));
-    }
 
     let results: Vec<Result<(BakedSampler, Vec<Warning>)>> = jobs
         .par_iter()

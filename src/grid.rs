@@ -20,12 +20,10 @@ pub struct Grid {
     pub warnings: Vec<Warning>,
 }
 
-/// The grid from `t0` to `t1` at `fps`. Refuses grids over [`MAX_GRID_SAMPLES`].
-///
-/// Errors: `Usage` when `fps` is not finite or not in (0, 1000]; `Input` when `t0`/`t1`
-/// are not finite or `t1 < t0`; `Limit` (before allocating) when the grid would have more
-/// than [`MAX_GRID_SAMPLES`] samples. `t0 == t1` gives one sample.
-pub fn grid(t0: f64, t1: f64, fps: f64) -> Result<Grid> {
+/// The number of samples [`grid`] would compute from `t0` to `t1` at `fps` (an upper bound of
+/// its length: times that collide after f32 rounding are dropped), without allocating; the
+/// same errors as [`grid`]. Lets a caller check a whole document's size before any grid exists.
+pub fn grid_len(t0: f64, t1: f64, fps: f64) -> Result<usize> {
     if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
         return Err(Error::usage(format!(
             "--fps must be a finite number in (0, 1000], got {fps}"
@@ -37,8 +35,7 @@ pub fn grid(t0: f64, t1: f64, fps: f64) -> Result<Grid> {
             format!("the animation's time range {t0}..{t1} is not a finite, ordered range"),
         ));
     }
-    let regular = regular_count(t0, t1, fps);
-    let total = regular.saturating_add(1);
+    let total = regular_count(t0, t1, fps).saturating_add(1);
     if total > MAX_GRID_SAMPLES as u64 {
         return Err(Error::limit(
             "",
@@ -49,7 +46,17 @@ pub fn grid(t0: f64, t1: f64, fps: f64) -> Result<Grid> {
         ));
     }
     // total <= MAX_GRID_SAMPLES, so it fits in usize.
-    let cap = total as usize;
+    Ok(total as usize)
+}
+
+/// The grid from `t0` to `t1` at `fps`. Refuses grids over [`MAX_GRID_SAMPLES`].
+///
+/// Errors: `Usage` when `fps` is not finite or not in (0, 1000]; `Input` when `t0`/`t1`
+/// are not finite or `t1 < t0`; `Limit` (before allocating) when the grid would have more
+/// than [`MAX_GRID_SAMPLES`] samples. `t0 == t1` gives one sample.
+pub fn grid(t0: f64, t1: f64, fps: f64) -> Result<Grid> {
+    let cap = grid_len(t0, t1, fps)?;
+    let regular = cap.saturating_sub(1) as u64;
     let mut times: Vec<f32> = Vec::with_capacity(cap);
     let mut dropped = 0usize;
     let mut push = |t: f32| match times.last() {
