@@ -861,6 +861,19 @@ pub fn fixtures() -> Vec<Fixture> {
             gltf(d, &b),
         );
     }
+    {
+        let (mut d, mut b) = (doc.clone(), bin.clone());
+        put_f32(&d, &mut b, 3, 2, 99_000.0);
+        set(&mut d, "/accessors/3/max", json!([99_000.0]));
+        add(
+            "huge_baked_bytes.gltf",
+            "samplers[0] times [0, 0.5, 99000]: at --fps 1000 the grid (9.9 × 10^7 samples) is \
+             under its limit, but 4 channels of 12 floats per sample need 4.75 GB (limit 4 GiB), \
+             refused before any grid is allocated",
+            "animations",
+            gltf(d, &b),
+        );
+    }
     out
 }
 

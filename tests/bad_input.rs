@@ -137,6 +137,7 @@ cases! {
     ext_unknown_required: "ext_unknown_required.gltf", "extensionsRequired", "EXT_totally_unknown";
     // ---- Limits ----
     huge_time_range: "huge_time_range.gltf", "animations[0]", "samples|limit|grid", out = "out.gltf", args = ["--fps", "1000"];
+    huge_baked_bytes: "huge_baked_bytes.gltf", "animations", "bytes|4 GiB|limit", out = "out.gltf", args = ["--fps", "1000"];
 }
 
 /// The valid controls: each must bake (they prove every bad file has one thing wrong).
