@@ -183,6 +183,18 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
             let width = c.width();
             let mut values = vec![0f32; g.eval.len() * width];
             c.sample_grid(&g.eval, &mut values);
+            // Plain tangents between keys a few ULPs apart can overshoot past f32's range:
+            // refuse here, naming the time, rather than write (or hand the writer) infinities.
+            if let Some(bad) = values.iter().position(|v| !v.is_finite()) {
+                let t = g.times.get(bad / width.max(1)).copied().unwrap_or(f32::NAN);
+                return Err(crate::error::Error::input(
+                    track.place(),
+                    format!(
+                        "the curve is not finite in f32 at t = {t} s (keys too close together \
+                         overshoot without bound); use --overshoot clamp"
+                    ),
+                ));
+            }
             let sampler = BakedSampler {
                 sampler: track.sampler,
                 accessor_type: accessor_type(track),
