@@ -862,6 +862,18 @@ pub fn fixtures() -> Vec<Fixture> {
         );
     }
     {
+        // Found by tests/properties.rs: plain tangents across a 1e-45 s gap leave f32's range.
+        let (d, mut b) = (doc.clone(), bin.clone());
+        put_f32(&d, &mut b, 3, 1, 1e-45);
+        add(
+            "keys_denormal_apart.gltf",
+            "samplers[0] times [0, 1e-45, 1]: with --overshoot allow the curve leaves f32's \
+             range (refused, not written as infinities)",
+            "animations[0].samplers[0]",
+            gltf(d, &b),
+        );
+    }
+    {
         let (mut d, mut b) = (doc.clone(), bin.clone());
         put_f32(&d, &mut b, 3, 2, 99_000.0);
         set(&mut d, "/accessors/3/max", json!([99_000.0]));

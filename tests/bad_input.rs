@@ -132,6 +132,7 @@ cases! {
     weights_no_morph_targets: "weights_no_morph_targets.gltf", "animations[0].channels[3]", "morph|targets|mesh";
     channel_duplicate_target: "channel_duplicate_target.gltf", "animations[0].channels[4]", "same|twice|duplicate|more than once|already";
     interpolation_unknown: "interpolation_unknown.gltf", "animations[0].samplers[2].interpolation", "QUADRATIC|interpolation|unknown";
+    keys_denormal_apart: "keys_denormal_apart.gltf", "animations[0].samplers[0]", "not finite", args = ["--overshoot", "allow"];
     // ---- Required extensions ----
     ext_meshopt_required: "ext_meshopt_required.gltf", "extensionsRequired", "EXT_meshopt_compression";
     ext_unknown_required: "ext_unknown_required.gltf", "extensionsRequired", "EXT_totally_unknown";
