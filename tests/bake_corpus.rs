@@ -301,7 +301,7 @@ fn no_orphans_after_a_bake() {
             out.display(),
             n_acc - used_acc.len()
         );
-        assert!(n_view >= 1 || text.len() > 0);
+        assert!(n_view >= 1 || !text.is_empty());
     }
 }
 
