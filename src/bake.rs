@@ -29,6 +29,8 @@ use rayon::prelude::*;
 
 use crate::error::{Result, Warning};
 use crate::grid::{grid, Grid};
+use crate::io::animation::{decode_track, plan_animations, PlanItem, TrackPlan};
+use crate::io::source::Asset;
 use crate::options::BakeOptions;
 use crate::spline::curve;
 use crate::track::{AnimationSet, Interpolation, TargetPath, Track};
@@ -93,23 +95,182 @@ fn accessor_type(track: &Track) -> &'static str {
     }
 }
 
+/// What the bake needs of a track before its samples: where its keys start and end, and
+/// how it is baked. Taken from a decoded [`Track`], or from one decoded and dropped.
+#[derive(Debug, Clone)]
+struct TrackMeta {
+    animation: usize,
+    sampler: usize,
+    first: Option<f64>,
+    last: Option<f64>,
+    len: usize,
+    width: usize,
+    baked: bool,
+}
+
+impl TrackMeta {
+    fn of(track: &Track) -> Self {
+        TrackMeta {
+            animation: track.animation,
+            sampler: track.sampler,
+            first: track.times.first().copied(),
+            last: track.times.last().copied(),
+            len: track.len(),
+            width: track.width,
+            baked: is_baked(track),
+        }
+    }
+}
+
+/// One animation's [`TrackMeta`]s.
+#[derive(Debug, Clone)]
+struct AnimMeta {
+    index: usize,
+    name: Option<String>,
+    tracks: Vec<TrackMeta>,
+}
+
 /// Bake every animation of `set`: one grid per animation (SPLINES.md), every baked sampler
 /// sampled on it. Tracks are baked in parallel on the current rayon pool; the result is
 /// assembled in document order, so it is the same for any number of threads.
 pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
-    // One grid per animation that has anything to bake.
-    let mut grids: Vec<Option<Grid>> = Vec::with_capacity(set.animations.len());
+    let metas: Vec<AnimMeta> = set
+        .animations
+        .iter()
+        .map(|a| AnimMeta {
+            index: a.index,
+            name: a.name.clone(),
+            tracks: a.tracks.iter().map(TrackMeta::of).collect(),
+        })
+        .collect();
+    bake_core(&metas, opts, &|ai, ti, g| {
+        let track = set
+            .animations
+            .get(ai)
+            .and_then(|a| a.tracks.get(ti))
+            .ok_or_else(|| crate::error::Error::input("", "internal: no such track"))?;
+        sample_track(track, g, opts)
+    })
+}
+
+/// The animations of an asset, checked and measured but not held: each track was decoded,
+/// checked and dropped ([`decode_asset`]); [`bake_decoded`] decodes each again where it is
+/// baked, so at most one decoded track per worker is in memory at once.
+pub struct Decoded<'a> {
+    doc: &'a serde_json::Value,
+    buffers: &'a [Vec<u8>],
+    metas: Vec<AnimMeta>,
+    plans: Vec<Vec<TrackPlan<'a>>>,
+}
+
+/// Check every animation of `asset` as [`read_animations`](crate::read_animations) does (the
+/// same first error and the same warnings, in the same order), decoding the tracks in
+/// parallel on the current rayon pool but keeping none of them.
+pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {
+    let doc = &asset.json;
+    let buffers = asset.buffers.as_slice();
+    let items = plan_animations(doc);
+    let todo: Vec<&TrackPlan<'_>> = items
+        .iter()
+        .filter_map(|i| match i {
+            PlanItem::Track(p) => Some(p),
+            _ => None,
+        })
+        .collect();
+    let mut checked = todo
+        .par_iter()
+        .map(|p| decode_track(doc, buffers, p).map(|(t, w)| (TrackMeta::of(&t), w)))
+        .collect::<Vec<_>>()
+        .into_iter();
     let mut warnings = Vec::new();
-    for anim in &set.animations {
-        if !anim.tracks.iter().any(is_baked) {
+    let mut metas: Vec<AnimMeta> = Vec::new();
+    let mut plans: Vec<Vec<TrackPlan<'_>>> = Vec::new();
+    for item in items {
+        match item {
+            PlanItem::Animation { index, name } => {
+                metas.push(AnimMeta {
+                    index,
+                    name,
+                    tracks: Vec::new(),
+                });
+                plans.push(Vec::new());
+            }
+            PlanItem::Warning(w) => warnings.push(w),
+            PlanItem::Track(p) => {
+                let (meta, mut w) = match checked.next() {
+                    Some(r) => r.map_err(|e| e.in_file(&asset.path))?,
+                    None => return Err(crate::error::Error::input("", "internal: track missing")),
+                };
+                warnings.append(&mut w);
+                if let (Some(m), Some(pl)) = (metas.last_mut(), plans.last_mut()) {
+                    m.tracks.push(meta);
+                    pl.push(p);
+                }
+            }
+            PlanItem::Error(e) => return Err(e.in_file(&asset.path)),
+        }
+    }
+    Ok((
+        Decoded {
+            doc,
+            buffers,
+            metas,
+            plans,
+        },
+        warnings,
+    ))
+}
+
+/// [`bake`] of the animations [`decode_asset`] checked: the same result, each track decoded
+/// again by the worker that bakes it and dropped after.
+pub fn bake_decoded(decoded: &Decoded<'_>, opts: &BakeOptions) -> Result<Baked> {
+    bake_core(&decoded.metas, opts, &|ai, ti, g| {
+        let plan = decoded
+            .plans
+            .get(ai)
+            .and_then(|p| p.get(ti))
+            .ok_or_else(|| crate::error::Error::input("", "internal: no such track"))?;
+        let (track, _) = decode_track(decoded.doc, decoded.buffers, plan)?;
+        sample_track(&track, g, opts)
+    })
+}
+
+/// One track's curve sampled on its animation's grid.
+fn sample_track(
+    track: &Track,
+    g: &Grid,
+    opts: &BakeOptions,
+) -> Result<(BakedSampler, Vec<Warning>)> {
+    let (c, w) = curve(track, &opts.spline)?;
+    let width = c.width();
+    let mut values = vec![0f32; g.eval.len() * width];
+    c.sample_grid(&g.eval, &mut values);
+    let sampler = BakedSampler {
+        sampler: track.sampler,
+        accessor_type: accessor_type(track),
+        width,
+        values,
+    };
+    Ok((sampler, w))
+}
+
+/// Samples track `ti` of animation `ai` on a grid.
+type SampleFn<'s> = dyn Fn(usize, usize, &Grid) -> Result<(BakedSampler, Vec<Warning>)> + Sync + 's;
+
+fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> Result<Baked> {
+    // One grid per animation that has anything to bake.
+    let mut grids: Vec<Option<Grid>> = Vec::with_capacity(anims.len());
+    let mut warnings = Vec::new();
+    for anim in anims {
+        if !anim.tracks.iter().any(|t| t.baked) {
             grids.push(None);
             continue;
         }
         let (mut t0, mut t1) = (f64::INFINITY, f64::NEG_INFINITY);
         for t in &anim.tracks {
-            if let (Some(first), Some(last)) = (t.times.first(), t.times.last()) {
-                t0 = t0.min(*first);
-                t1 = t1.max(*last);
+            if let (Some(first), Some(last)) = (t.first, t.last) {
+                t0 = t0.min(first);
+                t1 = t1.max(last);
             }
         }
         let g = grid(t0, t1, opts.fps).map_err(|e| e.at(&format!("animations[{}]", anim.index)))?;
@@ -123,22 +284,22 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
     }
 
     // Every (animation, track) to bake, flattened so the pool balances across animations.
-    let jobs: Vec<(usize, &Track)> = set
-        .animations
+    let jobs: Vec<(usize, usize, &TrackMeta)> = anims
         .iter()
         .enumerate()
         .filter(|(ai, _)| grids.get(*ai).is_some_and(Option::is_some))
         .flat_map(|(ai, a)| {
             a.tracks
                 .iter()
-                .filter(|t| is_baked(t))
-                .map(move |t| (ai, t))
+                .enumerate()
+                .filter(|(_, t)| t.baked)
+                .map(move |(ti, t)| (ai, ti, t))
         })
         .collect();
 
     // Refuse before any sample is computed: the output must stay a sane size.
     let mut out_bytes: u64 = 0;
-    for &(ai, track) in &jobs {
+    for &(ai, _, track) in &jobs {
         let n = grids
             .get(ai)
             .and_then(Option::as_ref)
@@ -157,31 +318,27 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
 
     let results: Vec<Result<(BakedSampler, Vec<Warning>)>> = jobs
         .par_iter()
-        .map(|&(ai, track)| {
+        .map(|&(ai, ti, track)| {
             let g = grids.get(ai).and_then(Option::as_ref).ok_or_else(|| {
-                crate::error::Error::input(track.place(), "internal: no grid for this animation")
+                crate::error::Error::input(
+                    format!(
+                        "animations[{}].samplers[{}]",
+                        track.animation, track.sampler
+                    ),
+                    "internal: no grid for this animation",
+                )
             })?;
-            let (c, w) = curve(track, &opts.spline)?;
-            let width = c.width();
-            let mut values = vec![0f32; g.eval.len() * width];
-            c.sample_grid(&g.eval, &mut values);
-            let sampler = BakedSampler {
-                sampler: track.sampler,
-                accessor_type: accessor_type(track),
-                width,
-                values,
-            };
-            Ok((sampler, w))
+            sample(ai, ti, g)
         })
         .collect();
 
     let mut out: Vec<BakedAnimation> = Vec::new();
     let mut per_animation: Vec<AnimationStats> = Vec::new();
     let mut stats = BakeStats::default();
-    for (&(ai, track), res) in jobs.iter().zip(results) {
+    for (&(ai, _, track), res) in jobs.iter().zip(results) {
         let (sampler, w) = res?;
         warnings.extend(w);
-        let Some(anim) = set.animations.get(ai) else {
+        let Some(anim) = anims.get(ai) else {
             continue;
         };
         if out.last().map(|b| b.index) != Some(anim.index) {
@@ -204,21 +361,20 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
         }
         if let Some(a) = per_animation.last_mut() {
             a.channels += 1;
-            a.keys += track.len();
+            a.keys += track.len;
         }
         stats.channels += 1;
-        stats.keys += track.len();
+        stats.keys += track.len;
         if let Some(b) = out.last_mut() {
             stats.samples += b.times.len();
             b.samplers.push(sampler);
         }
     }
     stats.animations = out.len();
-    stats.kept = set
-        .animations
+    stats.kept = anims
         .iter()
         .flat_map(|a| a.tracks.iter())
-        .filter(|t| !is_baked(t))
+        .filter(|t| !t.baked)
         .count();
     Ok(Baked {
         animations: out,

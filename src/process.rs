@@ -4,9 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use crate::bake::{bake, AnimationStats, BakeStats};
+use crate::bake::{bake_decoded, decode_asset, AnimationStats, BakeStats};
 use crate::error::{Error, Result, Warning};
-use crate::io::animation::read_animations;
 use crate::io::source::read_asset;
 use crate::io::write::{encode, same_file, write_atomic, Encoded, OutputFormat};
 use crate::options::BakeOptions;
@@ -76,13 +75,16 @@ pub fn bake_to_memory(job: &FileJob<'_>, opts: &BakeOptions) -> Result<(Encoded,
         timings.read = t.elapsed();
 
         let t = Instant::now();
-        let (set, mut warnings) = read_animations(&asset)?;
+        // Tracks are checked here and decoded again where they are baked, one per worker,
+        // so the decoded tracks never all sit in memory at once (issue 6).
+        let (decoded, mut warnings) = decode_asset(&asset)?;
         let mut all = asset.warnings.clone();
         all.append(&mut warnings);
         timings.decode = t.elapsed();
 
         let t = Instant::now();
-        let baked = bake(&set, opts)?;
+        let baked = bake_decoded(&decoded, opts)?;
+        drop(decoded);
         all.extend(baked.warnings.iter().cloned());
         timings.bake = t.elapsed();
 

@@ -36,6 +36,75 @@ pub fn read_animations_in(
     Ok((set, warnings))
 }
 
+/// One step of [`plan_animations`], in the order [`read_animations_in`] would take it.
+#[derive(Debug, Clone)]
+pub(crate) enum PlanItem<'a> {
+    /// `animations[index]` starts.
+    Animation {
+        /// Index in `animations`.
+        index: usize,
+        /// Its `name`.
+        name: Option<String>,
+    },
+    /// A warning, where the eager reader would have pushed it.
+    Warning(Warning),
+    /// A sampler that a channel uses: [`decode_track`] reads it.
+    Track(TrackPlan<'a>),
+    /// The error the eager reader stops at (nothing follows it).
+    Error(Error),
+}
+
+/// A used sampler, its channels resolved, its accessors not yet read.
+#[derive(Debug, Clone)]
+pub(crate) struct TrackPlan<'a> {
+    a: usize,
+    s: usize,
+    sampler: &'a Value,
+    users: Vec<(usize, Target)>,
+}
+
+/// Everything [`read_animations_in`] does except decoding the samplers' accessors: the
+/// channel targets resolved, and one [`PlanItem::Track`] per used sampler to decode later
+/// (one at a time, in any order, on any thread) with [`decode_track`]. Walking the items in
+/// order and decoding each track gives exactly the eager reader's tracks, warnings and
+/// first error; the bake uses this to hold only the tracks its workers are baking.
+pub(crate) fn plan_animations(doc: &Value) -> Vec<PlanItem<'_>> {
+    let mut items = Vec::new();
+    let list = match json::opt_array(doc, "animations", "") {
+        Ok(l) => l,
+        Err(e) => {
+            items.push(PlanItem::Error(e));
+            return items;
+        }
+    };
+    for (a, anim) in list.iter().enumerate() {
+        if let Err(e) = plan_animation(doc, a, anim, &mut items) {
+            items.push(PlanItem::Error(e));
+            break;
+        }
+    }
+    items
+}
+
+/// Decode one planned track: the accessors read and checked as [`read_animations_in`] does.
+pub(crate) fn decode_track(
+    doc: &Value,
+    buffers: &[Vec<u8>],
+    plan: &TrackPlan<'_>,
+) -> Result<(Track, Vec<Warning>)> {
+    let mut warnings = Vec::new();
+    let t = read_track(
+        doc,
+        buffers,
+        plan.a,
+        plan.s,
+        plan.sampler,
+        &plan.users,
+        &mut warnings,
+    )?;
+    Ok((t, warnings))
+}
+
 /// What one channel animates, resolved.
 #[derive(Debug, Clone)]
 struct Target {
@@ -54,15 +123,70 @@ fn read_animation(
     anim: &Value,
     warnings: &mut Vec<Warning>,
 ) -> Result<Animation> {
+    let mut items = Vec::new();
+    plan_animation(doc, a, anim, &mut items)?;
+    let mut name = None;
+    let mut tracks = Vec::new();
+    for item in items {
+        match item {
+            PlanItem::Animation { name: n, .. } => name = n,
+            PlanItem::Warning(w) => warnings.push(w),
+            PlanItem::Track(plan) => {
+                tracks.push(read_track(
+                    doc,
+                    buffers,
+                    plan.a,
+                    plan.s,
+                    plan.sampler,
+                    &plan.users,
+                    warnings,
+                )?);
+            }
+            PlanItem::Error(e) => return Err(e),
+        }
+    }
+    Ok(Animation {
+        index: a,
+        name,
+        tracks,
+    })
+}
+
+/// Resolve `animations[a]`'s channels and push its items (an error stops it: the items
+/// pushed so far stay, as the eager reader would have taken them).
+fn plan_animation<'a>(
+    doc: &'a Value,
+    a: usize,
+    anim: &'a Value,
+    items: &mut Vec<PlanItem<'a>>,
+) -> Result<()> {
+    let mut warnings = Vec::new();
+    let r = plan_animation_inner(doc, a, anim, items, &mut warnings);
+    // Channel warnings come before the samplers' items.
+    let at = items
+        .iter()
+        .rposition(|i| matches!(i, PlanItem::Animation { index, .. } if *index == a))
+        .map_or(items.len(), |p| p + 1);
+    items.splice(at..at, warnings.into_iter().map(PlanItem::Warning));
+    r
+}
+
+fn plan_animation_inner<'a>(
+    doc: &'a Value,
+    a: usize,
+    anim: &'a Value,
+    items: &mut Vec<PlanItem<'a>>,
+    warnings: &mut Vec<Warning>,
+) -> Result<()> {
     let ap = format!("animations[{a}]");
     let anim = json::object(anim, &ap)?;
     let name = json::opt_str(anim, "name", &ap)?.map(str::to_string);
     let channels = json::opt_array(anim, "channels", &ap)?;
     let samplers = json::opt_array(anim, "samplers", &ap)?;
+    items.push(PlanItem::Animation { index: a, name });
     if channels.is_empty() {
         warnings.push(Warning::new(&ap, "the animation has no channels"));
     }
-
     // Channels: resolve targets, refuse duplicates, group by sampler.
     let mut users: Vec<Vec<(usize, Target)>> = vec![Vec::new(); samplers.len()];
     let mut seen: HashMap<String, (usize, bool)> = HashMap::new();
@@ -102,22 +226,22 @@ fn read_animation(
         slot.push((c, t));
     }
 
-    let mut tracks = Vec::new();
     for (s, (sampler, users)) in samplers.iter().zip(users).enumerate() {
         if users.is_empty() {
-            warnings.push(Warning::new(
+            items.push(PlanItem::Warning(Warning::new(
                 format!("{ap}.samplers[{s}]"),
                 "the sampler is not used by any channel",
-            ));
+            )));
             continue;
         }
-        tracks.push(read_track(doc, buffers, a, s, sampler, &users, warnings)?);
+        items.push(PlanItem::Track(TrackPlan {
+            a,
+            s,
+            sampler,
+            users,
+        }));
     }
-    Ok(Animation {
-        index: a,
-        name,
-        tracks,
-    })
+    Ok(())
 }
 
 /// Resolve a channel's target; `None` for a channel to ignore (no node). Also returns the
