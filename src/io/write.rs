@@ -53,7 +53,7 @@ mod compact;
 mod uri;
 
 use std::collections::BTreeSet;
-use std::fs::{self, File, OpenOptions};
+use std::fs::{self, OpenOptions};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -217,7 +217,7 @@ pub fn encode(
     }
 
     let files = match format {
-        OutputFormat::Glb => vec![(out.to_path_buf(), glb(&doc, &bin)?)],
+        OutputFormat::Glb => vec![(out.to_path_buf(), glb(&doc, bin)?)],
         OutputFormat::Gltf => {
             let mut files = vec![(out.to_path_buf(), pretty(&doc)?)];
             if let Some((path, _)) = bin_path {
@@ -722,7 +722,11 @@ fn pretty(doc: &Value) -> Result<Vec<u8>> {
 }
 
 /// A binary glTF: header, JSON chunk (space-padded), BIN chunk (zero-padded) when there is data.
-fn glb(doc: &Value, bin: &[u8]) -> Result<Vec<u8>> {
+///
+/// Built in `bin`'s own allocation (its bytes moved up behind the header and JSON chunk)
+/// rather than copied into a new one: the output buffer is the largest thing in memory, and
+/// a second copy of it was a third of the peak (issue 6).
+fn glb(doc: &Value, mut bin: Vec<u8>) -> Result<Vec<u8>> {
     let mut json = serde_json::to_vec(doc).map_err(|e| Error::input("", e.to_string()))?;
     while json.len() % 4 != 0 {
         json.push(b' ');
@@ -734,26 +738,43 @@ fn glb(doc: &Value, bin: &[u8]) -> Result<Vec<u8>> {
     let json32 = u32::try_from(json.len()).map_err(|_| too_big())?;
     let bin32 = u32::try_from(bin_padded).map_err(|_| too_big())?;
 
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&total32.to_le_bytes());
-    out.extend_from_slice(&json32.to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    if !bin.is_empty() {
-        out.extend_from_slice(&bin32.to_le_bytes());
-        out.extend_from_slice(b"BIN\0");
-        out.extend_from_slice(bin);
-        out.resize(total, 0);
+    let mut head = Vec::with_capacity(12 + 8 + json.len() + 8);
+    head.extend_from_slice(b"glTF");
+    head.extend_from_slice(&2u32.to_le_bytes());
+    head.extend_from_slice(&total32.to_le_bytes());
+    head.extend_from_slice(&json32.to_le_bytes());
+    head.extend_from_slice(b"JSON");
+    head.extend_from_slice(&json);
+    if bin.is_empty() {
+        return Ok(head);
     }
-    Ok(out)
+    head.extend_from_slice(&bin32.to_le_bytes());
+    head.extend_from_slice(b"BIN\0");
+    let n = bin.len();
+    bin.resize(total, 0);
+    bin.copy_within(0..n, head.len());
+    if let Some(h) = bin.get_mut(..head.len()) {
+        h.copy_from_slice(&head);
+    }
+    // The BIN chunk's padding: zeros after the data (resize wrote them; the move skips them).
+    if let Some(pad) = bin.get_mut(head.len() + n..) {
+        pad.fill(0);
+    }
+    Ok(bin)
 }
 
 /// Makes temporary names unique within this process.
 static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 
-/// Write `bytes` to a new temporary file beside `dest` and fsync it; returns its path.
+/// Write `bytes` to a new temporary file beside `dest`; returns its path.
+///
+/// No fsync: the promise is that a reader never sees a half-written asset, even if this
+/// process is killed mid-write, and renaming a complete temporary over the destination
+/// keeps it (the kernel has every byte once `write` returns). Surviving a power cut or a
+/// kernel crash is a different promise (durability), which would cost an fsync of every
+/// output — on the reference asset that was 100–400 ms of a ~2 s bake, waiting on the disk
+/// — and is left to the caller (`sync`, or the build system that owns the files).
+/// Measured in issue 6.
 fn write_temp(dest: &Path, bytes: &[u8]) -> Result<PathBuf> {
     let name = dest.file_name().ok_or_else(|| {
         Error::io(
@@ -775,7 +796,7 @@ fn write_temp(dest: &Path, bytes: &[u8]) -> Result<PathBuf> {
             }
             Err(e) => return Err(Error::io(dest, &e)),
         };
-        let written = file.write_all(bytes).and_then(|()| file.sync_all());
+        let written = file.write_all(bytes);
         drop(file);
         return match written {
             Ok(()) => Ok(tmp),
@@ -790,7 +811,7 @@ fn write_temp(dest: &Path, bytes: &[u8]) -> Result<PathBuf> {
 /// Write every file of `encoded` (temporary file in the same folder, then rename).
 /// Returns the total bytes written.
 ///
-/// All temporaries are written and synced before the first rename; the main file (the
+/// All temporaries are written before the first rename (not fsynced: see `write_temp`); the main file (the
 /// first) is renamed last, so a reader never sees a new `.gltf` pointing at an old `.bin`.
 /// On failure every temporary not yet renamed is removed and the error names the
 /// destination.
@@ -812,10 +833,6 @@ pub fn write_atomic(encoded: &Encoded) -> Result<u64> {
                 let _ = fs::remove_file(&tmp);
                 result = Err(Error::io(dest, &e));
                 break;
-            }
-            // Best effort: make the rename itself durable.
-            if let Ok(d) = File::open(folder_of(dest)) {
-                let _ = d.sync_all();
             }
         }
     }
