@@ -89,6 +89,23 @@ pub fn key_tangents(
 /// `dr`, clamped per group when `clamp`.
 fn interior(dl: f64, sl: &[f64], dr: f64, sr: &[f64], g: usize, clamp: bool, out: &mut [f64]) {
     let sum = dl + dr;
+    if g == 1 {
+        // The scalar rule in one pass: the same operations as the grouped code below
+        // (a one-element dot product is `l r`, a one-element norm `sqrt(l l)`), so the
+        // same bits, without the second pass and the group iterators.
+        for ((o, &l), &r) in out.iter_mut().zip(sl).zip(sr) {
+            let m = (dr * l + dl * r) / sum;
+            *o = if !clamp {
+                m
+            } else if l * r <= 0.0 {
+                0.0
+            } else {
+                let cap = 3.0 * (l * l).sqrt().min((r * r).sqrt());
+                r.signum() * m.abs().min(cap)
+            };
+        }
+        return;
+    }
     for ((o, &l), &r) in out.iter_mut().zip(sl).zip(sr) {
         *o = (dr * l + dl * r) / sum;
     }
