@@ -15,9 +15,9 @@ use crate::options::BakeOptions;
 pub struct Timings {
     /// Reading the container and its buffers.
     pub read: Duration,
-    /// Decoding accessors into tracks.
+    /// Decoding and checking every track (in parallel; each is dropped once checked).
     pub decode: Duration,
-    /// Building curves and sampling them.
+    /// Decoding each track again where it is baked, building its curve and sampling it.
     pub bake: Duration,
     /// Building the output document and bytes.
     pub encode: Duration,
