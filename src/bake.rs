@@ -32,7 +32,7 @@ use crate::grid::{grid, grid_len, Grid};
 use crate::io::animation::{decode_track, plan_animations, PlanItem, TrackPlan};
 use crate::io::source::Asset;
 use crate::options::BakeOptions;
-use crate::spline::curve;
+use crate::spline::sample_grid;
 use crate::track::{AnimationSet, Interpolation, TargetPath, Track};
 
 /// Counts of one bake, for the summary line and JSON reports.
@@ -241,10 +241,7 @@ fn sample_track(
     g: &Grid,
     opts: &BakeOptions,
 ) -> Result<(BakedSampler, Vec<Warning>)> {
-    let (c, w) = curve(track, &opts.spline)?;
-    let width = c.width();
-    let mut values = vec![0f32; g.eval.len() * width];
-    c.sample_grid(&g.eval, &mut values);
+    let (values, width, w) = sample_grid(track, &opts.spline, &g.eval)?;
     // Plain tangents between keys a few ULPs apart can overshoot past f32's range:
     // refuse here, naming the time, rather than write (or hand the writer) infinities.
     if let Some(bad) = values.iter().position(|v| !v.is_finite()) {

@@ -300,6 +300,211 @@ impl Curve for VectorSpline {
     }
 }
 
+/// [`VectorSpline::new`] then [`Curve::sample_grid`] in one pass, without building the
+/// spline: the key tangents and the power-basis coefficients of a segment are computed when
+/// the grid walk enters it (the previous segment's right tangent reused), then its samples
+/// are written. The same operations in the same order as the two steps, so the same bits;
+/// the same errors. Returns the end condition in effect (see [`VectorSpline::ends`]).
+pub(crate) fn vector_grid(
+    times: &[f64],
+    keys: &[f64],
+    width: usize,
+    ends: Ends,
+    overshoot: Overshoot,
+    grid: &[f64],
+    out: &mut [f32],
+) -> Result<Ends> {
+    check_keys(times, keys, width, 1)?;
+    let n = times.len();
+    let w = width;
+    let ends = match ends {
+        Ends::Loop if !is_cyclic(keys, n, w) => Ends::Reflect,
+        e => e,
+    };
+    let tan = KeyTangents {
+        times,
+        keys,
+        w,
+        ends,
+        clamp: overshoot == Overshoot::Clamp,
+    };
+    let (Some(&first_t), Some(&last_t)) = (times.first(), times.last()) else {
+        return Ok(ends);
+    };
+    let first = keys.get(..w).unwrap_or_default();
+    let last = keys.get((n - 1) * w..n * w).unwrap_or_default();
+    let mut ml = vec![0.0; w];
+    let mut mr = vec![0.0; w];
+    let mut coef = vec![[0.0; 4]; w];
+    let mut cur: Option<usize> = None;
+    let (mut t0, mut k) = (0.0, 0.0);
+    let mut seg = 0usize;
+    for (&t, o) in grid.iter().zip(out.chunks_exact_mut(w)) {
+        if t.is_nan() || t <= first_t {
+            o.iter_mut().zip(first).for_each(|(x, &v)| *x = v as f32);
+            continue;
+        }
+        if t >= last_t {
+            o.iter_mut().zip(last).for_each(|(x, &v)| *x = v as f32);
+            continue;
+        }
+        // n >= 2 and first < t < last here; `seg <= n - 2`.
+        match times.get(seg) {
+            Some(&start) if t >= start => {
+                while seg + 2 < n && times.get(seg + 1).is_some_and(|&x| t >= x) {
+                    seg += 1;
+                }
+            }
+            _ => {
+                if let At::Segment(i) = locate(times, t) {
+                    seg = i;
+                }
+            }
+        }
+        if cur != Some(seg) {
+            let (Some(&a), Some(&b)) = (times.get(seg), times.get(seg + 1)) else {
+                continue;
+            };
+            if cur.is_some_and(|c| c + 1 == seg) {
+                std::mem::swap(&mut ml, &mut mr);
+            } else {
+                tan.at(seg, &mut ml);
+            }
+            tan.at(seg + 1, &mut mr);
+            let dt = b - a;
+            let (Some(p0s), Some(p1s)) = (
+                keys.get(seg * w..(seg + 1) * w),
+                keys.get((seg + 1) * w..(seg + 2) * w),
+            ) else {
+                continue;
+            };
+            for ((((q, &p0), &p1), &m0), &m1) in coef.iter_mut().zip(p0s).zip(p1s).zip(&ml).zip(&mr)
+            {
+                let (d0, d1) = (dt * m0, dt * m1);
+                *q = [
+                    p0,
+                    d0,
+                    3.0 * (p1 - p0) - 2.0 * d0 - d1,
+                    2.0 * (p0 - p1) + d0 + d1,
+                ];
+            }
+            t0 = a;
+            k = 1.0 / (b - a);
+            cur = Some(seg);
+        }
+        let s = (t - t0) * k;
+        for (x, q) in o.iter_mut().zip(&coef) {
+            *x = (q[0] + s * (q[1] + s * (q[2] + s * q[3]))) as f32;
+        }
+    }
+    Ok(ends)
+}
+
+/// One key's tangent on demand: [`key_tangents`] with one-component groups, key by key
+/// (the same operations, so the same bits).
+struct KeyTangents<'a> {
+    times: &'a [f64],
+    keys: &'a [f64],
+    w: usize,
+    ends: Ends,
+    clamp: bool,
+}
+
+impl KeyTangents<'_> {
+    /// `Δ_i`, or NaN past the end (never reached: callers stay within `0..n-1`).
+    #[inline(always)]
+    fn dt(&self, i: usize) -> f64 {
+        match (self.times.get(i), self.times.get(i + 1)) {
+            (Some(a), Some(b)) => b - a,
+            _ => f64::NAN,
+        }
+    }
+
+    /// Segment `i`'s slope of component `c`.
+    #[inline(always)]
+    fn slope(&self, i: usize, c: usize, dt: f64) -> f64 {
+        let w = self.w;
+        match (self.keys.get(i * w + c), self.keys.get((i + 1) * w + c)) {
+            (Some(a), Some(b)) => (b - a) / dt,
+            _ => 0.0,
+        }
+    }
+
+    /// The interior tangent of key `i` (`1 <= i <= n - 2`) from segments `l` and `r`.
+    #[inline(always)]
+    fn interior(&self, l_seg: usize, r_seg: usize, out: &mut [f64]) {
+        let (dl, dr) = (self.dt(l_seg), self.dt(r_seg));
+        let sum = dl + dr;
+        for (c, o) in out.iter_mut().enumerate() {
+            let l = self.slope(l_seg, c, dl);
+            let r = self.slope(r_seg, c, dr);
+            let m = (dr * l + dl * r) / sum;
+            *o = if !self.clamp {
+                m
+            } else if l * r <= 0.0 {
+                0.0
+            } else {
+                let cap = 3.0 * (l * l).sqrt().min((r * r).sqrt());
+                r.signum() * m.abs().min(cap)
+            };
+        }
+    }
+
+    /// The tangent of key `i` into `out` (`w` numbers).
+    fn at(&self, i: usize, out: &mut [f64]) {
+        let n = self.times.len();
+        if n < 2 {
+            out.fill(0.0);
+            return;
+        }
+        let last = n - 1;
+        if n == 2 {
+            let d = self.dt(0);
+            for (c, o) in out.iter_mut().enumerate() {
+                *o = self.slope(0, c, d);
+            }
+            return;
+        }
+        if i > 0 && i < last {
+            self.interior(i - 1, i, out);
+            return;
+        }
+        let (seg, nb) = if i == 0 { (0, 1) } else { (n - 2, n - 2) };
+        match self.ends {
+            Ends::Reflect => {
+                let d = self.dt(seg);
+                for (c, o) in out.iter_mut().enumerate() {
+                    *o = self.slope(seg, c, d);
+                }
+            }
+            Ends::Zero => out.fill(0.0),
+            Ends::Loop => self.interior(n - 2, 0, out),
+            Ends::Natural => {
+                // `(3 S - m_nb) / 2`, then (when clamping) zero against `S`, capped at 3 |S|.
+                self.interior(nb - 1, nb, out);
+                let d = self.dt(seg);
+                for (c, o) in out.iter_mut().enumerate() {
+                    let s = self.slope(seg, c, d);
+                    let mut e = (3.0 * s - *o) / 2.0;
+                    if self.clamp {
+                        let dot = e * s;
+                        if dot <= 0.0 {
+                            e = 0.0;
+                        } else {
+                            let cap = 3.0 * (s * s).sqrt();
+                            let len = (e * e).sqrt();
+                            if len > cap && len > 0.0 {
+                                e *= cap / len;
+                            }
+                        }
+                    }
+                    *o = e;
+                }
+            }
+        }
+    }
+}
+
 /// Whether a vector track is cyclic for `--ends loop`: n >= 3 and every component of the
 /// last key within 1e-5 of the first.
 pub fn is_cyclic(keys: &[f64], n: usize, width: usize) -> bool {
@@ -400,6 +605,43 @@ mod tests {
         let open = [0.0, 1.0, 3.0, 2.0, 5.0];
         let sp = spline(&t, &open, 1, Ends::Loop, Overshoot::Allow);
         assert_eq!(sp.ends(), Ends::Reflect);
+    }
+
+    #[test]
+    fn vector_grid_gives_the_bits_of_the_spline() {
+        let t = [0.0, 0.3, 0.5, 1.0, 1.2, 1.25, 2.0];
+        let p = [
+            0.0, 1.0, 1.0, 0.5, 0.5, -1.0, -1.0, 0.0, 0.0, 1.0, 0.2, 0.3, 0.01, 1.0,
+        ];
+        // Ascending with repeats, outside the domain, and one step back.
+        let mut grid: Vec<f64> = (-3..=70).map(|k| k as f64 * 0.03).collect();
+        grid.extend([0.4, 0.0, 2.0, f64::NAN, 1.1]);
+        for n in [1, 2, 3, 7] {
+            for ends in [Ends::Reflect, Ends::Natural, Ends::Zero, Ends::Loop] {
+                for o in [Overshoot::Allow, Overshoot::Clamp] {
+                    let (t, p) = (&t[..n], &p[..2 * n]);
+                    let sp = spline(t, p, 2, ends, o);
+                    let mut want = vec![0f32; grid.len() * 2];
+                    sp.sample_grid(&grid, &mut want);
+                    let mut got = vec![0f32; grid.len() * 2];
+                    let e = vector_grid(t, p, 2, ends, o, &grid, &mut got).unwrap();
+                    assert_eq!(e, sp.ends());
+                    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&got), bits(&want), "n {n} {ends:?} {o:?}");
+                }
+            }
+        }
+        let mut out = [0f32; 2];
+        assert!(vector_grid(
+            &[1.0, 0.0],
+            &[0.0; 4],
+            2,
+            Ends::Zero,
+            Overshoot::Clamp,
+            &[0.5],
+            &mut out
+        )
+        .is_err());
     }
 
     #[test]

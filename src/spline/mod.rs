@@ -152,22 +152,75 @@ pub fn smooth(track: &Track, opts: &SplineOptions) -> Result<(Spline, Vec<Warnin
                 .map_err(|e| e.at(&place))?,
         )
     };
-    let mut warnings = Vec::new();
-    if opts.ends == Ends::Loop && spline.ends() != Ends::Loop && track.len() >= 2 {
-        let why = match (&spline, track.len()) {
-            (_, n) if n < 3 => "it has fewer than 3 keys",
-            (Spline::Rotation(_), _) => "its last key is not its first (within 1e-5, up to sign)",
-            (Spline::Componentwise(_), _) => {
-                "its aligned last key is not its first with the same sign (within 1e-5)"
-            }
-            (Spline::Vector(_), _) => "its last key is not its first (within 1e-5)",
+    let kind = match &spline {
+        Spline::Rotation(_) => "its last key is not its first (within 1e-5, up to sign)",
+        Spline::Componentwise(_) => {
+            "its aligned last key is not its first with the same sign (within 1e-5)"
+        }
+        Spline::Vector(_) => "its last key is not its first (within 1e-5)",
+    };
+    let warnings = loop_warning(track, opts, spline.ends(), kind, place);
+    Ok((spline, warnings))
+}
+
+/// The warning of [`smooth`] when `loop` fell back to `reflect` (`kind`: why, for n >= 3).
+fn loop_warning(
+    track: &Track,
+    opts: &SplineOptions,
+    ends: Ends,
+    kind: &str,
+    place: String,
+) -> Vec<Warning> {
+    if opts.ends == Ends::Loop && ends != Ends::Loop && track.len() >= 2 {
+        let why = if track.len() < 3 {
+            "it has fewer than 3 keys"
+        } else {
+            kind
         };
-        warnings.push(Warning::new(
+        vec![Warning::new(
             place,
             format!("--ends loop: the track is not cyclic ({why}); its ends use reflect"),
-        ));
+        )]
+    } else {
+        Vec::new()
     }
-    Ok((spline, warnings))
+}
+
+/// The samples of `track`'s curve under `opts` at ascending `times` (f32, `times.len() *
+/// width`), with [`curve`]'s warnings and errors: the same numbers as
+/// `curve(track, opts)?.0.sample_grid(times, ..)`, but a smoothed vector track is baked in one
+/// pass without building its spline ([`hermite::vector_grid`]).
+pub fn sample_grid(
+    track: &Track,
+    opts: &SplineOptions,
+    times: &[f64],
+) -> Result<(Vec<f32>, usize, Vec<Warning>)> {
+    let smoothed_vector = track.interpolation == Interpolation::Linear
+        && opts.linear == LinearMode::Smooth
+        && !track.is_rotation();
+    if !smoothed_vector {
+        let (c, w) = curve(track, opts)?;
+        let width = c.width();
+        let mut values = vec![0f32; times.len().saturating_mul(width)];
+        c.sample_grid(times, &mut values);
+        return Ok((values, width, w));
+    }
+    let place = track.place();
+    let width = track.width;
+    let mut values = vec![0f32; times.len().saturating_mul(width)];
+    let ends = hermite::vector_grid(
+        &track.times,
+        &track.values,
+        width,
+        opts.ends,
+        opts.overshoot,
+        times,
+        &mut values,
+    )
+    .map_err(|e| e.at(&place))?;
+    let kind = "its last key is not its first (within 1e-5)";
+    let warnings = loop_warning(track, opts, ends, kind, place);
+    Ok((values, width, warnings))
 }
 
 /// The vector spline of a (non-rotation) track's keys: [`smooth`] for inspect's
