@@ -335,6 +335,11 @@ pub(crate) fn vector_grid(
     let last = keys.get((n - 1) * w..n * w).unwrap_or_default();
     let mut ml = vec![0.0; w];
     let mut mr = vec![0.0; w];
+    // Slopes of segment `s_seg` (`sr`) and a buffer: a key's right slopes are the next key's
+    // left ones.
+    let mut sl = vec![0.0; w];
+    let mut sr = vec![0.0; w];
+    let mut s_seg: Option<usize> = None;
     let mut coef = vec![[0.0; 4]; w];
     let mut cur: Option<usize> = None;
     let (mut t0, mut k) = (0.0, 0.0);
@@ -370,7 +375,19 @@ pub(crate) fn vector_grid(
             } else {
                 tan.at(seg, &mut ml);
             }
-            tan.at(seg + 1, &mut mr);
+            if seg + 2 < n {
+                // Key seg + 1 is interior: its left slopes are segment seg's.
+                if s_seg == Some(seg) {
+                    std::mem::swap(&mut sl, &mut sr);
+                } else {
+                    tan.slopes(seg, &mut sl);
+                }
+                tan.slopes(seg + 1, &mut sr);
+                s_seg = Some(seg + 1);
+                tan.interior_from(tan.dt(seg), tan.dt(seg + 1), &sl, &sr, &mut mr);
+            } else {
+                tan.at(seg + 1, &mut mr);
+            }
             let dt = b - a;
             let (Some(p0s), Some(p1s)) = (
                 keys.get(seg * w..(seg + 1) * w),
@@ -427,6 +444,42 @@ impl KeyTangents<'_> {
         match (self.keys.get(i * w + c), self.keys.get((i + 1) * w + c)) {
             (Some(a), Some(b)) => (b - a) / dt,
             _ => 0.0,
+        }
+    }
+
+    /// Segment `i`'s slopes into `out` (zeros past the end).
+    #[inline(always)]
+    fn slopes(&self, i: usize, out: &mut [f64]) {
+        let w = self.w;
+        let dt = self.dt(i);
+        match (
+            self.keys.get(i * w..(i + 1) * w),
+            self.keys.get((i + 1) * w..(i + 2) * w),
+        ) {
+            (Some(a), Some(b)) => {
+                for ((o, &a), &b) in out.iter_mut().zip(a).zip(b) {
+                    *o = (b - a) / dt;
+                }
+            }
+            _ => out.fill(0.0),
+        }
+    }
+
+    /// The interior tangent from the left slopes `sl` over `dl` and the right slopes `sr`
+    /// over `dr` (the arithmetic of [`KeyTangents::interior`]).
+    #[inline(always)]
+    fn interior_from(&self, dl: f64, dr: f64, sl: &[f64], sr: &[f64], out: &mut [f64]) {
+        let sum = dl + dr;
+        for ((o, &l), &r) in out.iter_mut().zip(sl).zip(sr) {
+            let m = (dr * l + dl * r) / sum;
+            *o = if !self.clamp {
+                m
+            } else if l * r <= 0.0 {
+                0.0
+            } else {
+                let cap = 3.0 * (l * l).sqrt().min((r * r).sqrt());
+                r.signum() * m.abs().min(cap)
+            };
         }
     }
 
