@@ -195,10 +195,20 @@ pub fn sample_grid(
     opts: &SplineOptions,
     times: &[f64],
 ) -> Result<(Vec<f32>, usize, Vec<Warning>)> {
-    let smoothed_vector = track.interpolation == Interpolation::Linear
-        && opts.linear == LinearMode::Smooth
-        && !track.is_rotation();
-    if !smoothed_vector {
+    let smoothed =
+        track.interpolation == Interpolation::Linear && opts.linear == LinearMode::Smooth;
+    if smoothed && track.is_rotation() && opts.rotation == RotationMode::Log {
+        let place = track.place();
+        let spline =
+            RotationSpline::for_sampling(&track.times, &track.values, opts.ends, opts.overshoot)
+                .map_err(|e| e.at(&place))?;
+        let mut values = vec![0f32; times.len().saturating_mul(4)];
+        spline.sample_grid(times, &mut values);
+        let kind = "its last key is not its first (within 1e-5, up to sign)";
+        let warnings = loop_warning(track, opts, spline.ends(), kind, place);
+        return Ok((values, 4, warnings));
+    }
+    if !smoothed || track.is_rotation() {
         let (c, w) = curve(track, opts)?;
         let width = c.width();
         let mut values = vec![0f32; times.len().saturating_mul(width)];

@@ -146,6 +146,25 @@ impl Arc {
         }
     }
 
+    /// The arc from unit `p` to `q = exp(v) p` (`v` a half-angle rotation vector), from `v`
+    /// rather than the two ends: `φ = |v|` and `r = v̂ p`, so no `atan2`. Outside
+    /// `1e-12 < |v| <= 1.5` (tiny arcs, which are chords, and long ones) it is
+    /// [`Arc::new`]`(p, q)`.
+    #[inline]
+    pub(crate) fn about(p: &Quat, v: &[f64; 3], q: &Quat) -> Self {
+        let th = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        if !(th > 1e-12 && th <= 1.5) {
+            return Arc::new(p, q);
+        }
+        let axis = [v[0] / th, v[1] / th, v[2] / th, 0.0];
+        Arc {
+            p: *p,
+            r: mul(&axis, p),
+            phi: th,
+            chord: [0.0; 4],
+        }
+    }
+
     /// The angle φ of the arc (0 for the degenerate chord).
     #[inline(always)]
     pub(crate) fn phi(&self) -> f64 {
@@ -260,6 +279,27 @@ mod tests {
         let lanes = slerp_lanes(&p, &q, &s);
         for l in 0..3 {
             assert_eq!(lanes[l], slerp(&p[l], &q[l], s[l]));
+        }
+    }
+
+    #[test]
+    fn arc_about_matches_arc_new() {
+        let p = normalized(&[0.3, -0.2, 0.5, 0.8]).unwrap();
+        for v in [
+            [0.3, -0.1, 0.2],
+            [1e-13, 0.0, 0.0],
+            [0.0, 0.0, 1.4],
+            [0.02, 0.01, -0.03],
+        ] {
+            let q = mul(&exp(&v), &p);
+            let (a, b) = (Arc::about(&p, &v, &q), Arc::new(&p, &q));
+            for k in 0..=10 {
+                let s = k as f64 / 10.0;
+                let (x, y) = (a.at(s), b.at(s));
+                for c in 0..4 {
+                    assert!((x[c] - y[c]).abs() < 1e-14, "{v:?} {s}: {x:?} {y:?}");
+                }
+            }
         }
     }
 

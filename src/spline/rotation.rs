@@ -83,6 +83,28 @@ impl RotationSpline {
     /// ([`is_cyclic_rotation`]), else `reflect` ([`RotationSpline::ends`] tells).
     /// Errors as [`VectorSpline::new`], plus a zero-length key (place `output`).
     pub fn new(times: &[f64], values: &[f64], ends: Ends, overshoot: Overshoot) -> Result<Self> {
+        Self::build(times, values, ends, overshoot, true)
+    }
+
+    /// [`RotationSpline::new`] for sampling only: the control points, segment rates and
+    /// key rates are not kept (their accessors answer `None` / empty), which saves writing
+    /// and holding them. The samples are the same.
+    pub(crate) fn for_sampling(
+        times: &[f64],
+        values: &[f64],
+        ends: Ends,
+        overshoot: Overshoot,
+    ) -> Result<Self> {
+        Self::build(times, values, ends, overshoot, false)
+    }
+
+    fn build(
+        times: &[f64],
+        values: &[f64],
+        ends: Ends,
+        overshoot: Overshoot,
+        metrics: bool,
+    ) -> Result<Self> {
         check_keys(times, values, 4, 1)?;
         let keys = aligned_keys(values)?;
         let n = times.len();
@@ -97,7 +119,7 @@ impl RotationSpline {
             rates.extend(quat::log(&rel).map(|x| x / dt));
         }
         let key_rates = key_tangents(times, &rates, 3, 3, ends, overshoot);
-        let mut controls = Vec::with_capacity(n.saturating_sub(1));
+        let mut controls = Vec::with_capacity(if metrics { n.saturating_sub(1) } else { 0 });
         let mut segments = Vec::with_capacity(n.saturating_sub(1));
         for i in 0..n.saturating_sub(1) {
             let dt = times[i + 1] - times[i];
@@ -107,15 +129,30 @@ impl RotationSpline {
             };
             let c0 = quat_at(&keys, i);
             let c3 = quat_at(&keys, i + 1);
-            let c1 = quat::mul(&quat::exp(&scaled(i, dt / 3.0)), &c0);
-            let c2 = quat::mul(&quat::exp(&scaled(i + 1, -dt / 3.0)), &c3);
-            controls.push([c0, c1, c2, c3]);
+            let v0 = scaled(i, dt / 3.0);
+            let v3 = scaled(i + 1, -dt / 3.0);
+            let c1 = quat::mul(&quat::exp(&v0), &c0);
+            let c2 = quat::mul(&quat::exp(&v3), &c3);
+            if metrics {
+                controls.push([c0, c1, c2, c3]);
+            }
             segments.push(LogSegment {
                 t0: times[i],
                 inv_dt: 1.0 / dt,
-                arcs: [Arc::new(&c0, &c1), Arc::new(&c1, &c2), Arc::new(&c2, &c3)],
+                // The outer arcs are the control points' own rotations: c1 = exp(v0) c0,
+                // c3 = exp(-v3) c2.
+                arcs: [
+                    Arc::about(&c0, &v0, &c1),
+                    Arc::new(&c1, &c2),
+                    Arc::about(&c2, &v3.map(|x| -x), &c3),
+                ],
             });
         }
+        let (rates, key_rates) = if metrics {
+            (rates, key_rates)
+        } else {
+            (Vec::new(), Vec::new())
+        };
         Ok(RotationSpline {
             times: times.to_vec(),
             keys,
