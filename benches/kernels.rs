@@ -10,7 +10,7 @@ use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criteri
 
 use gltf_resample::grid::grid;
 use gltf_resample::options::SplineOptions;
-use gltf_resample::spline::curve;
+use gltf_resample::spline::{curve, sample_grid};
 use gltf_resample::{Interpolation, RotationMode, TargetPath, Track};
 
 /// Keys per track: the reference asset's K.
@@ -176,11 +176,12 @@ fn kernels(c: &mut Criterion) {
             BenchmarkId::new("build+sample", name),
             &g.eval,
             |b, eval| {
+                // What the bake runs: `spline::sample_grid` (one pass for vector tracks).
                 b.iter(|| {
-                    let Ok((c, _)) = curve(black_box(track), opts) else {
+                    let Ok((v, _, _)) = sample_grid(black_box(track), opts, eval) else {
                         panic!("{name}: the curve does not build");
                     };
-                    c.sample_grid(eval, &mut out);
+                    black_box(v)
                 })
             },
         );
