@@ -272,7 +272,7 @@ struct Builder {
 impl Builder {
     /// Appends `bytes` as a new bufferView (4-byte aligned) and returns its index.
     fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         let mut v = json!({"buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len()});
@@ -512,7 +512,7 @@ fn write(out: &Path, mut doc: Value, bin: Vec<u8>) -> std::io::Result<u64> {
             json.push(b' ');
         }
         let mut bin = bin;
-        while bin.len() % 4 != 0 {
+        while !bin.len().is_multiple_of(4) {
             bin.push(0);
         }
         let total = 12 + 8 + json.len() + 8 + bin.len();

@@ -54,7 +54,7 @@ fn u32_bytes(v: &[u32]) -> Vec<u8> {
 
 /// Append `data` to `bin` at a 4-byte aligned offset; returns the offset.
 fn append(bin: &mut Vec<u8>, data: &[u8]) -> usize {
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let at = bin.len();
@@ -227,7 +227,7 @@ const CHUNK_BIN: u32 = 0x004E_4942;
 
 fn chunk(kind: u32, data: &[u8], pad: u8) -> Vec<u8> {
     let mut d = data.to_vec();
-    while d.len() % 4 != 0 {
+    while !d.len().is_multiple_of(4) {
         d.push(pad);
     }
     let mut out = Vec::with_capacity(8 + d.len());

@@ -400,11 +400,7 @@ pub fn read_accessor(
     let mut values = match json::opt_usize(acc, "bufferView", &place)? {
         Some(vi) => {
             let v = view(doc, buffers, vi, &json::join(&place, "bufferView"))?;
-            if offset % csize != 0
-                || v.offset
-                    .checked_add(offset)
-                    .map_or(true, |o| o % csize != 0)
-            {
+            if offset % csize != 0 || v.offset.checked_add(offset).is_none_or(|o| o % csize != 0) {
                 return Err(Error::input(
                     json::join(&place, "byteOffset"),
                     format!(
@@ -634,10 +630,7 @@ fn packed<'a>(
         ));
     }
     let offset = json::opt_usize(obj, "byteOffset", place)?.unwrap_or(0);
-    if v.offset
-        .checked_add(offset)
-        .map_or(true, |o| o % align != 0)
-    {
+    if v.offset.checked_add(offset).is_none_or(|o| o % align != 0) {
         return Err(Error::input(
             json::join(place, "byteOffset"),
             format!("{offset} is not a multiple of the {align}-byte component size"),
@@ -880,7 +873,7 @@ mod tests {
         let mut buf = f32s(&[1.0, 2.0, 3.0, 4.0]);
         let idx_at = buf.len();
         buf.extend(indices.iter().flat_map(|i| i.to_le_bytes()));
-        while buf.len() % 4 != 0 {
+        while !buf.len().is_multiple_of(4) {
             buf.push(0);
         }
         let val_at = buf.len();

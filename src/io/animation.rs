@@ -506,7 +506,7 @@ fn output_shape(
             }
             if out.ty == AccessorType::Scalar && p.ends_with("/weights") {
                 // An unresolvable weights pointer: the width is what the counts say.
-                if per_key > 0 && out.count % per_key == 0 {
+                if per_key > 0 && out.count.is_multiple_of(per_key) {
                     let n = out.count / per_key;
                     return Ok((n, n));
                 }
@@ -855,7 +855,7 @@ mod tests {
             );
             let view = views.len() - 1;
             self.buf.extend_from_slice(bytes);
-            while self.buf.len() % 4 != 0 {
+            while !self.buf.len().is_multiple_of(4) {
                 self.buf.push(0);
             }
             let accs = self.json["accessors"].as_array_mut().unwrap();

@@ -109,7 +109,7 @@ pub fn split(bytes: &[u8], warnings: &mut Vec<Warning>) -> Result<GlbChunks> {
                 format!("unknown chunk type 0x{other:08X} ignored"),
             )),
         }
-        if chunk_len % 4 != 0 {
+        if !chunk_len.is_multiple_of(4) {
             warnings.push(Warning::new(
                 place,
                 format!("chunk length {chunk_len} is not a multiple of 4"),
@@ -138,13 +138,13 @@ pub fn build(json: &[u8], bin: Option<&[u8]>) -> Vec<u8> {
     out.extend_from_slice(&((json.len() + jp) as u32).to_le_bytes());
     out.extend_from_slice(&CHUNK_JSON.to_le_bytes());
     out.extend_from_slice(json);
-    out.extend(std::iter::repeat(b' ').take(jp));
+    out.extend(std::iter::repeat_n(b' ', jp));
     if let Some(bin) = bin {
         let bp = pad(bin.len());
         out.extend_from_slice(&((bin.len() + bp) as u32).to_le_bytes());
         out.extend_from_slice(&CHUNK_BIN.to_le_bytes());
         out.extend_from_slice(bin);
-        out.extend(std::iter::repeat(0u8).take(bp));
+        out.extend(std::iter::repeat_n(0u8, bp));
     }
     let total = out.len() as u32;
     if let Some(len) = out.get_mut(8..12) {

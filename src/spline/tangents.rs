@@ -35,7 +35,7 @@ pub fn key_tangents(
     if n < 2 || w == 0 || slopes.len() < (n - 1) * w {
         return m;
     }
-    let g = if group == 0 || w % group != 0 {
+    let g = if group == 0 || !w.is_multiple_of(group) {
         1
     } else {
         group

@@ -182,9 +182,17 @@ impl Doc {
                     Some(bytes) => format!("image {}: {}", img.index(), digest(&bytes)),
                     None => {
                         let dir = self.path.parent().unwrap_or(Path::new("."));
-                        let p = dir.join(percent_decode(uri));
-                        let p = p.canonicalize().unwrap_or(p);
-                        format!("image {}: file {}", img.index(), normalize(&p).display())
+                        // Resolved through symlinks even when the image itself is missing
+                        // (its folder exists), so a linked `../shared` compares equal.
+                        let p = normalize(&dir.join(percent_decode(uri)));
+                        let p = match (
+                            p.parent().and_then(|d| d.canonicalize().ok()),
+                            p.file_name(),
+                        ) {
+                            (Some(d), Some(n)) => d.join(n),
+                            _ => p,
+                        };
+                        format!("image {}: file {}", img.index(), p.display())
                     }
                 },
             })

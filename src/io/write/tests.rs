@@ -33,7 +33,7 @@ fn asset(dir: &Path) -> Asset {
     let mut b0 = Vec::new();
     let mut views = Vec::new();
     fn push(b0: &mut Vec<u8>, views: &mut Vec<Value>, bytes: &[u8]) {
-        while b0.len() % 4 != 0 {
+        while !b0.len().is_multiple_of(4) {
             b0.push(0);
         }
         views.push(json!({"buffer": 0, "byteOffset": b0.len(), "byteLength": bytes.len()}));
