@@ -13,6 +13,8 @@ use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, PI};
 /// the small quotients `k` used here.
 const PIO2_HI: f64 = 1.570_796_326_734_125_614_17;
 const PIO2_LO: f64 = 6.077_100_506_506_192_249_32e-11;
+/// The sign bit of an f64.
+const SIGN: u64 = 1 << 63;
 /// 1.5 * 2^52: adding and subtracting it rounds to the nearest integer.
 const ROUND: f64 = 6_755_399_441_055_744.0;
 
@@ -71,8 +73,13 @@ fn poly<const N: usize>(u: f64, c: &[f64; N]) -> f64 {
     while len > 1 {
         let half = len.div_ceil(2);
         for i in 0..half {
-            let hi = if 2 * i + 1 < len { buf[2 * i + 1] } else { 0.0 };
-            buf[i] = buf[2 * i] + hi * p;
+            // An odd length's last term has no partner: kept as is (`+ 0 p` would cost
+            // a multiply and an add, and IEEE rules do not let the compiler drop it).
+            buf[i] = if 2 * i + 1 < len {
+                buf[2 * i] + buf[2 * i + 1] * p
+            } else {
+                buf[2 * i]
+            };
         }
         len = half;
         p *= p;
@@ -133,13 +140,17 @@ pub(crate) fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N])
         let shifted = x[l] * FRAC_2_PI + ROUND;
         let k = shifted - ROUND;
         // ROUND + k lies in [2^52, 2^53), whose ulp is 1: the low bits are k mod 4.
-        let q = shifted.to_bits() & 3;
+        // The quadrant's swap and sign flips as bit masks (no integer compares, which
+        // would not vectorize): odd q swaps (s, c) to (c, -s), q & 2 negates both.
+        let q = shifted.to_bits();
         let r = (x[l] - k * PIO2_HI) - k * PIO2_LO;
         let (s, c) = kernel(r);
-        let (s, c) = if q & 1 == 1 { (c, -s) } else { (s, c) };
-        let (s, c) = if q & 2 == 2 { (-s, -c) } else { (s, c) };
-        sin[l] = s;
-        cos[l] = c;
+        let (s, c) = (s.to_bits(), c.to_bits());
+        let swap = (q & 1).wrapping_neg();
+        let flip2 = (q << 62) & SIGN;
+        let flip1 = (q << 63) & SIGN;
+        sin[l] = f64::from_bits(((c & swap) | (s & !swap)) ^ flip2);
+        cos[l] = f64::from_bits(((s & swap) | (c & !swap)) ^ flip2 ^ flip1);
     }
     (sin, cos)
 }

@@ -235,7 +235,10 @@ impl Curve for RotationSpline {
         for (tc, oc) in (&mut t_chunks).zip(&mut o_chunks) {
             let mut t = [0.0; LANES];
             t.copy_from_slice(tc);
-            let at = t.map(|t| walk.at(t));
+            let mut at = [At::Before; LANES];
+            for (a, &t) in at.iter_mut().zip(&t) {
+                *a = walk.at(t);
+            }
             let qs = self.eval_lanes(at, t);
             for (o, q) in oc.chunks_exact_mut(4).zip(qs) {
                 o.iter_mut().zip(q).for_each(|(o, v)| *o = v as f32);
@@ -305,10 +308,21 @@ impl RotationSpline {
             (d[l], e[l]) = (de[2 * l], de[2 * l + 1]);
         }
         let f = quat::slerp_lanes(&d, &e, &s);
+        // quat::normalized, all lanes computed and then chosen (no branch per lane).
+        let mut unit = [[0.0; 4]; LANES];
+        let mut ok = [false; LANES];
+        for l in 0..LANES {
+            let n = quat::dot(&f[l], &f[l]).sqrt();
+            for c in 0..4 {
+                unit[l][c] = f[l][c] / n;
+            }
+            ok[l] = n > 1e-150 && n.is_finite();
+        }
         let mut out = [[0.0; 4]; LANES];
         for l in 0..LANES {
             out[l] = match at[l] {
-                At::Segment(_) => quat::normalized(&f[l]).unwrap_or(a[l]),
+                At::Segment(_) if ok[l] => unit[l],
+                At::Segment(_) => a[l],
                 other => self.eval(other, t[l]),
             };
         }
