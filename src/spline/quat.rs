@@ -233,18 +233,21 @@ pub(crate) fn slerp_lanes<const N: usize>(p: &[Quat; N], q: &[Quat; N], s: &[f64
         x[l] = s[l] * phi[l];
     }
     let (ss, cs) = fastmath::sin_cos_lanes(x);
-    let mut out = [[0.0; 4]; N];
+    // The coefficients of all lanes first, each chosen by its own select (which
+    // vectorizes), then the combinations.
+    let mut a = [0.0; N];
+    let mut b = [0.0; N];
     for l in 0..N {
         let sin = ((1.0 - d[l]) * (1.0 + d[l])).sqrt();
         let small = sin < 1e-9;
-        let b = ss[l] / sin;
-        let (a, b) = if small {
-            (1.0 - s[l], s[l])
-        } else {
-            (cs[l] - d[l] * b, b)
-        };
+        let bl = ss[l] / sin;
+        a[l] = if small { 1.0 - s[l] } else { cs[l] - d[l] * bl };
+        b[l] = if small { s[l] } else { bl };
+    }
+    let mut out = [[0.0; 4]; N];
+    for l in 0..N {
         for c in 0..4 {
-            out[l][c] = a * p[l][c] + b * q[l][c];
+            out[l][c] = a[l] * p[l][c] + b[l] * q[l][c];
         }
     }
     out
