@@ -508,3 +508,110 @@ impl<'a> RunState<'a> {
         scope.spawn(move |s| self.slot(s));
     }
 }
+
+/// Totals over a batch, for the closing summary line and JSON object.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Summary {
+    /// Files processed (started and finished).
+    pub files: usize,
+    /// Files that failed with an error.
+    pub failed: usize,
+    /// With `--check`: outputs missing or stale.
+    pub not_fresh: usize,
+    /// Samplers baked.
+    pub channels: usize,
+    /// Keys of the baked samplers.
+    pub keys: usize,
+    /// Samples written.
+    pub samples: usize,
+    /// Input bytes.
+    pub bytes_in: u64,
+    /// Output bytes.
+    pub bytes_out: u64,
+    /// Wall time of the batch.
+    pub elapsed: std::time::Duration,
+}
+
+impl Summary {
+    /// The totals of `outcomes`, which took `elapsed`.
+    pub fn of(outcomes: &[Outcome], elapsed: std::time::Duration) -> Self {
+        let mut s = Summary {
+            elapsed,
+            ..Summary::default()
+        };
+        for o in outcomes {
+            s.files += 1;
+            match &o.result {
+                Ok(r) => {
+                    s.channels += r.stats.channels;
+                    s.keys += r.stats.keys;
+                    s.samples += r.stats.samples;
+                    s.bytes_in += r.bytes_in;
+                    s.bytes_out += r.bytes_out;
+                }
+                Err(_) => s.failed += 1,
+            }
+            if matches!(
+                o.freshness,
+                Some(Freshness::Missing(_)) | Some(Freshness::Stale(_))
+            ) {
+                s.not_fresh += 1;
+            }
+        }
+        s
+    }
+}
+
+impl Outcome {
+    /// The JSON Lines object of this file (stable key order): `input`, `output`, `status`
+    /// (`ok`, `up-to-date`, `missing`, `stale`, `error`), then `error`, or the per-animation
+    /// counts, sizes, timings and warnings, and `differs` for a stale or missing check.
+    pub fn to_json(&self) -> serde_json::Value {
+        let o = self;
+        use serde_json::{json, Value};
+        let status = match (&o.result, &o.freshness) {
+            (Err(_), _) => "error",
+            (Ok(_), Some(Freshness::UpToDate)) => "up-to-date",
+            (Ok(_), Some(Freshness::Missing(_))) => "missing",
+            (Ok(_), Some(Freshness::Stale(_))) => "stale",
+            (Ok(_), None) => "ok",
+        };
+        let mut v = json!({"input": o.job.input, "output": o.job.output, "status": status});
+        let Value::Object(m) = &mut v else { return v };
+        match &o.result {
+            Err(e) => {
+                m.insert("error".into(), json!(e.to_string()));
+            }
+            Ok(r) => {
+                let anims: Vec<Value> = r
+                    .per_animation
+                    .iter()
+                    .map(|a| {
+                        json!({"index": a.index, "name": a.name, "channels": a.channels,
+                           "keys": a.keys, "samples": a.grid})
+                    })
+                    .collect();
+                m.insert("animations".into(), Value::Array(anims));
+                m.insert("channels".into(), json!(r.stats.channels));
+                m.insert("kept".into(), json!(r.stats.kept));
+                m.insert("keys".into(), json!(r.stats.keys));
+                m.insert("samples".into(), json!(r.stats.samples));
+                m.insert("bytes_in".into(), json!(r.bytes_in));
+                m.insert("bytes_out".into(), json!(r.bytes_out));
+                let t = &r.timings;
+                m.insert(
+                "timings_ms".into(),
+                json!({"read": t.read.as_secs_f64() * 1e3, "decode": t.decode.as_secs_f64() * 1e3,
+                       "bake": t.bake.as_secs_f64() * 1e3, "encode": t.encode.as_secs_f64() * 1e3,
+                       "write": t.write.as_secs_f64() * 1e3}),
+            );
+                let w: Vec<String> = r.warnings.iter().map(ToString::to_string).collect();
+                m.insert("warnings".into(), json!(w));
+            }
+        }
+        if let Some(Freshness::Missing(p) | Freshness::Stale(p)) = &o.freshness {
+            m.insert("differs".into(), json!(p));
+        }
+        v
+    }
+}

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-use gltf_resample::batch::{plan, run, Destination, Freshness, Mode, Outcome};
+use gltf_resample::batch::{plan, run, Destination, Freshness, Mode, Outcome, Summary};
 use gltf_resample::inspect::{inspect_file, report, Filter, Gates, InspectOptions, PerKind};
 use gltf_resample::io::write::{write_atomic, Encoded};
 use gltf_resample::options::{
@@ -412,49 +412,6 @@ fn dry_run_bin(j: &gltf_resample::batch::Job) -> Option<(PathBuf, bool)> {
     }
 }
 
-/// Totals over a batch.
-#[derive(Default)]
-struct Summary {
-    files: usize,
-    failed: usize,
-    not_fresh: usize,
-    channels: usize,
-    keys: usize,
-    samples: usize,
-    bytes_in: u64,
-    bytes_out: u64,
-    elapsed: Duration,
-}
-
-impl Summary {
-    fn of(outcomes: &[Outcome], elapsed: Duration) -> Self {
-        let mut s = Summary {
-            elapsed,
-            ..Summary::default()
-        };
-        for o in outcomes {
-            s.files += 1;
-            match &o.result {
-                Ok(r) => {
-                    s.channels += r.stats.channels;
-                    s.keys += r.stats.keys;
-                    s.samples += r.stats.samples;
-                    s.bytes_in += r.bytes_in;
-                    s.bytes_out += r.bytes_out;
-                }
-                Err(_) => s.failed += 1,
-            }
-            if matches!(
-                o.freshness,
-                Some(Freshness::Missing(_)) | Some(Freshness::Stale(_))
-            ) {
-                s.not_fresh += 1;
-            }
-        }
-        s
-    }
-}
-
 /// Prints outcomes as they arrive: text lines on stderr, or JSON Lines on stdout.
 struct Reporter<'a> {
     args: &'a BakeArgs,
@@ -494,7 +451,7 @@ impl Reporter<'_> {
             Err(e) => self.err_line(&format!("error: {e}")),
         }
         if self.args.json {
-            let _ = writeln!(std::io::stdout().lock(), "{}", file_json(o));
+            let _ = writeln!(std::io::stdout().lock(), "{}", o.to_json());
             return;
         }
         match &o.freshness {
@@ -567,55 +524,6 @@ fn join_paths(p: &[PathBuf]) -> String {
 
 fn ms(d: Duration) -> String {
     format!("{:.1} ms", d.as_secs_f64() * 1000.0)
-}
-
-/// The JSON Lines object of one file (stable key order).
-fn file_json(o: &Outcome) -> serde_json::Value {
-    use serde_json::{json, Value};
-    let status = match (&o.result, &o.freshness) {
-        (Err(_), _) => "error",
-        (Ok(_), Some(Freshness::UpToDate)) => "up-to-date",
-        (Ok(_), Some(Freshness::Missing(_))) => "missing",
-        (Ok(_), Some(Freshness::Stale(_))) => "stale",
-        (Ok(_), None) => "ok",
-    };
-    let mut v = json!({"input": o.job.input, "output": o.job.output, "status": status});
-    let Value::Object(m) = &mut v else { return v };
-    match &o.result {
-        Err(e) => {
-            m.insert("error".into(), json!(e.to_string()));
-        }
-        Ok(r) => {
-            let anims: Vec<Value> = r
-                .per_animation
-                .iter()
-                .map(|a| {
-                    json!({"index": a.index, "name": a.name, "channels": a.channels,
-                           "keys": a.keys, "samples": a.grid})
-                })
-                .collect();
-            m.insert("animations".into(), Value::Array(anims));
-            m.insert("channels".into(), json!(r.stats.channels));
-            m.insert("kept".into(), json!(r.stats.kept));
-            m.insert("keys".into(), json!(r.stats.keys));
-            m.insert("samples".into(), json!(r.stats.samples));
-            m.insert("bytes_in".into(), json!(r.bytes_in));
-            m.insert("bytes_out".into(), json!(r.bytes_out));
-            let t = &r.timings;
-            m.insert(
-                "timings_ms".into(),
-                json!({"read": t.read.as_secs_f64() * 1e3, "decode": t.decode.as_secs_f64() * 1e3,
-                       "bake": t.bake.as_secs_f64() * 1e3, "encode": t.encode.as_secs_f64() * 1e3,
-                       "write": t.write.as_secs_f64() * 1e3}),
-            );
-            let w: Vec<String> = r.warnings.iter().map(ToString::to_string).collect();
-            m.insert("warnings".into(), json!(w));
-        }
-    }
-    if let Some(Freshness::Missing(p) | Freshness::Stale(p)) = &o.freshness {
-        m.insert("differs".into(), json!(p));
-    }
-    v
 }
 
 fn per_kind(base: PerKind, specs: &[String], flag: &str) -> Result<PerKind, Error> {
