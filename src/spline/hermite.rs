@@ -7,7 +7,7 @@
 //! conditions, overshoot clamp, and the tangents kept for closed-form metrics.
 
 use super::locate::{locate, At, Walk};
-use super::tangents::key_tangents;
+use super::tangents::{key_tangents, scalar_tangent};
 use super::{check_keys, Curve};
 use crate::error::Result;
 use crate::options::{Ends, Overshoot};
@@ -471,15 +471,7 @@ impl KeyTangents<'_> {
     fn interior_from(&self, dl: f64, dr: f64, sl: &[f64], sr: &[f64], out: &mut [f64]) {
         let sum = dl + dr;
         for ((o, &l), &r) in out.iter_mut().zip(sl).zip(sr) {
-            let m = (dr * l + dl * r) / sum;
-            *o = if !self.clamp {
-                m
-            } else if l * r <= 0.0 {
-                0.0
-            } else {
-                let cap = 3.0 * (l * l).sqrt().min((r * r).sqrt());
-                r.signum() * m.abs().min(cap)
-            };
+            *o = scalar_tangent(dl, dr, sum, l, r, self.clamp);
         }
     }
 
@@ -491,15 +483,7 @@ impl KeyTangents<'_> {
         for (c, o) in out.iter_mut().enumerate() {
             let l = self.slope(l_seg, c, dl);
             let r = self.slope(r_seg, c, dr);
-            let m = (dr * l + dl * r) / sum;
-            *o = if !self.clamp {
-                m
-            } else if l * r <= 0.0 {
-                0.0
-            } else {
-                let cap = 3.0 * (l * l).sqrt().min((r * r).sqrt());
-                r.signum() * m.abs().min(cap)
-            };
+            *o = scalar_tangent(dl, dr, sum, l, r, self.clamp);
         }
     }
 

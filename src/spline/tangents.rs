@@ -85,6 +85,22 @@ pub fn key_tangents(
     m
 }
 
+/// The interior Catmull-Rom tangent of one component from its left slope `l` over `dl` and
+/// right slope `r` over `dr` (`sum = dl + dr`), clamped when `clamp`: the one scalar rule,
+/// shared by the tangent pass and the one-pass vector bake.
+#[inline(always)]
+pub(crate) fn scalar_tangent(dl: f64, dr: f64, sum: f64, l: f64, r: f64, clamp: bool) -> f64 {
+    let m = (dr * l + dl * r) / sum;
+    if !clamp {
+        m
+    } else if l * r <= 0.0 {
+        0.0
+    } else {
+        let cap = 3.0 * (l * l).sqrt().min((r * r).sqrt());
+        r.signum() * m.abs().min(cap)
+    }
+}
+
 /// The interior tangent from the left slope `sl` over `dl` and the right slope `sr` over
 /// `dr`, clamped per group when `clamp`.
 fn interior(dl: f64, sl: &[f64], dr: f64, sr: &[f64], g: usize, clamp: bool, out: &mut [f64]) {
@@ -94,15 +110,7 @@ fn interior(dl: f64, sl: &[f64], dr: f64, sr: &[f64], g: usize, clamp: bool, out
         // (a one-element dot product is `l r`, a one-element norm `sqrt(l l)`), so the
         // same bits, without the second pass and the group iterators.
         for ((o, &l), &r) in out.iter_mut().zip(sl).zip(sr) {
-            let m = (dr * l + dl * r) / sum;
-            *o = if !clamp {
-                m
-            } else if l * r <= 0.0 {
-                0.0
-            } else {
-                let cap = 3.0 * (l * l).sqrt().min((r * r).sqrt());
-                r.signum() * m.abs().min(cap)
-            };
+            *o = scalar_tangent(dl, dr, sum, l, r, clamp);
         }
         return;
     }
