@@ -21,7 +21,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use crate::error::{Error, Result};
-use crate::io::write::{write_atomic, OutputFormat};
+use crate::io::write::{write_atomic, Content, OutputFormat};
 use crate::options::BakeOptions;
 use crate::process::{bake_to_memory, FileJob, FileReport};
 
@@ -335,12 +335,12 @@ pub struct Outcome {
     pub freshness: Option<Freshness>,
 }
 
-fn check_outputs(files: &[(PathBuf, Vec<u8>)]) -> Freshness {
+fn check_outputs(files: &[(PathBuf, Content)]) -> Freshness {
     let mut missing = Vec::new();
     let mut stale = Vec::new();
     for (path, bytes) in files {
         match std::fs::read(path) {
-            Ok(disk) if disk == *bytes => {}
+            Ok(disk) if bytes.eq_bytes(&disk) => {}
             Ok(_) => stale.push(path.clone()),
             Err(_) => missing.push(path.clone()),
         }

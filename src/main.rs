@@ -10,7 +10,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use gltf_resample::batch::{plan, run, Destination, Freshness, Mode, Outcome, Summary};
 use gltf_resample::inspect::{inspect_file, report, Filter, Gates, InspectOptions, PerKind};
-use gltf_resample::io::write::{write_atomic, Encoded};
+use gltf_resample::io::write::{write_atomic, Content, Encoded};
 use gltf_resample::options::{
     BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions,
 };
@@ -644,7 +644,7 @@ fn plot_command(args: &PlotArgs) -> Result<ExitCode, Error> {
     };
     let text = plot_file(&args.file, &opts, &filter, kind)?;
     let encoded = Encoded {
-        files: vec![(out.clone(), text.into_bytes())],
+        files: vec![(out.clone(), Content::from(text.into_bytes()))],
         warnings: Vec::new(),
     };
     write_atomic(&encoded)?;

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use crate::bake::{bake_decoded, decode_asset, AnimationStats, BakeStats};
 use crate::error::{Error, Result, Warning};
 use crate::io::source::read_asset;
-use crate::io::write::{encode, same_file, write_atomic, Encoded, OutputFormat};
+use crate::io::write::{encode_owned, same_file, write_atomic, Encoded, OutputFormat};
 use crate::options::BakeOptions;
 
 /// Wall time spent in each phase of one file.
@@ -92,7 +92,7 @@ pub fn bake_to_memory(job: &FileJob<'_>, opts: &BakeOptions) -> Result<(Encoded,
 
         let t = Instant::now();
         let format = job.format.unwrap_or_else(|| OutputFormat::of_asset(&asset));
-        let encoded = encode(&asset, &baked.animations, output, format)?;
+        let encoded = encode_owned(&asset, baked.animations, output, format)?;
         all.extend(encoded.warnings.iter().cloned());
         timings.encode = t.elapsed();
         if job.in_place {

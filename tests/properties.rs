@@ -381,7 +381,7 @@ proptest! {
         let encoded = encode(&asset, &baked.animations, &out, OutputFormat::Glb).expect("encode");
         let (path, bytes) = &encoded.files[0];
         prop_assert_eq!(path.as_path(), out.as_path());
-        let back = parse_asset(Path::new(&out), bytes.clone()).expect("parse the output");
+        let back = parse_asset(Path::new(&out), bytes.to_vec()).expect("parse the output");
         let (back_set, _) = read_animations(&back).expect("read the output's tracks");
         let t = &back_set.animations[0].tracks[0];
         match baked.animations.first() {

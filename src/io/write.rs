@@ -50,11 +50,13 @@
 //! ```
 
 mod compact;
+mod content;
 mod uri;
+
+pub use content::Content;
 
 use std::collections::BTreeSet;
 use std::fs::{self, OpenOptions};
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -139,7 +141,7 @@ impl OutputFormat {
 #[derive(Clone, PartialEq, Eq)]
 pub struct Encoded {
     /// `(path, bytes)` of every file to write.
-    pub files: Vec<(PathBuf, Vec<u8>)>,
+    pub files: Vec<(PathBuf, Content)>,
     /// Warnings (e.g. an external image that could not be found).
     pub warnings: Vec<Warning>,
 }
@@ -173,27 +175,25 @@ pub fn encode(
     out: &Path,
     format: OutputFormat,
 ) -> Result<Encoded> {
+    encode_owned(asset, baked.to_vec(), out, format)
+}
+
+/// [`encode`] taking the baked animations by value: their sample vectors become pieces of
+/// the output [`Content`] as they are, not copies (what the CLI uses).
+pub fn encode_owned(
+    asset: &Asset,
+    baked: Vec<BakedAnimation>,
+    out: &Path,
+    format: OutputFormat,
+) -> Result<Encoded> {
     let mut doc = asset.json.clone();
     if !doc.is_object() {
         return Err(Error::input("", "the document is not a JSON object"));
     }
-    let replaced = replaced_samplers(&doc, baked)?;
+    let replaced = replaced_samplers(&doc, &baked)?;
 
     let plan = compact::plan(&mut doc, &replaced)?;
-    // At most everything the input holds plus the new samples: one allocation, no regrowth.
-    let baked_bytes: usize = baked
-        .iter()
-        .map(|a| a.times.len() + a.samplers.iter().map(|s| s.values.len()).sum::<usize>())
-        .sum::<usize>()
-        .saturating_mul(4);
-    let mut bin = Vec::with_capacity(
-        asset
-            .buffers
-            .iter()
-            .map(Vec::len)
-            .sum::<usize>()
-            .saturating_add(baked_bytes),
-    );
+    let mut bin = Content::new();
     copy_kept_views(&mut doc, &plan.views, &asset.buffers, &mut bin)?;
     compact::apply(&mut doc, &replaced, &plan)?;
     append_baked(&mut doc, baked, &mut bin)?;
@@ -219,7 +219,7 @@ pub fn encode(
     let files = match format {
         OutputFormat::Glb => vec![(out.to_path_buf(), glb(&doc, bin)?)],
         OutputFormat::Gltf => {
-            let mut files = vec![(out.to_path_buf(), pretty(&doc)?)];
+            let mut files = vec![(out.to_path_buf(), Content::from(pretty(&doc)?))];
             if let Some((path, _)) = bin_path {
                 if !bin.is_empty() {
                     files.push((path, bin));
@@ -227,7 +227,7 @@ pub fn encode(
             }
             files
         }
-        OutputFormat::Embedded => vec![(out.to_path_buf(), pretty(&doc)?)],
+        OutputFormat::Embedded => vec![(out.to_path_buf(), Content::from(pretty(&doc)?))],
     };
     refuse_overwriting_inputs(asset, &files)?;
     Ok(Encoded { files, warnings })
@@ -262,7 +262,7 @@ fn input_resources(asset: &Asset, with_buffers: bool) -> Vec<(String, PathBuf)> 
 /// itself is the caller's decision; when the caller lets the main output replace it, the
 /// input's own buffer files may be replaced too (the new document no longer uses them).
 /// Image files are never replaced: the output still refers to them.
-fn refuse_overwriting_inputs(asset: &Asset, files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+fn refuse_overwriting_inputs(asset: &Asset, files: &[(PathBuf, Content)]) -> Result<()> {
     let in_place = files
         .first()
         .is_some_and(|(main, _)| same_file(main, &asset.path));
@@ -311,13 +311,6 @@ fn replaced_samplers(doc: &Value, baked: &[BakedAnimation]) -> Result<BTreeSet<S
     Ok(set)
 }
 
-/// Append zeros until `bin.len() % 4 == residue % 4`.
-fn pad_to(bin: &mut Vec<u8>, residue: usize) {
-    while bin.len() % 4 != residue % 4 {
-        bin.push(0);
-    }
-}
-
 /// The `usize` at `obj[key]`, or `default` when absent.
 fn usize_field(obj: &Value, key: &str, default: Option<usize>, place: &str) -> Result<usize> {
     match obj.get(key) {
@@ -337,7 +330,7 @@ const MESHOPT: [&str; 2] = ["EXT_meshopt_compression", "KHR_meshopt_compression"
 
 /// Copy the `byteOffset` / `byteLength` range of `buffers[obj.buffer]` to the end of `bin`
 /// (keeping its offset modulo 4) and point `obj` at the copy in buffer 0.
-fn copy_range(obj: &mut Value, place: &str, buffers: &[Vec<u8>], bin: &mut Vec<u8>) -> Result<()> {
+fn copy_range(obj: &mut Value, place: &str, buffers: &[Vec<u8>], bin: &mut Content) -> Result<()> {
     let b = index_of(
         obj.get("buffer").unwrap_or(&Value::Null),
         &format!("{place}.buffer"),
@@ -360,9 +353,9 @@ fn copy_range(obj: &mut Value, place: &str, buffers: &[Vec<u8>], bin: &mut Vec<u
                 ),
             )
         })?;
-    pad_to(bin, offset);
+    bin.pad_to(offset);
     let new_offset = bin.len();
-    bin.extend_from_slice(bytes);
+    bin.push_bytes(bytes);
     let Some(map) = obj.as_object_mut() else {
         return Err(Error::input(place, "not an object"));
     };
@@ -378,7 +371,7 @@ fn copy_kept_views(
     doc: &mut Value,
     views_map: &[Option<usize>],
     buffers: &[Vec<u8>],
-    bin: &mut Vec<u8>,
+    bin: &mut Content,
 ) -> Result<()> {
     let Some(views) = doc.get_mut("bufferViews").and_then(Value::as_array_mut) else {
         return Ok(());
@@ -413,24 +406,22 @@ fn array_mut<'a>(doc: &'a mut Value, key: &str) -> Result<&'a mut Vec<Value>> {
 /// over it; returns the accessor's index.
 fn push_floats(
     doc: &mut Value,
-    bin: &mut Vec<u8>,
-    values: &[f32],
+    bin: &mut Content,
+    values: Vec<f32>,
     count: usize,
     ty: &str,
     min_max: Option<(f32, f32)>,
 ) -> Result<usize> {
-    pad_to(bin, 0);
+    bin.pad_to(0);
     let offset = bin.len();
-    bin.reserve(values.len() * 4);
-    for v in values {
-        bin.extend_from_slice(&v.to_le_bytes());
-    }
+    let byte_length = values.len() * 4;
+    bin.push_floats(values);
     let views = array_mut(doc, "bufferViews")?;
     let view = views.len();
     let mut v = Map::new();
     v.insert("buffer".into(), Value::from(0));
     v.insert("byteOffset".into(), Value::from(offset));
-    v.insert("byteLength".into(), Value::from(values.len() * 4));
+    v.insert("byteLength".into(), Value::from(byte_length));
     views.push(Value::Object(v));
 
     let accessors = array_mut(doc, "accessors")?;
@@ -449,7 +440,7 @@ fn push_floats(
 }
 
 /// Write the baked animations' storage and point their samplers at it.
-fn append_baked(doc: &mut Value, baked: &[BakedAnimation], bin: &mut Vec<u8>) -> Result<()> {
+fn append_baked(doc: &mut Value, baked: Vec<BakedAnimation>, bin: &mut Content) -> Result<()> {
     for anim in baked {
         if anim.samplers.is_empty() {
             continue;
@@ -466,8 +457,8 @@ fn append_baked(doc: &mut Value, baked: &[BakedAnimation], bin: &mut Vec<u8>) ->
             ));
         }
         let n = anim.times.len();
-        let input = push_floats(doc, bin, &anim.times, n, "SCALAR", Some((first, last)))?;
-        for s in &anim.samplers {
+        let input = push_floats(doc, bin, anim.times, n, "SCALAR", Some((first, last)))?;
+        for s in anim.samplers {
             let place = format!("animations[{}].samplers[{}]", anim.index, s.sampler);
             let (count, ok_width) = match s.accessor_type {
                 "VEC3" => (n, s.width == 3),
@@ -491,10 +482,11 @@ fn append_baked(doc: &mut Value, baked: &[BakedAnimation], bin: &mut Vec<u8>) ->
                     ),
                 ));
             }
-            if !s.values.iter().all(|v| v.is_finite()) {
+            // One pass without an early exit, which vectorizes.
+            if !s.values.iter().fold(true, |ok, v| ok & v.is_finite()) {
                 return Err(Error::input(place, "baked output values are not finite"));
             }
-            let output = push_floats(doc, bin, &s.values, count, s.accessor_type, None)?;
+            let output = push_floats(doc, bin, s.values, count, s.accessor_type, None)?;
             let sampler = doc
                 .get_mut("animations")
                 .and_then(|a| a.get_mut(anim.index))
@@ -525,7 +517,7 @@ fn rewrite_images(
     asset: &Asset,
     out: &Path,
     format: OutputFormat,
-    bin: &mut Vec<u8>,
+    bin: &mut Content,
     warnings: &mut Vec<Warning>,
 ) -> Result<()> {
     let n_images = compact::array_len(doc, "images");
@@ -591,7 +583,7 @@ fn embed_data_image(
     doc: &mut Value,
     i: usize,
     image_uri: &str,
-    bin: &mut Vec<u8>,
+    bin: &mut Content,
     warnings: &mut Vec<Warning>,
 ) -> Result<()> {
     let place = format!("images[{i}].uri");
@@ -619,9 +611,9 @@ fn embed_data_image(
         ));
         return Ok(());
     };
-    pad_to(bin, 0);
+    bin.pad_to(0);
     let offset = bin.len();
-    bin.extend_from_slice(&data.bytes);
+    bin.push_bytes(&data.bytes);
     let views = array_mut(doc, "bufferViews")?;
     let view = views.len();
     let mut v = Map::new();
@@ -657,7 +649,7 @@ fn bin_path(out: &Path) -> Result<(PathBuf, String)> {
 }
 
 /// Make `buffers` the one merged buffer (or remove it when there is no data).
-fn set_buffer(doc: &mut Value, format: OutputFormat, bin_uri: Option<&str>, bin: &[u8]) {
+fn set_buffer(doc: &mut Value, format: OutputFormat, bin_uri: Option<&str>, bin: &Content) {
     let Some(obj) = doc.as_object_mut() else {
         return;
     };
@@ -674,7 +666,7 @@ fn set_buffer(doc: &mut Value, format: OutputFormat, bin_uri: Option<&str>, bin:
     let uri = match format {
         OutputFormat::Glb => None,
         OutputFormat::Gltf => bin_uri.map(str::to_owned),
-        OutputFormat::Embedded => Some(uri::data_uri("application/octet-stream", bin)),
+        OutputFormat::Embedded => Some(uri::data_uri("application/octet-stream", &bin.to_vec())),
     };
     match uri {
         None => {
@@ -723,10 +715,9 @@ fn pretty(doc: &Value) -> Result<Vec<u8>> {
 
 /// A binary glTF: header, JSON chunk (space-padded), BIN chunk (zero-padded) when there is data.
 ///
-/// Built in `bin`'s own allocation (its bytes moved up behind the header and JSON chunk)
-/// rather than copied into a new one: the output buffer is the largest thing in memory, and
-/// a second copy of it was a third of the peak (issue 6).
-fn glb(doc: &Value, mut bin: Vec<u8>) -> Result<Vec<u8>> {
+/// The header, JSON chunk and BIN chunk header are one small piece in front of `bin`'s own
+/// pieces: the samples are neither copied nor moved to make room (issue 6).
+fn glb(doc: &Value, bin: Content) -> Result<Content> {
     let mut json = serde_json::to_vec(doc).map_err(|e| Error::input("", e.to_string()))?;
     while json.len() % 4 != 0 {
         json.push(b' ');
@@ -746,21 +737,15 @@ fn glb(doc: &Value, mut bin: Vec<u8>) -> Result<Vec<u8>> {
     head.extend_from_slice(b"JSON");
     head.extend_from_slice(&json);
     if bin.is_empty() {
-        return Ok(head);
+        return Ok(Content::from(head));
     }
     head.extend_from_slice(&bin32.to_le_bytes());
     head.extend_from_slice(b"BIN\0");
-    let n = bin.len();
-    bin.resize(total, 0);
-    bin.copy_within(0..n, head.len());
-    if let Some(h) = bin.get_mut(..head.len()) {
-        h.copy_from_slice(&head);
-    }
-    // The BIN chunk's padding: zeros after the data (resize wrote them; the move skips them).
-    if let Some(pad) = bin.get_mut(head.len() + n..) {
-        pad.fill(0);
-    }
-    Ok(bin)
+    let mut out = Content::from(head);
+    out.append(bin);
+    // The BIN chunk's padding: zeros after the data.
+    out.pad_to(0);
+    Ok(out)
 }
 
 /// Makes temporary names unique within this process.
@@ -775,7 +760,7 @@ static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 /// output — on the reference asset that was 100–400 ms of a ~2 s bake, waiting on the disk
 /// — and is left to the caller (`sync`, or the build system that owns the files).
 /// Measured in issue 6.
-fn write_temp(dest: &Path, bytes: &[u8]) -> Result<PathBuf> {
+fn write_temp(dest: &Path, content: &Content) -> Result<PathBuf> {
     let name = dest.file_name().ok_or_else(|| {
         Error::io(
             dest,
@@ -796,7 +781,7 @@ fn write_temp(dest: &Path, bytes: &[u8]) -> Result<PathBuf> {
             }
             Err(e) => return Err(Error::io(dest, &e)),
         };
-        let written = file.write_all(bytes);
+        let written = content.write_to(&mut file);
         drop(file);
         return match written {
             Ok(()) => Ok(tmp),
@@ -838,8 +823,8 @@ fn fault_before_rename() {
 pub fn write_atomic(encoded: &Encoded) -> Result<u64> {
     let mut temps: Vec<(PathBuf, &Path)> = Vec::with_capacity(encoded.files.len());
     let mut result = Ok(());
-    for (dest, bytes) in &encoded.files {
-        match write_temp(dest, bytes) {
+    for (dest, content) in &encoded.files {
+        match write_temp(dest, content) {
             Ok(tmp) => temps.push((tmp, dest)),
             Err(e) => {
                 result = Err(e);

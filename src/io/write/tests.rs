@@ -377,7 +377,7 @@ fn glb_output_is_complete_and_compact() {
     let enc = encode(&a, &baked(), &out, OutputFormat::Glb).unwrap();
     assert_eq!(enc.files.len(), 1);
     assert_eq!(enc.files[0].0, out);
-    let (json, bin) = split_glb(&enc.files[0].1);
+    let (json, bin) = split_glb(&enc.files[0].1.to_vec());
     assert_untouched(&a.json, &json);
     assert_animation_and_data(&a, &json, &bin);
     assert_no_orphans(&json);
@@ -398,7 +398,7 @@ fn glb_output_is_complete_and_compact() {
     assert!(enc.warnings[0].message.ends_with("wood grain.png"));
 
     // An independent reader agrees.
-    let g = gltf::Gltf::from_slice(&enc.files[0].1).expect("gltf crate reads our GLB");
+    let g = gltf::Gltf::from_slice(&enc.files[0].1.to_vec()).expect("gltf crate reads our GLB");
     let blob = g.blob.clone().expect("BIN chunk");
     assert_eq!(blob.len() % 4, 0);
     let mesh = g.meshes().next().unwrap();
@@ -438,11 +438,11 @@ fn gltf_output_has_bin_beside_it_and_keeps_data_images() {
     assert_eq!(enc.files.len(), 2);
     assert_eq!(enc.files[0].0, out);
     assert_eq!(enc.files[1].0, dir.path().join("my walk.bin"));
-    let text = &enc.files[0].1;
+    let text = &enc.files[0].1.to_vec();
     assert!(text.ends_with(b"}\n"));
     assert!(text.contains(&b'\n'), "pretty JSON");
     let json: Value = serde_json::from_slice(text).unwrap();
-    let bin = enc.files[1].1.clone();
+    let bin = enc.files[1].1.to_vec();
     assert_eq!(json["buffers"][0]["uri"], json!("my%20walk.bin"));
     assert_eq!(json["buffers"][0]["byteLength"], json!(bin.len()));
     assert_untouched(&a.json, &json);
@@ -471,13 +471,13 @@ fn embedded_output_is_one_file_with_the_same_buffer() {
     )
     .unwrap();
     assert_eq!(enc.files.len(), 1);
-    let json: Value = serde_json::from_slice(&enc.files[0].1).unwrap();
+    let json: Value = serde_json::from_slice(&enc.files[0].1.to_vec()).unwrap();
     let u = json["buffers"][0]["uri"].as_str().unwrap();
     let data = uri::parse_data_uri(u).unwrap();
     assert_eq!(data.mime, "application/octet-stream");
-    assert_eq!(data.bytes, bin);
+    assert_eq!(data.bytes, bin.to_vec());
     assert_animation_and_data(&a, &json, &data.bytes);
-    gltf::Gltf::from_slice(&enc.files[0].1).expect("gltf crate reads embedded output");
+    gltf::Gltf::from_slice(&enc.files[0].1.to_vec()).expect("gltf crate reads embedded output");
 }
 
 #[test]
@@ -507,7 +507,7 @@ fn external_images_stay_reachable_from_another_folder() {
     fs::create_dir_all(&out_dir).unwrap();
     let enc = encode(&a, &baked(), &out_dir.join("o.glb"), OutputFormat::Glb).unwrap();
     assert!(enc.warnings.is_empty(), "{:?}", enc.warnings);
-    let (json, _) = split_glb(&enc.files[0].1);
+    let (json, _) = split_glb(&enc.files[0].1.to_vec());
     assert_eq!(
         json["images"][2]["uri"],
         json!("../../in/tex/wood%20grain.png")
@@ -519,7 +519,7 @@ fn external_images_stay_reachable_from_another_folder() {
     // Same folder: the uri is kept as written.
     let enc = encode(&a, &baked(), &input.join("o.gltf"), OutputFormat::Gltf).unwrap();
     assert!(enc.warnings.is_empty());
-    let json: Value = serde_json::from_slice(&enc.files[0].1).unwrap();
+    let json: Value = serde_json::from_slice(&enc.files[0].1.to_vec()).unwrap();
     assert_eq!(json["images"][2]["uri"], json!("tex/wood%20grain.png"));
 }
 
@@ -536,13 +536,16 @@ fn glb_without_buffers_has_no_bin_chunk() {
         warnings: Vec::new(),
     };
     let enc = encode(&a, &[], Path::new("o.glb"), OutputFormat::Glb).unwrap();
-    let (json, bin) = split_glb(&enc.files[0].1);
+    let (json, bin) = split_glb(&enc.files[0].1.to_vec());
     assert!(bin.is_empty());
     assert_eq!(
         json,
         json!({"asset": {"version": "2.0", "generator": GENERATOR}, "nodes": [{"name": "n"}]})
     );
-    assert_eq!(enc.files[0].1.len(), 20 + json_len(&enc.files[0].1));
+    assert_eq!(
+        enc.files[0].1.to_vec().len(),
+        20 + json_len(&enc.files[0].1.to_vec())
+    );
     let enc = encode(&a, &[], Path::new("o.gltf"), OutputFormat::Gltf).unwrap();
     assert_eq!(enc.files.len(), 1, "no .bin when there is no data");
 }
@@ -576,7 +579,7 @@ fn unaligned_views_keep_their_offset_modulo_4() {
         warnings: Vec::new(),
     };
     let enc = encode(&a, &[], Path::new("o.glb"), OutputFormat::Glb).unwrap();
-    let (json, bin) = split_glb(&enc.files[0].1);
+    let (json, bin) = split_glb(&enc.files[0].1.to_vec());
     assert_eq!(json["bufferViews"][1]["byteOffset"], json!(2));
     assert_eq!(floats(&json, &bin, 0), [1.5]);
 }
@@ -645,7 +648,7 @@ fn weights_count_is_times_times_width() {
         values: vec![0.0, 1.0, 0.5, 0.5, 1.0, 0.0, 0.25, 0.75],
     };
     let enc = encode(&a, &b, &dir.path().join("o.glb"), OutputFormat::Glb).unwrap();
-    let (json, bin) = split_glb(&enc.files[0].1);
+    let (json, bin) = split_glb(&enc.files[0].1.to_vec());
     assert_eq!(json["accessors"][11]["count"], json!(8));
     assert_eq!(json["accessors"][11]["type"], json!("SCALAR"));
     assert_eq!(floats(&json, &bin, 11), b[1].samplers[0].values);
@@ -696,8 +699,8 @@ fn write_atomic_replaces_and_leaves_no_temporaries() {
     fs::write(&main, b"old").unwrap();
     let enc = Encoded {
         files: vec![
-            (main.clone(), b"new main".to_vec()),
-            (bin.clone(), vec![1, 2, 3]),
+            (main.clone(), b"new main".to_vec().into()),
+            (bin.clone(), vec![1, 2, 3].into()),
         ],
         warnings: Vec::new(),
     };
@@ -714,7 +717,7 @@ fn write_atomic_replaces_and_leaves_no_temporaries() {
     let out = dir.path().join("r.glb");
     let enc = encode(&a, &baked(), &out, OutputFormat::Glb).unwrap();
     write_atomic(&enc).unwrap();
-    assert_eq!(fs::read(&out).unwrap(), enc.files[0].1);
+    assert_eq!(fs::read(&out).unwrap(), enc.files[0].1.to_vec());
     // Debug shows paths and sizes, not megabytes of bytes.
     let shown = format!("{enc:?}");
     assert!(shown.contains("r.glb") && shown.len() < 300, "{shown}");
@@ -726,7 +729,10 @@ fn write_atomic_failure_leaves_nothing_behind() {
     let main = dir.path().join("o.gltf");
     let missing = dir.path().join("no such folder").join("o.bin");
     let enc = Encoded {
-        files: vec![(main.clone(), b"main".to_vec()), (missing.clone(), vec![1])],
+        files: vec![
+            (main.clone(), b"main".to_vec().into()),
+            (missing.clone(), vec![1].into()),
+        ],
         warnings: Vec::new(),
     };
     let e = write_atomic(&enc).unwrap_err();
@@ -741,7 +747,10 @@ fn write_atomic_failure_leaves_nothing_behind() {
     fs::create_dir(&blocker).unwrap();
     fs::write(blocker.join("x"), b"x").unwrap();
     let enc = Encoded {
-        files: vec![(main.clone(), b"main".to_vec()), (blocker.clone(), vec![1])],
+        files: vec![
+            (main.clone(), b"main".to_vec().into()),
+            (blocker.clone(), vec![1].into()),
+        ],
         warnings: Vec::new(),
     };
     let e = write_atomic(&enc).unwrap_err();
@@ -849,7 +858,7 @@ fn numbers_survive_verbatim() {
         warnings: Vec::new(),
     };
     let enc = encode(&a, &[], Path::new("o.gltf"), OutputFormat::Gltf).unwrap();
-    let out = String::from_utf8(enc.files[0].1.clone()).unwrap();
+    let out = String::from_utf8(enc.files[0].1.to_vec()).unwrap();
     for n in [
         "9.754608154296875",
         "0.18540644645690918",
@@ -884,7 +893,7 @@ fn odd_images_are_kept_as_they_are() {
     let out_dir = dir.path().join("elsewhere");
     fs::create_dir(&out_dir).unwrap();
     let enc = encode(&a, &baked(), &out_dir.join("o.glb"), OutputFormat::Glb).unwrap();
-    let (json, bin) = split_glb(&enc.files[0].1);
+    let (json, bin) = split_glb(&enc.files[0].1.to_vec());
     for i in 1..6 {
         assert_eq!(json["images"][i], a.json["images"][i], "image {i}");
     }
@@ -914,17 +923,18 @@ fn glb_input_to_gltf_output_gets_a_bin_uri() {
         warnings: Vec::new(),
     };
     let enc = encode(&a, &[], Path::new("o.gltf"), OutputFormat::Gltf).unwrap();
-    let json: Value = serde_json::from_slice(&enc.files[0].1).unwrap();
+    let json: Value = serde_json::from_slice(&enc.files[0].1.to_vec()).unwrap();
     assert_eq!(
         json["buffers"],
         json!([{"uri": "o.bin", "byteLength": 5, "name": "bin chunk"}])
     );
     let keys: Vec<&String> = json["buffers"][0].as_object().unwrap().keys().collect();
     assert_eq!(keys, ["uri", "byteLength", "name"]);
-    assert_eq!(enc.files[1], (PathBuf::from("o.bin"), vec![1, 2, 3, 4, 5]));
+    assert_eq!(enc.files[1].0, PathBuf::from("o.bin"));
+    assert_eq!(enc.files[1].1.to_vec(), vec![1, 2, 3, 4, 5]);
     // And back to a GLB: no uri, BIN padded to 8.
     let enc = encode(&a, &[], Path::new("o.glb"), OutputFormat::Glb).unwrap();
-    let (json, bin) = split_glb(&enc.files[0].1);
+    let (json, bin) = split_glb(&enc.files[0].1.to_vec());
     assert_eq!(
         json["buffers"],
         json!([{"byteLength": 5, "name": "bin chunk"}])
@@ -968,7 +978,7 @@ fn meshopt_views_keep_their_compressed_bytes() {
         warnings: Vec::new(),
     };
     let enc = encode(&a, &[], Path::new("o.glb"), OutputFormat::Glb).unwrap();
-    let (json, bin) = split_glb(&enc.files[0].1);
+    let (json, bin) = split_glb(&enc.files[0].1.to_vec());
     assert_eq!(floats(&json, &bin, 0), [1.0]);
     let ext = &json["bufferViews"][0]["extensions"]["EXT_meshopt_compression"];
     assert_eq!(ext["buffer"], json!(0));
