@@ -29,7 +29,7 @@ use rayon::prelude::*;
 
 use crate::error::{Result, Warning};
 use crate::grid::{grid, grid_len, Grid};
-use crate::io::animation::{decode_track, plan_animations, PlanItem, TrackPlan};
+use crate::io::animation::{check_track_times, decode_track, plan_animations, PlanItem, TrackPlan};
 use crate::io::source::Asset;
 use crate::options::BakeOptions;
 use crate::spline::sample_grid;
@@ -153,9 +153,9 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
     })
 }
 
-/// The animations of an asset, checked and measured but not held: each track was decoded,
-/// checked and dropped ([`decode_asset`]); [`bake_decoded`] decodes each again where it is
-/// baked, so at most one decoded track per worker is in memory at once.
+/// The animations of an asset, checked and measured but not held ([`decode_asset`]):
+/// [`bake_decoded`] decodes each baked track where it is baked, so at most one decoded
+/// track per worker is in memory at once.
 pub struct Decoded<'a> {
     doc: &'a serde_json::Value,
     buffers: &'a [Vec<u8>],
@@ -163,9 +163,16 @@ pub struct Decoded<'a> {
     plans: Vec<Vec<TrackPlan<'a>>>,
 }
 
-/// Check every animation of `asset` as [`read_animations`](crate::read_animations) does (the
-/// same first error and the same warnings, in the same order), decoding the tracks in
-/// parallel on the current rayon pool but keeping none of them.
+/// Check every animation of `asset` for the bake, in parallel on the current rayon pool,
+/// keeping no decoded track.
+///
+/// A track the bake replaces is checked up to its values here (the key times decoded and
+/// checked, the output accessor's type and count): that is all the grids need. Its values
+/// are decoded, checked and warned about once, by [`bake_decoded`], where they are baked —
+/// decoding them here as well cost a second pass over most of the input (issue 6). A track
+/// that is kept as it is (STEP, pointer targets) is decoded and checked completely here.
+/// Every check of [`read_animations`](crate::read_animations) is made before anything is
+/// written; a file with several faults may name a different one first.
 pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {
     let doc = &asset.json;
     let buffers = asset.buffers.as_slice();
@@ -179,7 +186,13 @@ pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {
         .collect();
     let mut checked = todo
         .par_iter()
-        .map(|p| decode_track(doc, buffers, p).map(|(t, w)| (TrackMeta::of(&t), w)))
+        .map(|p| {
+            let light = check_track_times(doc, buffers, p)?;
+            if is_baked(&light) {
+                return Ok((TrackMeta::of(&light), Vec::new()));
+            }
+            decode_track(doc, buffers, p).map(|(t, w)| (TrackMeta::of(&t), w))
+        })
         .collect::<Vec<_>>()
         .into_iter();
     let mut warnings = Vec::new();
@@ -230,8 +243,12 @@ pub fn bake_decoded(decoded: &Decoded<'_>, opts: &BakeOptions) -> Result<Baked> 
             .get(ai)
             .and_then(|p| p.get(ti))
             .ok_or_else(|| crate::error::Error::input("", "internal: no such track"))?;
-        let (track, _) = decode_track(decoded.doc, decoded.buffers, plan)?;
-        sample_track(&track, g, opts)
+        // Only baked tracks come here: their values were not checked by decode_asset, so
+        // their warnings are this decode's.
+        let (track, mut warnings) = decode_track(decoded.doc, decoded.buffers, plan)?;
+        let (sampler, w) = sample_track(&track, g, opts)?;
+        warnings.extend(w);
+        Ok((sampler, warnings))
     })
 }
 
@@ -244,7 +261,13 @@ fn sample_track(
     let (values, width, w) = sample_grid(track, &opts.spline, &g.eval)?;
     // Plain tangents between keys a few ULPs apart can overshoot past f32's range:
     // refuse here, naming the time, rather than write (or hand the writer) infinities.
-    if let Some(bad) = values.iter().position(|v| !v.is_finite()) {
+    // A pass without an early exit (it vectorizes); the position only when one is bad.
+    let bad = if values.iter().fold(true, |ok, v| ok & v.is_finite()) {
+        None
+    } else {
+        values.iter().position(|v| !v.is_finite())
+    };
+    if let Some(bad) = bad {
         let t = g.times.get(bad / width.max(1)).copied().unwrap_or(f32::NAN);
         return Err(crate::error::Error::input(
             track.place(),
@@ -408,4 +431,68 @@ fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> R
         stats,
         per_animation,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::source::parse_asset;
+    use base64::Engine as _;
+    use std::path::Path;
+
+    /// One node, one animation with one translation sampler of two keys whose second
+    /// value's x is `x`, interpolated as `interpolation`.
+    fn asset(interpolation: &str, x: f32) -> Asset {
+        let mut bin = Vec::new();
+        for v in [0.0f32, 1.0, 0.0, 0.0, 0.0, x, 0.0, 0.0] {
+            bin.extend_from_slice(&v.to_le_bytes());
+        }
+        let uri = format!(
+            "data:application/octet-stream;base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(&bin)
+        );
+        let doc = serde_json::json!({
+            "asset": {"version": "2.0"},
+            "nodes": [{}],
+            "buffers": [{"byteLength": 32, "uri": uri}],
+            "bufferViews": [
+                {"buffer": 0, "byteOffset": 0, "byteLength": 8},
+                {"buffer": 0, "byteOffset": 8, "byteLength": 24}
+            ],
+            "accessors": [
+                {"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR",
+                 "min": [0.0], "max": [1.0]},
+                {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"}
+            ],
+            "animations": [{
+                "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
+                "samplers": [{"input": 0, "output": 1, "interpolation": interpolation}]
+            }]
+        });
+        let bytes = serde_json::to_vec(&doc).unwrap();
+        parse_asset(Path::new("t.gltf"), bytes).unwrap()
+    }
+
+    fn bake_asset(a: &Asset) -> Result<Baked> {
+        let (decoded, _) = decode_asset(a)?;
+        bake_decoded(&decoded, &BakeOptions::default())
+    }
+
+    #[test]
+    fn values_are_checked_whether_baked_or_kept() {
+        for interpolation in ["LINEAR", "STEP", "CUBICSPLINE"] {
+            let ok = asset(interpolation, 2.0);
+            if interpolation == "CUBICSPLINE" {
+                // Two keys of CUBICSPLINE need six values: this one is refused for its count.
+                assert!(bake_asset(&ok).is_err());
+                continue;
+            }
+            let baked = bake_asset(&ok).unwrap();
+            assert_eq!(baked.stats.channels + baked.stats.kept, 1);
+            let bad = asset(interpolation, f32::NAN);
+            let e = bake_asset(&bad).unwrap_err();
+            assert_eq!(e.place, "animations[0].samplers[0].output", "{interpolation}");
+            assert!(e.message.contains("not a finite number"), "{}", e.message);
+        }
+    }
 }

@@ -93,16 +93,28 @@ pub(crate) fn decode_track(
     plan: &TrackPlan<'_>,
 ) -> Result<(Track, Vec<Warning>)> {
     let mut warnings = Vec::new();
-    let t = read_track(
-        doc,
-        buffers,
-        plan.a,
-        plan.s,
-        plan.sampler,
-        &plan.users,
-        &mut warnings,
-    )?;
+    let t = read_track(doc, buffers, plan, Values::Decode, &mut warnings)?;
     Ok((t, warnings))
+}
+
+/// [`decode_track`] up to the values: the sampler, the key times (decoded and checked) and
+/// the output accessor's header (type, count, packing) — every check but those of the
+/// values themselves (their bytes in the buffer, finiteness, quaternion lengths), which
+/// [`decode_track`] of the same plan makes. The track's `values` are empty. No warnings
+/// come from this part.
+pub(crate) fn check_track_times(
+    doc: &Value,
+    buffers: &[Vec<u8>],
+    plan: &TrackPlan<'_>,
+) -> Result<Track> {
+    read_track(doc, buffers, plan, Values::Skip, &mut Vec::new())
+}
+
+/// Whether [`read_track`] decodes the output values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Values {
+    Decode,
+    Skip,
 }
 
 /// What one channel animates, resolved.
@@ -132,15 +144,7 @@ fn read_animation(
             PlanItem::Animation { name: n, .. } => name = n,
             PlanItem::Warning(w) => warnings.push(w),
             PlanItem::Track(plan) => {
-                tracks.push(read_track(
-                    doc,
-                    buffers,
-                    plan.a,
-                    plan.s,
-                    plan.sampler,
-                    &plan.users,
-                    warnings,
-                )?);
+                tracks.push(read_track(doc, buffers, &plan, Values::Decode, warnings)?);
             }
             PlanItem::Error(e) => return Err(e),
         }
@@ -519,12 +523,11 @@ fn output_shape(
 fn read_track(
     doc: &Value,
     buffers: &[Vec<u8>],
-    a: usize,
-    s: usize,
-    sampler: &Value,
-    users: &[(usize, Target)],
+    plan: &TrackPlan<'_>,
+    decode: Values,
     warnings: &mut Vec<Warning>,
 ) -> Result<Track> {
+    let (a, s, sampler, users) = (plan.a, plan.s, plan.sampler, plan.users.as_slice());
     let sp = format!("animations[{a}].samplers[{s}]");
     let sampler = json::object(sampler, &sp)?;
     let interpolation = match json::opt_str(sampler, "interpolation", &sp)? {
@@ -614,6 +617,19 @@ fn read_track(
         ));
     }
 
+    if decode == Values::Skip {
+        return Ok(Track {
+            animation: a,
+            channel: *first_c,
+            sampler: s,
+            node: first.node,
+            path: first.path.clone(),
+            interpolation,
+            times,
+            width,
+            values: Vec::new(),
+        });
+    }
     let values = accessor::read_accessor(doc, buffers, output.index, &op)?.values;
     if let Some(j) = values.iter().position(|v| !v.is_finite()) {
         return Err(Error::input(
