@@ -4,8 +4,10 @@
 //! `p(t) = h00 v_k + h10 Δ b_k + h01 v_{k+1} + h11 Δ a_{k+1}`. Rotations are normalized after
 //! evaluation, with no hemisphere flips (the tangents belong to the stored signs).
 
-use super::hermite::Hermite;
-use super::rotation::UnitHermite;
+use super::hermite::{
+    by_columns, power_rows, put_f32, row, walk, Columns, Hermite, Piece, Segments,
+};
+use super::rotation::{unit, UnitHermite};
 use super::{check_keys, Curve};
 use crate::error::{Error, Result};
 
@@ -18,21 +20,10 @@ pub fn cubic_curve(
     width: usize,
     rotation: bool,
 ) -> Result<Box<dyn Curve>> {
-    check_keys(times, values, width, 3)?;
+    check(times, values, width, rotation)?;
     let n = times.len();
     let w = width;
     let value = |k: usize, c: usize| values[(3 * k + 1) * w + c];
-    if rotation {
-        for k in 0..n {
-            let len2: f64 = (0..w).map(|c| value(k, c) * value(k, c)).sum();
-            if len2.is_nan() || len2 <= 0.0 {
-                return Err(Error::input(
-                    "output",
-                    format!("rotation key {k} has zero length and cannot be normalized"),
-                ));
-            }
-        }
-    }
     let first: Vec<f64> = (0..w).map(|c| value(0, c)).collect();
     let last: Vec<f64> = (0..w).map(|c| value(n - 1, c)).collect();
     let curve = Hermite::new(times, w, &first, &last, |k, c| {
@@ -48,6 +39,114 @@ pub fn cubic_curve(
         Ok(Box::new(UnitHermite::new(curve)))
     } else {
         Ok(Box::new(curve))
+    }
+}
+
+/// What [`cubic_curve`] checks: the keys, and with `rotation` that no value key has zero
+/// length.
+fn check(times: &[f64], values: &[f64], width: usize, rotation: bool) -> Result<()> {
+    check_keys(times, values, width, 3)?;
+    if rotation {
+        for (k, key) in values.chunks_exact(3 * width).enumerate() {
+            let v = key.get(width..2 * width).unwrap_or_default();
+            let len2: f64 = v.iter().map(|x| x * x).sum();
+            if len2.is_nan() || len2 <= 0.0 {
+                return Err(Error::input(
+                    "output",
+                    format!("rotation key {k} has zero length and cannot be normalized"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// [`cubic_curve`] then its [`Curve::sample_grid`] in one pass, without building the curve:
+/// each segment's coefficients are computed when the grid walk enters it. The same
+/// operations, so the same bits; the same errors.
+pub(crate) fn cubic_grid(
+    times: &[f64],
+    values: &[f64],
+    width: usize,
+    rotation: bool,
+    grid: &[f64],
+    out: &mut [f32],
+) -> Result<()> {
+    check(times, values, width, rotation)?;
+    struct Job<'a> {
+        times: &'a [f64],
+        values: &'a [f64],
+        width: usize,
+        unit: bool,
+        grid: &'a [f64],
+        out: &'a mut [f32],
+    }
+    impl Columns for Job<'_> {
+        fn run<const W: usize>(&mut self, c0: usize) {
+            let (w, n) = (self.width, self.times.len());
+            let value =
+                |k: usize| row::<W>(self.values.get((3 * k + 1) * w..).unwrap_or_default(), c0);
+            let (first, last) = (value(0), value(n.saturating_sub(1)));
+            let mut segs = Stored {
+                values: self.values,
+                w,
+                c0,
+            };
+            let (times, grid) = (self.times, self.grid);
+            if self.unit {
+                let put = |o: &mut [f32], v: [f64; W]| {
+                    let q = unit(row::<4>(&v, 0));
+                    put_f32(o, 0, q);
+                };
+                walk(times, first, last, &mut segs, grid, self.out, w, put);
+            } else {
+                let put = |o: &mut [f32], v| put_f32::<W>(o, c0, v);
+                walk(times, first, last, &mut segs, grid, self.out, w, put);
+            }
+        }
+    }
+    let mut job = Job {
+        times,
+        values,
+        width,
+        unit: rotation && width == 4,
+        grid,
+        out,
+    };
+    by_columns(width, &mut job);
+    Ok(())
+}
+
+/// The segments of CUBICSPLINE keys (`a_k v_k b_k` per key, `width` each), components
+/// `c0 .. c0 + W`.
+struct Stored<'a> {
+    values: &'a [f64],
+    w: usize,
+    c0: usize,
+}
+
+impl Stored<'_> {
+    /// Element `e` (0 in-tangent, 1 value, 2 out-tangent) of key `k`.
+    #[inline(always)]
+    fn get<const W: usize>(&self, k: usize, e: usize) -> Option<&[f64; W]> {
+        self.values
+            .get((3 * k + e) * self.w + self.c0..)?
+            .first_chunk::<W>()
+    }
+}
+
+impl<const W: usize> Segments<W> for Stored<'_> {
+    #[inline(always)]
+    fn piece(&mut self, seg: usize, t0: f64, t1: f64) -> Option<Piece<W>> {
+        let dt = t1 - t0;
+        let (p0, b0) = (self.get::<W>(seg, 1)?, self.get::<W>(seg, 2)?);
+        let (a1, p1) = (self.get::<W>(seg + 1, 0)?, self.get::<W>(seg + 1, 1)?);
+        let d0 = b0.map(|b| dt * b);
+        let d1 = a1.map(|a| dt * a);
+        Some(Piece {
+            coef: power_rows(p0, &d0, p1, &d1),
+            k: 1.0 / dt,
+        })
     }
 }
 

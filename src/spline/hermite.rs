@@ -43,12 +43,7 @@ impl Hermite {
             inv_dt.push(1.0 / (times[i + 1] - times[i]));
             for c in 0..width {
                 let [p0, d0, p1, d1] = seg(i, c);
-                coeffs.push([
-                    p0,
-                    d0,
-                    3.0 * (p1 - p0) - 2.0 * d0 - d1,
-                    2.0 * (p0 - p1) + d0 + d1,
-                ]);
+                coeffs.push(power_basis(p0, d0, p1, d1));
             }
         }
         Hermite {
@@ -302,9 +297,10 @@ impl Curve for VectorSpline {
 
 /// [`VectorSpline::new`] then [`Curve::sample_grid`] in one pass, without building the
 /// spline: the key tangents and the power-basis coefficients of a segment are computed when
-/// the grid walk enters it (the previous segment's right tangent reused), then its samples
-/// are written. The same operations in the same order as the two steps, so the same bits;
-/// the same errors. Returns the end condition in effect (see [`VectorSpline::ends`]).
+/// the grid walk enters it ([`CatmullRom`], each slope and tangent once, rolled forward),
+/// then its samples are written. The same operations in the same order as the two steps,
+/// so the same bits; the same errors. Returns the end condition in effect (see
+/// [`VectorSpline::ends`]).
 pub(crate) fn vector_grid(
     times: &[f64],
     keys: &[f64],
@@ -315,114 +311,313 @@ pub(crate) fn vector_grid(
     out: &mut [f32],
 ) -> Result<Ends> {
     check_keys(times, keys, width, 1)?;
-    let n = times.len();
-    let w = width;
     let ends = match ends {
-        Ends::Loop if !is_cyclic(keys, n, w) => Ends::Reflect,
+        Ends::Loop if !is_cyclic(keys, times.len(), width) => Ends::Reflect,
         e => e,
     };
-    let tan = KeyTangents {
-        times,
-        keys,
-        w,
-        ends,
-        clamp: overshoot == Overshoot::Clamp,
-    };
-    let (Some(&first_t), Some(&last_t)) = (times.first(), times.last()) else {
-        return Ok(ends);
-    };
-    let first = keys.get(..w).unwrap_or_default();
-    let last = keys.get((n - 1) * w..n * w).unwrap_or_default();
-    let mut ml = vec![0.0; w];
-    let mut mr = vec![0.0; w];
-    // Slopes of segment `s_seg` (`sr`) and a buffer: a key's right slopes are the next key's
-    // left ones.
-    let mut sl = vec![0.0; w];
-    let mut sr = vec![0.0; w];
-    let mut s_seg: Option<usize> = None;
-    let mut coef = vec![[0.0; 4]; w];
-    let mut cur: Option<usize> = None;
-    let (mut t0, mut k) = (0.0, 0.0);
-    let mut seg = 0usize;
-    for (&t, o) in grid.iter().zip(out.chunks_exact_mut(w)) {
-        if t.is_nan() || t <= first_t {
-            o.iter_mut().zip(first).for_each(|(x, &v)| *x = v as f32);
-            continue;
-        }
-        if t >= last_t {
-            o.iter_mut().zip(last).for_each(|(x, &v)| *x = v as f32);
-            continue;
-        }
-        // n >= 2 and first < t < last here; `seg <= n - 2`.
-        match times.get(seg) {
-            Some(&start) if t >= start => {
-                while seg + 2 < n && times.get(seg + 1).is_some_and(|&x| t >= x) {
-                    seg += 1;
-                }
-            }
-            _ => {
-                if let At::Segment(i) = locate(times, t) {
-                    seg = i;
-                }
-            }
-        }
-        if cur != Some(seg) {
-            let (Some(&a), Some(&b)) = (times.get(seg), times.get(seg + 1)) else {
-                continue;
-            };
-            if cur.is_some_and(|c| c + 1 == seg) {
-                std::mem::swap(&mut ml, &mut mr);
-            } else {
-                tan.at(seg, &mut ml);
-            }
-            if seg + 2 < n {
-                // Key seg + 1 is interior: its left slopes are segment seg's.
-                if s_seg == Some(seg) {
-                    std::mem::swap(&mut sl, &mut sr);
-                } else {
-                    tan.slopes(seg, &mut sl);
-                }
-                tan.slopes(seg + 1, &mut sr);
-                s_seg = Some(seg + 1);
-                tan.interior_from(tan.dt(seg), tan.dt(seg + 1), &sl, &sr, &mut mr);
-            } else {
-                tan.at(seg + 1, &mut mr);
-            }
-            let dt = b - a;
-            let (Some(p0s), Some(p1s)) = (
-                keys.get(seg * w..(seg + 1) * w),
-                keys.get((seg + 1) * w..(seg + 2) * w),
-            ) else {
-                continue;
-            };
-            for ((((q, &p0), &p1), &m0), &m1) in coef.iter_mut().zip(p0s).zip(p1s).zip(&ml).zip(&mr)
-            {
-                let (d0, d1) = (dt * m0, dt * m1);
-                *q = [
-                    p0,
-                    d0,
-                    3.0 * (p1 - p0) - 2.0 * d0 - d1,
-                    2.0 * (p0 - p1) + d0 + d1,
-                ];
-            }
-            t0 = a;
-            k = 1.0 / (b - a);
-            cur = Some(seg);
-        }
-        let s = (t - t0) * k;
-        for (x, q) in o.iter_mut().zip(&coef) {
-            *x = (q[0] + s * (q[1] + s * (q[2] + s * q[3]))) as f32;
+    struct Job<'a> {
+        times: &'a [f64],
+        keys: &'a [f64],
+        width: usize,
+        ends: Ends,
+        overshoot: Overshoot,
+        grid: &'a [f64],
+        out: &'a mut [f32],
+    }
+    impl Columns for Job<'_> {
+        fn run<const W: usize>(&mut self, c0: usize) {
+            let w = self.width;
+            catmull_rom_grid::<W>(
+                self.times,
+                self.keys,
+                w,
+                c0,
+                self.ends,
+                self.overshoot,
+                self.grid,
+                self.out,
+                |o, v| put_f32(o, c0, v),
+            );
         }
     }
+    by_columns(
+        width,
+        &mut Job {
+            times,
+            keys,
+            width,
+            ends,
+            overshoot,
+            grid,
+            out,
+        },
+    );
     Ok(ends)
 }
 
-/// One key's tangent on demand: [`key_tangents`] with one-component groups, key by key
-/// (the same operations, so the same bits).
+/// Components `c0 .. c0 + W` of a vector Catmull-Rom track (`keys` key-major, `width` per
+/// key; `ends` already resolved: `Loop` only on a cyclic track) at the ascending `grid`
+/// times, each value handed with its row of `out` (`width` floats) to `put`: the one-pass
+/// walk of [`vector_grid`], for callers that post-process the values (the componentwise
+/// rotation normalizes them). Keys must have passed [`check_keys`]; missing data gives no
+/// output rather than a panic.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn catmull_rom_grid<const W: usize>(
+    times: &[f64],
+    keys: &[f64],
+    width: usize,
+    c0: usize,
+    ends: Ends,
+    overshoot: Overshoot,
+    grid: &[f64],
+    out: &mut [f32],
+    put: impl FnMut(&mut [f32], [f64; W]),
+) {
+    let n = times.len();
+    let tan = KeyTangents {
+        times,
+        keys,
+        w: width,
+        c0,
+        ends,
+        clamp: overshoot == Overshoot::Clamp,
+    };
+    let first = row::<W>(keys, c0);
+    let last = row::<W>(
+        keys.get(n.saturating_sub(1) * width..).unwrap_or_default(),
+        c0,
+    );
+    let mut segs = CatmullRom::<W>::new(tan);
+    walk(times, first, last, &mut segs, grid, out, width, put);
+}
+
+/// Components `c0 .. c0 + W` of `v` (zeros where `v` is too short).
+#[inline(always)]
+pub(crate) fn row<const W: usize>(v: &[f64], c0: usize) -> [f64; W] {
+    match v.get(c0..).and_then(|r| r.first_chunk::<W>()) {
+        Some(r) => *r,
+        None => std::array::from_fn(|c| v.get(c0 + c).copied().unwrap_or(0.0)),
+    }
+}
+
+/// Write `v` as f32 into components `c0 .. c0 + W` of the output row `o`.
+#[inline(always)]
+pub(crate) fn put_f32<const W: usize>(o: &mut [f32], c0: usize, v: [f64; W]) {
+    if let Some(d) = o.get_mut(c0..).and_then(|d| d.first_chunk_mut::<W>()) {
+        *d = v.map(|x| x as f32);
+    }
+}
+
+/// A job over the columns of a track, run in chunks of a width known at compile time.
+pub(crate) trait Columns {
+    /// Handle components `c0 .. c0 + W`.
+    fn run<const W: usize>(&mut self, c0: usize);
+}
+
+/// Run `job` over the components of a `width`-wide track: widths 1 to 4 in one go (fixed-size
+/// arrays that stay in registers), wider ones (morph weights) in the fewest chunks of at
+/// most 4, as even as can be (5 = 3 + 2, 9 = 3 + 3 + 3), so that no pass carries a lone
+/// component. Every component of these curves is independent, so the chunking changes no
+/// operation on any component.
+pub(crate) fn by_columns(width: usize, job: &mut impl Columns) {
+    let passes = width.div_ceil(4);
+    let mut c0 = 0;
+    for p in 0..passes {
+        // The first `width % passes` chunks take one more component.
+        let size = width / passes + usize::from(p < width % passes);
+        match size {
+            1 => job.run::<1>(c0),
+            2 => job.run::<2>(c0),
+            3 => job.run::<3>(c0),
+            4 => job.run::<4>(c0),
+            _ => {}
+        }
+        c0 += size;
+    }
+}
+
+/// One segment for [`walk`]: the power-basis coefficients `c0, c1, c2, c3` of
+/// `c0 + s (c1 + s (c2 + s c3))` per component, and `1 / Δ`.
+pub(crate) struct Piece<const W: usize> {
+    /// `coef[j][c]`: the coefficient of `s^j` of component `c` (power-major, so a sample is
+    /// `W`-wide arithmetic on whole rows).
+    pub(crate) coef: [[f64; W]; 4],
+    /// `1 / (t_{i+1} - t_i)`.
+    pub(crate) k: f64,
+}
+
+/// Where [`walk`] gets a segment when the grid enters it: computed on the spot (the one-pass
+/// bakes) or looked up (a built [`Hermite`]).
+pub(crate) trait Segments<const W: usize> {
+    /// Segment `seg` (`seg <= n - 2`) from `t0 = t_seg` to `t1 = t_{seg+1}`; `None` when its
+    /// data is missing (never for checked keys).
+    fn piece(&mut self, seg: usize, t0: f64, t1: f64) -> Option<Piece<W>>;
+}
+
+/// The Hermite power-basis coefficients of one component from `[p_i, Δ m_out, p_{i+1},
+/// Δ m_in]` (the one formula of every Hermite segment here).
+#[inline(always)]
+pub(crate) fn power_basis(p0: f64, d0: f64, p1: f64, d1: f64) -> [f64; 4] {
+    [
+        p0,
+        d0,
+        3.0 * (p1 - p0) - 2.0 * d0 - d1,
+        2.0 * (p0 - p1) + d0 + d1,
+    ]
+}
+
+/// [`power_basis`] of `W` components, power-major (`[c0, c1, c2, c3]` rows of `W`).
+#[inline(always)]
+pub(crate) fn power_rows<const W: usize>(
+    p0: &[f64; W],
+    d0: &[f64; W],
+    p1: &[f64; W],
+    d1: &[f64; W],
+) -> [[f64; W]; 4] {
+    let q: [[f64; 4]; W] = std::array::from_fn(|c| power_basis(p0[c], d0[c], p1[c], d1[c]));
+    std::array::from_fn(|j| std::array::from_fn(|c| q[c][j]))
+}
+
+/// Evaluate `W` components at the ascending `grid` times: a forward walk finds each time's
+/// segment, `segs` gives the segment once when the walk enters it, and every value goes with
+/// its row of `out` (`stride` floats per time) to `put`; at or before the first key (or
+/// NaN) the value is `first`, at or after the last `last`. A time that goes backwards is
+/// found by binary search (the segment is then fetched again).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn walk<const W: usize>(
+    times: &[f64],
+    first: [f64; W],
+    last: [f64; W],
+    segs: &mut impl Segments<W>,
+    grid: &[f64],
+    out: &mut [f32],
+    stride: usize,
+    mut put: impl FnMut(&mut [f32], [f64; W]),
+) {
+    if stride == 0 {
+        return;
+    }
+    let mut at = Walk::new(times);
+    let mut cur: Option<usize> = None;
+    let mut piece = Piece {
+        coef: [[0.0; W]; 4],
+        k: 0.0,
+    };
+    let mut t0 = 0.0;
+    for (&t, o) in grid.iter().zip(out.chunks_exact_mut(stride)) {
+        match at.at(t) {
+            At::Before => put(o, first),
+            At::After => put(o, last),
+            At::Segment(i) => {
+                if cur != Some(i) {
+                    let (Some(&a), Some(&b)) = (times.get(i), times.get(i + 1)) else {
+                        continue;
+                    };
+                    let Some(p) = segs.piece(i, a, b) else {
+                        continue;
+                    };
+                    piece = p;
+                    t0 = a;
+                    cur = Some(i);
+                }
+                let s = (t - t0) * piece.k;
+                let [a, b, c, d] = &piece.coef;
+                put(
+                    o,
+                    std::array::from_fn(|i| a[i] + s * (b[i] + s * (c[i] + s * d[i]))),
+                );
+            }
+        }
+    }
+}
+
+/// Keys whose tangents [`CatmullRom`] computes at a time.
+const BLOCK: usize = 32;
+
+/// The vector Catmull-Rom segments of one chunk of components, computed as the walk enters
+/// them. The key tangents are computed a block of [`BLOCK`] keys at a time, in a loop
+/// whose iterations do not depend on each other (so the divisions of several keys are in
+/// flight at once), each slope and tangent once per block; the power-basis coefficients
+/// are computed for the segments the grid lands in. A segment outside the block (the walk
+/// moved on, or jumped back) starts a new block at it. Every tangent is the rule of
+/// [`KeyTangents::at`], so the same bits wherever a block starts.
+struct CatmullRom<'a, const W: usize> {
+    tan: KeyTangents<'a>,
+    /// The first key of the block and the number of keys in it (0: none yet).
+    start: usize,
+    len: usize,
+    /// `m[j]`: the tangent of key `start + j`, for `j < len`.
+    m: [[f64; W]; BLOCK],
+}
+
+impl<'a, const W: usize> CatmullRom<'a, W> {
+    fn new(tan: KeyTangents<'a>) -> Self {
+        CatmullRom {
+            tan,
+            start: 0,
+            len: 0,
+            m: [[0.0; W]; BLOCK],
+        }
+    }
+
+    /// The block of keys `first ..` (up to [`BLOCK`] of them, `first <= n - 1`).
+    fn fill(&mut self, first: usize) {
+        let tan = &self.tan;
+        let n = tan.times.len();
+        let len = BLOCK.min(n.saturating_sub(first));
+        // `s[j]`, `d[j]`: the slopes and length of segment `first + j - 1` (the one that ends
+        // at key `first + j`), where it exists.
+        let mut s = [[0.0; W]; BLOCK + 1];
+        let mut d = [0.0; BLOCK + 1];
+        for (j, (sj, dj)) in s.iter_mut().zip(d.iter_mut()).enumerate().take(len + 1) {
+            let end = first + j;
+            if end >= 1 && end < n {
+                *dj = tan.dt(end - 1);
+                *sj = tan.slopes::<W>(end - 1);
+            }
+        }
+        let pairs = s.windows(2).zip(d.windows(2));
+        for (j, (m, (sp, dp))) in self.m.iter_mut().zip(pairs).enumerate().take(len) {
+            let key = first + j;
+            *m = match (sp, dp) {
+                ([sl, sr], [dl, dr]) if key >= 1 && key + 1 < n => tan.interior(*dl, *dr, sl, sr),
+                _ => tan.at::<W>(key),
+            };
+        }
+        self.start = first;
+        self.len = len;
+    }
+}
+
+impl<const W: usize> Segments<W> for CatmullRom<'_, W> {
+    #[inline(always)]
+    fn piece(&mut self, seg: usize, t0: f64, t1: f64) -> Option<Piece<W>> {
+        if seg < self.start || seg + 1 >= self.start + self.len {
+            self.fill(seg);
+        }
+        let j = seg - self.start;
+        let (m0, m1) = (self.m.get(j)?, self.m.get(j + 1)?);
+        let (p0, p1) = (self.tan.key::<W>(seg)?, self.tan.key::<W>(seg + 1)?);
+        let dt = t1 - t0;
+        let d0 = m0.map(|m| dt * m);
+        let d1 = m1.map(|m| dt * m);
+        Some(Piece {
+            coef: power_rows(p0, &d0, p1, &d1),
+            k: 1.0 / dt,
+        })
+    }
+}
+
+/// One key's tangent on demand, components `c0 .. c0 + W` at a time: [`key_tangents`] with
+/// one-component groups, key by key (the same operations, so the same bits).
 struct KeyTangents<'a> {
     times: &'a [f64],
     keys: &'a [f64],
+    /// Components per key.
     w: usize,
+    /// The first component handled.
+    c0: usize,
     ends: Ends,
     clamp: bool,
 }
@@ -437,92 +632,62 @@ impl KeyTangents<'_> {
         }
     }
 
-    /// Segment `i`'s slope of component `c`.
+    /// Key `i`'s components `c0 .. c0 + W`.
     #[inline(always)]
-    fn slope(&self, i: usize, c: usize, dt: f64) -> f64 {
-        let w = self.w;
-        match (self.keys.get(i * w + c), self.keys.get((i + 1) * w + c)) {
-            (Some(a), Some(b)) => (b - a) / dt,
-            _ => 0.0,
-        }
+    fn key<const W: usize>(&self, i: usize) -> Option<&[f64; W]> {
+        self.keys.get(i * self.w + self.c0..)?.first_chunk::<W>()
     }
 
-    /// Segment `i`'s slopes into `out` (zeros past the end).
+    /// Segment `i`'s slopes (zeros past the end).
     #[inline(always)]
-    fn slopes(&self, i: usize, out: &mut [f64]) {
-        let w = self.w;
+    fn slopes<const W: usize>(&self, i: usize) -> [f64; W] {
         let dt = self.dt(i);
-        match (
-            self.keys.get(i * w..(i + 1) * w),
-            self.keys.get((i + 1) * w..(i + 2) * w),
-        ) {
-            (Some(a), Some(b)) => {
-                for ((o, &a), &b) in out.iter_mut().zip(a).zip(b) {
-                    *o = (b - a) / dt;
-                }
-            }
-            _ => out.fill(0.0),
+        match (self.key::<W>(i), self.key::<W>(i + 1)) {
+            (Some(a), Some(b)) => std::array::from_fn(|c| (b[c] - a[c]) / dt),
+            _ => [0.0; W],
         }
     }
 
     /// The interior tangent from the left slopes `sl` over `dl` and the right slopes `sr`
-    /// over `dr` (the arithmetic of [`KeyTangents::interior`]).
+    /// over `dr`.
     #[inline(always)]
-    fn interior_from(&self, dl: f64, dr: f64, sl: &[f64], sr: &[f64], out: &mut [f64]) {
+    fn interior<const W: usize>(&self, dl: f64, dr: f64, sl: &[f64; W], sr: &[f64; W]) -> [f64; W] {
         let sum = dl + dr;
-        for ((o, &l), &r) in out.iter_mut().zip(sl).zip(sr) {
-            *o = scalar_tangent(dl, dr, sum, l, r, self.clamp);
-        }
+        std::array::from_fn(|c| scalar_tangent(dl, dr, sum, sl[c], sr[c], self.clamp))
     }
 
-    /// The interior tangent of key `i` (`1 <= i <= n - 2`) from segments `l` and `r`.
+    /// The interior tangent of a key from segments `l_seg` and `r_seg`.
     #[inline(always)]
-    fn interior(&self, l_seg: usize, r_seg: usize, out: &mut [f64]) {
-        let (dl, dr) = (self.dt(l_seg), self.dt(r_seg));
-        let sum = dl + dr;
-        for (c, o) in out.iter_mut().enumerate() {
-            let l = self.slope(l_seg, c, dl);
-            let r = self.slope(r_seg, c, dr);
-            *o = scalar_tangent(dl, dr, sum, l, r, self.clamp);
-        }
+    fn interior_of<const W: usize>(&self, l_seg: usize, r_seg: usize) -> [f64; W] {
+        let (sl, sr) = (self.slopes::<W>(l_seg), self.slopes::<W>(r_seg));
+        self.interior(self.dt(l_seg), self.dt(r_seg), &sl, &sr)
     }
 
-    /// The tangent of key `i` into `out` (`w` numbers).
-    fn at(&self, i: usize, out: &mut [f64]) {
+    /// The tangent of key `i`.
+    fn at<const W: usize>(&self, i: usize) -> [f64; W] {
         let n = self.times.len();
         if n < 2 {
-            out.fill(0.0);
-            return;
+            return [0.0; W];
         }
         let last = n - 1;
         if n == 2 {
-            let d = self.dt(0);
-            for (c, o) in out.iter_mut().enumerate() {
-                *o = self.slope(0, c, d);
-            }
-            return;
+            return self.slopes::<W>(0);
         }
         if i > 0 && i < last {
-            self.interior(i - 1, i, out);
-            return;
+            return self.interior_of::<W>(i - 1, i);
         }
         let (seg, nb) = if i == 0 { (0, 1) } else { (n - 2, n - 2) };
         match self.ends {
-            Ends::Reflect => {
-                let d = self.dt(seg);
-                for (c, o) in out.iter_mut().enumerate() {
-                    *o = self.slope(seg, c, d);
-                }
-            }
-            Ends::Zero => out.fill(0.0),
-            Ends::Loop => self.interior(n - 2, 0, out),
+            Ends::Reflect => self.slopes::<W>(seg),
+            Ends::Zero => [0.0; W],
+            Ends::Loop => self.interior_of::<W>(n - 2, 0),
             Ends::Natural => {
                 // `(3 S - m_nb) / 2`, then (when clamping) zero against `S`, capped at 3 |S|.
-                self.interior(nb - 1, nb, out);
-                let d = self.dt(seg);
-                for (c, o) in out.iter_mut().enumerate() {
-                    let s = self.slope(seg, c, d);
-                    let mut e = (3.0 * s - *o) / 2.0;
+                let m = self.interior_of::<W>(nb - 1, nb);
+                let s = self.slopes::<W>(seg);
+                std::array::from_fn(|c| {
+                    let (s, m) = (s[c], m[c]);
+                    let mut e = (3.0 * s - m) / 2.0;
                     if self.clamp {
                         let dot = e * s;
                         if dot <= 0.0 {
@@ -535,8 +700,8 @@ impl KeyTangents<'_> {
                             }
                         }
                     }
-                    *o = e;
-                }
+                    e
+                })
             }
         }
     }
@@ -644,27 +809,55 @@ mod tests {
         assert_eq!(sp.ends(), Ends::Reflect);
     }
 
+    /// Deterministic pseudo-random numbers in [0, 1) (SplitMix64).
+    fn noise(seed: u64, count: usize) -> Vec<f64> {
+        let mut x = seed;
+        (0..count)
+            .map(|_| {
+                x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+                let mut z = x;
+                z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476C_E5B9_E5B9);
+                z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+                z ^= z >> 31;
+                (z >> 11) as f64 / (1u64 << 53) as f64
+            })
+            .collect()
+    }
+
+    fn bits(v: &[f32]) -> Vec<u32> {
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+
     #[test]
     fn vector_grid_gives_the_bits_of_the_spline() {
         let t = [0.0, 0.3, 0.5, 1.0, 1.2, 1.25, 2.0];
-        let p = [
-            0.0, 1.0, 1.0, 0.5, 0.5, -1.0, -1.0, 0.0, 0.0, 1.0, 0.2, 0.3, 0.01, 1.0,
-        ];
         // Ascending with repeats, outside the domain, and one step back.
         let mut grid: Vec<f64> = (-3..=70).map(|k| k as f64 * 0.03).collect();
         grid.extend([0.4, 0.0, 2.0, f64::NAN, 1.1]);
-        for n in [1, 2, 3, 7] {
-            for ends in [Ends::Reflect, Ends::Natural, Ends::Zero, Ends::Loop] {
-                for o in [Overshoot::Allow, Overshoot::Clamp] {
-                    let (t, p) = (&t[..n], &p[..2 * n]);
-                    let sp = spline(t, p, 2, ends, o);
-                    let mut want = vec![0f32; grid.len() * 2];
-                    sp.sample_grid(&grid, &mut want);
-                    let mut got = vec![0f32; grid.len() * 2];
-                    let e = vector_grid(t, p, 2, ends, o, &grid, &mut got).unwrap();
-                    assert_eq!(e, sp.ends());
-                    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                    assert_eq!(bits(&got), bits(&want), "n {n} {ends:?} {o:?}");
+        // Every width the const-width code has (1..=4), chunks of 4 plus a remainder (5, 9),
+        // and whole chunks (8).
+        for w in [1, 2, 3, 4, 5, 8, 9] {
+            let p: Vec<f64> = noise(w as u64, t.len() * w)
+                .iter()
+                .map(|x| 2.0 * x - 1.0)
+                .collect();
+            for n in [1, 2, 3, 4, 7] {
+                for ends in [Ends::Reflect, Ends::Natural, Ends::Zero, Ends::Loop] {
+                    for o in [Overshoot::Allow, Overshoot::Clamp] {
+                        let (t, mut p) = (&t[..n], p[..w * n].to_vec());
+                        if ends == Ends::Loop && n >= 3 {
+                            // Cyclic, so the loop tangents are used.
+                            let head = p[..w].to_vec();
+                            p[(n - 1) * w..].copy_from_slice(&head);
+                        }
+                        let sp = spline(t, &p, w, ends, o);
+                        let mut want = vec![0f32; grid.len() * w];
+                        sp.sample_grid(&grid, &mut want);
+                        let mut got = vec![0f32; grid.len() * w];
+                        let e = vector_grid(t, &p, w, ends, o, &grid, &mut got).unwrap();
+                        assert_eq!(e, sp.ends());
+                        assert_eq!(bits(&got), bits(&want), "w {w} n {n} {ends:?} {o:?}");
+                    }
                 }
             }
         }
@@ -679,6 +872,66 @@ mod tests {
             &mut out
         )
         .is_err());
+    }
+
+    /// Long tracks at jittered times, grids denser and sparser than the keys (segments
+    /// skipped, several samples per segment) and going backwards: the rolled tangents and
+    /// the walk give the bits of the built spline, and the built spline's grid the bits of
+    /// its single samples.
+    #[test]
+    fn vector_grid_matches_on_long_tracks_and_any_grid() {
+        let n = 300;
+        let jitter = noise(7, n);
+        let mut t = Vec::with_capacity(n);
+        let mut x = 0.0;
+        for j in &jitter {
+            t.push(x);
+            x += (1.0 + 0.6 * (j - 0.5)) / 30.0;
+        }
+        let span = t[n - 1];
+        let mut grids: Vec<Vec<f64>> = [7.0, 30.0, 31.0, 120.0]
+            .iter()
+            .map(|fps| {
+                (0..=(span * fps) as usize + 1)
+                    .map(|k| k as f64 / fps)
+                    .collect()
+            })
+            .collect();
+        // Random order: every jump back and forth.
+        grids.push(
+            noise(9, 400)
+                .iter()
+                .map(|u| u * 1.1 * span - 0.05)
+                .collect(),
+        );
+        for w in [1, 3, 4, 5] {
+            let p: Vec<f64> = noise(20 + w as u64, n * w)
+                .iter()
+                .enumerate()
+                .map(|(i, u)| ((i / w) as f64 * 0.1 + (i % w) as f64).sin() + 0.2 * u)
+                .collect();
+            for ends in [Ends::Reflect, Ends::Natural, Ends::Zero, Ends::Loop] {
+                for o in [Overshoot::Allow, Overshoot::Clamp] {
+                    let sp = spline(&t, &p, w, ends, o);
+                    for g in &grids {
+                        let mut want = vec![0f32; g.len() * w];
+                        let mut one = [0.0; 5];
+                        for (k, &tt) in g.iter().enumerate() {
+                            sp.sample_clamped(tt, &mut one[..w]);
+                            for c in 0..w {
+                                want[k * w + c] = one[c] as f32;
+                            }
+                        }
+                        let mut built = vec![0f32; g.len() * w];
+                        sp.sample_grid(g, &mut built);
+                        assert_eq!(bits(&built), bits(&want), "w {w} {ends:?} {o:?}");
+                        let mut got = vec![0f32; g.len() * w];
+                        vector_grid(&t, &p, w, ends, o, g, &mut got).unwrap();
+                        assert_eq!(bits(&got), bits(&want), "w {w} {ends:?} {o:?}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

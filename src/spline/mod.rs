@@ -153,15 +153,19 @@ pub fn smooth(track: &Track, opts: &SplineOptions) -> Result<(Spline, Vec<Warnin
         )
     };
     let kind = match &spline {
-        Spline::Rotation(_) => "its last key is not its first (within 1e-5, up to sign)",
-        Spline::Componentwise(_) => {
-            "its aligned last key is not its first with the same sign (within 1e-5)"
-        }
-        Spline::Vector(_) => "its last key is not its first (within 1e-5)",
+        Spline::Rotation(_) => NOT_CYCLIC_LOG,
+        Spline::Componentwise(_) => NOT_CYCLIC_COMPONENTWISE,
+        Spline::Vector(_) => NOT_CYCLIC_VECTOR,
     };
     let warnings = loop_warning(track, opts, spline.ends(), kind, place);
     Ok((spline, warnings))
 }
+
+/// Why `loop` fell back to `reflect` on a track of 3 or more keys, per kind of spline.
+const NOT_CYCLIC_LOG: &str = "its last key is not its first (within 1e-5, up to sign)";
+const NOT_CYCLIC_COMPONENTWISE: &str =
+    "its aligned last key is not its first with the same sign (within 1e-5)";
+const NOT_CYCLIC_VECTOR: &str = "its last key is not its first (within 1e-5)";
 
 /// The warning of [`smooth`] when `loop` fell back to `reflect` (`kind`: why, for n >= 3).
 fn loop_warning(
@@ -188,8 +192,9 @@ fn loop_warning(
 
 /// The samples of `track`'s curve under `opts` at ascending `times` (f32, `times.len() *
 /// width`), with [`curve`]'s warnings and errors: the same numbers as
-/// `curve(track, opts)?.0.sample_grid(times, ..)`, but a smoothed vector track is baked in one
-/// pass without building its spline ([`hermite::vector_grid`]).
+/// `curve(track, opts)?.0.sample_grid(times, ..)`, but a smoothed vector track, a
+/// componentwise rotation and a CUBICSPLINE track are baked in one pass without building
+/// their curve ([`hermite::vector_grid`]).
 pub fn sample_grid(
     track: &Track,
     opts: &SplineOptions,
@@ -204,9 +209,34 @@ pub fn sample_grid(
                 .map_err(|e| e.at(&place))?;
         let mut values = vec![0f32; times.len().saturating_mul(4)];
         spline.sample_grid(times, &mut values);
-        let kind = "its last key is not its first (within 1e-5, up to sign)";
-        let warnings = loop_warning(track, opts, spline.ends(), kind, place);
+        let warnings = loop_warning(track, opts, spline.ends(), NOT_CYCLIC_LOG, place);
         return Ok((values, 4, warnings));
+    }
+    if smoothed && track.is_rotation() {
+        // Componentwise: one pass, like the vector tracks below.
+        let place = track.place();
+        let mut values = vec![0f32; times.len().saturating_mul(4)];
+        let ends = rotation::componentwise_grid(
+            &track.times,
+            &track.values,
+            opts.ends,
+            opts.overshoot,
+            times,
+            &mut values,
+        )
+        .map_err(|e| e.at(&place))?;
+        let warnings = loop_warning(track, opts, ends, NOT_CYCLIC_COMPONENTWISE, place);
+        return Ok((values, 4, warnings));
+    }
+    if track.interpolation == Interpolation::CubicSpline {
+        // One pass too: the segments' coefficients as the walk enters them.
+        let place = track.place();
+        let width = track.width;
+        let mut values = vec![0f32; times.len().saturating_mul(width)];
+        let rot = track.is_rotation();
+        cubic::cubic_grid(&track.times, &track.values, width, rot, times, &mut values)
+            .map_err(|e| e.at(&place))?;
+        return Ok((values, width, Vec::new()));
     }
     if !smoothed || track.is_rotation() {
         let (c, w) = curve(track, opts)?;
@@ -228,8 +258,7 @@ pub fn sample_grid(
         &mut values,
     )
     .map_err(|e| e.at(&place))?;
-    let kind = "its last key is not its first (within 1e-5)";
-    let warnings = loop_warning(track, opts, ends, kind, place);
+    let warnings = loop_warning(track, opts, ends, NOT_CYCLIC_VECTOR, place);
     Ok((values, width, warnings))
 }
 

@@ -12,7 +12,7 @@
 //! same bits as `sample_clamped`.
 
 use super::fastmath;
-use super::hermite::{Hermite, VectorSpline};
+use super::hermite::{catmull_rom_grid, is_cyclic, put_f32, Hermite, VectorSpline};
 use super::locate::{locate, At, Walk};
 use super::quat::{self, Arc, Quat};
 use super::tangents::key_tangents;
@@ -361,7 +361,7 @@ impl Curve for UnitHermite {
 
 /// A zero-length value (possible with odd stored tangents) has no direction: identity.
 #[inline]
-fn unit(q: Quat) -> Quat {
+pub(crate) fn unit(q: Quat) -> Quat {
     quat::normalized(&q).unwrap_or(quat::IDENTITY)
 }
 
@@ -393,6 +393,31 @@ pub fn componentwise_spline(
     check_keys(times, values, 4, 1)?;
     let keys = aligned_keys(values)?;
     VectorSpline::new(times, &keys, 4, ends, overshoot)
+}
+
+/// [`componentwise_spline`] then its [`Curve::sample_grid`] in one pass, without building
+/// the spline: the one-pass vector bake ([`catmull_rom_grid`]) on the aligned keys, each
+/// sample normalized. The same operations, so the same bits; the same errors. Returns the
+/// end condition in effect.
+pub(crate) fn componentwise_grid(
+    times: &[f64],
+    values: &[f64],
+    ends: Ends,
+    overshoot: Overshoot,
+    grid: &[f64],
+    out: &mut [f32],
+) -> Result<Ends> {
+    check_keys(times, values, 4, 1)?;
+    let keys = aligned_keys(values)?;
+    // What `VectorSpline::new` checks of the aligned keys.
+    check_keys(times, &keys, 4, 1)?;
+    let ends = match ends {
+        Ends::Loop if !is_cyclic(&keys, times.len(), 4) => Ends::Reflect,
+        e => e,
+    };
+    let put = |o: &mut [f32], q| put_f32(o, 0, unit(q));
+    catmull_rom_grid::<4>(times, &keys, 4, 0, ends, overshoot, grid, out, put);
+    Ok(ends)
 }
 
 /// `--linear keep` for rotations: slerp between aligned keys (shortest path).

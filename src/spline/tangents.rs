@@ -92,12 +92,20 @@ pub fn key_tangents(
 pub(crate) fn scalar_tangent(dl: f64, dr: f64, sum: f64, l: f64, r: f64, clamp: bool) -> f64 {
     let m = (dr * l + dl * r) / sum;
     if !clamp {
-        m
-    } else if l * r <= 0.0 {
+        return m;
+    }
+    // Zero at an extremum (`l r <= 0`), else `sign(r) min(|m|, 3 min(|l|, |r|))` with
+    // `|x| = sqrt(x²)` (the one-element norm of the grouped rule). Both sides are computed
+    // and one is selected, so the rule is branch-free and vectorizes across components;
+    // `min(sqrt(l²), sqrt(r²))` takes one root, as the correctly rounded square root is
+    // monotone (the root of the smaller square is the smaller root; a NaN is dropped by
+    // `min` the same way in both forms): the same bits as the two roots.
+    let cap = 3.0 * (l * l).min(r * r).sqrt();
+    let capped = r.signum() * m.abs().min(cap);
+    if l * r <= 0.0 {
         0.0
     } else {
-        let cap = 3.0 * (l * l).sqrt().min((r * r).sqrt());
-        r.signum() * m.abs().min(cap)
+        capped
     }
 }
 

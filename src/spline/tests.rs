@@ -451,12 +451,22 @@ fn random_tracks_under_every_option() {
                             rotation: rot,
                             linear,
                         };
-                        let (c, _) = curve(&tr, &opts).unwrap();
+                        let (c, warned) = curve(&tr, &opts).unwrap();
                         let (t0, t1) = c.domain();
                         let at: Vec<f64> = (0..=50)
                             .map(|k| t0 - 0.1 + (t1 - t0 + 0.2) * k as f64 / 50.0)
                             .chain(times.iter().copied())
                             .collect();
+                        // The bake's `sample_grid` (one pass where it can) gives the bits
+                        // and the warnings of the built curve.
+                        let w = c.width();
+                        let mut built = vec![0f32; at.len() * w];
+                        c.sample_grid(&at, &mut built);
+                        let (baked, bw, bwarned) = sample_grid(&tr, &opts, &at).unwrap();
+                        assert_eq!(bw, w);
+                        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                        assert_eq!(bits(&baked), bits(&built), "{trial} {opts:?}");
+                        assert_eq!(bwarned, warned);
                         for s in sample_both(c.as_ref(), &at) {
                             assert!(s.iter().all(|x| x.is_finite()), "{trial} {opts:?}: {s:?}");
                             if rotation && interp != Interpolation::Step {
@@ -469,7 +479,6 @@ fn random_tracks_under_every_option() {
                         c.sample_clamped(0.5, &mut []);
                         // Descending times still answer correctly.
                         let rev: Vec<f64> = at.iter().rev().copied().collect();
-                        let w = c.width();
                         let mut out = vec![0f32; rev.len() * w];
                         c.sample_grid(&rev, &mut out);
                         let mut one = vec![0.0; w];
