@@ -491,7 +491,10 @@ mod tests {
             assert_eq!(baked.stats.channels + baked.stats.kept, 1);
             let bad = asset(interpolation, f32::NAN);
             let e = bake_asset(&bad).unwrap_err();
-            assert_eq!(e.place, "animations[0].samplers[0].output", "{interpolation}");
+            assert_eq!(
+                e.place, "animations[0].samplers[0].output",
+                "{interpolation}"
+            );
             assert!(e.message.contains("not a finite number"), "{}", e.message);
         }
     }

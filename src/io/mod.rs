@@ -4,6 +4,7 @@ pub mod accessor;
 pub mod animation;
 pub mod glb;
 pub mod json;
+pub(crate) mod read;
 pub mod source;
 pub mod uri;
 pub mod write;

@@ -55,6 +55,7 @@ pub const MAX_FILE_BYTES: u64 = MAX_BUFFER_BYTES / 3 * 4 + (64 << 20);
 /// Read and parse the asset at `path`, resolving its buffers. A file over
 /// [`MAX_FILE_BYTES`] is refused before it is read.
 pub fn read_asset(path: &Path) -> Result<Asset> {
+    // Not opened before this check: opening a FIFO waits for a writer.
     let meta = std::fs::metadata(path).map_err(|e| Error::io(path, &e))?;
     if !meta.is_file() {
         // A FIFO or device would block or never end; a folder is a usage slip.
@@ -70,7 +71,12 @@ pub fn read_asset(path: &Path) -> Result<Asset> {
         )
         .in_file(path));
     }
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, &e))?;
+    let len = usize::try_from(size).map_err(|_| {
+        Error::limit("", format!("the file has {size} bytes, too many to hold")).in_file(path)
+    })?;
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, &e))?;
+    let bytes = super::read::read_len(&file, len).map_err(|e| Error::io(path, &e))?;
+    drop(file);
     parse_asset(path, bytes)
 }
 

@@ -3,7 +3,6 @@
 //!
 //! Functions here return a plain message on failure; the caller places it (`buffers[i].uri`).
 
-use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 
 use base64::engine::general_purpose::{GeneralPurpose, GeneralPurposeConfig};
@@ -173,17 +172,12 @@ pub fn read_prefix(path: &Path, len: u64) -> Result<Vec<u8>, String> {
         ));
     }
     let cap = usize::try_from(len).map_err(|_| format!("byteLength {len} is too large"))?;
-    let mut out = Vec::with_capacity(cap);
-    file.take(len)
-        .read_to_end(&mut out)
-        .map_err(|e| format!("cannot read: {e}"))?;
-    if out.len() < cap {
-        return Err(format!(
-            "byteLength is {len} but only {} bytes could be read",
-            out.len()
-        ));
-    }
-    Ok(out)
+    super::read::read_len(&file, cap).map_err(|e| match e.kind() {
+        std::io::ErrorKind::UnexpectedEof => {
+            format!("byteLength is {len} but fewer bytes could be read")
+        }
+        _ => format!("cannot read: {e}"),
+    })
 }
 
 #[cfg(test)]
