@@ -48,6 +48,9 @@ impl Content {
 
     /// Append bytes (copied into the last byte piece when there is one).
     pub fn push_bytes(&mut self, bytes: &[u8]) {
+        if bytes.is_empty() {
+            return;
+        }
         self.len += bytes.len();
         if let Some(Piece::Bytes(last)) = self.pieces.last_mut() {
             last.extend_from_slice(bytes);
