@@ -212,21 +212,33 @@ pub fn sample_grid(
         let warnings = loop_warning(track, opts, spline.ends(), NOT_CYCLIC_LOG, place);
         return Ok((values, 4, warnings));
     }
-    if smoothed && track.is_rotation() {
-        // Componentwise: one pass, like the vector tracks below.
+    if smoothed {
+        // Componentwise rotations and vector tracks: one pass without building the spline.
         let place = track.place();
-        let mut values = vec![0f32; times.len().saturating_mul(4)];
-        let ends = rotation::componentwise_grid(
-            &track.times,
-            &track.values,
-            opts.ends,
-            opts.overshoot,
-            times,
-            &mut values,
-        )
+        let rot = track.is_rotation();
+        let (width, kind) = if rot {
+            (4, NOT_CYCLIC_COMPONENTWISE)
+        } else {
+            (track.width, NOT_CYCLIC_VECTOR)
+        };
+        let mut values = vec![0f32; times.len().saturating_mul(width)];
+        let (keys, ends, overshoot) = (&track.values, opts.ends, opts.overshoot);
+        let ends = if rot {
+            rotation::componentwise_grid(&track.times, keys, ends, overshoot, times, &mut values)
+        } else {
+            hermite::vector_grid(
+                &track.times,
+                keys,
+                width,
+                ends,
+                overshoot,
+                times,
+                &mut values,
+            )
+        }
         .map_err(|e| e.at(&place))?;
-        let warnings = loop_warning(track, opts, ends, NOT_CYCLIC_COMPONENTWISE, place);
-        return Ok((values, 4, warnings));
+        let warnings = loop_warning(track, opts, ends, kind, place);
+        return Ok((values, width, warnings));
     }
     if track.interpolation == Interpolation::CubicSpline {
         // One pass too: the segments' coefficients as the walk enters them.
@@ -238,28 +250,12 @@ pub fn sample_grid(
             .map_err(|e| e.at(&place))?;
         return Ok((values, width, Vec::new()));
     }
-    if !smoothed || track.is_rotation() {
-        let (c, w) = curve(track, opts)?;
-        let width = c.width();
-        let mut values = vec![0f32; times.len().saturating_mul(width)];
-        c.sample_grid(times, &mut values);
-        return Ok((values, width, w));
-    }
-    let place = track.place();
-    let width = track.width;
+    // `--linear keep` (lerp / slerp) and STEP: the curve itself.
+    let (c, w) = curve(track, opts)?;
+    let width = c.width();
     let mut values = vec![0f32; times.len().saturating_mul(width)];
-    let ends = hermite::vector_grid(
-        &track.times,
-        &track.values,
-        width,
-        opts.ends,
-        opts.overshoot,
-        times,
-        &mut values,
-    )
-    .map_err(|e| e.at(&place))?;
-    let warnings = loop_warning(track, opts, ends, NOT_CYCLIC_VECTOR, place);
-    Ok((values, width, warnings))
+    c.sample_grid(times, &mut values);
+    Ok((values, width, w))
 }
 
 /// The vector spline of a (non-rotation) track's keys: [`smooth`] for inspect's
