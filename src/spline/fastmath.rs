@@ -130,48 +130,56 @@ pub(crate) fn acos(d: f64) -> f64 {
     }
 }
 
-/// [`sin_cos`] of `N` arguments with |x| <= 1e5 at once, branch-free so the lanes can be
-/// computed side by side (the quadrant comes from the rounding trick's low bits).
+/// [`sin_cos`] for |x| <= 1e5, branch-free so that a loop of them vectorizes (the
+/// quadrant comes from the rounding trick's low bits). The same bits as [`sin_cos`].
 #[inline(always)]
-pub(crate) fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+pub(crate) fn sin_cos_lane(x: f64) -> (f64, f64) {
+    let shifted = x * FRAC_2_PI + ROUND;
+    let k = shifted - ROUND;
+    // ROUND + k lies in [2^52, 2^53), whose ulp is 1: the low bits are k mod 4.
+    // The quadrant's swap and sign flips as bit masks (no integer compares, which
+    // would not vectorize): odd q swaps (s, c) to (c, -s), q & 2 negates both.
+    let q = shifted.to_bits();
+    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let (s, c) = kernel(r);
+    let (s, c) = (s.to_bits(), c.to_bits());
+    let swap = (q & 1).wrapping_neg();
+    let flip2 = (q << 62) & SIGN;
+    let flip1 = (q << 63) & SIGN;
+    (
+        f64::from_bits(((c & swap) | (s & !swap)) ^ flip2),
+        f64::from_bits(((s & swap) | (c & !swap)) ^ flip2 ^ flip1),
+    )
+}
+
+/// [`sin_cos_lane`] of `N` arguments at once.
+#[cfg(test)]
+fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];
     for l in 0..N {
-        let shifted = x[l] * FRAC_2_PI + ROUND;
-        let k = shifted - ROUND;
-        // ROUND + k lies in [2^52, 2^53), whose ulp is 1: the low bits are k mod 4.
-        // The quadrant's swap and sign flips as bit masks (no integer compares, which
-        // would not vectorize): odd q swaps (s, c) to (c, -s), q & 2 negates both.
-        let q = shifted.to_bits();
-        let r = (x[l] - k * PIO2_HI) - k * PIO2_LO;
-        let (s, c) = kernel(r);
-        let (s, c) = (s.to_bits(), c.to_bits());
-        let swap = (q & 1).wrapping_neg();
-        let flip2 = (q << 62) & SIGN;
-        let flip1 = (q << 63) & SIGN;
-        sin[l] = f64::from_bits(((c & swap) | (s & !swap)) ^ flip2);
-        cos[l] = f64::from_bits(((s & swap) | (c & !swap)) ^ flip2 ^ flip1);
+        (sin[l], cos[l]) = sin_cos_lane(x[l]);
     }
     (sin, cos)
 }
 
-/// [`acos`] of `N` arguments at once, branch-free (one polynomial on the argument that
-/// applies in each lane).
+/// [`acos`], branch-free (one polynomial on the argument that applies), so that a loop of
+/// them vectorizes. The same bits as [`acos`].
 #[inline(always)]
-pub(crate) fn acos_lanes<const N: usize>(d: [f64; N]) -> [f64; N] {
-    let mut out = [0.0; N];
-    for l in 0..N {
-        let d = d[l].clamp(-1.0, 1.0);
-        let a = d.abs();
-        let big = a >= 0.5;
-        let z = ((1.0 - a) * 0.5).sqrt();
-        let x = if big { z } else { d };
-        let s = asin_small(x);
-        let t = 2.0 * s;
-        let wide = if d < 0.0 { PI - t } else { t };
-        out[l] = if big { wide } else { FRAC_PI_2 - s };
+pub(crate) fn acos_lane(d: f64) -> f64 {
+    let d = d.clamp(-1.0, 1.0);
+    let a = d.abs();
+    let big = a >= 0.5;
+    let z = ((1.0 - a) * 0.5).sqrt();
+    let x = if big { z } else { d };
+    let s = asin_small(x);
+    let t = 2.0 * s;
+    let wide = if d < 0.0 { PI - t } else { t };
+    if big {
+        wide
+    } else {
+        FRAC_PI_2 - s
     }
-    out
 }
 
 #[cfg(test)]
@@ -187,8 +195,7 @@ mod tests {
                 assert_eq!((s[l], c[l]), sin_cos(v), "{v}");
             }
             let d = i as f64 / 1000.0;
-            let a = acos_lanes([d, -d]);
-            assert_eq!(a, [acos(d), acos(-d)]);
+            assert_eq!([acos_lane(d), acos_lane(-d)], [acos(d), acos(-d)]);
         }
     }
 

@@ -9,11 +9,13 @@
 //! Files: `tangents.rs` (tangent rules), `hermite.rs` (Hermite segments, vector spline),
 //! `quat.rs` (quaternion math), `rotation.rs` (rotation curves), `cubic.rs` (CUBICSPLINE),
 //! `linear.rs` (lerp, hold), `locate.rs` (segment search), `fastmath.rs` (inline trigonometry
-//! for the rotation inner loop).
+//! for the rotation inner loop), `lanes.rs` (structure-of-arrays quaternion blocks for the
+//! same loop).
 
 pub mod cubic;
 mod fastmath;
 pub mod hermite;
+mod lanes;
 pub mod linear;
 mod locate;
 pub mod quat;

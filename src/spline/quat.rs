@@ -171,7 +171,8 @@ impl Arc {
         self.phi
     }
 
-    /// The point at fraction `s`, given `(sin sφ, cos sφ)`.
+    /// The point at fraction `s`, given `(sin sφ, cos sφ)`: [`Arc::at`] with the
+    /// trigonometry done by the caller.
     #[inline(always)]
     pub(crate) fn point(&self, s: f64, sn: f64, cs: f64) -> Quat {
         let (p, r, c) = (&self.p, &self.r, &self.chord);
@@ -220,39 +221,6 @@ pub fn slerp(p: &Quat, q: &Quat, s: f64) -> Quat {
     ]
 }
 
-/// [`slerp`] of `N` pairs at once, branch-free, so the lanes are computed side by side.
-#[inline(always)]
-pub(crate) fn slerp_lanes<const N: usize>(p: &[Quat; N], q: &[Quat; N], s: &[f64; N]) -> [Quat; N] {
-    let mut d = [0.0; N];
-    for l in 0..N {
-        d[l] = dot(&p[l], &q[l]).clamp(-1.0, 1.0);
-    }
-    let phi = fastmath::acos_lanes(d);
-    let mut x = [0.0; N];
-    for l in 0..N {
-        x[l] = s[l] * phi[l];
-    }
-    let (ss, cs) = fastmath::sin_cos_lanes(x);
-    // The coefficients of all lanes first, each chosen by its own select (which
-    // vectorizes), then the combinations.
-    let mut a = [0.0; N];
-    let mut b = [0.0; N];
-    for l in 0..N {
-        let sin = ((1.0 - d[l]) * (1.0 + d[l])).sqrt();
-        let small = sin < 1e-9;
-        let bl = ss[l] / sin;
-        a[l] = if small { 1.0 - s[l] } else { cs[l] - d[l] * bl };
-        b[l] = if small { s[l] } else { bl };
-    }
-    let mut out = [[0.0; 4]; N];
-    for l in 0..N {
-        for c in 0..4 {
-            out[l][c] = a[l] * p[l][c] + b[l] * q[l][c];
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -268,21 +236,6 @@ mod tests {
         let id = mul(&q, &conj(&q));
         assert!(angle_between(&id, &IDENTITY) < 1e-14);
         assert_eq!(log(&IDENTITY), [0.0; 3]);
-    }
-
-    #[test]
-    fn slerp_lanes_equal_slerp() {
-        let p = [exp(&[0.1, 0.2, 0.3]), exp(&[0.0; 3]), exp(&[1.0, 0.0, 0.0])];
-        let q = [
-            exp(&[-0.4, 0.2, 0.9]),
-            exp(&[0.0; 3]),
-            exp(&[1.0, 1e-13, 0.0]),
-        ];
-        let s = [0.3, 0.7, 0.5];
-        let lanes = slerp_lanes(&p, &q, &s);
-        for l in 0..3 {
-            assert_eq!(lanes[l], slerp(&p[l], &q[l], s[l]));
-        }
     }
 
     #[test]

@@ -7,12 +7,13 @@
 //! `c2 = exp(-Δ_i ω_{i+1} / 3) q_{i+1}`, `c3 = q_{i+1}`, evaluated by De Casteljau with
 //! slerp and normalized. The first De Casteljau level runs along three fixed arcs, whose
 //! bases are precomputed per segment ([`quat::Arc`]), so a sample costs three `sin_cos`
-//! plus three general slerps. `sample_grid` evaluates four samples at a time with the
-//! branch-free inline trigonometry of `fastmath.rs`, so their work overlaps; it gives the
-//! same bits as `sample_clamped`.
+//! plus three general slerps. `sample_grid` evaluates blocks of samples level by level in
+//! structure-of-arrays form (`lanes.rs`, with the branch-free trigonometry of
+//! `fastmath.rs`), in an AVX2 copy where the CPU has it; it gives the same bits as
+//! `sample_clamped`.
 
-use super::fastmath;
 use super::hermite::{catmull_rom_grid, is_cyclic, put_f32, Hermite, VectorSpline};
+use super::lanes::{self, Lanes, BLOCK};
 use super::locate::{locate, At, Walk};
 use super::quat::{self, Arc, Quat};
 use super::tangents::key_tangents;
@@ -228,106 +229,89 @@ impl Curve for RotationSpline {
         out.iter_mut().zip(q).for_each(|(o, v)| *o = v);
     }
     fn sample_grid(&self, times: &[f64], out: &mut [f32]) {
+        grid_blocks(self, times, out)
+    }
+}
+
+lanes::wide_vectors! {
+    /// [`RotationSpline::grid_blocks`], in its AVX2 copy where the CPU has it.
+    fn grid_blocks(spline: &RotationSpline, times: &[f64], out: &mut [f32]) {
+        spline.grid_blocks(times, out)
+    }
+}
+
+impl RotationSpline {
+    /// [`Curve::sample_grid`] in blocks of [`BLOCK`] samples, evaluated level by level
+    /// across the lanes ([`lanes`]). Every lane does what [`RotationSpline::eval`] does, so the bits are
+    /// the same; times outside the segments take `eval`'s answer.
+    #[inline(always)]
+    fn grid_blocks(&self, times: &[f64], out: &mut [f32]) {
+        let Some(first) = self.segments.first() else {
+            let mut walk = Walk::new(&self.times);
+            for (&t, o) in times.iter().zip(out.chunks_exact_mut(4)) {
+                put(o, self.eval(walk.at(t), t));
+            }
+            return;
+        };
         let mut walk = Walk::new(&self.times);
-        let mut t_chunks = times.chunks_exact(LANES);
-        let mut o_chunks = out.chunks_exact_mut(4 * LANES);
-        // LANES samples at a time: their (independent) work overlaps in the CPU.
-        for (tc, oc) in (&mut t_chunks).zip(&mut o_chunks) {
-            let mut t = [0.0; LANES];
-            t.copy_from_slice(tc);
-            let mut at = [At::Before; LANES];
-            for (a, &t) in at.iter_mut().zip(&t) {
-                *a = walk.at(t);
+        for (tc, oc) in times.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
+            // Each lane's segment: a lane outside the segments (or past the end of a short
+            // last block) evaluates the first segment at s = 0, and is replaced below.
+            let mut at = [At::Before; BLOCK];
+            let mut segs = [first; BLOCK];
+            let mut s = [0.0; BLOCK];
+            for l in 0..BLOCK {
+                let Some(&t) = tc.get(l) else { break };
+                at[l] = walk.at(t);
+                if let At::Segment(i) = at[l] {
+                    if let Some(seg) = self.segments.get(i) {
+                        segs[l] = seg;
+                        s[l] = (t - seg.t0) * seg.inv_dt;
+                    }
+                }
             }
-            let qs = self.eval_lanes(at, t);
-            for (o, q) in oc.chunks_exact_mut(4).zip(qs) {
-                o.iter_mut().zip(q).for_each(|(o, v)| *o = v as f32);
+            // Level 1 on the fixed arcs: the trigonometry across the lanes, then each
+            // lane's three points from its segment's arcs (four components at once).
+            let mut sc = [([0.0; BLOCK], [0.0; BLOCK]); 3];
+            for (j, sc) in sc.iter_mut().enumerate() {
+                let mut x = [0.0; BLOCK];
+                for l in 0..BLOCK {
+                    x[l] = s[l] * segs[l].arcs[j].phi();
+                }
+                *sc = lanes::sin_cos(&x);
             }
-        }
-        let rest = t_chunks.remainder();
-        for (&t, o) in rest
-            .iter()
-            .zip(o_chunks.into_remainder().chunks_exact_mut(4))
-        {
-            let q = self.eval(walk.at(t), t);
-            o.iter_mut().zip(q).for_each(|(o, v)| *o = v as f32);
+            let mut level = [Lanes::ZERO; 3];
+            for l in 0..BLOCK {
+                for ((lv, arc), (sn, cs)) in level.iter_mut().zip(&segs[l].arcs).zip(&sc) {
+                    let q = arc.point(s[l], sn[l], cs[l]);
+                    for (lc, v) in lv.c.iter_mut().zip(q) {
+                        lc[l] = v;
+                    }
+                }
+            }
+            let [a, b, c] = &level;
+            // Levels 2 and 3 by slerp, then normalize.
+            let d = lanes::slerp(a, b, &s);
+            let e = lanes::slerp(b, c, &s);
+            let f = lanes::slerp(&d, &e, &s);
+            let (unit, ok) = lanes::normalized(&f);
+            for (l, (o, &t)) in oc.chunks_exact_mut(4).zip(tc).enumerate() {
+                let lane = |q: &Lanes| [q.c[0][l], q.c[1][l], q.c[2][l], q.c[3][l]];
+                let q = match at[l] {
+                    At::Segment(_) if ok[l] => lane(&unit),
+                    At::Segment(_) => lane(a),
+                    other => self.eval(other, t),
+                };
+                put(o, q);
+            }
         }
     }
 }
 
-/// Samples evaluated together by [`RotationSpline`]'s `sample_grid`.
-const LANES: usize = 4;
-
-impl RotationSpline {
-    /// [`RotationSpline::eval`] for `LANES` samples, level by level across the samples so
-    /// the dependency chains of different samples interleave.
-    #[inline(always)]
-    fn eval_lanes(&self, at: [At; LANES], t: [f64; LANES]) -> [Quat; LANES] {
-        let Some(first) = self.segments.first() else {
-            return at.map(|a| self.eval(a, 0.0));
-        };
-        let mut seg = [first; LANES];
-        let mut s = [0.0; LANES];
-        for l in 0..LANES {
-            if let At::Segment(i) = at[l] {
-                if let Some(sg) = self.segments.get(i) {
-                    seg[l] = sg;
-                    s[l] = (t[l] - sg.t0) * sg.inv_dt;
-                }
-            }
-        }
-        // Level 1: three fixed arcs per sample, their sin_cos computed side by side.
-        let mut x = [0.0; 3 * LANES];
-        for l in 0..LANES {
-            for j in 0..3 {
-                x[3 * l + j] = s[l] * seg[l].arcs[j].phi();
-            }
-        }
-        let (sn, cs) = fastmath::sin_cos_lanes(x);
-        let mut a = [[0.0; 4]; LANES];
-        let mut b = [[0.0; 4]; LANES];
-        let mut c = [[0.0; 4]; LANES];
-        for l in 0..LANES {
-            let k = 3 * l;
-            a[l] = seg[l].arcs[0].point(s[l], sn[k], cs[k]);
-            b[l] = seg[l].arcs[1].point(s[l], sn[k + 1], cs[k + 1]);
-            c[l] = seg[l].arcs[2].point(s[l], sn[k + 2], cs[k + 2]);
-        }
-        // Levels 2 and 3.
-        let mut p = [[0.0; 4]; 2 * LANES];
-        let mut q = [[0.0; 4]; 2 * LANES];
-        let mut s2 = [0.0; 2 * LANES];
-        for l in 0..LANES {
-            (p[2 * l], q[2 * l], p[2 * l + 1], q[2 * l + 1]) = (a[l], b[l], b[l], c[l]);
-            (s2[2 * l], s2[2 * l + 1]) = (s[l], s[l]);
-        }
-        let de = quat::slerp_lanes(&p, &q, &s2);
-        let mut d = [[0.0; 4]; LANES];
-        let mut e = [[0.0; 4]; LANES];
-        for l in 0..LANES {
-            (d[l], e[l]) = (de[2 * l], de[2 * l + 1]);
-        }
-        let f = quat::slerp_lanes(&d, &e, &s);
-        // quat::normalized, all lanes computed and then chosen (no branch per lane).
-        let mut unit = [[0.0; 4]; LANES];
-        let mut ok = [false; LANES];
-        for l in 0..LANES {
-            let n = quat::dot(&f[l], &f[l]).sqrt();
-            for c in 0..4 {
-                unit[l][c] = f[l][c] / n;
-            }
-            ok[l] = n > 1e-150 && n.is_finite();
-        }
-        let mut out = [[0.0; 4]; LANES];
-        for l in 0..LANES {
-            out[l] = match at[l] {
-                At::Segment(_) if ok[l] => unit[l],
-                At::Segment(_) => a[l],
-                other => self.eval(other, t[l]),
-            };
-        }
-        out
-    }
+/// Store a quaternion as four f32.
+#[inline(always)]
+fn put(o: &mut [f32], q: Quat) {
+    o.iter_mut().zip(q).for_each(|(o, v)| *o = v as f32);
 }
 
 /// A quaternion curve that is a 4-wide Hermite curve normalized after evaluation: the
@@ -578,6 +562,43 @@ mod tests {
             let mut q = [0.0; 4];
             sp.sample_clamped(k as f64 * 0.01, &mut q);
             assert!(quat::log(&q)[2] <= 0.3 + 1e-12);
+        }
+    }
+
+    #[test]
+    fn both_copies_of_the_grid_give_the_bits_of_sample_clamped() {
+        // Uneven keys, a reversal and a near-standstill, sampled on a grid that starts
+        // before and ends after the keys and is not a multiple of the block.
+        let times = [0.0, 0.3, 0.35, 0.9, 1.4, 2.0, 2.1];
+        let mut values = Vec::new();
+        for v in [
+            [0.0, 0.0, 0.0],
+            [0.2, 0.1, 0.0],
+            [0.2, 0.1, 1e-13],
+            [0.1, 0.5, -0.3],
+            [-0.4, 0.2, 0.9],
+            [0.1, 0.5, -0.3],
+            [0.0, 0.0, 0.0],
+        ] {
+            values.extend(quat::exp(&v));
+        }
+        let grid: Vec<f64> = (0..3 * BLOCK + 5)
+            .map(|k| -0.05 + k as f64 * 0.04)
+            .collect();
+        for o in [Overshoot::Allow, Overshoot::Clamp] {
+            let sp = RotationSpline::for_sampling(&times, &values, Ends::Reflect, o).unwrap();
+            let mut dispatched = vec![0f32; grid.len() * 4];
+            let mut portable = vec![0f32; grid.len() * 4];
+            sp.sample_grid(&grid, &mut dispatched);
+            // The method itself, compiled here without AVX2.
+            sp.grid_blocks(&grid, &mut portable);
+            for (k, &t) in grid.iter().enumerate() {
+                let mut q = [0.0; 4];
+                sp.sample_clamped(t, &mut q);
+                let want = q.map(|x| x as f32);
+                assert_eq!(dispatched[4 * k..4 * k + 4], want, "t = {t}");
+                assert_eq!(portable[4 * k..4 * k + 4], want, "t = {t}");
+            }
         }
     }
 

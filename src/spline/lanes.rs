@@ -1,0 +1,241 @@
+//! Structure-of-arrays quaternion arithmetic for blocks of [`BLOCK`] samples: the inner
+//! loop of the log rotation bake ([`super::rotation::RotationSpline`]'s `sample_grid`).
+//!
+//! A [`Lanes`] holds `BLOCK` quaternions as four arrays (all x, all y, …), so every step is
+//! a plain loop over `BLOCK` independent lanes that the compiler turns into vector
+//! instructions, where the earlier array-of-quaternions form mostly ran one lane at a time.
+//! Each lane performs exactly the operations of the scalar functions it mirrors
+//! ([`super::quat::slerp`], [`super::fastmath::sin_cos`], [`super::quat::normalized`]), in the
+//! same order, so the results are the same bits.
+//!
+//! [`wide_vectors!`] defines a function compiled for AVX2 when the CPU has it (x86-64): the
+//! same operations on four lanes per instruction instead of two. It enables no FMA, so no
+//! rounding changes.
+
+// Lanes are indexed explicitly: every loop reads several arrays at the same lane, the
+// form the vectorizer handles best.
+#![allow(clippy::needless_range_loop)]
+
+use super::fastmath;
+
+/// Samples per block. Each loop over a block is unrolled completely; at 16 lanes the
+/// rotation bake's block is about 18 KB of code, which stays in the instruction cache
+/// (32 lanes took 58 KB and ran no faster than the earlier four-sample code).
+pub(crate) const BLOCK: usize = 16;
+
+/// One number per lane.
+pub(crate) type Scalars = [f64; BLOCK];
+
+/// `BLOCK` quaternions, component-major: `c[0]` holds every lane's x, … `c[3]` every w.
+#[derive(Clone, Copy)]
+pub(crate) struct Lanes {
+    pub(crate) c: [Scalars; 4],
+}
+
+impl Lanes {
+    /// All lanes zero.
+    pub(crate) const ZERO: Lanes = Lanes {
+        c: [[0.0; BLOCK]; 4],
+    };
+}
+
+/// Per-lane `dot(p, q)` as [`super::quat::dot`] computes it.
+#[inline(always)]
+pub(crate) fn dot(p: &Lanes, q: &Lanes) -> Scalars {
+    let mut d = [0.0; BLOCK];
+    for l in 0..BLOCK {
+        d[l] = p.c[0][l] * q.c[0][l]
+            + p.c[1][l] * q.c[1][l]
+            + p.c[2][l] * q.c[2][l]
+            + p.c[3][l] * q.c[3][l];
+    }
+    d
+}
+
+/// Per-lane [`fastmath::sin_cos_lane`].
+#[inline(always)]
+pub(crate) fn sin_cos(x: &Scalars) -> (Scalars, Scalars) {
+    let mut sin = [0.0; BLOCK];
+    let mut cos = [0.0; BLOCK];
+    for l in 0..BLOCK {
+        (sin[l], cos[l]) = fastmath::sin_cos_lane(x[l]);
+    }
+    (sin, cos)
+}
+
+/// Per-lane [`super::quat::slerp`]`(p, q, s)`, branch-free.
+#[inline(always)]
+pub(crate) fn slerp(p: &Lanes, q: &Lanes, s: &Scalars) -> Lanes {
+    let mut d = dot(p, q);
+    for x in d.iter_mut() {
+        *x = x.clamp(-1.0, 1.0);
+    }
+    let mut phi = [0.0; BLOCK];
+    for l in 0..BLOCK {
+        phi[l] = fastmath::acos_lane(d[l]);
+    }
+    let mut x = [0.0; BLOCK];
+    for l in 0..BLOCK {
+        x[l] = s[l] * phi[l];
+    }
+    let (ss, cs) = sin_cos(&x);
+    let mut a = [0.0; BLOCK];
+    let mut b = [0.0; BLOCK];
+    for l in 0..BLOCK {
+        let sin = ((1.0 - d[l]) * (1.0 + d[l])).sqrt();
+        let small = sin < 1e-9;
+        let bl = ss[l] / sin;
+        a[l] = if small { 1.0 - s[l] } else { cs[l] - d[l] * bl };
+        b[l] = if small { s[l] } else { bl };
+    }
+    let mut out = Lanes::ZERO;
+    for c in 0..4 {
+        let (pc, qc, o) = (&p.c[c], &q.c[c], &mut out.c[c]);
+        for l in 0..BLOCK {
+            o[l] = a[l] * pc[l] + b[l] * qc[l];
+        }
+    }
+    out
+}
+
+/// Per-lane [`super::quat::normalized`]: the unit quaternions and whether each lane had a
+/// usable length (non-zero, finite).
+#[inline(always)]
+pub(crate) fn normalized(q: &Lanes) -> (Lanes, [bool; BLOCK]) {
+    let n = {
+        let mut n = dot(q, q);
+        for x in n.iter_mut() {
+            *x = x.sqrt();
+        }
+        n
+    };
+    let mut out = Lanes::ZERO;
+    for c in 0..4 {
+        let (qc, o) = (&q.c[c], &mut out.c[c]);
+        for l in 0..BLOCK {
+            o[l] = qc[l] / n[l];
+        }
+    }
+    let mut ok = [false; BLOCK];
+    for l in 0..BLOCK {
+        ok[l] = n[l] > 1e-150 && n[l].is_finite();
+    }
+    (out, ok)
+}
+
+/// Whether this CPU runs AVX2 code (x86-64; the answer is cached by the standard library).
+#[inline(always)]
+pub(crate) fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Define `$name`, a function that runs the `#[inline(always)]` expression `$body` compiled
+/// for AVX2 when the CPU has it (x86-64) and as built otherwise. The AVX2 copy does the
+/// same operations four lanes per instruction instead of two; it enables no FMA, so every
+/// operation rounds the same way in both copies.
+macro_rules! wide_vectors {
+    ($(#[$doc:meta])* fn $name:ident($($arg:ident: $ty:ty),*) $body:block) => {
+        $(#[$doc])*
+        fn $name($($arg: $ty),*) {
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx2")]
+            fn avx2($($arg: $ty),*) $body
+            #[cfg(target_arch = "x86_64")]
+            if $crate::spline::lanes::has_avx2() {
+                // SAFETY: the CPU supports AVX2 (checked just above), the only requirement
+                // of calling a function compiled with `target_feature(enable = "avx2")`.
+                return unsafe { avx2($($arg),*) };
+            }
+            $body
+        }
+    };
+}
+pub(crate) use wide_vectors;
+
+#[cfg(test)]
+mod tests {
+    use super::super::quat::{self, Quat};
+    use super::*;
+
+    fn lanes(qs: &[Quat]) -> Lanes {
+        let mut out = Lanes::ZERO;
+        for (l, q) in qs.iter().enumerate().take(BLOCK) {
+            for c in 0..4 {
+                out.c[c][l] = q[c];
+            }
+        }
+        out
+    }
+
+    fn lane(q: &Lanes, l: usize) -> Quat {
+        [q.c[0][l], q.c[1][l], q.c[2][l], q.c[3][l]]
+    }
+
+    /// Varied unit quaternions, including equal and nearly equal neighbours (slerp's small
+    /// branch) and opposite ones.
+    fn samples() -> (Vec<Quat>, Vec<Quat>, Scalars) {
+        let mut p = Vec::new();
+        let mut q = Vec::new();
+        let mut s = [0.0; BLOCK];
+        for l in 0..BLOCK {
+            let x = l as f64;
+            let a = quat::exp(&[0.1 * x.sin(), 0.3 - 0.02 * x, 0.05 * x.cos()]);
+            let b = match l % 4 {
+                0 => a,
+                1 => quat::exp(&[0.1 * x.sin() + 1e-12, 0.3 - 0.02 * x, 0.05 * x.cos()]),
+                2 => a.map(|v| -v),
+                _ => quat::exp(&[-0.4, 0.2 * x.cos(), 0.9]),
+            };
+            p.push(a);
+            q.push(b);
+            s[l] = (l as f64 * 0.37).fract();
+        }
+        (p, q, s)
+    }
+
+    #[test]
+    fn slerp_lanes_give_the_scalar_bits() {
+        let (p, q, s) = samples();
+        let out = slerp(&lanes(&p), &lanes(&q), &s);
+        for l in 0..BLOCK {
+            assert_eq!(lane(&out, l), quat::slerp(&p[l], &q[l], s[l]), "lane {l}");
+        }
+    }
+
+    #[test]
+    fn sin_cos_lanes_give_the_scalar_bits() {
+        let mut x = [0.0; BLOCK];
+        for (l, x) in x.iter_mut().enumerate() {
+            *x = (l as f64 - 7.5) * 0.83;
+        }
+        let (sn, cs) = sin_cos(&x);
+        for l in 0..BLOCK {
+            assert_eq!((sn[l], cs[l]), fastmath::sin_cos(x[l]), "lane {l}");
+        }
+    }
+
+    #[test]
+    fn normalized_lanes_match_and_flag_zero() {
+        let (mut p, _, _) = samples();
+        p[3] = [0.0; 4];
+        p[5] = [f64::INFINITY, 0.0, 0.0, 1.0];
+        p[7] = [0.5, 0.5, 0.5, 0.6];
+        let (out, ok) = normalized(&lanes(&p));
+        for l in 0..BLOCK {
+            match quat::normalized(&p[l]) {
+                Some(u) => {
+                    assert!(ok[l]);
+                    assert_eq!(lane(&out, l), u);
+                }
+                None => assert!(!ok[l], "lane {l}"),
+            }
+        }
+    }
+}
