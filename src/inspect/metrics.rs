@@ -602,12 +602,6 @@ fn lowest_fps(tol: f64, error: impl Fn(f64) -> Option<f64>) -> Option<u32> {
     None
 }
 
-fn sample_quat(c: &dyn Curve, t: f64) -> Quat {
-    let mut q = [0.0; 4];
-    c.sample_clamped(t, &mut q);
-    quat::normalized(&q).unwrap_or(quat::IDENTITY)
-}
-
 fn rotation_smooth(track: &Track, opts: &SplineOptions) -> Option<SmoothMetrics> {
     let (c, _) = curve(track, opts).ok()?;
     let mut m = SmoothMetrics {
@@ -617,45 +611,70 @@ fn rotation_smooth(track: &Track, opts: &SplineOptions) -> Option<SmoothMetrics>
     };
     let steps = ROTATION_STEPS;
     let mut prev_end_acc: Option<[f64; 3]> = None;
-    for i in 0..track.len().saturating_sub(1) {
-        let (Some(&t0), Some(&t1)) = (track.times.get(i), track.times.get(i + 1)) else {
-            break;
-        };
-        let h = (t1 - t0) / steps as f64;
-        let q: Vec<Quat> = (0..=steps)
-            .map(|k| sample_quat(c.as_ref(), t0 + h * k as f64))
-            .collect();
-        let vel: Vec<[f64; 3]> = q
-            .windows(2)
-            .map(|p| angular_velocity(&p[0], &p[1], h))
-            .collect();
-        let acc: Vec<[f64; 3]> = vel
-            .windows(2)
-            .map(|p| {
-                [
+    // The samples of SEGMENTS segments at a time, in one bulk call; buffers reused.
+    const SEGMENTS: usize = 64;
+    let n_seg = track.len().saturating_sub(1);
+    let mut times: Vec<f64> = Vec::with_capacity(SEGMENTS * (steps + 1));
+    let mut raw: Vec<f64> = Vec::new();
+    let mut q: Vec<Quat> = Vec::with_capacity(steps + 1);
+    for chunk in (0..n_seg).step_by(SEGMENTS) {
+        let segs = chunk..(chunk + SEGMENTS).min(n_seg);
+        times.clear();
+        for i in segs.clone() {
+            let (Some(&t0), Some(&t1)) = (track.times.get(i), track.times.get(i + 1)) else {
+                break;
+            };
+            let h = (t1 - t0) / steps as f64;
+            times.extend((0..=steps).map(|k| t0 + h * k as f64));
+        }
+        raw.clear();
+        raw.resize(times.len() * 4, 0.0);
+        c.sample_many(&times, &mut raw);
+        let mut per_seg = raw.chunks_exact(4 * (steps + 1));
+        for i in segs {
+            let (Some(&t0), Some(&t1), Some(seg)) =
+                (track.times.get(i), track.times.get(i + 1), per_seg.next())
+            else {
+                break;
+            };
+            let h = (t1 - t0) / steps as f64;
+            q.clear();
+            q.extend(
+                seg.chunks_exact(4)
+                    .map(|v| quat::normalized(&[v[0], v[1], v[2], v[3]]).unwrap_or(quat::IDENTITY)),
+            );
+            let vel: Vec<[f64; 3]> = q
+                .windows(2)
+                .map(|p| angular_velocity(&p[0], &p[1], h))
+                .collect();
+            let acc: Vec<[f64; 3]> = vel
+                .windows(2)
+                .map(|p| {
+                    [
+                        (p[1][0] - p[0][0]) / h,
+                        (p[1][1] - p[0][1]) / h,
+                        (p[1][2] - p[0][2]) / h,
+                    ]
+                })
+                .collect();
+            for a in &acc {
+                m.peak_acceleration = m.peak_acceleration.max(norm(a).to_degrees());
+            }
+            for p in acc.windows(2) {
+                let j = [
                     (p[1][0] - p[0][0]) / h,
                     (p[1][1] - p[0][1]) / h,
                     (p[1][2] - p[0][2]) / h,
-                ]
-            })
-            .collect();
-        for a in &acc {
-            m.peak_acceleration = m.peak_acceleration.max(norm(a).to_degrees());
+                ];
+                let jd = norm(&j).to_degrees();
+                m.jerk_integral += jd * jd * h;
+            }
+            if let (Some(first), Some(prev)) = (acc.first(), prev_end_acc) {
+                let d = [first[0] - prev[0], first[1] - prev[1], first[2] - prev[2]];
+                m.max_c2_jump = m.max_c2_jump.max(norm(&d).to_degrees());
+            }
+            prev_end_acc = acc.last().copied();
         }
-        for p in acc.windows(2) {
-            let j = [
-                (p[1][0] - p[0][0]) / h,
-                (p[1][1] - p[0][1]) / h,
-                (p[1][2] - p[0][2]) / h,
-            ];
-            let jd = norm(&j).to_degrees();
-            m.jerk_integral += jd * jd * h;
-        }
-        if let (Some(first), Some(prev)) = (acc.first(), prev_end_acc) {
-            let d = [first[0] - prev[0], first[1] - prev[1], first[2] - prev[2]];
-            m.max_c2_jump = m.max_c2_jump.max(norm(&d).to_degrees());
-        }
-        prev_end_acc = acc.last().copied();
     }
     Some(m)
 }
@@ -682,7 +701,7 @@ fn rotation_bake_error(
         if tb <= d0 || ta >= d1 {
             continue;
         }
-        let mut inside: Vec<f64> = vec![
+        let quarters = [
             ta + 0.25 * (tb - ta),
             ta + 0.5 * (tb - ta),
             ta + 0.75 * (tb - ta),
@@ -690,29 +709,46 @@ fn rotation_bake_error(
         while k < key_times.len() && key_times[k] <= ta {
             k += 1;
         }
-        let mut kk = k;
-        while kk < key_times.len() && key_times[kk] < tb {
-            inside.push(key_times[kk]);
-            kk += 1;
+        // The quarters and the key times inside, merged in order (a quarter first on a tie).
+        let inside = key_times.get(k..).unwrap_or_default();
+        let inside = &inside[..inside.partition_point(|&x| x < tb)];
+        let (mut q, mut kk) = (quarters.iter().peekable(), inside.iter().peekable());
+        loop {
+            let next = match (q.peek(), kk.peek()) {
+                (Some(&&f), Some(&&kt)) if kt.total_cmp(&f).is_lt() => kk.next(),
+                (Some(_), _) => q.next(),
+                (None, Some(_)) => kk.next(),
+                (None, None) => break,
+            };
+            if let Some(&t) = next {
+                probes.push((j + 1, t));
+            }
         }
-        inside.sort_by(f64::total_cmp);
-        probes.extend(inside.into_iter().map(|t| (j + 1, t)));
     }
     let times: Vec<f64> = probes.iter().map(|p| p.1).collect();
     let mut truth = vec![0f32; times.len() * 4];
     c.sample_grid(&times, &mut truth);
     let (mut worst, mut at) = (0.0f64, anim.0);
+    // The baked pair of the interval of the previous probe.
+    let mut pair: Option<(usize, Quat, Quat)> = None;
     for (n, &(j, t)) in probes.iter().enumerate() {
         let (Some(&ta), Some(&tb)) = (g.eval.get(j - 1), g.eval.get(j)) else {
             continue;
         };
-        let qa = quat::normalized(&quat_at_f32(&baked, j - 1))?;
-        let qb = quat::normalized(&quat_at_f32(&baked, j))?;
-        // What an engine plays: slerp along the shortest path.
-        let qb = if quat::dot(&qa, &qb) < 0.0 {
-            qb.map(|x| -x)
-        } else {
-            qb
+        let (qa, qb) = match pair {
+            Some((pj, qa, qb)) if pj == j => (qa, qb),
+            _ => {
+                let qa = quat::normalized(&quat_at_f32(&baked, j - 1))?;
+                let qb = quat::normalized(&quat_at_f32(&baked, j))?;
+                // What an engine plays: slerp along the shortest path.
+                let qb = if quat::dot(&qa, &qb) < 0.0 {
+                    qb.map(|x| -x)
+                } else {
+                    qb
+                };
+                pair = Some((j, qa, qb));
+                (qa, qb)
+            }
         };
         let played = quat::slerp(&qa, &qb, (t - ta) / (tb - ta));
         let Some(q) = quat::normalized(&quat_at_f32(&truth, n)) else {

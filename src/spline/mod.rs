@@ -44,6 +44,19 @@ pub trait Curve: Send + Sync {
     /// Sample at ascending `times` into `out` (`times.len() * width()` floats), walking the
     /// segments forward instead of searching per sample; no allocation per sample.
     fn sample_grid(&self, times: &[f64], out: &mut [f32]);
+    /// [`Curve::sample_clamped`] at each of `times` (any order) into `out`
+    /// (`times.len() * width()` numbers), in bulk: the same f64 values, for measurements
+    /// that sample densely. Curves with a faster bulk path override it.
+    fn sample_many(&self, times: &[f64], out: &mut [f64]) {
+        sample_each(self, times, out)
+    }
+}
+
+/// [`Curve::sample_many`] by [`Curve::sample_clamped`] at each time.
+fn sample_each<C: Curve + ?Sized>(curve: &C, times: &[f64], out: &mut [f64]) {
+    for (&t, o) in times.iter().zip(out.chunks_exact_mut(curve.width().max(1))) {
+        curve.sample_clamped(t, o);
+    }
 }
 
 /// The curve a track becomes under `opts`, plus any warnings (e.g. `loop` on a non-cyclic track).
@@ -125,6 +138,12 @@ impl Curve for Spline {
             Spline::Vector(s) => s.sample_grid(times, out),
             Spline::Rotation(s) => s.sample_grid(times, out),
             Spline::Componentwise(s) => rotation::unit_sample_grid(s.hermite(), times, out),
+        }
+    }
+    fn sample_many(&self, times: &[f64], out: &mut [f64]) {
+        match self {
+            Spline::Rotation(s) => s.sample_many(times, out),
+            _ => sample_each(self, times, out),
         }
     }
 }

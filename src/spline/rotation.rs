@@ -231,12 +231,22 @@ impl Curve for RotationSpline {
     fn sample_grid(&self, times: &[f64], out: &mut [f32]) {
         grid_blocks(self, times, out)
     }
+    fn sample_many(&self, times: &[f64], out: &mut [f64]) {
+        grid_blocks_f64(self, times, out)
+    }
 }
 
 lanes::wide_vectors! {
-    /// [`RotationSpline::grid_blocks`], in its AVX2 copy where the CPU has it.
+    /// [`RotationSpline::grid_blocks`] to f32, in its AVX2 copy where the CPU has it.
     fn grid_blocks(spline: &RotationSpline, times: &[f64], out: &mut [f32]) {
-        spline.grid_blocks(times, out)
+        spline.grid_blocks(times, out, |v| v as f32)
+    }
+}
+
+lanes::wide_vectors! {
+    /// [`RotationSpline::grid_blocks`] to f64, in its AVX2 copy where the CPU has it.
+    fn grid_blocks_f64(spline: &RotationSpline, times: &[f64], out: &mut [f64]) {
+        spline.grid_blocks(times, out, |v| v)
     }
 }
 
@@ -244,12 +254,14 @@ impl RotationSpline {
     /// [`Curve::sample_grid`] in blocks of [`BLOCK`] samples, evaluated level by level
     /// across the lanes ([`lanes`]). Every lane does what [`RotationSpline::eval`] does, so the bits are
     /// the same; times outside the segments take `eval`'s answer.
+    /// Each sample's four numbers are stored through `conv` (to f32 for the bake, as they
+    /// are for measurements). Times in any order are answered; ascending ones fastest.
     #[inline(always)]
-    fn grid_blocks(&self, times: &[f64], out: &mut [f32]) {
+    fn grid_blocks<T>(&self, times: &[f64], out: &mut [T], conv: impl Fn(f64) -> T + Copy) {
         let Some(first) = self.segments.first() else {
             let mut walk = Walk::new(&self.times);
             for (&t, o) in times.iter().zip(out.chunks_exact_mut(4)) {
-                put(o, self.eval(walk.at(t), t));
+                put(o, self.eval(walk.at(t), t), conv);
             }
             return;
         };
@@ -302,16 +314,16 @@ impl RotationSpline {
                     At::Segment(_) => lane(a),
                     other => self.eval(other, t),
                 };
-                put(o, q);
+                put(o, q, conv);
             }
         }
     }
 }
 
-/// Store a quaternion as four f32.
+/// Store a quaternion's four numbers through `conv`.
 #[inline(always)]
-fn put(o: &mut [f32], q: Quat) {
-    o.iter_mut().zip(q).for_each(|(o, v)| *o = v as f32);
+fn put<T>(o: &mut [T], q: Quat, conv: impl Fn(f64) -> T) {
+    o.iter_mut().zip(q).for_each(|(o, v)| *o = conv(v));
 }
 
 /// A quaternion curve that is a 4-wide Hermite curve normalized after evaluation: the
@@ -566,7 +578,7 @@ mod tests {
     }
 
     #[test]
-    fn both_copies_of_the_grid_give_the_bits_of_sample_clamped() {
+    fn grid_copies_and_sample_many_give_the_bits_of_sample_clamped() {
         // Uneven keys, a reversal and a near-standstill, sampled on a grid that starts
         // before and ends after the keys and is not a multiple of the block.
         let times = [0.0, 0.3, 0.35, 0.9, 1.4, 2.0, 2.1];
@@ -591,10 +603,20 @@ mod tests {
             let mut portable = vec![0f32; grid.len() * 4];
             sp.sample_grid(&grid, &mut dispatched);
             // The method itself, compiled here without AVX2.
-            sp.grid_blocks(&grid, &mut portable);
+            sp.grid_blocks(&grid, &mut portable, |v| v as f32);
+            let mut many = vec![0.0; grid.len() * 4];
+            sp.sample_many(&grid, &mut many);
+            // Any order: backwards too.
+            let back: Vec<f64> = grid.iter().rev().copied().collect();
+            let mut many_back = vec![0.0; grid.len() * 4];
+            sp.sample_many(&back, &mut many_back);
+            for (a, b) in many.chunks_exact(4).zip(many_back.chunks_exact(4).rev()) {
+                assert_eq!(a, b);
+            }
             for (k, &t) in grid.iter().enumerate() {
                 let mut q = [0.0; 4];
                 sp.sample_clamped(t, &mut q);
+                assert_eq!(many[4 * k..4 * k + 4], q, "t = {t}");
                 let want = q.map(|x| x as f32);
                 assert_eq!(dispatched[4 * k..4 * k + 4], want, "t = {t}");
                 assert_eq!(portable[4 * k..4 * k + 4], want, "t = {t}");
