@@ -50,9 +50,23 @@ pub fn key_tangents(
         return m;
     }
 
-    for i in 1..n - 1 {
-        let out = &mut m[i * w..(i + 1) * w];
-        interior(dt(i - 1), slope(i - 1), dt(i), slope(i), g, clamp, out);
+    if w == 3 && g == 3 {
+        // Rotation rates: one fixed-size, branch-free body per key (no group iterators), so
+        // the work of neighbouring keys overlaps.
+        let right = slopes.get(3..).unwrap_or_default();
+        let keys = times
+            .windows(3)
+            .zip(slopes.chunks_exact(3).zip(right.chunks_exact(3)))
+            .zip(m.get_mut(3..).unwrap_or_default().chunks_exact_mut(3));
+        for ((t, (l, r)), out) in keys {
+            let (l, r) = ([l[0], l[1], l[2]], [r[0], r[1], r[2]]);
+            out.copy_from_slice(&interior3(t[1] - t[0], &l, t[2] - t[1], &r, clamp));
+        }
+    } else {
+        for i in 1..n - 1 {
+            let out = &mut m[i * w..(i + 1) * w];
+            interior(dt(i - 1), slope(i - 1), dt(i), slope(i), g, clamp, out);
+        }
     }
 
     let last = n - 1;
@@ -147,6 +161,35 @@ fn interior(dl: f64, sl: &[f64], dr: f64, sr: &[f64], g: usize, clamp: bool, out
     }
 }
 
+/// [`interior`] of one three-component group: the same operations in the same order (a
+/// sum over three elements is `(a + b) + c` either way; the dot product's zero sign does
+/// not matter to `<= 0`), so the same bits, with both outcomes of each test computed and
+/// one selected.
+#[inline(always)]
+fn interior3(dl: f64, l: &[f64; 3], dr: f64, r: &[f64; 3], clamp: bool) -> [f64; 3] {
+    let sum = dl + dr;
+    let m = [0, 1, 2].map(|c| (dr * l[c] + dl * r[c]) / sum);
+    if !clamp {
+        return m;
+    }
+    let dot = l[0] * r[0] + l[1] * r[1] + l[2] * r[2];
+    let norm3 = |v: &[f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let cap = 3.0 * norm3(l).min(norm3(r));
+    // cap_length
+    let len = norm3(&m);
+    let k = cap / len;
+    let capped = if len > cap && len > 0.0 {
+        m.map(|x| x * k)
+    } else {
+        m
+    };
+    if dot <= 0.0 {
+        [0.0; 3]
+    } else {
+        capped
+    }
+}
+
 /// The `natural` end tangent at key `key` from its segment slope `s` and the neighbouring
 /// key `nb`'s tangent: `(3 S - m_nb) / 2`, then (when `clamp`) zero if it points against
 /// `S`, capped at `3 |S|`.
@@ -226,6 +269,35 @@ mod tests {
         let d = t[1] - t[0];
         let c2 = 6.0 * (p[1] - p[0]) / (d * d) - (4.0 * m[0] + 2.0 * m[1]) / d;
         assert!(c2.abs() < 1e-9, "{c2}");
+    }
+
+    #[test]
+    fn interior3_equals_the_grouped_rule() {
+        // Rates of all sizes and signs, including zeros, reversals and lengths past the cap.
+        let mut x = 0.37_f64;
+        let mut next = || {
+            x = (x * 3.9 * (1.0 - x)).clamp(1e-9, 1.0 - 1e-9);
+            x
+        };
+        for trial in 0..4000 {
+            let dl = 0.01 + next();
+            let dr = 0.01 + next();
+            let mut l = [0.0; 3].map(|_| (next() - 0.5) * 4.0);
+            let mut r = [0.0; 3].map(|_| (next() - 0.5) * 4.0);
+            match trial % 5 {
+                0 => r = l.map(|v| v * (0.01 + next())),
+                1 => l = [0.0; 3],
+                2 => r[1] = 0.0,
+                3 => l = r.map(|v| v * 100.0 * next()),
+                _ => {}
+            }
+            for clamp in [false, true] {
+                let mut want = [0.0; 3];
+                interior(dl, &l, dr, &r, 3, clamp, &mut want);
+                let got = interior3(dl, &l, dr, &r, clamp);
+                assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{l:?} {r:?}");
+            }
+        }
     }
 
     #[test]
