@@ -74,17 +74,23 @@ pub fn exp(v: &[f64; 3]) -> Quat {
 /// (`q_i` becomes `-q_i` when `dot(q_{i-1}, q_i) < 0`). `Err(i)` names a key of zero (or
 /// non-finite) length.
 pub fn align(values: &[f64]) -> Result<Vec<f64>, usize> {
-    let mut out = Vec::with_capacity(values.len());
-    let mut prev: Option<Quat> = None;
-    for (i, k) in values.chunks_exact(4).enumerate() {
-        let mut q = normalized(&[k[0], k[1], k[2], k[3]]).ok_or(i)?;
-        if let Some(p) = prev {
-            if dot(&p, &q) < 0.0 {
-                q = q.map(|x| -x);
-            }
-        }
-        out.extend_from_slice(&q);
-        prev = Some(q);
+    let mut out = vec![0.0; values.len() / 4 * 4];
+    // The test is on the normalized keys before their flips: `dot(-p, q)` is exactly
+    // `-dot(p, q)` (or a zero), so after a flipped key the flip condition is `dot > 0`. That
+    // keeps the chain from key to key to one select.
+    let mut prev = [0.0; 4];
+    let mut flipped = false;
+    for (i, (k, o)) in values
+        .chunks_exact(4)
+        .zip(out.chunks_exact_mut(4))
+        .enumerate()
+    {
+        let q = normalized(&[k[0], k[1], k[2], k[3]]).ok_or(i)?;
+        let d = dot(&prev, &q);
+        flipped = if flipped { d > 0.0 } else { d < 0.0 };
+        let neg = q.map(|x| -x);
+        o.copy_from_slice(if flipped { &neg } else { &q });
+        prev = q;
     }
     Ok(out)
 }
@@ -318,6 +324,44 @@ mod tests {
         assert!(angle_between(&arc.at(1.0), &q) < 1e-13);
         let same = Arc::new(&p, &p);
         assert_eq!(same.at(0.5), p);
+    }
+
+    /// The formulation `align` replaced: each key tested against the previous key as
+    /// flipped.
+    fn align_reference(values: &[f64]) -> Result<Vec<f64>, usize> {
+        let mut out = Vec::with_capacity(values.len());
+        let mut prev: Option<Quat> = None;
+        for (i, k) in values.chunks_exact(4).enumerate() {
+            let mut q = normalized(&[k[0], k[1], k[2], k[3]]).ok_or(i)?;
+            if let Some(p) = prev {
+                if dot(&p, &q) < 0.0 {
+                    q = q.map(|x| -x);
+                }
+            }
+            out.extend_from_slice(&q);
+            prev = Some(q);
+        }
+        Ok(out)
+    }
+
+    #[test]
+    fn align_equals_the_reference() {
+        let mut x = 0.61_f64;
+        let mut next = || {
+            x = (x * 3.9 * (1.0 - x)).clamp(1e-9, 1.0 - 1e-9);
+            x - 0.5
+        };
+        let mut v: Vec<f64> = (0..4000 * 4).map(|_| next()).collect();
+        // Orthogonal neighbours (a zero dot product), repeats and sign flips.
+        v[8..16].copy_from_slice(&[1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+        v[16..20].copy_from_slice(&[0.0, -1.0, 0.0, 0.0]);
+        v[20..24].copy_from_slice(&[0.0, 1.0, 0.0, 0.0]);
+        v.extend([0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+        let bits = |r: Vec<f64>| r.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+        assert_eq!(bits(align(&v).unwrap()), bits(align_reference(&v).unwrap()));
+        v[4 * 17 + 2] = f64::NAN;
+        assert_eq!(align(&v), Err(17));
+        assert_eq!(align(&v[..7]).map(bits), align_reference(&v[..7]).map(bits));
     }
 
     #[test]
