@@ -1,13 +1,13 @@
-//! Inline `sin_cos` and `acos` for the rotation curves' inner loop, where library calls
-//! dominate the cost: short polynomials, no calls, almost no branches, so the work of
+//! Inline `sin_cos`, `acos` and `atan2` for the rotation curves' inner loop and their
+//! construction, where library calls dominate the cost: short polynomials, no calls, almost no branches, so the work of
 //! neighbouring samples overlaps. Accurate to a few ulps; the tests hold them to the
 //! standard library within 5e-16.
 
-// The constants keep the digits they were derived with (fdlibm's split of π/2, a 40-digit
-// Chebyshev fit); f64 rounds them.
+// The constants keep the digits they were derived with (fdlibm's split of π/2 and its atan,
+// a 40-digit Chebyshev fit); f64 rounds them.
 #![allow(clippy::excessive_precision)]
 
-use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI};
 
 /// π/2 in two parts: the high part has 33 significant bits, so `k * PIO2_HI` is exact for
 /// the small quotients `k` used here.
@@ -174,6 +174,78 @@ pub(crate) fn acos_lanes<const N: usize>(d: [f64; N]) -> [f64; N] {
     out
 }
 
+/// fdlibm's `atan` at its breakpoints 1/2, 1, 3/2 and ∞, each in a high and a low part (the
+/// high parts of `atan(1)` and `atan(∞)` are f64's π/4 and π/2).
+const ATAN_HI: [f64; 4] = [
+    4.636_476_090_008_060_935_15e-01,
+    FRAC_PI_4,
+    9.827_937_232_473_290_540_82e-01,
+    FRAC_PI_2,
+];
+const ATAN_LO: [f64; 4] = [
+    2.269_877_745_296_168_709_24e-17,
+    3.061_616_997_868_383_017_93e-17,
+    1.390_331_103_123_099_845_16e-17,
+    6.123_233_995_736_766_035_87e-17,
+];
+/// fdlibm's odd polynomial for atan on |x| < 7/16.
+const AT: [f64; 11] = [
+    3.333_333_333_333_293_180_27e-01,
+    -1.999_999_999_987_648_324_76e-01,
+    1.428_571_427_250_346_637_11e-01,
+    -1.111_111_040_546_235_578_80e-01,
+    9.090_887_133_436_506_561_96e-02,
+    -7.691_876_205_044_829_994_95e-02,
+    6.661_073_137_387_531_206_69e-02,
+    -5.833_570_133_790_573_486_45e-02,
+    4.976_877_994_615_932_360_17e-02,
+    -3.653_157_274_421_691_552_70e-02,
+    1.628_582_011_536_578_236_23e-02,
+];
+/// The low part of π (π = `PI + PI_LO` to about 2^-106).
+const PI_LO: f64 = 1.224_646_799_147_353_177_2e-16;
+
+/// `atan x` for `x >= 0` (fdlibm's reduction and polynomial; below 1 ulp).
+#[inline(always)]
+fn atan_pos(x: f64) -> f64 {
+    // The reduction: x itself, or x' = (x - c) / (1 + c x) about c = 1/2, 1, 3/2, ∞.
+    let (id, x) = if x < 0.4375 {
+        (None, x)
+    } else if x < 0.6875 {
+        (Some(0), (2.0 * x - 1.0) / (2.0 + x))
+    } else if x < 1.1875 {
+        (Some(1), (x - 1.0) / (x + 1.0))
+    } else if x < 2.4375 {
+        (Some(2), (x - 1.5) / (1.0 + 1.5 * x))
+    } else {
+        (Some(3), -1.0 / x)
+    };
+    let z = x * x;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    match id {
+        None => x - x * (s1 + s2),
+        Some(i) => ATAN_HI[i] - ((x * (s1 + s2) - ATAN_LO[i]) - x),
+    }
+}
+
+/// `atan2(y, x)` for finite `y >= 0` (the angles of the rotation curves: a length over a
+/// cosine), as fdlibm computes it; a non-finite or negative `y` goes to the standard
+/// library.
+#[inline(always)]
+pub(crate) fn atan2_pos(y: f64, x: f64) -> f64 {
+    if !(y >= 0.0 && y.is_finite() && x.is_finite()) || y == 0.0 || x == 0.0 {
+        return y.atan2(x);
+    }
+    let z = atan_pos(y / x.abs());
+    if x > 0.0 {
+        z
+    } else {
+        PI - (z - PI_LO)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -231,5 +303,35 @@ mod tests {
         assert_eq!(acos(1.0), 0.0);
         assert_eq!(acos(-1.0), PI);
         assert_eq!(acos(2.0), 0.0);
+    }
+    #[test]
+    fn atan2_pos_matches_std() {
+        let mut worst: f64 = 0.0;
+        let mut worst_rel: f64 = 0.0;
+        for i in 0..=200_000 {
+            let a = i as f64 * (PI / 200_000.0);
+            for r in [1.0, 0.37, 3.1e-7, 2.9e5] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                let (z, z0) = (atan2_pos(y, x), y.atan2(x));
+                worst = worst.max((z - z0).abs());
+                if z0 > 0.0 {
+                    worst_rel = worst_rel.max((z - z0).abs() / z0);
+                }
+            }
+        }
+        // Tiny angles, as between neighbouring keys, where relative accuracy matters.
+        for k in 1..2000 {
+            let y = k as f64 * 1.3e-9;
+            let (z, z0) = (atan2_pos(y, 1.0 - y * y / 2.0), y.atan2(1.0 - y * y / 2.0));
+            worst_rel = worst_rel.max((z - z0).abs() / z0);
+        }
+        assert!(worst < 5e-16, "{worst}");
+        assert!(worst_rel < 5e-16, "{worst_rel}");
+        assert_eq!(atan2_pos(0.0, -1.0), PI);
+        assert_eq!(atan2_pos(0.0, 1.0), 0.0);
+        assert_eq!(atan2_pos(1.0, 0.0), FRAC_PI_2);
+        assert_eq!(atan2_pos(1e300, 1e-300), FRAC_PI_2);
+        assert!(atan2_pos(f64::NAN, 1.0).is_nan());
+        assert_eq!(atan2_pos(-1.0, 1.0), (-1.0f64).atan2(1.0));
     }
 }

@@ -70,6 +70,29 @@ pub fn exp(v: &[f64; 3]) -> Quat {
     [v[0] * k, v[1] * k, v[2] * k, c]
 }
 
+/// [`log`] with the inline `atan2` of `fastmath.rs` (within 5e-16 of the library's).
+#[inline]
+pub(crate) fn log_fast(q: &Quat) -> [f64; 3] {
+    let sn = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
+    if sn == 0.0 {
+        return [0.0; 3];
+    }
+    let k = fastmath::atan2_pos(sn, q[3]) / sn;
+    [q[0] * k, q[1] * k, q[2] * k]
+}
+
+/// [`exp`] with the inline `sin_cos` of `fastmath.rs` (within 5e-16 of the library's).
+#[inline]
+pub(crate) fn exp_fast(v: &[f64; 3]) -> Quat {
+    let th = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if th == 0.0 {
+        return IDENTITY;
+    }
+    let (s, c) = fastmath::sin_cos(th);
+    let k = s / th;
+    [v[0] * k, v[1] * k, v[2] * k, c]
+}
+
 /// Normalize `n` quaternion keys (`4 n` numbers) and align their hemispheres in order
 /// (`q_i` becomes `-q_i` when `dot(q_{i-1}, q_i) < 0`). `Err(i)` names a key of zero (or
 /// non-finite) length.
@@ -126,6 +149,19 @@ pub struct Arc {
 impl Arc {
     /// The arc from `p` to `q` (both unit length).
     pub fn new(p: &Quat, q: &Quat) -> Self {
+        Arc::new_with(p, q, f64::atan2)
+    }
+
+    /// [`Arc::new`] with the inline `atan2` of `fastmath.rs` (within 5e-16 of the
+    /// library's).
+    #[inline]
+    pub(crate) fn new_fast(p: &Quat, q: &Quat) -> Self {
+        Arc::new_with(p, q, fastmath::atan2_pos)
+    }
+
+    /// [`Arc::new`] with `φ = atan2(|perp|, d)` computed by `atan2`.
+    #[inline(always)]
+    fn new_with(p: &Quat, q: &Quat, atan2: fn(f64, f64) -> f64) -> Self {
         let d = dot(p, q);
         let perp = [
             q[0] - p[0] * d,
@@ -147,7 +183,7 @@ impl Arc {
         Arc {
             p: *p,
             r: perp.map(|x| x / len),
-            phi: len.atan2(d),
+            phi: atan2(len, d),
             chord: [0.0; 4],
         }
     }

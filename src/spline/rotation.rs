@@ -116,7 +116,7 @@ impl RotationSpline {
         for i in 0..n.saturating_sub(1) {
             let rel = quat::mul(&quat_at(&keys, i + 1), &quat::conj(&quat_at(&keys, i)));
             let dt = times[i + 1] - times[i];
-            rates.extend(quat::log(&rel).map(|x| x / dt));
+            rates.extend(quat::log_fast(&rel).map(|x| x / dt));
         }
         let key_rates = key_tangents(times, &rates, 3, 3, ends, overshoot);
         let mut controls = Vec::with_capacity(if metrics { n.saturating_sub(1) } else { 0 });
@@ -131,8 +131,8 @@ impl RotationSpline {
             let c3 = quat_at(&keys, i + 1);
             let v0 = scaled(i, dt / 3.0);
             let v3 = scaled(i + 1, -dt / 3.0);
-            let c1 = quat::mul(&quat::exp(&v0), &c0);
-            let c2 = quat::mul(&quat::exp(&v3), &c3);
+            let c1 = quat::mul(&quat::exp_fast(&v0), &c0);
+            let c2 = quat::mul(&quat::exp_fast(&v3), &c3);
             if metrics {
                 controls.push([c0, c1, c2, c3]);
             }
@@ -143,7 +143,7 @@ impl RotationSpline {
                 // c3 = exp(-v3) c2.
                 arcs: [
                     Arc::about(&c0, &v0, &c1),
-                    Arc::new(&c1, &c2),
+                    Arc::new_fast(&c1, &c2),
                     Arc::about(&c2, &v3.map(|x| -x), &c3),
                 ],
             });
