@@ -141,9 +141,9 @@ pub(crate) fn has_avx2() -> bool {
 /// same operations four lanes per instruction instead of two; it enables no FMA, so every
 /// operation rounds the same way in both copies.
 macro_rules! wide_vectors {
-    ($(#[$doc:meta])* fn $name:ident($($arg:ident: $ty:ty),*) $body:block) => {
+    ($(#[$doc:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),*) $body:block) => {
         $(#[$doc])*
-        fn $name($($arg: $ty),*) {
+        $vis fn $name($($arg: $ty),*) {
             #[cfg(target_arch = "x86_64")]
             #[target_feature(enable = "avx2")]
             fn avx2($($arg: $ty),*) $body

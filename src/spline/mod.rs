@@ -10,7 +10,7 @@
 //! `quat.rs` (quaternion math), `rotation.rs` (rotation curves), `cubic.rs` (CUBICSPLINE),
 //! `linear.rs` (lerp, hold), `locate.rs` (segment search), `fastmath.rs` (inline trigonometry
 //! for the rotation inner loop), `lanes.rs` (structure-of-arrays quaternion blocks for the
-//! same loop).
+//! same loop), `log_grid.rs` (bulk sampling of the log rotation spline).
 
 pub mod cubic;
 mod fastmath;
@@ -18,6 +18,7 @@ pub mod hermite;
 mod lanes;
 pub mod linear;
 mod locate;
+mod log_grid;
 pub mod quat;
 pub mod rotation;
 pub mod tangents;
@@ -214,8 +215,8 @@ fn loop_warning(
 /// The samples of `track`'s curve under `opts` at ascending `times` (f32, `times.len() *
 /// width`), with [`curve`]'s warnings and errors: the same numbers as
 /// `curve(track, opts)?.0.sample_grid(times, ..)`, but a smoothed vector track, a
-/// componentwise rotation and a CUBICSPLINE track are baked in one pass without building
-/// their curve ([`hermite::vector_grid`]).
+/// smoothed rotation and a CUBICSPLINE track are baked in one pass without building
+/// their curve ([`hermite::vector_grid`], `log_grid::log_grid`).
 pub fn sample_grid(
     track: &Track,
     opts: &SplineOptions,
@@ -224,13 +225,13 @@ pub fn sample_grid(
     let smoothed =
         track.interpolation == Interpolation::Linear && opts.linear == LinearMode::Smooth;
     if smoothed && track.is_rotation() && opts.rotation == RotationMode::Log {
+        // One pass: each segment built when the grid reaches it.
         let place = track.place();
-        let spline =
-            RotationSpline::for_sampling(&track.times, &track.values, opts.ends, opts.overshoot)
-                .map_err(|e| e.at(&place))?;
         let mut values = vec![0f32; times.len().saturating_mul(4)];
-        spline.sample_grid(times, &mut values);
-        let warnings = loop_warning(track, opts, spline.ends(), NOT_CYCLIC_LOG, place);
+        let (keys, ends, overshoot) = (&track.values, opts.ends, opts.overshoot);
+        let ends = log_grid::log_grid(&track.times, keys, ends, overshoot, times, &mut values)
+            .map_err(|e| e.at(&place))?;
+        let warnings = loop_warning(track, opts, ends, NOT_CYCLIC_LOG, place);
         return Ok((values, 4, warnings));
     }
     if smoothed {

@@ -147,6 +147,14 @@ pub struct Arc {
 }
 
 impl Arc {
+    /// All zero: the chord of nothing, for placeholders.
+    pub(crate) const ZERO: Arc = Arc {
+        p: [0.0; 4],
+        r: [0.0; 4],
+        phi: 0.0,
+        chord: [0.0; 4],
+    };
+
     /// The arc from `p` to `q` (both unit length).
     pub fn new(p: &Quat, q: &Quat) -> Self {
         Arc::new_with(p, q, f64::atan2)

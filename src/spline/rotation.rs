@@ -7,14 +7,14 @@
 //! `c2 = exp(-Δ_i ω_{i+1} / 3) q_{i+1}`, `c3 = q_{i+1}`, evaluated by De Casteljau with
 //! slerp and normalized. The first De Casteljau level runs along three fixed arcs, whose
 //! bases are precomputed per segment ([`quat::Arc`]), so a sample costs three `sin_cos`
-//! plus three general slerps. `sample_grid` evaluates blocks of samples level by level in
-//! structure-of-arrays form (`lanes.rs`, with the branch-free trigonometry of
-//! `fastmath.rs`), in an AVX2 copy where the CPU has it; it gives the same bits as
-//! `sample_clamped`.
+//! plus three general slerps. The rates that need the whole track are [`LogRates`]; a
+//! segment follows from them on its own ([`LogRates::segment`]). Bulk sampling (blocks of
+//! lanes, and the one-pass bake that builds each segment when the grid reaches it) is
+//! `log_grid.rs`; it gives the same bits as `sample_clamped`.
 
 use super::hermite::{catmull_rom_grid, is_cyclic, put_f32, Hermite, VectorSpline};
-use super::lanes::{self, Lanes, BLOCK};
 use super::locate::{locate, At, Walk};
+use super::log_grid;
 use super::quat::{self, Arc, Quat};
 use super::tangents::key_tangents;
 use super::{check_keys, Curve};
@@ -46,7 +46,8 @@ pub fn is_cyclic_rotation(keys: &[f64], n: usize) -> bool {
     same || flipped
 }
 
-fn quat_at(keys: &[f64], i: usize) -> Quat {
+/// Key `i` of `4 n` quaternion numbers (the identity when missing).
+pub(super) fn quat_at(keys: &[f64], i: usize) -> Quat {
     match keys.get(i * 4..i * 4 + 4) {
         Some(k) => [k[0], k[1], k[2], k[3]],
         None => quat::IDENTITY,
@@ -54,12 +55,104 @@ fn quat_at(keys: &[f64], i: usize) -> Quat {
 }
 
 /// One precomputed spherical Bézier segment.
-#[derive(Debug, Clone, PartialEq)]
-struct LogSegment {
-    t0: f64,
-    inv_dt: f64,
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct LogSegment {
+    /// The segment's first key time.
+    pub(super) t0: f64,
+    /// `1 / Δ`.
+    pub(super) inv_dt: f64,
     /// `c0→c1`, `c1→c2`, `c2→c3`: the first De Casteljau level.
-    arcs: [Arc; 3],
+    pub(super) arcs: [Arc; 3],
+}
+
+impl LogSegment {
+    /// A placeholder for lanes whose result is replaced (all zero: a chord of nothing).
+    pub(super) const ZERO: LogSegment = LogSegment {
+        t0: 0.0,
+        inv_dt: 0.0,
+        arcs: [Arc::ZERO; 3],
+    };
+}
+
+/// The part of a log spline that needs the whole track: aligned keys, segment rates and
+/// key rates. Segments follow from it one at a time ([`LogRates::segment`]), so the bake
+/// builds each one when the grid reaches it instead of storing them all.
+pub(super) struct LogRates {
+    keys: Vec<f64>,
+    rates: Vec<f64>,
+    key_rates: Vec<f64>,
+    ends: Ends,
+}
+
+impl LogRates {
+    /// Check and align the keys, resolve `ends`, and compute the rates (the errors of
+    /// [`RotationSpline::new`]).
+    pub(super) fn new(
+        times: &[f64],
+        values: &[f64],
+        ends: Ends,
+        overshoot: Overshoot,
+    ) -> Result<Self> {
+        check_keys(times, values, 4, 1)?;
+        let keys = aligned_keys(values)?;
+        let n = times.len();
+        let ends = match ends {
+            Ends::Loop if !is_cyclic_rotation(&keys, n) => Ends::Reflect,
+            e => e,
+        };
+        let mut rates = Vec::with_capacity(n.saturating_sub(1) * 3);
+        for (i, t) in times.windows(2).enumerate() {
+            let rel = quat::mul(&quat_at(&keys, i + 1), &quat::conj(&quat_at(&keys, i)));
+            let dt = t[1] - t[0];
+            rates.extend(quat::log_fast(&rel).map(|x| x / dt));
+        }
+        let key_rates = key_tangents(times, &rates, 3, 3, ends, overshoot);
+        Ok(LogRates {
+            keys,
+            rates,
+            key_rates,
+            ends,
+        })
+    }
+
+    /// The aligned keys.
+    pub(super) fn keys(&self) -> &[f64] {
+        &self.keys
+    }
+
+    /// The end condition in effect.
+    pub(super) fn ends(&self) -> Ends {
+        self.ends
+    }
+
+    /// Segment `i`'s control points `[c0, c1, c2, c3]` and its precomputed form (`None`
+    /// past the last segment).
+    #[inline(always)]
+    pub(super) fn segment(&self, times: &[f64], i: usize) -> Option<([Quat; 4], LogSegment)> {
+        let (&t0, &t1) = (times.get(i)?, times.get(i + 1)?);
+        let w0 = self.key_rates.get(i * 3..i * 3 + 3)?;
+        let w1 = self.key_rates.get(i * 3 + 3..i * 3 + 6)?;
+        let dt = t1 - t0;
+        let scaled = |w: &[f64], f: f64| [w[0] * f, w[1] * f, w[2] * f];
+        let c0 = quat_at(&self.keys, i);
+        let c3 = quat_at(&self.keys, i + 1);
+        let v0 = scaled(w0, dt / 3.0);
+        let v3 = scaled(w1, -dt / 3.0);
+        let c1 = quat::mul(&quat::exp_fast(&v0), &c0);
+        let c2 = quat::mul(&quat::exp_fast(&v3), &c3);
+        let seg = LogSegment {
+            t0,
+            inv_dt: 1.0 / dt,
+            // The outer arcs are the control points' own rotations: c1 = exp(v0) c0,
+            // c3 = exp(-v3) c2.
+            arcs: [
+                Arc::about(&c0, &v0, &c1),
+                Arc::new_fast(&c1, &c2),
+                Arc::about(&c2, &v3.map(|x| -x), &c3),
+            ],
+        };
+        Some(([c0, c1, c2, c3], seg))
+    }
 }
 
 /// A spherical Catmull-Rom rotation spline (`--rotation log`).
@@ -84,76 +177,23 @@ impl RotationSpline {
     /// ([`is_cyclic_rotation`]), else `reflect` ([`RotationSpline::ends`] tells).
     /// Errors as [`VectorSpline::new`], plus a zero-length key (place `output`).
     pub fn new(times: &[f64], values: &[f64], ends: Ends, overshoot: Overshoot) -> Result<Self> {
-        Self::build(times, values, ends, overshoot, true)
-    }
-
-    /// [`RotationSpline::new`] for sampling only: the control points, segment rates and
-    /// key rates are not kept (their accessors answer `None` / empty), which saves writing
-    /// and holding them. The samples are the same.
-    pub(crate) fn for_sampling(
-        times: &[f64],
-        values: &[f64],
-        ends: Ends,
-        overshoot: Overshoot,
-    ) -> Result<Self> {
-        Self::build(times, values, ends, overshoot, false)
-    }
-
-    fn build(
-        times: &[f64],
-        values: &[f64],
-        ends: Ends,
-        overshoot: Overshoot,
-        metrics: bool,
-    ) -> Result<Self> {
-        check_keys(times, values, 4, 1)?;
-        let keys = aligned_keys(values)?;
+        let rates = LogRates::new(times, values, ends, overshoot)?;
         let n = times.len();
-        let ends = match ends {
-            Ends::Loop if !is_cyclic_rotation(&keys, n) => Ends::Reflect,
-            e => e,
-        };
-        let mut rates = Vec::with_capacity(n.saturating_sub(1) * 3);
-        for i in 0..n.saturating_sub(1) {
-            let rel = quat::mul(&quat_at(&keys, i + 1), &quat::conj(&quat_at(&keys, i)));
-            let dt = times[i + 1] - times[i];
-            rates.extend(quat::log_fast(&rel).map(|x| x / dt));
-        }
-        let key_rates = key_tangents(times, &rates, 3, 3, ends, overshoot);
-        let mut controls = Vec::with_capacity(if metrics { n.saturating_sub(1) } else { 0 });
+        let mut controls = Vec::with_capacity(n.saturating_sub(1));
         let mut segments = Vec::with_capacity(n.saturating_sub(1));
         for i in 0..n.saturating_sub(1) {
-            let dt = times[i + 1] - times[i];
-            let scaled = |k: usize, f: f64| {
-                let w = &key_rates[k * 3..k * 3 + 3];
-                [w[0] * f, w[1] * f, w[2] * f]
+            let Some((c, seg)) = rates.segment(times, i) else {
+                break;
             };
-            let c0 = quat_at(&keys, i);
-            let c3 = quat_at(&keys, i + 1);
-            let v0 = scaled(i, dt / 3.0);
-            let v3 = scaled(i + 1, -dt / 3.0);
-            let c1 = quat::mul(&quat::exp_fast(&v0), &c0);
-            let c2 = quat::mul(&quat::exp_fast(&v3), &c3);
-            if metrics {
-                controls.push([c0, c1, c2, c3]);
-            }
-            segments.push(LogSegment {
-                t0: times[i],
-                inv_dt: 1.0 / dt,
-                // The outer arcs are the control points' own rotations: c1 = exp(v0) c0,
-                // c3 = exp(-v3) c2.
-                arcs: [
-                    Arc::about(&c0, &v0, &c1),
-                    Arc::new_fast(&c1, &c2),
-                    Arc::about(&c2, &v3.map(|x| -x), &c3),
-                ],
-            });
+            controls.push(c);
+            segments.push(seg);
         }
-        let (rates, key_rates) = if metrics {
-            (rates, key_rates)
-        } else {
-            (Vec::new(), Vec::new())
-        };
+        let LogRates {
+            keys,
+            rates,
+            key_rates,
+            ends,
+        } = rates;
         Ok(RotationSpline {
             times: times.to_vec(),
             keys,
@@ -229,101 +269,11 @@ impl Curve for RotationSpline {
         out.iter_mut().zip(q).for_each(|(o, v)| *o = v);
     }
     fn sample_grid(&self, times: &[f64], out: &mut [f32]) {
-        grid_blocks(self, times, out)
+        log_grid::built_f32(&self.times, &self.keys, &self.segments, times, out)
     }
     fn sample_many(&self, times: &[f64], out: &mut [f64]) {
-        grid_blocks_f64(self, times, out)
+        log_grid::built_f64(&self.times, &self.keys, &self.segments, times, out)
     }
-}
-
-lanes::wide_vectors! {
-    /// [`RotationSpline::grid_blocks`] to f32, in its AVX2 copy where the CPU has it.
-    fn grid_blocks(spline: &RotationSpline, times: &[f64], out: &mut [f32]) {
-        spline.grid_blocks(times, out, |v| v as f32)
-    }
-}
-
-lanes::wide_vectors! {
-    /// [`RotationSpline::grid_blocks`] to f64, in its AVX2 copy where the CPU has it.
-    fn grid_blocks_f64(spline: &RotationSpline, times: &[f64], out: &mut [f64]) {
-        spline.grid_blocks(times, out, |v| v)
-    }
-}
-
-impl RotationSpline {
-    /// [`Curve::sample_grid`] in blocks of [`BLOCK`] samples, evaluated level by level
-    /// across the lanes ([`lanes`]). Every lane does what [`RotationSpline::eval`] does, so the bits are
-    /// the same; times outside the segments take `eval`'s answer.
-    /// Each sample's four numbers are stored through `conv` (to f32 for the bake, as they
-    /// are for measurements). Times in any order are answered; ascending ones fastest.
-    #[inline(always)]
-    fn grid_blocks<T>(&self, times: &[f64], out: &mut [T], conv: impl Fn(f64) -> T + Copy) {
-        let Some(first) = self.segments.first() else {
-            let mut walk = Walk::new(&self.times);
-            for (&t, o) in times.iter().zip(out.chunks_exact_mut(4)) {
-                put(o, self.eval(walk.at(t), t), conv);
-            }
-            return;
-        };
-        let mut walk = Walk::new(&self.times);
-        for (tc, oc) in times.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
-            // Each lane's segment: a lane outside the segments (or past the end of a short
-            // last block) evaluates the first segment at s = 0, and is replaced below.
-            let mut at = [At::Before; BLOCK];
-            let mut segs = [first; BLOCK];
-            let mut s = [0.0; BLOCK];
-            for l in 0..BLOCK {
-                let Some(&t) = tc.get(l) else { break };
-                at[l] = walk.at(t);
-                if let At::Segment(i) = at[l] {
-                    if let Some(seg) = self.segments.get(i) {
-                        segs[l] = seg;
-                        s[l] = (t - seg.t0) * seg.inv_dt;
-                    }
-                }
-            }
-            // Level 1 on the fixed arcs: the trigonometry across the lanes, then each
-            // lane's three points from its segment's arcs (four components at once).
-            let mut sc = [([0.0; BLOCK], [0.0; BLOCK]); 3];
-            for (j, sc) in sc.iter_mut().enumerate() {
-                let mut x = [0.0; BLOCK];
-                for l in 0..BLOCK {
-                    x[l] = s[l] * segs[l].arcs[j].phi();
-                }
-                *sc = lanes::sin_cos(&x);
-            }
-            let mut level = [Lanes::ZERO; 3];
-            for l in 0..BLOCK {
-                for ((lv, arc), (sn, cs)) in level.iter_mut().zip(&segs[l].arcs).zip(&sc) {
-                    let q = arc.point(s[l], sn[l], cs[l]);
-                    for (lc, v) in lv.c.iter_mut().zip(q) {
-                        lc[l] = v;
-                    }
-                }
-            }
-            let [a, b, c] = &level;
-            // Levels 2 and 3 by slerp, then normalize.
-            let d = lanes::slerp(a, b, &s);
-            let e = lanes::slerp(b, c, &s);
-            let f = lanes::slerp(&d, &e, &s);
-            let (unit, ok) = lanes::normalized(&f);
-            for (l, (o, &t)) in oc.chunks_exact_mut(4).zip(tc).enumerate() {
-                let lane = |q: &Lanes| [q.c[0][l], q.c[1][l], q.c[2][l], q.c[3][l]];
-                let q = match at[l] {
-                    At::Segment(_) if ok[l] => lane(&unit),
-                    At::Segment(_) => lane(a),
-                    other => self.eval(other, t),
-                };
-                put(o, q, conv);
-            }
-        }
-    }
-}
-
-/// Store a quaternion's four numbers through `conv`.
-#[inline(always)]
-fn put<T>(o: &mut [T], q: Quat, conv: impl Fn(f64) -> T) {
-    o.iter_mut().zip(q).for_each(|(o, v)| *o = conv(v));
 }
 
 /// A quaternion curve that is a 4-wide Hermite curve normalized after evaluation: the
@@ -574,53 +524,6 @@ mod tests {
             let mut q = [0.0; 4];
             sp.sample_clamped(k as f64 * 0.01, &mut q);
             assert!(quat::log(&q)[2] <= 0.3 + 1e-12);
-        }
-    }
-
-    #[test]
-    fn grid_copies_and_sample_many_give_the_bits_of_sample_clamped() {
-        // Uneven keys, a reversal and a near-standstill, sampled on a grid that starts
-        // before and ends after the keys and is not a multiple of the block.
-        let times = [0.0, 0.3, 0.35, 0.9, 1.4, 2.0, 2.1];
-        let mut values = Vec::new();
-        for v in [
-            [0.0, 0.0, 0.0],
-            [0.2, 0.1, 0.0],
-            [0.2, 0.1, 1e-13],
-            [0.1, 0.5, -0.3],
-            [-0.4, 0.2, 0.9],
-            [0.1, 0.5, -0.3],
-            [0.0, 0.0, 0.0],
-        ] {
-            values.extend(quat::exp(&v));
-        }
-        let grid: Vec<f64> = (0..3 * BLOCK + 5)
-            .map(|k| -0.05 + k as f64 * 0.04)
-            .collect();
-        for o in [Overshoot::Allow, Overshoot::Clamp] {
-            let sp = RotationSpline::for_sampling(&times, &values, Ends::Reflect, o).unwrap();
-            let mut dispatched = vec![0f32; grid.len() * 4];
-            let mut portable = vec![0f32; grid.len() * 4];
-            sp.sample_grid(&grid, &mut dispatched);
-            // The method itself, compiled here without AVX2.
-            sp.grid_blocks(&grid, &mut portable, |v| v as f32);
-            let mut many = vec![0.0; grid.len() * 4];
-            sp.sample_many(&grid, &mut many);
-            // Any order: backwards too.
-            let back: Vec<f64> = grid.iter().rev().copied().collect();
-            let mut many_back = vec![0.0; grid.len() * 4];
-            sp.sample_many(&back, &mut many_back);
-            for (a, b) in many.chunks_exact(4).zip(many_back.chunks_exact(4).rev()) {
-                assert_eq!(a, b);
-            }
-            for (k, &t) in grid.iter().enumerate() {
-                let mut q = [0.0; 4];
-                sp.sample_clamped(t, &mut q);
-                assert_eq!(many[4 * k..4 * k + 4], q, "t = {t}");
-                let want = q.map(|x| x as f32);
-                assert_eq!(dispatched[4 * k..4 * k + 4], want, "t = {t}");
-                assert_eq!(portable[4 * k..4 * k + 4], want, "t = {t}");
-            }
         }
     }
 
