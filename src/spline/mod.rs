@@ -216,7 +216,7 @@ fn loop_warning(
 /// width`), with [`curve`]'s warnings and errors: the same numbers as
 /// `curve(track, opts)?.0.sample_grid(times, ..)`, but a smoothed vector track, a
 /// smoothed rotation and a CUBICSPLINE track are baked in one pass without building
-/// their curve ([`hermite::vector_grid`], `log_grid::log_grid`).
+/// their curve (`hermite::vector_grid`, `log_grid::log_grid`).
 pub fn sample_grid(
     track: &Track,
     opts: &SplineOptions,

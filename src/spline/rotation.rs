@@ -7,8 +7,8 @@
 //! `c2 = exp(-Δ_i ω_{i+1} / 3) q_{i+1}`, `c3 = q_{i+1}`, evaluated by De Casteljau with
 //! slerp and normalized. The first De Casteljau level runs along three fixed arcs, whose
 //! bases are precomputed per segment ([`quat::Arc`]), so a sample costs three `sin_cos`
-//! plus three general slerps. The rates that need the whole track are [`LogRates`]; a
-//! segment follows from them on its own ([`LogRates::segment`]). Bulk sampling (blocks of
+//! plus three general slerps. The rates that need the whole track are `LogRates`; a
+//! segment follows from them on its own (`LogRates::segment`). Bulk sampling (blocks of
 //! lanes, and the one-pass bake that builds each segment when the grid reaches it) is
 //! `log_grid.rs`; it gives the same bits as `sample_clamped`.
 
@@ -75,7 +75,7 @@ impl LogSegment {
 }
 
 /// The part of a log spline that needs the whole track: aligned keys, segment rates and
-/// key rates. Segments follow from it one at a time ([`LogRates::segment`]), so the bake
+/// key rates. Segments follow from it one at a time (`LogRates::segment`), so the bake
 /// builds each one when the grid reaches it instead of storing them all.
 pub(super) struct LogRates {
     keys: Vec<f64>,
