@@ -124,6 +124,7 @@ pub(crate) fn normalized(q: &Lanes) -> (Lanes, [bool; BLOCK]) {
 }
 
 /// Whether this CPU runs AVX2 code (x86-64; the answer is cached by the standard library).
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 #[inline(always)]
 pub(crate) fn has_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
