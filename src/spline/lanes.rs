@@ -1,5 +1,5 @@
 //! Structure-of-arrays quaternion arithmetic for blocks of [`BLOCK`] samples: the inner
-//! loop of the log rotation bake ([`super::rotation::RotationSpline`]'s `sample_grid`).
+//! loop of the log rotation bake (`log_grid.rs`).
 //!
 //! A [`Lanes`] holds `BLOCK` quaternions as four arrays (all x, all y, …), so every step is
 //! a plain loop over `BLOCK` independent lanes that the compiler turns into vector
