@@ -611,12 +611,14 @@ fn rotation_smooth(track: &Track, opts: &SplineOptions) -> Option<SmoothMetrics>
     };
     let steps = ROTATION_STEPS;
     let mut prev_end_acc: Option<[f64; 3]> = None;
-    // The samples of SEGMENTS segments at a time, in one bulk call; buffers reused.
+    // The samples of SEGMENTS segments at a time, in one bulk call; all buffers reused.
     const SEGMENTS: usize = 64;
     let n_seg = track.len().saturating_sub(1);
     let mut times: Vec<f64> = Vec::with_capacity(SEGMENTS * (steps + 1));
     let mut raw: Vec<f64> = Vec::new();
     let mut q: Vec<Quat> = Vec::with_capacity(steps + 1);
+    let mut vel: Vec<[f64; 3]> = Vec::with_capacity(steps);
+    let mut acc: Vec<[f64; 3]> = Vec::with_capacity(steps);
     for chunk in (0..n_seg).step_by(SEGMENTS) {
         let segs = chunk..(chunk + SEGMENTS).min(n_seg);
         times.clear();
@@ -643,20 +645,16 @@ fn rotation_smooth(track: &Track, opts: &SplineOptions) -> Option<SmoothMetrics>
                 seg.chunks_exact(4)
                     .map(|v| quat::normalized(&[v[0], v[1], v[2], v[3]]).unwrap_or(quat::IDENTITY)),
             );
-            let vel: Vec<[f64; 3]> = q
-                .windows(2)
-                .map(|p| angular_velocity(&p[0], &p[1], h))
-                .collect();
-            let acc: Vec<[f64; 3]> = vel
-                .windows(2)
-                .map(|p| {
-                    [
-                        (p[1][0] - p[0][0]) / h,
-                        (p[1][1] - p[0][1]) / h,
-                        (p[1][2] - p[0][2]) / h,
-                    ]
-                })
-                .collect();
+            vel.clear();
+            vel.extend(q.windows(2).map(|p| angular_velocity(&p[0], &p[1], h)));
+            acc.clear();
+            acc.extend(vel.windows(2).map(|p| {
+                [
+                    (p[1][0] - p[0][0]) / h,
+                    (p[1][1] - p[0][1]) / h,
+                    (p[1][2] - p[0][2]) / h,
+                ]
+            }));
             for a in &acc {
                 m.peak_acceleration = m.peak_acceleration.max(norm(a).to_degrees());
             }
