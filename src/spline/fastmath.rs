@@ -254,6 +254,39 @@ pub(crate) fn atan2_pos(y: f64, x: f64) -> f64 {
     }
 }
 
+/// [`atan2_pos`] where it does not go to the standard library (`y > 0` finite, `x`
+/// finite and non-zero: the caller checks), branch-free so that a loop of them vectorizes:
+/// each lane's reduction is chosen by selects, then one division and one polynomial. The
+/// same operations as [`atan_pos`] on the chosen branch, so the same bits.
+#[inline(always)]
+pub(crate) fn atan2_pos_lane(y: f64, x: f64) -> f64 {
+    let a = y / x.abs();
+    // The reduction of `atan_pos`: x itself, or (num / den) about c = 1/2, 1, 3/2, ∞.
+    let (num, den, id) = if a < 0.6875 {
+        (2.0 * a - 1.0, 2.0 + a, 0)
+    } else if a < 1.1875 {
+        (a - 1.0, a + 1.0, 1)
+    } else if a < 2.4375 {
+        (a - 1.5, 1.0 + 1.5 * a, 2)
+    } else {
+        (-1.0, a, 3)
+    };
+    let small = a < 0.4375;
+    let r = if small { a } else { num / den };
+    let z = r * r;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    let (hi, lo) = (ATAN_HI[id & 3], ATAN_LO[id & 3]);
+    let reduced = hi - ((r * (s1 + s2) - lo) - r);
+    let at = if small { r - r * (s1 + s2) } else { reduced };
+    if x > 0.0 {
+        at
+    } else {
+        PI - (at - PI_LO)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -311,6 +344,35 @@ mod tests {
         assert_eq!(acos(-1.0), PI);
         assert_eq!(acos(2.0), 0.0);
     }
+    #[test]
+    fn atan2_pos_lane_gives_the_bits_of_atan2_pos() {
+        for i in 1..=100_000 {
+            let a = i as f64 * (PI / 100_000.0) * 0.999_999;
+            for r in [1.0, 0.37, 3.1e-7, 2.9e5] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                if y > 0.0 && x != 0.0 {
+                    assert_eq!(
+                        atan2_pos_lane(y, x).to_bits(),
+                        atan2_pos(y, x).to_bits(),
+                        "{y} {x}"
+                    );
+                }
+            }
+        }
+        // The reduction boundaries, from both sides.
+        for b in [0.4375f64, 0.6875, 1.1875, 2.4375] {
+            for v in [b, b.next_down(), b.next_up()] {
+                for x in [1.0, -1.0] {
+                    assert_eq!(
+                        atan2_pos_lane(v, x).to_bits(),
+                        atan2_pos(v, x).to_bits(),
+                        "{v}"
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn atan2_pos_matches_std() {
         let mut worst: f64 = 0.0;

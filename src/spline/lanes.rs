@@ -63,6 +63,21 @@ pub(crate) fn sin_cos(x: &Scalars) -> (Scalars, Scalars) {
     (sin, cos)
 }
 
+/// Per-lane [`super::quat::mul`]`(a, b)`, the same expression.
+#[inline(always)]
+pub(crate) fn mul(a: &Lanes, b: &Lanes) -> Lanes {
+    let [ax, ay, az, aw] = &a.c;
+    let [bx, by, bz, bw] = &b.c;
+    let mut out = Lanes::ZERO;
+    for l in 0..BLOCK {
+        out.c[0][l] = aw[l] * bx[l] + bw[l] * ax[l] + (ay[l] * bz[l] - az[l] * by[l]);
+        out.c[1][l] = aw[l] * by[l] + bw[l] * ay[l] + (az[l] * bx[l] - ax[l] * bz[l]);
+        out.c[2][l] = aw[l] * bz[l] + bw[l] * az[l] + (ax[l] * by[l] - ay[l] * bx[l]);
+        out.c[3][l] = aw[l] * bw[l] - (ax[l] * bx[l] + ay[l] * by[l] + az[l] * bz[l]);
+    }
+    out
+}
+
 /// Per-lane [`super::quat::slerp`]`(p, q, s)`, branch-free.
 #[inline(always)]
 pub(crate) fn slerp(p: &Lanes, q: &Lanes, s: &Scalars) -> Lanes {
@@ -207,6 +222,15 @@ mod tests {
         let out = slerp(&lanes(&p), &lanes(&q), &s);
         for l in 0..BLOCK {
             assert_eq!(lane(&out, l), quat::slerp(&p[l], &q[l], s[l]), "lane {l}");
+        }
+    }
+
+    #[test]
+    fn mul_lanes_give_the_scalar_bits() {
+        let (p, q, _) = samples();
+        let out = mul(&lanes(&p), &lanes(&q));
+        for l in 0..BLOCK {
+            assert_eq!(lane(&out, l), quat::mul(&p[l], &q[l]), "lane {l}");
         }
     }
 

@@ -6,11 +6,15 @@
 //! [`RotationSpline`]'s scalar evaluation, so the results are the same bits as
 //! `sample_clamped`.
 //!
-//! The segments come from a [`Segments`] source: a built spline's stored segments
-//! ([`built_f32`], [`built_f64`]), or, for the one-pass bake ([`log_grid`]), each segment
-//! built when the grid first reaches it into a buffer of one block, so a track's 330 bytes
-//! per segment are never stored or read back from memory.
+//! A built spline's lanes gather their segments' precomputed arcs ([`built_f32`],
+//! [`built_f64`]). The one-pass bake ([`log_grid`]) stores no segments at all: each lane
+//! builds its own segment's first level from the keys and key rates, across the lanes too,
+//! so a track's 330 bytes per segment are never written or read back.
 
+// Lanes are indexed explicitly, as in `lanes.rs`: the form the vectorizer handles best.
+#![allow(clippy::needless_range_loop)]
+
+use super::fastmath;
 use super::lanes::{self, Lanes, BLOCK};
 use super::locate::{At, Walk};
 use super::quat::Quat;
@@ -20,75 +24,6 @@ use crate::options::{Ends, Overshoot};
 
 #[cfg(doc)]
 use super::rotation::RotationSpline;
-
-/// Where the block sampler gets the segment of each lane.
-trait Segments {
-    /// The segment of each lane, `idx[l]` (`None`: the lane's result is replaced, any
-    /// segment will do).
-    fn gather(&mut self, idx: &[Option<usize>; BLOCK]) -> [&LogSegment; BLOCK];
-}
-
-/// A built spline's segments.
-struct Stored<'a>(&'a [LogSegment]);
-
-impl Segments for Stored<'_> {
-    #[inline(always)]
-    fn gather(&mut self, idx: &[Option<usize>; BLOCK]) -> [&LogSegment; BLOCK] {
-        let segs = self.0;
-        std::array::from_fn(|l| {
-            idx[l]
-                .and_then(|i| segs.get(i))
-                .unwrap_or(&LogSegment::ZERO)
-        })
-    }
-}
-
-/// Slot of [`OnDemand::buf`] that carries the last segment of a block into the next.
-const CARRY: usize = BLOCK;
-
-/// Segments built from the rates as the lanes need them: one per run of lanes in the same
-/// segment, the last one carried to the next block.
-struct OnDemand<'a> {
-    times: &'a [f64],
-    rates: &'a LogRates,
-    buf: [LogSegment; BLOCK + 1],
-    /// The last segment used, and its slot (moved to the carry slot by the next block).
-    carried: Option<(usize, usize)>,
-}
-
-impl Segments for OnDemand<'_> {
-    #[inline(always)]
-    fn gather(&mut self, idx: &[Option<usize>; BLOCK]) -> [&LogSegment; BLOCK] {
-        // The previous block's last segment moves to the carry slot now that none of
-        // its lanes can still be looking at it.
-        if let Some((i, ls)) = self.carried {
-            if ls != CARRY {
-                self.buf[CARRY] = self.buf[ls];
-            }
-            self.carried = Some((i, CARRY));
-        }
-        let mut slot = [CARRY; BLOCK];
-        // The last (segment, slot) a lane used.
-        let mut last = self.carried;
-        for l in 0..BLOCK {
-            let Some(i) = idx[l] else { continue };
-            match last {
-                Some((li, ls)) if li == i => slot[l] = ls,
-                _ => {
-                    self.buf[l] = match self.rates.segment(self.times, i) {
-                        Some((_, seg)) => seg,
-                        None => LogSegment::ZERO,
-                    };
-                    slot[l] = l;
-                    last = Some((i, l));
-                }
-            }
-        }
-        self.carried = last;
-        let buf = &self.buf;
-        std::array::from_fn(|l| &buf[slot[l]])
-    }
-}
 
 /// The value at a time outside the segments: the first key before, the last after.
 #[inline(always)]
@@ -105,7 +40,7 @@ fn end_value(keys: &[f64], n: usize, at: At) -> Quat {
 fn sample_blocks<T>(
     times: &[f64],
     keys: &[f64],
-    segments: &mut impl Segments,
+    segments: &[LogSegment],
     grid: &[f64],
     out: &mut [T],
     conv: impl Fn(f64) -> T + Copy,
@@ -122,7 +57,11 @@ fn sample_blocks<T>(
                 idx[l] = Some(i);
             }
         }
-        let segs = segments.gather(&idx);
+        let segs: [&LogSegment; BLOCK] = std::array::from_fn(|l| {
+            idx[l]
+                .and_then(|i| segments.get(i))
+                .unwrap_or(&LogSegment::ZERO)
+        });
         // A lane outside the segments (or past the end of a short last block) evaluates
         // at s = 0, and is replaced below.
         let mut s = [0.0; BLOCK];
@@ -150,21 +89,191 @@ fn sample_blocks<T>(
                 }
             }
         }
-        let [a, b, c] = &level;
-        // Levels 2 and 3 by slerp, then normalize.
-        let d = lanes::slerp(a, b, &s);
-        let e = lanes::slerp(b, c, &s);
-        let f = lanes::slerp(&d, &e, &s);
-        let (unit, ok) = lanes::normalized(&f);
-        for (l, o) in oc.chunks_exact_mut(4).enumerate().take(tc.len()) {
-            let lane = |q: &Lanes| [q.c[0][l], q.c[1][l], q.c[2][l], q.c[3][l]];
-            let q = match at[l] {
-                At::Segment(_) if ok[l] => lane(&unit),
-                At::Segment(_) => lane(a),
-                other => end_value(keys, n, other),
+        finish_block(&level, &s, &at, keys, n, oc, tc.len(), conv);
+    }
+}
+
+/// Levels 2 and 3 of a block by slerp from the first level's points `level`, normalized,
+/// stored through `conv` into the block's `out` (`len` samples); lanes outside the
+/// segments take the end keys.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn finish_block<T>(
+    level: &[Lanes; 3],
+    s: &[f64; BLOCK],
+    at: &[At; BLOCK],
+    keys: &[f64],
+    n: usize,
+    out: &mut [T],
+    len: usize,
+    conv: impl Fn(f64) -> T + Copy,
+) {
+    let [a, b, c] = level;
+    let d = lanes::slerp(a, b, s);
+    let e = lanes::slerp(b, c, s);
+    let f = lanes::slerp(&d, &e, s);
+    let (unit, ok) = lanes::normalized(&f);
+    for (l, o) in out.chunks_exact_mut(4).enumerate().take(len) {
+        let lane = |q: &Lanes| [q.c[0][l], q.c[1][l], q.c[2][l], q.c[3][l]];
+        let q = match at[l] {
+            At::Segment(_) if ok[l] => lane(&unit),
+            At::Segment(_) => lane(a),
+            other => end_value(keys, n, other),
+        };
+        o.iter_mut().zip(q).for_each(|(o, v)| *o = conv(v));
+    }
+}
+
+/// The one-pass bake's blocks: each lane builds its own segment's first De Casteljau level
+/// from the keys and key rates, across the lanes ([`LogRates::segment`] and
+/// [`super::quat::Arc::at`], operation for operation). A lane whose segment takes one of
+/// their other branches — an outer arc shorter than 1e-12 or longer than 1.5 rad, a
+/// degenerate middle arc, an `atan2` outside `atan2_pos_lane`'s range — is computed by
+/// those functions instead.
+#[inline(always)]
+fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) {
+    let (keys, kr) = (rates.keys(), rates.key_rates());
+    let n = times.len();
+    let mut walk = Walk::new(times);
+    for (tc, oc) in grid.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
+        let mut at = [At::Before; BLOCK];
+        let mut idx = [usize::MAX; BLOCK];
+        let mut s = [0.0; BLOCK];
+        let mut dt = [0.0; BLOCK];
+        let (mut c0, mut c3) = (Lanes::ZERO, Lanes::ZERO);
+        let (mut w0, mut w1) = ([[0.0; BLOCK]; 3], [[0.0; BLOCK]; 3]);
+        for l in 0..BLOCK {
+            let Some(&t) = tc.get(l) else { break };
+            at[l] = walk.at(t);
+            let At::Segment(i) = at[l] else { continue };
+            let (Some(&t0), Some(&t1)) = (times.get(i), times.get(i + 1)) else {
+                continue;
             };
-            o.iter_mut().zip(q).for_each(|(o, v)| *o = conv(v));
+            let (Some(q0), Some(q1)) = (keys.get(4 * i..4 * i + 4), keys.get(4 * i + 4..4 * i + 8))
+            else {
+                continue;
+            };
+            let (Some(r0), Some(r1)) = (kr.get(3 * i..3 * i + 3), kr.get(3 * i + 3..3 * i + 6))
+            else {
+                continue;
+            };
+            idx[l] = i;
+            dt[l] = t1 - t0;
+            s[l] = (t - t0) * (1.0 / dt[l]);
+            for c in 0..4 {
+                c0.c[c][l] = q0[c];
+                c3.c[c][l] = q1[c];
+            }
+            for c in 0..3 {
+                w0[c][l] = r0[c];
+                w1[c][l] = r1[c];
+            }
         }
+        // The control points: v0 = Δ ω_i / 3, v3 = -Δ ω_{i+1} / 3, c1 = exp(v0) c0,
+        // c2 = exp(v3) c3 (`quat::exp_fast`).
+        let (mut v0, mut v3) = ([[0.0; BLOCK]; 3], [[0.0; BLOCK]; 3]);
+        let (mut th0, mut th3) = ([0.0; BLOCK], [0.0; BLOCK]);
+        for l in 0..BLOCK {
+            let (f0, f3) = (dt[l] / 3.0, -dt[l] / 3.0);
+            for c in 0..3 {
+                v0[c][l] = w0[c][l] * f0;
+                v3[c][l] = w1[c][l] * f3;
+            }
+            th0[l] = (v0[0][l] * v0[0][l] + v0[1][l] * v0[1][l] + v0[2][l] * v0[2][l]).sqrt();
+            th3[l] = (v3[0][l] * v3[0][l] + v3[1][l] * v3[1][l] + v3[2][l] * v3[2][l]).sqrt();
+        }
+        let exp = |v: &[[f64; BLOCK]; 3], th: &[f64; BLOCK]| {
+            let (sn, cs) = lanes::sin_cos(th);
+            let mut e = Lanes::ZERO;
+            for l in 0..BLOCK {
+                let k = sn[l] / th[l];
+                for c in 0..3 {
+                    e.c[c][l] = v[c][l] * k;
+                }
+                e.c[3][l] = cs[l];
+            }
+            e
+        };
+        let c1 = lanes::mul(&exp(&v0, &th0), &c0);
+        let c2 = lanes::mul(&exp(&v3, &th3), &c3);
+        // The outer arcs about their rotation vectors (`Arc::about`): r = v̂ p, φ = |v|.
+        let about = |v: &[[f64; BLOCK]; 3], th: &[f64; BLOCK], sign: f64, p: &Lanes| {
+            let mut axis = Lanes::ZERO;
+            for l in 0..BLOCK {
+                for c in 0..3 {
+                    // `sign` is ±1: negating is exact, as `v3.map(|x| -x)` is.
+                    let x = if sign < 0.0 { -v[c][l] } else { v[c][l] };
+                    axis.c[c][l] = x / th[l];
+                }
+            }
+            lanes::mul(&axis, p)
+        };
+        let r0 = about(&v0, &th0, 1.0, &c0);
+        let r2 = about(&v3, &th3, -1.0, &c2);
+        // The middle arc from c1 to c2 (`Arc::new_fast`).
+        let d = lanes::dot(&c1, &c2);
+        let mut perp = Lanes::ZERO;
+        for c in 0..4 {
+            for l in 0..BLOCK {
+                perp.c[c][l] = c2.c[c][l] - c1.c[c][l] * d[l];
+            }
+        }
+        let len = {
+            let mut len = lanes::dot(&perp, &perp);
+            for x in len.iter_mut() {
+                *x = x.sqrt();
+            }
+            len
+        };
+        let mut r1 = Lanes::ZERO;
+        let mut phi1 = [0.0; BLOCK];
+        for l in 0..BLOCK {
+            for c in 0..4 {
+                r1.c[c][l] = perp.c[c][l] / len[l];
+            }
+            phi1[l] = fastmath::atan2_pos_lane(len[l], d[l]);
+        }
+        // Which lanes took the branches computed here.
+        let mut fallback = [false; BLOCK];
+        for l in 0..BLOCK {
+            let outer = |th: f64| th > 1e-12 && th <= 1.5;
+            let degenerate = (len[l] < 1e-12 && d[l] > 0.0) || len[l] < 1e-300;
+            let atan_ok = len[l].is_finite() && d[l].is_finite() && d[l] != 0.0;
+            fallback[l] =
+                idx[l] != usize::MAX && !(outer(th0[l]) && outer(th3[l]) && !degenerate && atan_ok);
+        }
+        // The first level: a point on each arc at s (`Arc::at`; the chords are zero).
+        let mut level = [Lanes::ZERO; 3];
+        for (lv, (p, r, phi)) in
+            level
+                .iter_mut()
+                .zip([(&c0, &r0, &th0), (&c1, &r1, &phi1), (&c2, &r2, &th3)])
+        {
+            let mut x = [0.0; BLOCK];
+            for l in 0..BLOCK {
+                x[l] = s[l] * phi[l];
+            }
+            let (sn, cs) = lanes::sin_cos(&x);
+            for c in 0..4 {
+                for l in 0..BLOCK {
+                    lv.c[c][l] = p.c[c][l] * cs[l] + r.c[c][l] * sn[l] + s[l] * 0.0;
+                }
+            }
+        }
+        for l in 0..BLOCK {
+            if !fallback[l] {
+                continue;
+            }
+            if let Some((_, seg)) = rates.segment(times, idx[l]) {
+                for (lv, arc) in level.iter_mut().zip(&seg.arcs) {
+                    let q = arc.at(s[l]);
+                    for (lc, v) in lv.c.iter_mut().zip(q) {
+                        lc[l] = v;
+                    }
+                }
+            }
+        }
+        finish_block(&level, &s, &at, keys, n, oc, tc.len(), |v| v as f32);
     }
 }
 
@@ -172,32 +281,26 @@ lanes::wide_vectors! {
     /// A built spline (key `times`, aligned `keys`, its `segments`) sampled at `grid` (any
     /// order) into `out` as f32: [`RotationSpline`]'s `sample_grid`.
     pub(super) fn built_f32(times: &[f64], keys: &[f64], segments: &[LogSegment], grid: &[f64], out: &mut [f32]) {
-        sample_blocks(times, keys, &mut Stored(segments), grid, out, |v| v as f32)
+        sample_blocks(times, keys, segments, grid, out, |v| v as f32)
     }
 }
 
 lanes::wide_vectors! {
     /// [`built_f32`] in f64: [`RotationSpline`]'s `sample_many`.
     pub(super) fn built_f64(times: &[f64], keys: &[f64], segments: &[LogSegment], grid: &[f64], out: &mut [f64]) {
-        sample_blocks(times, keys, &mut Stored(segments), grid, out, |v| v)
+        sample_blocks(times, keys, segments, grid, out, |v| v)
     }
 }
 
 lanes::wide_vectors! {
-    /// [`log_grid`]'s sampling, segments built on demand.
-    fn on_demand_wide(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) {
-        let mut segs = OnDemand {
-            times,
-            rates,
-            buf: [LogSegment::ZERO; BLOCK + 1],
-            carried: None,
-        };
-        sample_blocks(times, rates.keys(), &mut segs, grid, out, |v| v as f32)
+    /// [`log_grid`]'s sampling, each lane building its own segment.
+    fn built_in_lanes(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) {
+        build_blocks(times, rates, grid, out)
     }
 }
 
 /// [`RotationSpline::new`] then its `sample_grid` at `grid` into `out`, in one
-/// pass: each segment is built when the grid reaches it and is not kept. The same
+/// pass: each sample's segment is built in its lane and not kept. The same
 /// operations, so the same bits; the same errors. Returns the end condition in effect.
 pub(crate) fn log_grid(
     times: &[f64],
@@ -208,7 +311,7 @@ pub(crate) fn log_grid(
     out: &mut [f32],
 ) -> Result<Ends> {
     let rates = LogRates::new(times, values, ends, overshoot)?;
-    on_demand_wide(times, &rates, grid, out);
+    built_in_lanes(times, &rates, grid, out);
     Ok(rates.ends())
 }
 
@@ -250,9 +353,40 @@ mod tests {
         vec![dense, sparse, back, repeated, vec![], vec![1.0]]
     }
 
+    /// A fast turn right before a long segment: under `allow` the long segment's outer
+    /// arcs are longer than 1.5 rad (the branch the lanes leave to `Arc::about`).
+    fn whip() -> (Vec<f64>, Vec<f64>) {
+        let times = vec![0.0, 0.01, 2.0, 2.5];
+        let mut values = Vec::new();
+        for v in [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.3],
+            [0.2, 0.0, 0.5],
+            [0.2, 0.1, 0.5],
+        ] {
+            values.extend(quat::exp(&v));
+        }
+        (times, values)
+    }
+
+    #[test]
+    fn the_whip_has_long_outer_arcs() {
+        let (times, values) = whip();
+        let rates = LogRates::new(&times, &values, Ends::Reflect, Overshoot::Allow).unwrap();
+        let w = &rates.key_rates()[3..6];
+        let th = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt() * (times[2] - times[1]) / 3.0;
+        assert!(th > 1.5, "{th}");
+    }
+
     #[test]
     fn every_path_gives_the_bits_of_sample_clamped() {
-        let (times, values) = track();
+        for (times, values) in [track(), whip()] {
+            every_path(&times, &values);
+        }
+    }
+
+    fn every_path(times: &[f64], values: &[f64]) {
+        let (times, values) = (times.to_vec(), values.to_vec());
         for ends in [Ends::Reflect, Ends::Natural, Ends::Zero] {
             for o in [Overshoot::Allow, Overshoot::Clamp] {
                 let sp = RotationSpline::new(&times, &values, ends, o).unwrap();
@@ -265,34 +399,16 @@ mod tests {
                     sp.sample_many(&grid, &mut many);
                     let got = log_grid(&times, &values, ends, o, &grid, &mut one_pass).unwrap();
                     assert_eq!(got, sp.ends());
-                    // The sampler itself, compiled here without AVX2, both sources.
-                    let (mut portable, mut portable_demand) = (vec![0f32; m], vec![0f32; m]);
-                    let mut demand = OnDemand {
-                        times: &times,
-                        rates: &rates,
-                        buf: [LogSegment::ZERO; BLOCK + 1],
-                        carried: None,
-                    };
-                    sample_blocks(
-                        &times,
-                        rates.keys(),
-                        &mut demand,
-                        &grid,
-                        &mut portable_demand,
-                        |v| v as f32,
-                    );
+                    // The samplers themselves, compiled here without AVX2.
+                    let (mut portable, mut portable_lanes) = (vec![0f32; m], vec![0f32; m]);
+                    build_blocks(&times, &rates, &grid, &mut portable_lanes);
                     let segs: Vec<LogSegment> = (0..times.len() - 1)
                         .filter_map(|i| rates.segment(&times, i))
                         .map(|x| x.1)
                         .collect();
-                    sample_blocks(
-                        &times,
-                        rates.keys(),
-                        &mut Stored(&segs),
-                        &grid,
-                        &mut portable,
-                        |v| v as f32,
-                    );
+                    sample_blocks(&times, rates.keys(), &segs, &grid, &mut portable, |v| {
+                        v as f32
+                    });
                     for (k, &t) in grid.iter().enumerate() {
                         let mut q = [0.0; 4];
                         sp.sample_clamped(t, &mut q);
@@ -303,7 +419,7 @@ mod tests {
                             ("stored", &stored),
                             ("one pass", &one_pass),
                             ("portable", &portable),
-                            ("portable on demand", &portable_demand),
+                            ("portable, built in lanes", &portable_lanes),
                         ] {
                             assert_eq!(v[at.clone()], want, "{name} {ends:?} {o:?} t = {t}");
                         }

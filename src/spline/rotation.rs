@@ -120,6 +120,11 @@ impl LogRates {
         &self.keys
     }
 
+    /// The key rates `ω_i`, `3 n` numbers.
+    pub(super) fn key_rates(&self) -> &[f64] {
+        &self.key_rates
+    }
+
     /// The end condition in effect.
     pub(super) fn ends(&self) -> Ends {
         self.ends
