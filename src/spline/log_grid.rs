@@ -15,7 +15,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::fastmath;
-use super::lanes::{self, Lanes, BLOCK};
+use super::lanes::{self, Lanes, Scalars, BLOCK};
 use super::locate::{At, Walk};
 use super::quat::Quat;
 use super::rotation::{quat_at, LogRates, LogSegment};
@@ -124,6 +124,36 @@ fn finish_block<T>(
     }
 }
 
+/// Per-lane `quat::exp_fast` of the rotation vectors `v` with lengths `th`.
+// A function, not a closure: a closure is compiled without the caller's AVX2.
+#[inline(always)]
+fn exp_lanes(v: &[Scalars; 3], th: &Scalars) -> Lanes {
+    let (sn, cs) = lanes::sin_cos(th);
+    let mut e = Lanes::ZERO;
+    for l in 0..BLOCK {
+        let k = sn[l] / th[l];
+        for c in 0..3 {
+            e.c[c][l] = v[c][l] * k;
+        }
+        e.c[3][l] = cs[l];
+    }
+    e
+}
+
+/// Per-lane `Arc::about`'s direction: the unit axis `sign · v / th` times `p`.
+#[inline(always)]
+fn about_lanes(v: &[Scalars; 3], th: &Scalars, sign: f64, p: &Lanes) -> Lanes {
+    let mut axis = Lanes::ZERO;
+    for l in 0..BLOCK {
+        for c in 0..3 {
+            // `sign` is ±1: negating is exact, as `v3.map(|x| -x)` is.
+            let x = if sign < 0.0 { -v[c][l] } else { v[c][l] };
+            axis.c[c][l] = x / th[l];
+        }
+    }
+    lanes::mul(&axis, p)
+}
+
 /// The one-pass bake's blocks: each lane builds its own segment's first De Casteljau level
 /// from the keys and key rates, across the lanes ([`LogRates::segment`] and
 /// [`super::quat::Arc::at`], operation for operation). A lane whose segment takes one of
@@ -182,34 +212,11 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
             th0[l] = (v0[0][l] * v0[0][l] + v0[1][l] * v0[1][l] + v0[2][l] * v0[2][l]).sqrt();
             th3[l] = (v3[0][l] * v3[0][l] + v3[1][l] * v3[1][l] + v3[2][l] * v3[2][l]).sqrt();
         }
-        let exp = |v: &[[f64; BLOCK]; 3], th: &[f64; BLOCK]| {
-            let (sn, cs) = lanes::sin_cos(th);
-            let mut e = Lanes::ZERO;
-            for l in 0..BLOCK {
-                let k = sn[l] / th[l];
-                for c in 0..3 {
-                    e.c[c][l] = v[c][l] * k;
-                }
-                e.c[3][l] = cs[l];
-            }
-            e
-        };
-        let c1 = lanes::mul(&exp(&v0, &th0), &c0);
-        let c2 = lanes::mul(&exp(&v3, &th3), &c3);
+        let c1 = lanes::mul(&exp_lanes(&v0, &th0), &c0);
+        let c2 = lanes::mul(&exp_lanes(&v3, &th3), &c3);
         // The outer arcs about their rotation vectors (`Arc::about`): r = v̂ p, φ = |v|.
-        let about = |v: &[[f64; BLOCK]; 3], th: &[f64; BLOCK], sign: f64, p: &Lanes| {
-            let mut axis = Lanes::ZERO;
-            for l in 0..BLOCK {
-                for c in 0..3 {
-                    // `sign` is ±1: negating is exact, as `v3.map(|x| -x)` is.
-                    let x = if sign < 0.0 { -v[c][l] } else { v[c][l] };
-                    axis.c[c][l] = x / th[l];
-                }
-            }
-            lanes::mul(&axis, p)
-        };
-        let r0 = about(&v0, &th0, 1.0, &c0);
-        let r2 = about(&v3, &th3, -1.0, &c2);
+        let r0 = about_lanes(&v0, &th0, 1.0, &c0);
+        let r2 = about_lanes(&v3, &th3, -1.0, &c2);
         // The middle arc from c1 to c2 (`Arc::new_fast`).
         let d = lanes::dot(&c1, &c2);
         let mut perp = Lanes::ZERO;
