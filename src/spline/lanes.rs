@@ -8,9 +8,9 @@
 //! ([`super::quat::slerp`], [`super::fastmath::sin_cos`], [`super::quat::normalized`]), in the
 //! same order, so the results are the same bits.
 //!
-//! [`wide_vectors!`] defines a function compiled for AVX2 when the CPU has it (x86-64): the
-//! same operations on four lanes per instruction instead of two. It enables no FMA, so no
-//! rounding changes.
+//! [`wide_vectors!`] defines a function compiled for AVX-512F or AVX2 when the CPU has it
+//! (x86-64): the same operations on eight or four lanes per instruction instead of two. It
+//! enables no FMA, so no rounding changes.
 
 // Lanes are indexed explicitly: every loop reads several arrays at the same lane, the
 // form the vectorizer handles best.
@@ -138,36 +138,84 @@ pub(crate) fn normalized(q: &Lanes) -> (Lanes, [bool; BLOCK]) {
     (out, ok)
 }
 
-/// Whether this CPU runs AVX2 code (x86-64; the answer is cached by the standard library).
-#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-#[inline(always)]
-pub(crate) fn has_avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+/// The instruction sets [`wide_vectors!`] compiles a copy for, in increasing order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum Isa {
+    /// The build's own target (SSE2 on x86-64): two lanes per instruction.
+    Portable,
+    /// AVX2: four lanes per instruction.
+    Avx2,
+    /// AVX-512F: eight lanes per instruction, and 32 vector registers instead of 16.
+    Avx512,
 }
 
+/// The widest [`Isa`] this CPU runs (the standard library caches the answer). Under
+/// `cfg(test)`, [`forcing`] can lower it.
+#[inline(always)]
+pub(crate) fn isa() -> Isa {
+    let best = detected();
+    #[cfg(test)]
+    if let Some(forced) = FORCED.with(|f| f.get()) {
+        return forced.min(best);
+    }
+    best
+}
+
+#[inline(always)]
+fn detected() -> Isa {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return Isa::Avx512;
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return Isa::Avx2;
+        }
+    }
+    Isa::Portable
+}
+
+#[cfg(test)]
+thread_local! {
+    static FORCED: std::cell::Cell<Option<Isa>> = const { std::cell::Cell::new(None) };
+}
+
+/// Run `f` with [`isa`] at most `level` on this thread, so that a test reaches every copy
+/// the CPU can run.
+#[cfg(test)]
+pub(crate) fn forcing<R>(level: Isa, f: impl FnOnce() -> R) -> R {
+    let before = FORCED.with(|c| c.replace(Some(level)));
+    let r = f();
+    FORCED.with(|c| c.set(before));
+    r
+}
+
+/// Every [`Isa`], for tests that run each copy.
+#[cfg(test)]
+pub(crate) const ISAS: [Isa; 3] = [Isa::Portable, Isa::Avx2, Isa::Avx512];
+
 /// Define `$name`, a function that runs the `#[inline(always)]` expression `$body` compiled
-/// for AVX2 when the CPU has it (x86-64) and as built otherwise. The AVX2 copy does the
-/// same operations four lanes per instruction instead of two; it enables no FMA, so every
-/// operation rounds the same way in both copies.
+/// for the widest [`Isa`] the CPU has (x86-64) and as built otherwise. The copies do the
+/// same operations, two, four or eight lanes per instruction; none enables FMA, so every
+/// operation rounds the same way in all of them.
 macro_rules! wide_vectors {
     ($(#[$doc:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),*) $body:block) => {
         $(#[$doc])*
         $vis fn $name($($arg: $ty),*) {
             #[cfg(target_arch = "x86_64")]
-            #[target_feature(enable = "avx2")]
-            fn avx2($($arg: $ty),*) $body
-            #[cfg(target_arch = "x86_64")]
-            if $crate::spline::lanes::has_avx2() {
-                // SAFETY: the CPU supports AVX2 (checked just above), the only requirement
-                // of calling a function compiled with `target_feature(enable = "avx2")`.
-                return unsafe { avx2($($arg),*) };
+            {
+                #[target_feature(enable = "avx2")]
+                fn avx2($($arg: $ty),*) $body
+                #[target_feature(enable = "avx512f")]
+                fn avx512($($arg: $ty),*) $body
+                match $crate::spline::lanes::isa() {
+                    // SAFETY: the CPU supports AVX-512F (`isa` checked it), the only
+                    // requirement of calling a function compiled with it enabled.
+                    $crate::spline::lanes::Isa::Avx512 => return unsafe { avx512($($arg),*) },
+                    // SAFETY: likewise for AVX2.
+                    $crate::spline::lanes::Isa::Avx2 => return unsafe { avx2($($arg),*) },
+                    $crate::spline::lanes::Isa::Portable => {}
+                }
             }
             $body
         }

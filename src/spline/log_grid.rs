@@ -2,7 +2,7 @@
 //!
 //! Samples go in blocks of [`BLOCK`]: each lane's segment is found by a forward walk, the
 //! block is evaluated level by level across the lanes in structure-of-arrays form
-//! ([`lanes`]), in an AVX2 copy where the CPU has it. Every lane does the operations of
+//! ([`lanes`]), in an AVX-512 or AVX2 copy where the CPU has it. Every lane does the operations of
 //! [`RotationSpline`]'s scalar evaluation, so the results are the same bits as
 //! `sample_clamped`.
 //!
@@ -125,7 +125,7 @@ fn finish_block<T>(
 }
 
 /// Per-lane `quat::exp_fast` of the rotation vectors `v` with lengths `th`.
-// A function, not a closure: a closure is compiled without the caller's AVX2.
+// A function, not a closure: a closure is compiled without the caller's AVX2 or AVX-512.
 #[inline(always)]
 fn exp_lanes(v: &[Scalars; 3], th: &Scalars) -> Lanes {
     let (sn, cs) = lanes::sin_cos(th);
@@ -392,6 +392,8 @@ mod tests {
         }
     }
 
+    /// Every copy the CPU runs ([`lanes::forcing`]), and the bodies compiled in the test
+    /// itself, against `sample_clamped`.
     fn every_path(times: &[f64], values: &[f64]) {
         let (times, values) = (times.to_vec(), values.to_vec());
         for ends in [Ends::Reflect, Ends::Natural, Ends::Zero] {
@@ -400,13 +402,22 @@ mod tests {
                 let rates = LogRates::new(&times, &values, ends, o).unwrap();
                 for grid in grids() {
                     let m = grid.len() * 4;
-                    let (mut stored, mut one_pass, mut many) =
-                        (vec![0f32; m], vec![0f32; m], vec![0.0; m]);
-                    sp.sample_grid(&grid, &mut stored);
-                    sp.sample_many(&grid, &mut many);
-                    let got = log_grid(&times, &values, ends, o, &grid, &mut one_pass).unwrap();
-                    assert_eq!(got, sp.ends());
-                    // The samplers themselves, compiled here without AVX2.
+                    let mut got: Vec<(String, Vec<f32>)> = Vec::new();
+                    let mut many = Vec::new();
+                    for isa in lanes::ISAS {
+                        let (mut stored, mut one_pass, mut f64s) =
+                            (vec![0f32; m], vec![0f32; m], vec![0.0; m]);
+                        lanes::forcing(isa, || {
+                            sp.sample_grid(&grid, &mut stored);
+                            sp.sample_many(&grid, &mut f64s);
+                            let e = log_grid(&times, &values, ends, o, &grid, &mut one_pass);
+                            assert_eq!(e.unwrap(), sp.ends());
+                        });
+                        got.push((format!("stored, {isa:?}"), stored));
+                        got.push((format!("one pass, {isa:?}"), one_pass));
+                        many.push((isa, f64s));
+                    }
+                    // The samplers themselves, compiled here as the test is.
                     let (mut portable, mut portable_lanes) = (vec![0f32; m], vec![0f32; m]);
                     build_blocks(&times, &rates, &grid, &mut portable_lanes);
                     let segs: Vec<LogSegment> = (0..times.len() - 1)
@@ -416,18 +427,17 @@ mod tests {
                     sample_blocks(&times, rates.keys(), &segs, &grid, &mut portable, |v| {
                         v as f32
                     });
+                    got.push(("portable".into(), portable));
+                    got.push(("portable, built in lanes".into(), portable_lanes));
                     for (k, &t) in grid.iter().enumerate() {
                         let mut q = [0.0; 4];
                         sp.sample_clamped(t, &mut q);
                         let want = q.map(|x| x as f32);
                         let at = 4 * k..4 * k + 4;
-                        assert_eq!(many[at.clone()], q, "{ends:?} {o:?} t = {t}");
-                        for (name, v) in [
-                            ("stored", &stored),
-                            ("one pass", &one_pass),
-                            ("portable", &portable),
-                            ("portable, built in lanes", &portable_lanes),
-                        ] {
+                        for (isa, f64s) in &many {
+                            assert_eq!(f64s[at.clone()], q, "{isa:?} {ends:?} {o:?} t = {t}");
+                        }
+                        for (name, v) in &got {
                             assert_eq!(v[at.clone()], want, "{name} {ends:?} {o:?} t = {t}");
                         }
                     }
