@@ -694,6 +694,10 @@ fn accessor_info(doc: &Value, sampler: &Value, key: &str, sp: &str) -> Result<Ac
 
 /// Key times: finite, non-negative, strictly increasing.
 fn check_times(times: &[f64], ip: &str) -> Result<()> {
+    // The fast scan answers for good times; the loop below names the first bad one.
+    if times.first().is_none_or(|&t| t >= 0.0) && crate::scan::increasing_finite(times) {
+        return Ok(());
+    }
     let mut prev: Option<f64> = None;
     for (k, &t) in times.iter().enumerate() {
         if !t.is_finite() {

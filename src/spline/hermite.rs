@@ -536,19 +536,20 @@ pub(crate) fn walk<const W: usize>(
 const BLOCK: usize = 32;
 
 /// The vector Catmull-Rom segments of one chunk of components, computed as the walk enters
-/// them. The key tangents are computed a block of [`BLOCK`] keys at a time, in a loop
-/// whose iterations do not depend on each other (so the divisions of several keys are in
-/// flight at once), each slope and tangent once per block; the power-basis coefficients
-/// are computed for the segments the grid lands in. A segment outside the block (the walk
-/// moved on, or jumped back) starts a new block at it. Every tangent is the rule of
-/// [`KeyTangents::at`], so the same bits wherever a block starts.
+/// them. The key tangents are computed a block of [`BLOCK`] keys at a time, component by
+/// component over the block's keys (component-major arrays, so each loop is a run of
+/// independent lanes that vectorizes, divisions included), each slope and tangent once per
+/// block; the power-basis coefficients are computed for the segments the grid lands in. A
+/// segment outside the block (the walk moved on, or jumped back) starts a new block at it.
+/// Every tangent is the rule of [`KeyTangents::at`], so the same bits wherever a block
+/// starts.
 struct CatmullRom<'a, const W: usize> {
     tan: KeyTangents<'a>,
     /// The first key of the block and the number of keys in it (0: none yet).
     start: usize,
     len: usize,
-    /// `m[j]`: the tangent of key `start + j`, for `j < len`.
-    m: [[f64; W]; BLOCK],
+    /// `m[c][j]`: component `c` of the tangent of key `start + j`, for `j < len`.
+    m: [[f64; BLOCK]; W],
 }
 
 impl<'a, const W: usize> CatmullRom<'a, W> {
@@ -557,33 +558,58 @@ impl<'a, const W: usize> CatmullRom<'a, W> {
             tan,
             start: 0,
             len: 0,
-            m: [[0.0; W]; BLOCK],
+            m: [[0.0; BLOCK]; W],
         }
     }
 
     /// The block of keys `first ..` (up to [`BLOCK`] of them, `first <= n - 1`).
+    // Lanes are indexed explicitly: each loop reads several arrays at the same lane.
+    #[allow(clippy::needless_range_loop)]
     fn fill(&mut self, first: usize) {
         let tan = &self.tan;
         let n = tan.times.len();
         let len = BLOCK.min(n.saturating_sub(first));
-        // `s[j]`, `d[j]`: the slopes and length of segment `first + j - 1` (the one that ends
-        // at key `first + j`), where it exists.
-        let mut s = [[0.0; W]; BLOCK + 1];
+        // `d[j]`, `s[c][j]`: the length and slopes of segment `first + j - 1` (the one that
+        // ends at key `first + j`), where it exists (else 0 and NaN, never used).
         let mut d = [0.0; BLOCK + 1];
-        for (j, (sj, dj)) in s.iter_mut().zip(d.iter_mut()).enumerate().take(len + 1) {
+        let mut v = [[0.0; BLOCK + 2]; W];
+        // `v[c][j]`: component `c` of key `first + j - 1`, where it exists.
+        for (j, dj) in d.iter_mut().enumerate().take(len + 1) {
             let end = first + j;
             if end >= 1 && end < n {
                 *dj = tan.dt(end - 1);
-                *sj = tan.slopes::<W>(end - 1);
             }
         }
-        let pairs = s.windows(2).zip(d.windows(2));
-        for (j, (m, (sp, dp))) in self.m.iter_mut().zip(pairs).enumerate().take(len) {
+        for j in 0..len + 2 {
+            let key = (first + j).checked_sub(1).and_then(|k| tan.key::<W>(k));
+            if let Some(k) = key {
+                for c in 0..W {
+                    v[c][j] = k[c];
+                }
+            }
+        }
+        let mut s = [[0.0; BLOCK + 1]; W];
+        for c in 0..W {
+            for j in 0..BLOCK + 1 {
+                s[c][j] = (v[c][j + 1] - v[c][j]) / d[j];
+            }
+        }
+        let clamp = tan.clamp;
+        for c in 0..W {
+            for j in 0..BLOCK {
+                let (dl, dr) = (d[j], d[j + 1]);
+                self.m[c][j] = scalar_tangent(dl, dr, dl + dr, s[c][j], s[c][j + 1], clamp);
+            }
+        }
+        // The keys without two segments in the block's reach: the ends, by their rules.
+        for j in 0..len {
             let key = first + j;
-            *m = match (sp, dp) {
-                ([sl, sr], [dl, dr]) if key >= 1 && key + 1 < n => tan.interior(*dl, *dr, sl, sr),
-                _ => tan.at::<W>(key),
-            };
+            if key == 0 || key + 1 >= n {
+                let m = tan.at::<W>(key);
+                for c in 0..W {
+                    self.m[c][j] = m[c];
+                }
+            }
         }
         self.start = first;
         self.len = len;
@@ -597,11 +623,13 @@ impl<const W: usize> Segments<W> for CatmullRom<'_, W> {
             self.fill(seg);
         }
         let j = seg - self.start;
-        let (m0, m1) = (self.m.get(j)?, self.m.get(j + 1)?);
+        if j + 1 >= BLOCK {
+            return None;
+        }
         let (p0, p1) = (self.tan.key::<W>(seg)?, self.tan.key::<W>(seg + 1)?);
         let dt = t1 - t0;
-        let d0 = m0.map(|m| dt * m);
-        let d1 = m1.map(|m| dt * m);
+        let d0: [f64; W] = std::array::from_fn(|c| dt * self.m[c][j]);
+        let d1: [f64; W] = std::array::from_fn(|c| dt * self.m[c][j + 1]);
         Some(Piece {
             coef: power_rows(p0, &d0, p1, &d1),
             k: 1.0 / dt,

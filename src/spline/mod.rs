@@ -360,15 +360,18 @@ pub(crate) fn check_keys(
     if width == 0 {
         return Err(Error::input("output", "the values have no components"));
     }
-    for (i, &t) in times.iter().enumerate() {
-        if !t.is_finite() {
-            return Err(Error::input("input", format!("key time {i} is not finite")));
-        }
-        if i > 0 && t <= times[i - 1] {
-            return Err(Error::input(
-                "input",
-                format!("times are not strictly increasing (key {i})"),
-            ));
+    // The fast scans answer for good keys; the loops below name the first bad one.
+    if !crate::scan::increasing_finite(times) {
+        for (i, &t) in times.iter().enumerate() {
+            if !t.is_finite() {
+                return Err(Error::input("input", format!("key time {i} is not finite")));
+            }
+            if i > 0 && t <= times[i - 1] {
+                return Err(Error::input(
+                    "input",
+                    format!("times are not strictly increasing (key {i})"),
+                ));
+            }
         }
     }
     let want = n.checked_mul(width).and_then(|x| x.checked_mul(per_key));
@@ -386,6 +389,9 @@ pub(crate) fn check_keys(
                 values.len()
             ),
         ));
+    }
+    if crate::scan::all_finite(values) {
+        return Ok(());
     }
     if let Some(j) = values.iter().position(|v| !v.is_finite()) {
         return Err(Error::input(
