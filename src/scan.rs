@@ -8,13 +8,13 @@ const LANES: usize = 16;
 
 /// Whether every number in `v` is finite (no NaN, no infinity).
 pub(crate) fn all_finite(v: &[f64]) -> bool {
-    // `x - x` is 0 for a finite `x` and NaN for a NaN or an infinity; `0 * NaN` stays NaN,
-    // so one product per lane keeps whether any of its numbers was not finite.
+    // `0 * x` is ±0 for a finite `x` and NaN for a NaN or an infinity, and a NaN stays in a
+    // sum: one sum per lane keeps whether any of its numbers was not finite.
     let mut acc = [0.0f64; LANES];
     let mut chunks = v.chunks_exact(LANES);
     for c in &mut chunks {
         for (a, &x) in acc.iter_mut().zip(c) {
-            *a *= x - x;
+            *a += x * 0.0;
         }
     }
     let tail = chunks.remainder().iter().all(|x| x.is_finite());
