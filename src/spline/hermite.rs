@@ -548,8 +548,11 @@ struct CatmullRom<'a, const W: usize> {
     /// The first key of the block and the number of keys in it (0: none yet).
     start: usize,
     len: usize,
-    /// `m[c][j]`: component `c` of the tangent of key `start + j`, for `j < len`.
-    m: [[f64; BLOCK]; W],
+    /// `coef[p][c][j]`: the coefficient of `s^p` of component `c` of segment `start + j`,
+    /// for `j + 1 < len` (the [`Piece`] rows, lane by lane).
+    coef: [[[f64; BLOCK]; W]; 4],
+    /// `k[j]`: `1 / Δ` of segment `start + j`.
+    k: [f64; BLOCK],
 }
 
 impl<'a, const W: usize> CatmullRom<'a, W> {
@@ -558,7 +561,8 @@ impl<'a, const W: usize> CatmullRom<'a, W> {
             tan,
             start: 0,
             len: 0,
-            m: [[0.0; BLOCK]; W],
+            coef: [[[0.0; BLOCK]; W]; 4],
+            k: [0.0; BLOCK],
         }
     }
 
@@ -570,21 +574,31 @@ impl<'a, const W: usize> CatmullRom<'a, W> {
         let n = tan.times.len();
         let len = BLOCK.min(n.saturating_sub(first));
         // `d[j]`, `s[c][j]`: the length and slopes of segment `first + j - 1` (the one that
-        // ends at key `first + j`), where it exists (else 0 and NaN, never used).
+        // ends at key `first + j`), where it exists (else 0 and NaN, never used);
+        // `v[c][j]`: component `c` of key `first + j - 1`, where it exists.
         let mut d = [0.0; BLOCK + 1];
         let mut v = [[0.0; BLOCK + 2]; W];
-        // `v[c][j]`: component `c` of key `first + j - 1`, where it exists.
-        for (j, dj) in d.iter_mut().enumerate().take(len + 1) {
-            let end = first + j;
-            if end >= 1 && end < n {
-                *dj = tan.dt(end - 1);
+        // The keys in reach, `lo ..= hi`; key `lo` goes to `v[_][base]`.
+        let (lo, hi) = (
+            first.saturating_sub(1),
+            (first + len).min(n.saturating_sub(1)),
+        );
+        let base = lo + 1 - first;
+        if let Some(ts) = tan.times.get(lo..=hi) {
+            for (dj, t) in d.iter_mut().skip(base).zip(ts.windows(2)) {
+                *dj = t[1] - t[0];
             }
         }
-        for j in 0..len + 2 {
-            let key = (first + j).checked_sub(1).and_then(|k| tan.key::<W>(k));
-            if let Some(k) = key {
+        let rows = tan
+            .keys
+            .get(lo * tan.w..(hi + 1) * tan.w)
+            .unwrap_or_default();
+        for (j, row) in rows.chunks_exact(tan.w).enumerate() {
+            if let Some(k) = row.get(tan.c0..).and_then(|r| r.first_chunk::<W>()) {
                 for c in 0..W {
-                    v[c][j] = k[c];
+                    if let Some(x) = v[c].get_mut(base + j) {
+                        *x = k[c];
+                    }
                 }
             }
         }
@@ -594,21 +608,38 @@ impl<'a, const W: usize> CatmullRom<'a, W> {
                 s[c][j] = (v[c][j + 1] - v[c][j]) / d[j];
             }
         }
+        // `m[c][j]`: component `c` of the tangent of key `first + j`.
         let clamp = tan.clamp;
+        let mut m = [[0.0; BLOCK + 1]; W];
         for c in 0..W {
             for j in 0..BLOCK {
                 let (dl, dr) = (d[j], d[j + 1]);
-                self.m[c][j] = scalar_tangent(dl, dr, dl + dr, s[c][j], s[c][j + 1], clamp);
+                m[c][j] = scalar_tangent(dl, dr, dl + dr, s[c][j], s[c][j + 1], clamp);
             }
         }
-        // The keys without two segments in the block's reach: the ends, by their rules.
-        for j in 0..len {
-            let key = first + j;
-            if key == 0 || key + 1 >= n {
-                let m = tan.at::<W>(key);
+        // The keys without two segments: the ends, by their rules.
+        for key in [0, n.saturating_sub(1)] {
+            if let Some(j) = key.checked_sub(first).filter(|&j| j < len) {
+                let e = tan.at::<W>(key);
                 for c in 0..W {
-                    self.m[c][j] = m[c];
+                    m[c][j] = e[c];
                 }
+            }
+        }
+        // The segments' power-basis rows ([`power_basis`] with Δ m as the end tangents):
+        // segment `first + j` runs from key `first + j` (`v[c][j + 1]`) over `d[j + 1]`.
+        for j in 0..BLOCK {
+            self.k[j] = 1.0 / d[j + 1];
+        }
+        for c in 0..W {
+            for j in 0..BLOCK {
+                let dt = d[j + 1];
+                let (d0, d1) = (dt * m[c][j], dt * m[c][j + 1]);
+                let [a, b, cc, e] = power_basis(v[c][j + 1], d0, v[c][j + 2], d1);
+                self.coef[0][c][j] = a;
+                self.coef[1][c][j] = b;
+                self.coef[2][c][j] = cc;
+                self.coef[3][c][j] = e;
             }
         }
         self.start = first;
@@ -618,21 +649,17 @@ impl<'a, const W: usize> CatmullRom<'a, W> {
 
 impl<const W: usize> Segments<W> for CatmullRom<'_, W> {
     #[inline(always)]
-    fn piece(&mut self, seg: usize, t0: f64, t1: f64) -> Option<Piece<W>> {
+    fn piece(&mut self, seg: usize, _t0: f64, _t1: f64) -> Option<Piece<W>> {
         if seg < self.start || seg + 1 >= self.start + self.len {
             self.fill(seg);
         }
         let j = seg - self.start;
-        if j + 1 >= BLOCK {
+        if j + 1 >= self.len.min(BLOCK) {
             return None;
         }
-        let (p0, p1) = (self.tan.key::<W>(seg)?, self.tan.key::<W>(seg + 1)?);
-        let dt = t1 - t0;
-        let d0: [f64; W] = std::array::from_fn(|c| dt * self.m[c][j]);
-        let d1: [f64; W] = std::array::from_fn(|c| dt * self.m[c][j + 1]);
         Some(Piece {
-            coef: power_rows(p0, &d0, p1, &d1),
-            k: 1.0 / dt,
+            coef: std::array::from_fn(|p| std::array::from_fn(|c| self.coef[p][c][j])),
+            k: self.k[j],
         })
     }
 }
