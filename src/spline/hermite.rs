@@ -6,6 +6,7 @@
 //! [`VectorSpline`] is the smoothed LINEAR track: key tangents from `tangents.rs`, end
 //! conditions, overshoot clamp, and the tangents kept for closed-form metrics.
 
+use super::lanes;
 use super::locate::{locate, At, Walk};
 use super::tangents::{key_tangents, scalar_tangent};
 use super::{check_keys, Curve};
@@ -298,7 +299,8 @@ impl Curve for VectorSpline {
 /// [`VectorSpline::new`] then [`Curve::sample_grid`] in one pass, without building the
 /// spline: the key tangents and the power-basis coefficients of a segment are computed when
 /// the grid walk enters it ([`CatmullRom`], each slope and tangent once, rolled forward),
-/// then its samples are written. The same operations in the same order as the two steps,
+/// then its samples are written, in an AVX-512 or AVX2 copy where the CPU has it
+/// ([`lanes::wide_vectors!`]). The same operations in the same order as the two steps,
 /// so the same bits; the same errors. Returns the end condition in effect (see
 /// [`VectorSpline::ends`]).
 pub(crate) fn vector_grid(
@@ -325,6 +327,7 @@ pub(crate) fn vector_grid(
         out: &'a mut [f32],
     }
     impl Columns for Job<'_> {
+        #[inline(always)]
         fn run<const W: usize>(&mut self, c0: usize) {
             let w = self.width;
             catmull_rom_grid::<W>(
@@ -340,18 +343,21 @@ pub(crate) fn vector_grid(
             );
         }
     }
-    by_columns(
+    lanes::wide_vectors! {
+        /// The walks of every column, compiled for the widest vectors the CPU has.
+        fn walks(job: &mut Job) {
+            by_columns(job.width, job)
+        }
+    }
+    walks(&mut Job {
+        times,
+        keys,
         width,
-        &mut Job {
-            times,
-            keys,
-            width,
-            ends,
-            overshoot,
-            grid,
-            out,
-        },
-    );
+        ends,
+        overshoot,
+        grid,
+        out,
+    });
     Ok(ends)
 }
 
@@ -362,6 +368,7 @@ pub(crate) fn vector_grid(
 /// rotation normalizes them). Keys must have passed [`check_keys`]; missing data gives no
 /// output rather than a panic.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub(crate) fn catmull_rom_grid<const W: usize>(
     times: &[f64],
     keys: &[f64],
@@ -419,6 +426,7 @@ pub(crate) trait Columns {
 /// most 4, as even as can be (5 = 3 + 2, 9 = 3 + 3 + 3), so that no pass carries a lone
 /// component. Every component of these curves is independent, so the chunking changes no
 /// operation on any component.
+#[inline(always)]
 pub(crate) fn by_columns(width: usize, job: &mut impl Columns) {
     let passes = width.div_ceil(4);
     let mut c0 = 0;
@@ -569,6 +577,7 @@ impl<'a, const W: usize> CatmullRom<'a, W> {
     /// The block of keys `first ..` (up to [`BLOCK`] of them, `first <= n - 1`).
     // Lanes are indexed explicitly: each loop reads several arrays at the same lane.
     #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
     fn fill(&mut self, first: usize) {
         let tan = &self.tan;
         let n = tan.times.len();
@@ -929,9 +938,9 @@ mod tests {
         .is_err());
     }
 
-    /// Long tracks at jittered times, grids denser and sparser than the keys (segments
-    /// skipped, several samples per segment) and going backwards: the rolled tangents and
-    /// the walk give the bits of the built spline, and the built spline's grid the bits of
+    /// Long tracks at jittered times (blocks of tangents end mid-track), grids denser and
+    /// sparser than the keys (segments skipped, several samples per segment) and going
+    /// backwards: the rolled tangents and the walk give the bits of the built spline, and the built spline's grid the bits of
     /// its single samples.
     #[test]
     fn vector_grid_matches_on_long_tracks_and_any_grid() {
@@ -980,9 +989,14 @@ mod tests {
                         let mut built = vec![0f32; g.len() * w];
                         sp.sample_grid(g, &mut built);
                         assert_eq!(bits(&built), bits(&want), "w {w} {ends:?} {o:?}");
-                        let mut got = vec![0f32; g.len() * w];
-                        vector_grid(&t, &p, w, ends, o, g, &mut got).unwrap();
-                        assert_eq!(bits(&got), bits(&want), "w {w} {ends:?} {o:?}");
+                        // The one-pass bake, in every copy the CPU runs.
+                        for isa in lanes::ISAS {
+                            let mut got = vec![0f32; g.len() * w];
+                            lanes::forcing(isa, || {
+                                vector_grid(&t, &p, w, ends, o, g, &mut got).unwrap()
+                            });
+                            assert_eq!(bits(&got), bits(&want), "{isa:?} w {w} {ends:?} {o:?}");
+                        }
                     }
                 }
             }
