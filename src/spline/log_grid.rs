@@ -284,6 +284,65 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
     }
 }
 
+/// The segment rates `ρ_i = log(q_{i+1} q_i⁻¹) / Δ_i` of aligned `keys` at `times` into
+/// `rates` (`3 (n - 1)` numbers), [`BLOCK`] segments at a time across the lanes: the
+/// operations of `quat::mul`, `quat::conj` and `quat::log_fast`, so the same bits. A lane
+/// whose `atan2` `atan2_pos_lane` does not cover (a zero rotation, a right angle, a
+/// non-finite number) is computed by `log_fast` itself.
+#[inline(always)]
+fn rate_blocks(times: &[f64], keys: &[f64], rates: &mut [f64]) {
+    let segs = times.len().saturating_sub(1);
+    for (b, rc) in (0..segs).step_by(BLOCK).zip(rates.chunks_mut(3 * BLOCK)) {
+        let (mut q0, mut q1) = (Lanes::ZERO, Lanes::ZERO);
+        let mut dt = [1.0; BLOCK];
+        let count = BLOCK.min(segs - b);
+        let ts = times.get(b..b + count + 1).unwrap_or_default();
+        for (l, t) in ts.windows(2).enumerate() {
+            dt[l] = t[1] - t[0];
+        }
+        let ks = keys.get(4 * b..4 * (b + count + 1)).unwrap_or_default();
+        for (l, (k0, k1)) in ks
+            .chunks_exact(4)
+            .zip(ks.chunks_exact(4).skip(1))
+            .enumerate()
+        {
+            for c in 0..4 {
+                // The conjugate: negating is exact.
+                q0.c[c][l] = if c < 3 { -k0[c] } else { k0[c] };
+                q1.c[c][l] = k1[c];
+            }
+        }
+        let rel = lanes::mul(&q1, &q0);
+        let mut k = [0.0; BLOCK];
+        let mut fallback = [false; BLOCK];
+        for l in 0..BLOCK {
+            let (x, y, z, w) = (rel.c[0][l], rel.c[1][l], rel.c[2][l], rel.c[3][l]);
+            let sn = (x * x + y * y + z * z).sqrt();
+            k[l] = fastmath::atan2_pos_lane(sn, w) / sn;
+            fallback[l] = !(sn > 0.0 && sn.is_finite() && w.is_finite() && w != 0.0);
+        }
+        for (l, r) in rc.chunks_exact_mut(3).enumerate().take(count) {
+            let q = [rel.c[0][l], rel.c[1][l], rel.c[2][l], rel.c[3][l]];
+            let v = if fallback[l] {
+                super::quat::log_fast(&q)
+            } else {
+                [q[0] * k[l], q[1] * k[l], q[2] * k[l]]
+            };
+            for (r, v) in r.iter_mut().zip(v) {
+                *r = v / dt[l];
+            }
+        }
+    }
+}
+
+lanes::wide_vectors! {
+    /// [`rate_blocks`], compiled for the widest vectors the CPU has: `LogRates::new`'s
+    /// segment rates.
+    pub(super) fn segment_rates(times: &[f64], keys: &[f64], rates: &mut [f64]) {
+        rate_blocks(times, keys, rates)
+    }
+}
+
 lanes::wide_vectors! {
     /// A built spline (key `times`, aligned `keys`, its `segments`) sampled at `grid` (any
     /// order) into `out` as f32: [`RotationSpline`]'s `sample_grid`.
@@ -443,6 +502,44 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// `segment_rates` in every copy, against the scalar formula, bit for bit; with a
+    /// repeated key (a zero rotation), a right angle (`w = 0`) and tracks longer than a
+    /// block.
+    #[test]
+    fn segment_rates_give_the_bits_of_the_scalar_formula() {
+        let (t1, v1) = track();
+        let (t2, v2) = whip();
+        let mut t3: Vec<f64> = (0..40).map(|i| i as f64 * 0.1).collect();
+        let mut v3: Vec<f64> = Vec::new();
+        for i in 0..40 {
+            let q = match i {
+                5 | 6 => [0.0, 0.0, 0.0, 1.0],
+                7 => [1.0, 0.0, 0.0, 0.0],
+                _ => quat::exp(&[0.05 * i as f64, 0.3, -0.02 * i as f64]),
+            };
+            v3.extend(q);
+        }
+        t3[39] = 4.5;
+        for (times, values) in [(t1, v1), (t2, v2), (t3, v3)] {
+            let keys = super::super::rotation::aligned_keys(&values).unwrap();
+            let mut want = Vec::new();
+            for (i, t) in times.windows(2).enumerate() {
+                let (a, b) = (quat_at(&keys, i), quat_at(&keys, i + 1));
+                let rel = quat::mul(&b, &quat::conj(&a));
+                want.extend(quat::log_fast(&rel).map(|x| x / (t[1] - t[0])));
+            }
+            for isa in lanes::ISAS {
+                let mut got = vec![0.0; want.len()];
+                lanes::forcing(isa, || segment_rates(&times, &keys, &mut got));
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&got), bits(&want), "{isa:?}");
+            }
+            let mut portable = vec![0.0; want.len()];
+            rate_blocks(&times, &keys, &mut portable);
+            assert_eq!(portable, want);
         }
     }
 

@@ -100,12 +100,8 @@ impl LogRates {
             Ends::Loop if !is_cyclic_rotation(&keys, n) => Ends::Reflect,
             e => e,
         };
-        let mut rates = Vec::with_capacity(n.saturating_sub(1) * 3);
-        for (i, t) in times.windows(2).enumerate() {
-            let rel = quat::mul(&quat_at(&keys, i + 1), &quat::conj(&quat_at(&keys, i)));
-            let dt = t[1] - t[0];
-            rates.extend(quat::log_fast(&rel).map(|x| x / dt));
-        }
+        let mut rates = vec![0.0; n.saturating_sub(1) * 3];
+        log_grid::segment_rates(times, &keys, &mut rates);
         let key_rates = key_tangents(times, &rates, 3, 3, ends, overshoot);
         Ok(LogRates {
             keys,
