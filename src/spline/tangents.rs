@@ -7,6 +7,7 @@
 //! a one-component group that is exactly the scalar rule (`Sl * Sr <= 0` gives 0, else
 //! `sign(Sr) * min(|m|, 3 min(|Sl|, |Sr|))`).
 
+use super::lanes;
 use crate::options::{Ends, Overshoot};
 
 /// The tangent `m_i` (value units per second) of every key.
@@ -51,17 +52,9 @@ pub fn key_tangents(
     }
 
     if w == 3 && g == 3 {
-        // Rotation rates: one fixed-size, branch-free body per key (no group iterators), so
-        // the work of neighbouring keys overlaps.
-        let right = slopes.get(3..).unwrap_or_default();
-        let keys = times
-            .windows(3)
-            .zip(slopes.chunks_exact(3).zip(right.chunks_exact(3)))
-            .zip(m.get_mut(3..).unwrap_or_default().chunks_exact_mut(3));
-        for ((t, (l, r)), out) in keys {
-            let (l, r) = ([l[0], l[1], l[2]], [r[0], r[1], r[2]]);
-            out.copy_from_slice(&interior3(t[1] - t[0], &l, t[2] - t[1], &r, clamp));
-        }
+        // Rotation rates: a fixed-size, branch-free body, across the lanes of a block of
+        // keys in the widest vectors the CPU has.
+        interior3_wide(times, slopes, m.get_mut(3..).unwrap_or_default(), clamp);
     } else {
         for i in 1..n - 1 {
             let out = &mut m[i * w..(i + 1) * w];
@@ -161,32 +154,79 @@ fn interior(dl: f64, sl: &[f64], dr: f64, sr: &[f64], g: usize, clamp: bool, out
     }
 }
 
-/// [`interior`] of one three-component group: the same operations in the same order (a
-/// sum over three elements is `(a + b) + c` either way; the dot product's zero sign does
-/// not matter to `<= 0`), so the same bits, with both outcomes of each test computed and
-/// one selected.
+/// The interior tangents of keys `1 ..= n - 2` of a track of three-component groups
+/// (rotation rates) into `out` (from key 1 on), [`lanes::BLOCK`] keys at a time: each lane
+/// does the operations of [`interior`] on one group, in the same order (a sum over three
+/// elements is `(a + b) + c` either way; the dot product's zero sign does not matter to
+/// `<= 0`), with both outcomes of each test computed and one selected: the same bits.
 #[inline(always)]
-fn interior3(dl: f64, l: &[f64; 3], dr: f64, r: &[f64; 3], clamp: bool) -> [f64; 3] {
-    let sum = dl + dr;
-    let m = [0, 1, 2].map(|c| (dr * l[c] + dl * r[c]) / sum);
-    if !clamp {
-        return m;
+#[allow(clippy::needless_range_loop)]
+fn interior3_blocks(times: &[f64], slopes: &[f64], out: &mut [f64], clamp: bool) {
+    const B: usize = lanes::BLOCK;
+    let keys = times.len().saturating_sub(2);
+    for (b, oc) in (0..keys).step_by(B).zip(out.chunks_mut(3 * B)) {
+        let count = B.min(keys - b);
+        // Key `b + 1 + l` in lane `l`: its left segment `b + l`, its right `b + l + 1`.
+        let (mut dl, mut dr) = ([1.0; B], [1.0; B]);
+        for (l, t) in times
+            .get(b..b + count + 2)
+            .unwrap_or_default()
+            .windows(3)
+            .enumerate()
+        {
+            dl[l] = t[1] - t[0];
+            dr[l] = t[2] - t[1];
+        }
+        let (mut sl, mut sr) = ([[0.0; B]; 3], [[0.0; B]; 3]);
+        let rows = slopes.get(3 * b..3 * (b + count + 1)).unwrap_or_default();
+        for (l, (a, z)) in rows
+            .chunks_exact(3)
+            .zip(rows.chunks_exact(3).skip(1))
+            .enumerate()
+        {
+            for c in 0..3 {
+                sl[c][l] = a[c];
+                sr[c][l] = z[c];
+            }
+        }
+        let mut m = [[0.0; B]; 3];
+        for l in 0..B {
+            let sum = dl[l] + dr[l];
+            for c in 0..3 {
+                m[c][l] = (dr[l] * sl[c][l] + dl[l] * sr[c][l]) / sum;
+            }
+        }
+        if clamp {
+            for l in 0..B {
+                let (lv, rv) = (
+                    [sl[0][l], sl[1][l], sl[2][l]],
+                    [sr[0][l], sr[1][l], sr[2][l]],
+                );
+                let dot = lv[0] * rv[0] + lv[1] * rv[1] + lv[2] * rv[2];
+                let norm3 = |v: &[f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                let cap = 3.0 * norm3(&lv).min(norm3(&rv));
+                let mv = [m[0][l], m[1][l], m[2][l]];
+                let len = norm3(&mv);
+                let k = cap / len;
+                let scale = len > cap && len > 0.0;
+                for c in 0..3 {
+                    let capped = if scale { mv[c] * k } else { mv[c] };
+                    m[c][l] = if dot <= 0.0 { 0.0 } else { capped };
+                }
+            }
+        }
+        for (l, o) in oc.chunks_exact_mut(3).enumerate().take(count) {
+            for c in 0..3 {
+                o[c] = m[c][l];
+            }
+        }
     }
-    let dot = l[0] * r[0] + l[1] * r[1] + l[2] * r[2];
-    let norm3 = |v: &[f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    let cap = 3.0 * norm3(l).min(norm3(r));
-    // cap_length
-    let len = norm3(&m);
-    let k = cap / len;
-    let capped = if len > cap && len > 0.0 {
-        m.map(|x| x * k)
-    } else {
-        m
-    };
-    if dot <= 0.0 {
-        [0.0; 3]
-    } else {
-        capped
+}
+
+lanes::wide_vectors! {
+    /// [`interior3_blocks`] in the widest vectors the CPU has.
+    fn interior3_wide(times: &[f64], slopes: &[f64], out: &mut [f64], clamp: bool) {
+        interior3_blocks(times, slopes, out, clamp)
     }
 }
 
@@ -272,30 +312,52 @@ mod tests {
     }
 
     #[test]
-    fn interior3_equals_the_grouped_rule() {
-        // Rates of all sizes and signs, including zeros, reversals and lengths past the cap.
+    fn interior3_blocks_equal_the_grouped_rule() {
+        // Rates of all sizes and signs, including zeros, reversals and lengths past the cap,
+        // over more keys than a block, in every copy the CPU runs.
         let mut x = 0.37_f64;
         let mut next = || {
             x = (x * 3.9 * (1.0 - x)).clamp(1e-9, 1.0 - 1e-9);
             x
         };
-        for trial in 0..4000 {
-            let dl = 0.01 + next();
-            let dr = 0.01 + next();
-            let mut l = [0.0; 3].map(|_| (next() - 0.5) * 4.0);
-            let mut r = [0.0; 3].map(|_| (next() - 0.5) * 4.0);
-            match trial % 5 {
-                0 => r = l.map(|v| v * (0.01 + next())),
-                1 => l = [0.0; 3],
-                2 => r[1] = 0.0,
-                3 => l = r.map(|v| v * 100.0 * next()),
-                _ => {}
+        for n in [3, 4, 17, 18, 19, 2000] {
+            let mut times = vec![0.0];
+            for _ in 1..n {
+                let t = times[times.len() - 1] + 0.01 + next();
+                times.push(t);
+            }
+            let mut slopes: Vec<f64> = Vec::new();
+            for seg in 0..n - 1 {
+                let mut r = [0.0; 3].map(|_| (next() - 0.5) * 4.0);
+                let l: [f64; 3] = match slopes.get(3 * seg.max(1) - 3..3 * seg.max(1)) {
+                    Some(l) if seg > 0 => [l[0], l[1], l[2]],
+                    _ => r,
+                };
+                match seg % 5 {
+                    0 => r = l.map(|v| v * (0.01 + next())),
+                    1 => r = [0.0; 3],
+                    2 => r[1] = 0.0,
+                    3 => r = l.map(|v| v * 100.0 * next()),
+                    _ => {}
+                }
+                slopes.extend(r);
             }
             for clamp in [false, true] {
-                let mut want = [0.0; 3];
-                interior(dl, &l, dr, &r, 3, clamp, &mut want);
-                let got = interior3(dl, &l, dr, &r, clamp);
-                assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{l:?} {r:?}");
+                let mut want = vec![0.0; 3 * (n - 2)];
+                for (k, o) in want.chunks_exact_mut(3).enumerate() {
+                    let (dl, dr) = (times[k + 1] - times[k], times[k + 2] - times[k + 1]);
+                    let (l, r) = (&slopes[3 * k..3 * k + 3], &slopes[3 * k + 3..3 * k + 6]);
+                    interior(dl, l, dr, r, 3, clamp, o);
+                }
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                for isa in lanes::ISAS {
+                    let mut got = vec![0.0; 3 * (n - 2)];
+                    lanes::forcing(isa, || interior3_wide(&times, &slopes, &mut got, clamp));
+                    assert_eq!(bits(&got), bits(&want), "{isa:?} n {n} clamp {clamp}");
+                }
+                let mut got = vec![0.0; 3 * (n - 2)];
+                interior3_blocks(&times, &slopes, &mut got, clamp);
+                assert_eq!(bits(&got), bits(&want), "portable n {n} clamp {clamp}");
             }
         }
     }
