@@ -96,10 +96,12 @@ impl Content {
                 }
                 Piece::Floats(v) => {
                     for chunk in v.chunks(CHUNK_FLOATS) {
-                        buf.clear();
-                        buf.reserve(chunk.len() * 4);
-                        for x in chunk {
-                            buf.extend_from_slice(&x.to_le_bytes());
+                        // A fixed-size store per float into a buffer sized once: on a
+                        // little-endian machine this compiles to a plain vector copy (a
+                        // push per float did a capacity check and a 4-byte copy each).
+                        buf.resize(chunk.len() * 4, 0);
+                        for (b, x) in buf.chunks_exact_mut(4).zip(chunk) {
+                            b.copy_from_slice(&x.to_le_bytes());
                         }
                         if !f(&buf) {
                             return false;
