@@ -3,6 +3,7 @@
 //! (slerp with precomputed bases).
 
 use super::fastmath;
+use super::lanes;
 
 /// A quaternion `[x, y, z, w]`.
 pub type Quat = [f64; 4];
@@ -97,25 +98,51 @@ pub(crate) fn exp_fast(v: &[f64; 3]) -> Quat {
 /// (`q_i` becomes `-q_i` when `dot(q_{i-1}, q_i) < 0`). `Err(i)` names a key of zero (or
 /// non-finite) length.
 pub fn align(values: &[f64]) -> Result<Vec<f64>, usize> {
-    let mut out = vec![0.0; values.len() / 4 * 4];
+    let n = values.len() / 4;
+    let keys = values.get(..4 * n).unwrap_or_default();
+    let mut out = vec![0.0; 4 * n];
+    // Every key normalized at once (the same operations as `normalized`, in the widest
+    // vectors); the loop that names the first bad key runs only after a "no".
+    let mut ok = true;
+    normalize_keys(keys, &mut out, &mut ok);
+    if !ok {
+        let bad = keys
+            .chunks_exact(4)
+            .position(|k| normalized(&[k[0], k[1], k[2], k[3]]).is_none());
+        return Err(bad.unwrap_or(0));
+    }
     // The test is on the normalized keys before their flips: `dot(-p, q)` is exactly
     // `-dot(p, q)` (or a zero), so after a flipped key the flip condition is `dot > 0`. That
     // keeps the chain from key to key to one select.
     let mut prev = [0.0; 4];
     let mut flipped = false;
-    for (i, (k, o)) in values
-        .chunks_exact(4)
-        .zip(out.chunks_exact_mut(4))
-        .enumerate()
-    {
-        let q = normalized(&[k[0], k[1], k[2], k[3]]).ok_or(i)?;
+    for o in out.chunks_exact_mut(4) {
+        let q = [o[0], o[1], o[2], o[3]];
         let d = dot(&prev, &q);
         flipped = if flipped { d > 0.0 } else { d < 0.0 };
-        let neg = q.map(|x| -x);
-        o.copy_from_slice(if flipped { &neg } else { &q });
+        if flipped {
+            o.iter_mut().for_each(|x| *x = -*x);
+        }
         prev = q;
     }
     Ok(out)
+}
+
+lanes::wide_vectors! {
+    /// [`normalized`] of every key of `keys` into `out` (as long); `ok` becomes false if
+    /// any key has no usable length.
+    fn normalize_keys(keys: &[f64], out: &mut [f64], ok: &mut bool) {
+        let mut all = true;
+        for (k, o) in keys.chunks_exact(4).zip(out.chunks_exact_mut(4)) {
+            let q = [k[0], k[1], k[2], k[3]];
+            let n = dot(&q, &q).sqrt();
+            all &= n > 1e-150 && n.is_finite();
+            for (o, x) in o.iter_mut().zip(q) {
+                *o = x / n;
+            }
+        }
+        *ok = all;
+    }
 }
 
 /// The angle between two rotations, in radians, up to sign, well-conditioned:
@@ -355,10 +382,17 @@ mod tests {
         v[20..24].copy_from_slice(&[0.0, 1.0, 0.0, 0.0]);
         v.extend([0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
         let bits = |r: Vec<f64>| r.into_iter().map(f64::to_bits).collect::<Vec<_>>();
-        assert_eq!(bits(align(&v).unwrap()), bits(align_reference(&v).unwrap()));
-        v[4 * 17 + 2] = f64::NAN;
-        assert_eq!(align(&v), Err(17));
-        assert_eq!(align(&v[..7]).map(bits), align_reference(&v[..7]).map(bits));
+        for isa in lanes::ISAS {
+            lanes::forcing(isa, || {
+                let mut v = v.clone();
+                assert_eq!(bits(align(&v).unwrap()), bits(align_reference(&v).unwrap()));
+                v[4 * 17 + 2] = f64::NAN;
+                assert_eq!(align(&v), Err(17));
+                v[4 * 3..4 * 3 + 4].fill(0.0);
+                assert_eq!(align(&v), Err(3));
+                assert_eq!(align(&v[..7]).map(bits), align_reference(&v[..7]).map(bits));
+            });
+        }
     }
 
     #[test]
