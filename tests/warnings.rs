@@ -4,7 +4,10 @@
 //! Each case starts from the valid control `fixtures/bad/ok_external.gltf` (its buffer in
 //! `base.bin`), copied into a temporary folder with one thing changed: rotation keys of length
 //! 2, `--ends loop` on tracks whose ends differ, times near 10^5 s where 1000 fps collides
-//! after f32 rounding, an unknown extension in `extensionsUsed`.
+//! after f32 rounding, an unknown extension in `extensionsUsed`, an unknown extension that
+//! may hold an accessor index.
+
+mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -135,4 +138,37 @@ fn unknown_extensions_pass_through_with_a_warning() {
         text.contains("\"EXT_made_up_here\":{\"kept\":true}"),
         "{text}"
     );
+}
+
+#[test]
+fn an_unknown_extension_that_may_hold_an_index_keeps_every_accessor_in_place() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let (mut doc, bin) = control();
+    // 10 is the weights sampler's old output: compaction would remove it (and 3..=10 with
+    // it), and the extension's 10 would then name nothing, or something else.
+    doc["extensionsUsed"] = json!(["VENDOR_outline"]);
+    doc["nodes"][0]["extensions"] = json!({"VENDOR_outline": {"accessor": 10}});
+    let (input, lines) = bake(tmp.path(), &doc, &bin, &[]);
+    assert_warning(
+        &input,
+        &lines,
+        "nodes[0].extensions.VENDOR_outline",
+        "so that no index changes",
+    );
+    let out = tmp.path().join("out.glb");
+    let (before, after) = (common::gltf_io::load(&input), common::gltf_io::load(&out));
+    let n = before.gltf.accessors().count();
+    assert_eq!(n, 11, "the control changed");
+    assert!(after.gltf.accessors().count() > n);
+    for i in 0..n {
+        assert_eq!(before.floats(i), after.floats(i), "accessor {i}");
+    }
+    assert_eq!(
+        after.json["nodes"][0]["extensions"],
+        json!({"VENDOR_outline": {"accessor": 10}})
+    );
+    if common::validator_available() {
+        let reports = common::validate(&[input.as_path(), out.as_path()]);
+        common::assert_no_new_findings(&reports[0], &reports[1]);
+    }
 }

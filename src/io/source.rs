@@ -239,7 +239,7 @@ const PASS_THROUGH: &[&str] = &[
 const UNREADABLE: &[&str] = &["EXT_meshopt_compression", "KHR_meshopt_compression"];
 
 /// Whether the tool knows `name` well enough to pass it through.
-fn known_pass_through(name: &str) -> bool {
+pub(crate) fn known_pass_through(name: &str) -> bool {
     PASS_THROUGH.contains(&name) || name.starts_with("KHR_materials_")
 }
 

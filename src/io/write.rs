@@ -29,8 +29,13 @@
 //!
 //! Refusals: an index that points nowhere, a bufferView outside its buffer (placed
 //! [`Error::input`]s); and an output file (the `.bin`) that would replace a file the input
-//! still uses ([`Error::usage`]). References inside extensions the writer does not know are
-//! carried verbatim and not renumbered; the known ones are listed in `compact`.
+//! still uses ([`Error::usage`]).
+//!
+//! Extensions the writer does not know are carried verbatim. One that may hold accessor or
+//! bufferView indices (it holds integers) stops step 2: nothing is removed, so every index
+//! keeps its meaning, and a warning names the extension. Buffer indices inside unknown
+//! extensions are not followed (step 3 leaves one buffer). The followed and the known
+//! extensions are listed in `compact`.
 //!
 //! ```no_run
 //! # fn main() -> gltf_resample::Result<()> {
@@ -193,12 +198,23 @@ pub fn encode_owned(
     let replaced = replaced_samplers(&doc, &baked)?;
 
     let plan = compact::plan(&mut doc, &replaced)?;
+    let mut warnings = Vec::new();
+    if let Some(held) = &plan.held {
+        warnings.push(Warning::new(
+            held.by.place.as_str(),
+            format!(
+                "{} is an extension this tool does not know, and it holds integers that may be \
+                 indices: the {} accessors and {} bufferViews that only the replaced samplers \
+                 used are kept (unused), so that no index changes",
+                held.by.name, held.accessors, held.views
+            ),
+        ));
+    }
     let mut bin = Content::new();
     copy_kept_views(&mut doc, &plan.views, &asset.buffers, &mut bin)?;
     compact::apply(&mut doc, &replaced, &plan)?;
     append_baked(&mut doc, baked, &mut bin)?;
 
-    let mut warnings = Vec::new();
     rewrite_images(&mut doc, asset, out, format, &mut bin, &mut warnings)?;
 
     let bin_path = match format {

@@ -13,12 +13,30 @@
 //! Only objects referenced *solely* by replaced samplers are removed; anything else (also
 //! objects the input already left unreferenced) is kept. Kept objects keep their relative
 //! order, so the result depends only on the input.
+//!
+//! An extension the writer does not know may hold accessor or bufferView indices it cannot
+//! see. When one does — an extension object of a name that is neither followed here nor
+//! known to hold no such index (`source`'s pass-through list), with a non-negative integer
+//! anywhere inside — nothing is removed, so no index changes under it ([`Plan::held`] says
+//! what was kept and why). An unknown extension of strings, floats and booleans only cannot
+//! hold an index and does not stop compaction.
 
 use std::collections::BTreeSet;
 
 use serde_json::Value;
 
 use crate::error::{Error, Result};
+use crate::io::source;
+
+/// Extensions whose references the visitors below follow (or, for the meshopt pair, that
+/// the writer re-points itself).
+const FOLLOWED: &[&str] = &[
+    "EXT_mesh_gpu_instancing",
+    "EXT_meshopt_compression",
+    "EXT_structural_metadata",
+    "KHR_draco_mesh_compression",
+    "KHR_meshopt_compression",
+];
 
 /// A replaced sampler: `(animation, sampler)`.
 pub(crate) type SamplerId = (usize, usize);
@@ -30,6 +48,78 @@ pub(crate) struct Plan {
     pub accessors: Vec<Option<usize>>,
     /// `bufferViews[i]`'s new index.
     pub views: Vec<Option<usize>>,
+    /// Set when an opaque extension kept objects the replaced samplers freed.
+    pub held: Option<Held>,
+}
+
+/// An extension object whose references the writer cannot read: its name and its place
+/// (`nodes[3].extensions.VENDOR_x`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Opaque {
+    /// The extension's name.
+    pub name: String,
+    /// Where its object is.
+    pub place: String,
+}
+
+/// What compaction left in place because of an [`Opaque`] extension.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Held {
+    /// The first opaque extension object, in document order.
+    pub by: Opaque,
+    /// Accessors only replaced samplers used, kept.
+    pub accessors: usize,
+    /// BufferViews only those accessors used, kept.
+    pub views: usize,
+}
+
+/// The first extension object, in document order, that may hold indices the writer does
+/// not follow: its name is neither in [`FOLLOWED`] nor known to pass through, and it holds
+/// a non-negative integer somewhere. `extras` are application data, not extensions, and are
+/// not searched.
+pub(crate) fn opaque_extension(doc: &Value) -> Option<Opaque> {
+    fn holds_integer(v: &Value) -> bool {
+        match v {
+            Value::Number(n) => n.is_u64(),
+            Value::Array(a) => a.iter().any(holds_integer),
+            Value::Object(o) => o.values().any(holds_integer),
+            _ => false,
+        }
+    }
+    fn walk(v: &Value, place: &str) -> Option<Opaque> {
+        match v {
+            Value::Object(o) => o.iter().find_map(|(k, x)| {
+                let here = if place.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{place}.{k}")
+                };
+                match (k.as_str(), x) {
+                    ("extras", _) => None,
+                    ("extensions", Value::Object(exts)) => exts.iter().find_map(|(name, e)| {
+                        let at = format!("{here}.{name}");
+                        let known =
+                            FOLLOWED.contains(&name.as_str()) || source::known_pass_through(name);
+                        if !known && holds_integer(e) {
+                            Some(Opaque {
+                                name: name.clone(),
+                                place: at,
+                            })
+                        } else {
+                            walk(e, &at)
+                        }
+                    }),
+                    _ => walk(x, &here),
+                }
+            }),
+            Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .find_map(|(i, x)| walk(x, &format!("{place}[{i}]"))),
+            _ => None,
+        }
+    }
+    walk(doc, "")
 }
 
 /// The length of the top-level array `key` (0 when absent).
@@ -243,7 +333,7 @@ pub(crate) fn plan(doc: &mut Value, replaced: &BTreeSet<SamplerId>) -> Result<Pl
         }
         Ok(())
     })?;
-    let acc_removed: Vec<bool> = acc_replaced
+    let mut acc_removed: Vec<bool> = acc_replaced
         .iter()
         .zip(&acc_other)
         .map(|(&r, &o)| r && !o)
@@ -269,15 +359,31 @@ pub(crate) fn plan(doc: &mut Value, replaced: &BTreeSet<SamplerId>) -> Result<Pl
         }
         Ok(())
     })?;
-    let view_removed: Vec<bool> = view_replaced
+    let mut view_removed: Vec<bool> = view_replaced
         .iter()
         .zip(&view_other)
         .map(|(&r, &o)| r && !o)
         .collect();
 
+    let count = |v: &[bool]| v.iter().filter(|&&r| r).count();
+    let (accessors, views) = (count(&acc_removed), count(&view_removed));
+    let held = if accessors + views > 0 {
+        opaque_extension(doc).map(|by| Held {
+            by,
+            accessors,
+            views,
+        })
+    } else {
+        None
+    };
+    if held.is_some() {
+        acc_removed.fill(false);
+        view_removed.fill(false);
+    }
     Ok(Plan {
         accessors: renumber(&acc_removed),
         views: renumber(&view_removed),
+        held,
     })
 }
 
@@ -450,6 +556,60 @@ mod tests {
             .map(|i| d["accessors"][i]["bufferView"].clone())
             .collect();
         assert_eq!(views, (0..6).map(|i| json!(i)).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn opaque_extensions_are_unknown_ones_holding_integers() {
+        let place = |d: Value| opaque_extension(&d).map(|o| (o.name, o.place));
+        // Known, followed, integer-free, or in extras: not opaque.
+        let d = json!({
+            "materials": [{"extensions": {"KHR_materials_clearcoat": {"clearcoatTexture": {"index": 0,
+                "extensions": {"KHR_texture_transform": {"texCoord": 1}}}}}}],
+            "meshes": [{"primitives": [{"extensions": {"KHR_draco_mesh_compression": {"bufferView": 0}}}]}],
+            "nodes": [{"extensions": {"VENDOR_tag": {"label": "x", "w": 1.5, "on": true}},
+                       "extras": {"extensions": {"VENDOR_hidden": {"i": 3}}}}]
+        });
+        assert_eq!(place(d), None);
+        // An unknown extension with an integer anywhere, also nested in a known one.
+        let d = json!({
+            "nodes": [{}, {"extensions": {"VENDOR_tag": {"label": "x"}, "VENDOR_lod": {"ids": [{"a": 7}]}}}],
+            "extensions": {"VENDOR_root": {"n": 1}}
+        });
+        assert_eq!(
+            place(d),
+            Some(("VENDOR_lod".into(), "nodes[1].extensions.VENDOR_lod".into()))
+        );
+        let d = json!({"materials": [{"extensions": {"KHR_materials_sheen": {"sheenColorTexture":
+            {"index": 0, "extensions": {"VENDOR_tex": {"image": 2}}}}}}]});
+        assert_eq!(
+            place(d).map(|p| p.1),
+            Some("materials[0].extensions.KHR_materials_sheen.sheenColorTexture.extensions.VENDOR_tex".into())
+        );
+        // Negative numbers and floats are not indices.
+        assert_eq!(
+            place(json!({"extensions": {"VENDOR_x": {"a": -1, "b": 2.0}}})),
+            None
+        );
+    }
+
+    #[test]
+    fn an_opaque_extension_holds_compaction_back() {
+        let mut d = doc();
+        d["nodes"] = json!([{"extensions": {"VENDOR_outline": {"indices": 2}}}]);
+        let replaced: BTreeSet<SamplerId> = [(0, 0), (0, 2)].into();
+        let before = d.clone();
+        let p = plan(&mut d, &replaced).expect("plan");
+        assert_eq!(p.accessors, (0..6).map(Some).collect::<Vec<_>>());
+        assert_eq!(p.views, (0..7).map(Some).collect::<Vec<_>>());
+        let held = p.held.clone().expect("held");
+        assert_eq!(held.by.place, "nodes[0].extensions.VENDOR_outline");
+        // What the plan above (without the extension) removes: accessors 2 and 4, views 3, 4.
+        assert_eq!((held.accessors, held.views), (2, 2));
+        apply(&mut d, &replaced, &p).expect("apply");
+        assert_eq!(d, before);
+        // With nothing to free there is nothing to hold, and no warning.
+        let p = plan(&mut d, &BTreeSet::new()).expect("plan");
+        assert_eq!(p.held, None);
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! Tests of the writer: a document with a mesh, a skin, images (bufferView, data: URI and
-//! external), unknown extensions and extras, and two animations with LINEAR and STEP samplers
+//! external), unknown extensions (of no integers, which leave compaction alone) and extras,
+//! and two animations with LINEAR and STEP samplers
 //! sharing and not sharing inputs; outputs are read back with serde_json and the `gltf` crate.
 
 use super::*;
@@ -73,7 +74,7 @@ fn asset(dir: &Path) -> Asset {
         }], "name": "tri"}],
         "skins": [{"joints": [1], "inverseBindMatrices": 2}],
         "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}},
-                       "extensions": {"EXT_unknown_thing": {"m": 1}}}],
+                       "extensions": {"EXT_unknown_thing": {"m": "one"}}}],
         "textures": [{"source": 0}, {"source": 1}, {"source": 2}],
         "images": [
             {"bufferView": 8, "mimeType": "image/png", "name": "in buffer"},
@@ -111,7 +112,7 @@ fn asset(dir: &Path) -> Asset {
                 {"input": 3, "output": 4, "interpolation": "CUBICSPLINE_NOT", "extras": {"keep": "me"}},
                 {"input": 3, "output": 5, "interpolation": "STEP"}
              ],
-             "extensions": {"EXT_unknown_thing": {"anim": 0}}},
+             "extensions": {"EXT_unknown_thing": {"anim": "zero"}}},
             {"channels": [{"sampler": 0, "target": {"node": 1, "path": "rotation"}}],
              "samplers": [{"output": 7, "input": 6}]}
         ]
@@ -427,6 +428,50 @@ fn glb_output_is_complete_and_compact() {
         .unwrap()
         .collect();
     assert_eq!(times, T0);
+}
+
+#[test]
+fn an_unknown_extension_with_integers_keeps_every_index() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut a = asset(dir.path());
+    // It may mean accessor 4, the old output of the replaced sampler 0 that compaction
+    // would remove (and accessors 5.. would shift under it).
+    a.json["animations"][0]["extensions"]["EXT_unknown_thing"] = json!({"acc": 4});
+    let out = dir.path().join("out.glb");
+    let enc = encode(&a, &baked(), &out, OutputFormat::Glb).unwrap();
+    let (json, bin) = split_glb(&enc.files[0].1.to_vec());
+    let w = enc
+        .warnings
+        .iter()
+        .find(|w| w.place == "animations[0].extensions.EXT_unknown_thing")
+        .expect("a warning names the extension");
+    assert!(
+        w.message.contains("the 3 accessors and 3 bufferViews"),
+        "{}",
+        w.message
+    );
+    // Every input accessor keeps its index and its data; the baked ones come after.
+    let n = a.json["accessors"].as_array().unwrap().len();
+    assert_eq!(json["accessors"].as_array().unwrap().len(), n + 4);
+    for i in 0..n {
+        let (before, after) = (&a.json["accessors"][i], &json["accessors"][i]);
+        assert_eq!(before["count"], after["count"], "accessor {i}");
+        assert_eq!(before["type"], after["type"], "accessor {i}");
+    }
+    assert_eq!(floats(&json, &bin, 4), floats(&a.json, &a.buffers[0], 4));
+    assert_eq!(
+        json["animations"][0]["extensions"]["EXT_unknown_thing"],
+        json!({"acc": 4})
+    );
+    let s00 = &json["animations"][0]["samplers"][0];
+    assert_eq!(s00["output"].as_u64(), Some(n as u64 + 1));
+
+    // The same document with the extension's integer spelled as a string compacts.
+    a.json["animations"][0]["extensions"]["EXT_unknown_thing"] = json!({"acc": "4"});
+    let enc = encode(&a, &baked(), &out, OutputFormat::Glb).unwrap();
+    let (json, _) = split_glb(&enc.files[0].1.to_vec());
+    assert_eq!(json["accessors"].as_array().unwrap().len(), n + 4 - 3);
+    assert!(enc.warnings.iter().all(|w| w.place.starts_with("images")));
 }
 
 #[test]
