@@ -255,6 +255,7 @@ const EXIT_FINDINGS: u8 = 1;
 const EXIT_ERROR: u8 = 2;
 
 fn main() -> ExitCode {
+    tune_allocator();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => return clap_error(&e),
@@ -270,6 +271,26 @@ fn main() -> ExitCode {
             print_error(&e);
             ExitCode::from(EXIT_ERROR)
         }
+    }
+}
+
+/// Keep freed memory for reuse instead of handing it back to the kernel.
+///
+/// A bake frees and reallocates per-track buffers of a few hundred KB thousands of times.
+/// glibc's defaults give such blocks back (a heap top over 128 KB is trimmed; the mmap
+/// threshold moves with each free), so the next track's buffer is fresh memory and every
+/// 4 KB page of it costs a page fault: 87 k faults and 0.35–0.44 s of system time for the
+/// reference asset. Blocks up to 32 MB now come from the heaps and up to 256 MB of free heap
+/// is kept; buffers larger than 32 MB (a whole input file) are still mapped and unmapped on
+/// their own. The output does not depend on it; peak RSS does not grow, since a kept block is
+/// reused before new memory is asked for.
+fn tune_allocator() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets allocator parameters; it is called before any other thread
+    // exists, and both values are within glibc's documented ranges.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 256 << 20);
     }
 }
 
