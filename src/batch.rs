@@ -226,22 +226,51 @@ pub fn plan(
     Ok(jobs)
 }
 
-/// Largest `.gltf` whose JSON [`refuse_shared_bins`] reads; bigger ones are left to the bake
-/// (which reads them under its own limits) and simply not looked at here.
+/// Largest `.gltf` (or `.glb` JSON chunk) whose JSON [`refuse_shared_bins`] reads; bigger
+/// ones are left to the bake (which reads them under its own limits) and not looked at here.
 const PEEK_MAX_BYTES: u64 = 64 << 20;
 
-/// The buffer files a `.gltf` reads, canonical; empty when it cannot be read or parsed (the
-/// bake reports that) or is not a plain `.gltf`.
-fn gltf_buffer_files(input: &Path) -> Vec<PathBuf> {
-    let is_gltf = input
+/// The JSON of a `.gltf`, or of a `.glb`'s JSON chunk (only the chunk is read); `None`
+/// when it cannot be read or parsed (the bake reports that) or is larger than
+/// [`PEEK_MAX_BYTES`].
+fn peek_json(input: &Path) -> Option<serde_json::Value> {
+    use std::io::Read;
+    let ext = input
         .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("gltf"));
-    let small_file =
-        std::fs::metadata(input).is_ok_and(|m| m.is_file() && m.len() <= PEEK_MAX_BYTES);
-    if !is_gltf || !small_file {
-        return Vec::new();
+        .and_then(|e| e.to_str())?
+        .to_ascii_lowercase();
+    let meta = std::fs::metadata(input).ok()?;
+    if !meta.is_file() {
+        return None;
     }
+    let text = match ext.as_str() {
+        "gltf" if meta.len() <= PEEK_MAX_BYTES => std::fs::read(input).ok()?,
+        "glb" => {
+            // Header (magic, version, length), then the first chunk's length and type.
+            let mut file = std::fs::File::open(input).ok()?;
+            let mut head = [0u8; 20];
+            file.read_exact(&mut head).ok()?;
+            let word =
+                |i: usize| u32::from_le_bytes([head[i], head[i + 1], head[i + 2], head[i + 3]]);
+            if &head[..4] != crate::io::glb::MAGIC || word(16) != crate::io::glb::CHUNK_JSON {
+                return None;
+            }
+            let len = u64::from(word(12));
+            if len > PEEK_MAX_BYTES {
+                return None;
+            }
+            let mut json = Vec::new();
+            file.take(len).read_to_end(&mut json).ok()?;
+            json
+        }
+        _ => return None,
+    };
+    serde_json::from_slice(&text).ok()
+}
+
+/// The external buffer files a `.gltf` or `.glb` reads, canonical; empty when its JSON
+/// cannot be peeked at ([`peek_json`]).
+fn buffer_files(input: &Path) -> Vec<PathBuf> {
     let Some(dir) = input
         .canonicalize()
         .ok()
@@ -249,10 +278,7 @@ fn gltf_buffer_files(input: &Path) -> Vec<PathBuf> {
     else {
         return Vec::new();
     };
-    let Ok(text) = std::fs::read(input) else {
-        return Vec::new();
-    };
-    let Ok(doc) = serde_json::from_slice::<serde_json::Value>(&text) else {
+    let Some(doc) = peek_json(input) else {
         return Vec::new();
     };
     doc.get("buffers")
@@ -266,14 +292,14 @@ fn gltf_buffer_files(input: &Path) -> Vec<PathBuf> {
 }
 
 /// `--in-place` on `a.gltf` rewrites `a.bin` with a new layout. If another input of the
-/// batch also reads `a.bin`, it would be baked from the old or the new bytes depending on
+/// batch (a `.gltf`, or a `.glb` with an external buffer) also reads `a.bin`, it would be baked from the old or the new bytes depending on
 /// timing, and left pointing at a file that no longer matches it. Refused before anything
 /// is written, naming both assets. (Assets outside the batch that share the `.bin` cannot
 /// be seen; `--out-dir` is the safe choice for shared buffers.)
 fn refuse_shared_bins(jobs: &[Job]) -> Result<()> {
     let mut readers: BTreeMap<PathBuf, Vec<&Path>> = BTreeMap::new();
     for j in jobs {
-        for b in gltf_buffer_files(&j.input) {
+        for b in buffer_files(&j.input) {
             readers.entry(b).or_default().push(&j.input);
         }
     }

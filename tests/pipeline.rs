@@ -772,6 +772,34 @@ fn in_place_does_not_replace_another_assets_bin() {
     assert_eq!(before, snapshot(t.path()), "nothing written");
 }
 
+/// A `.glb` can read an external buffer too: `other.glb` reads `walk.bin`, which baking
+/// `walk.gltf` in place rewrites. Refused like two `.gltf`s; the `.glb` alone bakes in place
+/// (its output holds its buffers, so `walk.bin` is not touched).
+#[test]
+fn in_place_refuses_a_bin_a_glb_reads_too() {
+    let t = tree(false);
+    let a = t.path().join("assets/chars");
+    let json = std::fs::read(fixture("walk.gltf")).expect("read walk.gltf");
+    let doc: Value = serde_json::from_slice(&json).expect("walk.gltf is JSON");
+    assert_eq!(doc["buffers"][0]["uri"], "walk.bin", "the fixture changed");
+    let glb = gltf_resample::io::glb::build(&serde_json::to_vec(&doc).expect("json"), None);
+    std::fs::write(a.join("other.glb"), glb).expect("write other.glb");
+    let before = snapshot(t.path());
+    let r = run(t.path(), &["bake", "assets/chars", "--in-place"]);
+    assert_eq!(r.code, Some(2), "{}", r.describe());
+    assert!(r.stderr.contains("reads it too"), "{}", r.describe());
+    assert!(r.stderr.contains("other.glb"), "{}", r.describe());
+    assert_eq!(before, snapshot(t.path()), "nothing written");
+
+    let bin = std::fs::read(a.join("walk.bin")).expect("read walk.bin");
+    let r = run(
+        t.path(),
+        &["bake", "assets/chars/other.glb", "--in-place", "-q"],
+    );
+    assert_eq!(r.code, Some(0), "{}", r.describe());
+    assert_eq!(std::fs::read(a.join("walk.bin")).expect("read"), bin);
+}
+
 /// Two assets sharing one `.bin`: baking `walk.gltf` in place rewrites `walk.bin`, which
 /// `other.gltf` reads too. The batch is refused before anything is written.
 #[test]
