@@ -15,11 +15,11 @@
 //! order, so the result depends only on the input.
 //!
 //! An extension the writer does not know may hold accessor or bufferView indices it cannot
-//! see. When one does — an extension object of a name that is neither followed here nor
-//! known to hold no such index (`source`'s pass-through list), with a non-negative integer
-//! anywhere inside — nothing is removed, so no index changes under it ([`Plan::held`] says
-//! what was kept and why). An unknown extension of strings, floats and booleans only cannot
-//! hold an index and does not stop compaction.
+//! see. When one may — an extension object of a name that is neither followed here nor
+//! known to hold no such index (`source`'s pass-through list, [`INDEX_FREE`]), with a
+//! non-negative integer anywhere inside — nothing is removed, so no index changes under it
+//! ([`Plan::held`] says what was kept and why). An unknown extension of strings, floats and
+//! booleans only cannot hold an index and does not stop compaction.
 
 use std::collections::BTreeSet;
 
@@ -36,6 +36,18 @@ const FOLLOWED: &[&str] = &[
     "EXT_structural_metadata",
     "KHR_draco_mesh_compression",
     "KHR_meshopt_compression",
+];
+
+/// Extensions besides `source`'s pass-through list whose integers index other things than
+/// accessors and bufferViews (nodes, materials, images, shapes, feature-ID sets, property
+/// tables), so compaction cannot break them.
+const INDEX_FREE: &[&str] = &[
+    "EXT_instance_features",
+    "EXT_mesh_features",
+    "KHR_implicit_shapes",
+    "KHR_physics_rigid_bodies",
+    "MSFT_lod",
+    "MSFT_texture_dds",
 ];
 
 /// A replaced sampler: `(animation, sampler)`.
@@ -98,8 +110,9 @@ pub(crate) fn opaque_extension(doc: &Value) -> Option<Opaque> {
                     ("extras", _) => None,
                     ("extensions", Value::Object(exts)) => exts.iter().find_map(|(name, e)| {
                         let at = format!("{here}.{name}");
-                        let known =
-                            FOLLOWED.contains(&name.as_str()) || source::known_pass_through(name);
+                        let known = FOLLOWED.contains(&name.as_str())
+                            || INDEX_FREE.contains(&name.as_str())
+                            || source::known_pass_through(name);
                         if !known && holds_integer(e) {
                             Some(Opaque {
                                 name: name.clone(),
@@ -566,7 +579,8 @@ mod tests {
             "materials": [{"extensions": {"KHR_materials_clearcoat": {"clearcoatTexture": {"index": 0,
                 "extensions": {"KHR_texture_transform": {"texCoord": 1}}}}}}],
             "meshes": [{"primitives": [{"extensions": {"KHR_draco_mesh_compression": {"bufferView": 0}}}]}],
-            "nodes": [{"extensions": {"VENDOR_tag": {"label": "x", "w": 1.5, "on": true}},
+            "nodes": [{"extensions": {"VENDOR_tag": {"label": "x", "w": 1.5, "on": true},
+                                      "MSFT_lod": {"ids": [1, 2]}},
                        "extras": {"extensions": {"VENDOR_hidden": {"i": 3}}}}]
         });
         assert_eq!(place(d), None);
