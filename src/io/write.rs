@@ -814,7 +814,7 @@ pub const FAULT_ENV: &str = "GLTF_RESAMPLE_FAULT";
 
 /// Fault injection for tests of the kill guarantee: with `GLTF_RESAMPLE_FAULT=abort-before-rename`
 /// the process aborts (`std::process::abort`, as abrupt as a `kill -9`: no destructors, no
-/// clean-up) once every temporary file of a [`write_atomic`] call is written and synced and
+/// clean-up) once every temporary file of a [`write_atomic`] call is written (not synced) and
 /// before the first rename. What is left is what a kill at the worst moment leaves: the
 /// destinations untouched and `.NAME.tmp-PID-N` files beside them. Any other value, or no
 /// variable, does nothing.
