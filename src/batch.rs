@@ -292,9 +292,9 @@ fn buffer_files(input: &Path) -> Vec<PathBuf> {
 }
 
 /// `--in-place` on `a.gltf` rewrites `a.bin` with a new layout. If another input of the
-/// batch (a `.gltf`, or a `.glb` with an external buffer) also reads `a.bin`, it would be baked from the old or the new bytes depending on
-/// timing, and left pointing at a file that no longer matches it. Refused before anything
-/// is written, naming both assets. (Assets outside the batch that share the `.bin` cannot
+/// batch (a `.gltf`, or a `.glb` with an external buffer) also reads `a.bin`, it would be
+/// baked from the old or the new bytes depending on timing, and left pointing at a file that
+/// no longer matches it. Refused before anything is written, naming both assets. (Assets outside the batch that share the `.bin` cannot
 /// be seen; `--out-dir` is the safe choice for shared buffers.)
 fn refuse_shared_bins(jobs: &[Job]) -> Result<()> {
     let mut readers: BTreeMap<PathBuf, Vec<&Path>> = BTreeMap::new();

@@ -279,7 +279,7 @@ fn main() -> ExitCode {
 /// A bake frees and reallocates per-track buffers of a few hundred KB thousands of times.
 /// glibc's defaults give such blocks back (a heap top over 128 KB is trimmed; the mmap
 /// threshold moves with each free), so the next track's buffer is fresh memory and every
-/// 4 KB page of it costs a page fault: 87 k faults and 0.35–0.44 s of system time for the
+/// 4 KB page of it costs a page fault: 87 k faults and 0.34–0.51 s of system time for the
 /// reference asset. Blocks up to 32 MB now come from the heaps and up to 256 MB of free heap
 /// is kept; buffers larger than 32 MB (a whole input file) are still mapped and unmapped on
 /// their own. The output does not depend on it; peak RSS does not grow, since a kept block is
