@@ -154,6 +154,25 @@ fn about_lanes(v: &[Scalars; 3], th: &Scalars, sign: f64, p: &Lanes) -> Lanes {
     lanes::mul(&axis, p)
 }
 
+/// Per-lane [`super::quat::Arc::at`]`(s)` of arcs with zero chords: `p cos(sφ) + r sin(sφ)
+/// + s·0`, the same operations. A function returning a new block, so that nothing it
+/// writes can alias what it reads.
+#[inline(always)]
+fn arc_points(p: &Lanes, r: &Lanes, phi: &Scalars, s: &Scalars) -> Lanes {
+    let mut x = [0.0; BLOCK];
+    for l in 0..BLOCK {
+        x[l] = s[l] * phi[l];
+    }
+    let (sn, cs) = lanes::sin_cos(&x);
+    let mut out = Lanes::ZERO;
+    for c in 0..4 {
+        for l in 0..BLOCK {
+            out.c[c][l] = p.c[c][l] * cs[l] + r.c[c][l] * sn[l] + s[l] * 0.0;
+        }
+    }
+    out
+}
+
 /// The one-pass bake's blocks: each lane builds its own segment's first De Casteljau level
 /// from the keys and key rates, across the lanes ([`LogRates::segment`] and
 /// [`super::quat::Arc::at`], operation for operation). A lane whose segment takes one of
@@ -250,23 +269,11 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
                 idx[l] != usize::MAX && !(outer(th0[l]) && outer(th3[l]) && !degenerate && atan_ok);
         }
         // The first level: a point on each arc at s (`Arc::at`; the chords are zero).
-        let mut level = [Lanes::ZERO; 3];
-        for (lv, (p, r, phi)) in
-            level
-                .iter_mut()
-                .zip([(&c0, &r0, &th0), (&c1, &r1, &phi1), (&c2, &r2, &th3)])
-        {
-            let mut x = [0.0; BLOCK];
-            for l in 0..BLOCK {
-                x[l] = s[l] * phi[l];
-            }
-            let (sn, cs) = lanes::sin_cos(&x);
-            for c in 0..4 {
-                for l in 0..BLOCK {
-                    lv.c[c][l] = p.c[c][l] * cs[l] + r.c[c][l] * sn[l] + s[l] * 0.0;
-                }
-            }
-        }
+        let mut level = [
+            arc_points(&c0, &r0, &th0, &s),
+            arc_points(&c1, &r1, &phi1, &s),
+            arc_points(&c2, &r2, &th3, &s),
+        ];
         for l in 0..BLOCK {
             if !fallback[l] {
                 continue;
