@@ -154,8 +154,8 @@ fn about_lanes(v: &[Scalars; 3], th: &Scalars, sign: f64, p: &Lanes) -> Lanes {
     lanes::mul(&axis, p)
 }
 
-/// Per-lane [`super::quat::Arc::at`]`(s)` of arcs with zero chords: `p cos(sφ) + r sin(sφ)
-/// + s·0`, the same operations. A function returning a new block, so that nothing it
+/// Per-lane [`super::quat::Arc::at`]`(s)` of arcs with zero chords, the same operations:
+/// `p cos(sφ) + r sin(sφ) + s·0`. A function returning a new block, so that nothing it
 /// writes can alias what it reads.
 #[inline(always)]
 fn arc_points(p: &Lanes, r: &Lanes, phi: &Scalars, s: &Scalars) -> Lanes {
