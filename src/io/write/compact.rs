@@ -98,41 +98,63 @@ pub(crate) fn opaque_extension(doc: &Value) -> Option<Opaque> {
             _ => false,
         }
     }
-    fn walk(v: &Value, place: &str) -> Option<Opaque> {
+    /// A step of the path from the root: an object key or an array index.
+    enum Step<'a> {
+        Key(&'a str),
+        Index(usize),
+    }
+    /// `a.b[2].c`: built only for the answer, so the walk allocates nothing.
+    fn place(path: &[Step<'_>]) -> String {
+        let mut out = String::new();
+        for step in path {
+            match step {
+                Step::Key(k) if out.is_empty() => out.push_str(k),
+                Step::Key(k) => {
+                    out.push('.');
+                    out.push_str(k);
+                }
+                Step::Index(i) => out.push_str(&format!("[{i}]")),
+            }
+        }
+        out
+    }
+    fn walk<'a>(v: &'a Value, path: &mut Vec<Step<'a>>) -> Option<Opaque> {
         match v {
             Value::Object(o) => o.iter().find_map(|(k, x)| {
-                let here = if place.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{place}.{k}")
-                };
-                match (k.as_str(), x) {
+                path.push(Step::Key(k));
+                let found = match (k.as_str(), x) {
                     ("extras", _) => None,
                     ("extensions", Value::Object(exts)) => exts.iter().find_map(|(name, e)| {
-                        let at = format!("{here}.{name}");
+                        path.push(Step::Key(name));
                         let known = FOLLOWED.contains(&name.as_str())
                             || INDEX_FREE.contains(&name.as_str())
                             || source::known_pass_through(name);
-                        if !known && holds_integer(e) {
+                        let found = if !known && holds_integer(e) {
                             Some(Opaque {
                                 name: name.clone(),
-                                place: at,
+                                place: place(path),
                             })
                         } else {
-                            walk(e, &at)
-                        }
+                            walk(e, path)
+                        };
+                        path.pop();
+                        found
                     }),
-                    _ => walk(x, &here),
-                }
+                    _ => walk(x, path),
+                };
+                path.pop();
+                found
             }),
-            Value::Array(a) => a
-                .iter()
-                .enumerate()
-                .find_map(|(i, x)| walk(x, &format!("{place}[{i}]"))),
+            Value::Array(a) => a.iter().enumerate().find_map(|(i, x)| {
+                path.push(Step::Index(i));
+                let found = walk(x, path);
+                path.pop();
+                found
+            }),
             _ => None,
         }
     }
-    walk(doc, "")
+    walk(doc, &mut Vec::new())
 }
 
 /// The length of the top-level array `key` (0 when absent).
