@@ -28,14 +28,12 @@ use serde_json::Value;
 use crate::error::{Error, Result};
 use crate::io::source;
 
-/// Extensions whose references the visitors below follow (or, for the meshopt pair, that
-/// the writer re-points itself).
+/// Extensions whose references the visitors below follow. (The meshopt pair, which the
+/// writer re-points itself, is `super::MESHOPT`.)
 const FOLLOWED: &[&str] = &[
     "EXT_mesh_gpu_instancing",
-    "EXT_meshopt_compression",
     "EXT_structural_metadata",
     "KHR_draco_mesh_compression",
-    "KHR_meshopt_compression",
 ];
 
 /// Extensions besides `source`'s pass-through list whose integers index other things than
@@ -86,9 +84,9 @@ pub(crate) struct Held {
 }
 
 /// The first extension object, in document order, that may hold indices the writer does
-/// not follow: its name is neither in [`FOLLOWED`] nor known to pass through, and it holds
-/// a non-negative integer somewhere. `extras` are application data, not extensions, and are
-/// not searched.
+/// not follow: its name is in none of [`FOLLOWED`], `super::MESHOPT`, [`INDEX_FREE`] and
+/// the loader's pass-through list, and it holds a non-negative integer somewhere. `extras`
+/// are application data, not extensions, and are not searched.
 pub(crate) fn opaque_extension(doc: &Value) -> Option<Opaque> {
     fn holds_integer(v: &Value) -> bool {
         match v {
@@ -126,9 +124,11 @@ pub(crate) fn opaque_extension(doc: &Value) -> Option<Opaque> {
                     ("extras", _) => None,
                     ("extensions", Value::Object(exts)) => exts.iter().find_map(|(name, e)| {
                         path.push(Step::Key(name));
-                        let known = FOLLOWED.contains(&name.as_str())
-                            || INDEX_FREE.contains(&name.as_str())
-                            || source::known_pass_through(name);
+                        let n = name.as_str();
+                        let known = FOLLOWED.contains(&n)
+                            || super::MESHOPT.contains(&n)
+                            || INDEX_FREE.contains(&n)
+                            || source::known_pass_through(n);
                         let found = if !known && holds_integer(e) {
                             Some(Opaque {
                                 name: name.clone(),
@@ -601,6 +601,7 @@ mod tests {
             "materials": [{"extensions": {"KHR_materials_clearcoat": {"clearcoatTexture": {"index": 0,
                 "extensions": {"KHR_texture_transform": {"texCoord": 1}}}}}}],
             "meshes": [{"primitives": [{"extensions": {"KHR_draco_mesh_compression": {"bufferView": 0}}}]}],
+            "bufferViews": [{"extensions": {"EXT_meshopt_compression": {"buffer": 1, "byteLength": 8}}}],
             "nodes": [{"extensions": {"VENDOR_tag": {"label": "x", "w": 1.5, "on": true},
                                       "MSFT_lod": {"ids": [1, 2]}},
                        "extras": {"extensions": {"VENDOR_hidden": {"i": 3}}}}]
