@@ -30,6 +30,7 @@ use rayon::prelude::*;
 use crate::error::{Result, Warning};
 use crate::grid::{grid, grid_len, Grid};
 use crate::io::animation::{check_track_times, decode_track, plan_animations, PlanItem, TrackPlan};
+use crate::io::bytes::Bytes;
 use crate::io::source::Asset;
 use crate::options::BakeOptions;
 use crate::spline::sample_grid;
@@ -158,7 +159,7 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
 /// track per worker is in memory at once.
 pub struct Decoded<'a> {
     doc: &'a serde_json::Value,
-    buffers: &'a [Vec<u8>],
+    buffers: &'a [Bytes],
     metas: Vec<AnimMeta>,
     plans: Vec<Vec<TrackPlan<'a>>>,
 }

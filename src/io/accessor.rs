@@ -9,6 +9,7 @@
 use serde_json::Value;
 
 use crate::error::{Error, Result};
+use crate::io::bytes::Bytes;
 use crate::io::json;
 use crate::io::source::Asset;
 
@@ -315,7 +316,7 @@ struct View<'a> {
 }
 
 /// `bufferViews[index]`, checked against its buffer. `user` refers to it.
-fn view<'a>(doc: &Value, buffers: &'a [Vec<u8>], index: usize, user: &str) -> Result<View<'a>> {
+fn view<'a>(doc: &Value, buffers: &'a [Bytes], index: usize, user: &str) -> Result<View<'a>> {
     let bv = json::item(doc, "bufferViews", index, user)?;
     let place = format!("bufferViews[{index}]");
     let buffer = json::req_usize(bv, "buffer", &place)?;
@@ -377,12 +378,7 @@ pub fn read(asset: &Asset, index: usize, user: &str) -> Result<Accessor> {
 /// Decode `accessors[index]` of `doc` with its `buffers` to `f64`: strides, offsets, matrix
 /// column padding, normalization and sparse substitution applied. `user` is the place of the
 /// property referring to the accessor (for a missing accessor's message).
-pub fn read_accessor(
-    doc: &Value,
-    buffers: &[Vec<u8>],
-    index: usize,
-    user: &str,
-) -> Result<Accessor> {
+pub fn read_accessor(doc: &Value, buffers: &[Bytes], index: usize, user: &str) -> Result<Accessor> {
     let info = accessor_info(doc, index, user)?;
     let acc = json::item(doc, "accessors", index, user)?;
     let place = place_of(index);
@@ -518,7 +514,7 @@ fn decode_strided(
 /// Apply `accessors[i].sparse`: strictly increasing indices below `count`, tightly packed values.
 fn apply_sparse(
     doc: &Value,
-    buffers: &[Vec<u8>],
+    buffers: &[Bytes],
     info: &AccessorInfo,
     sparse: &Value,
     values: &mut [f64],
@@ -614,7 +610,7 @@ fn apply_sparse(
 /// The `n * elem` tightly packed bytes a sparse `indices` / `values` object refers to.
 fn packed<'a>(
     doc: &Value,
-    buffers: &'a [Vec<u8>],
+    buffers: &'a [Bytes],
     obj: &Value,
     place: &str,
     n: usize,
@@ -663,7 +659,7 @@ mod tests {
     }
 
     fn read1(doc: &Value, buf: &[u8]) -> Result<Accessor> {
-        read_accessor(doc, &[buf.to_vec()], 0, "test")
+        read_accessor(doc, &[buf.to_vec().into()], 0, "test")
     }
 
     fn f32s(v: &[f32]) -> Vec<u8> {

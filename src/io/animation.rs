@@ -13,6 +13,7 @@ use serde_json::Value;
 
 use crate::error::{Error, Result, Warning};
 use crate::io::accessor::{self, AccessorInfo, AccessorType, ComponentType};
+use crate::io::bytes::Bytes;
 use crate::io::json;
 use crate::io::source::Asset;
 use crate::track::{Animation, AnimationSet, Interpolation, TargetPath, Track};
@@ -23,10 +24,7 @@ pub fn read_animations(asset: &Asset) -> Result<(AnimationSet, Vec<Warning>)> {
 }
 
 /// [`read_animations`] on a document and its buffers (`buffers[i]` = `buffers[i]`'s bytes).
-pub fn read_animations_in(
-    doc: &Value,
-    buffers: &[Vec<u8>],
-) -> Result<(AnimationSet, Vec<Warning>)> {
+pub fn read_animations_in(doc: &Value, buffers: &[Bytes]) -> Result<(AnimationSet, Vec<Warning>)> {
     let mut warnings = Vec::new();
     let mut set = AnimationSet::default();
     for (a, anim) in json::opt_array(doc, "animations", "")?.iter().enumerate() {
@@ -89,7 +87,7 @@ pub(crate) fn plan_animations(doc: &Value) -> Vec<PlanItem<'_>> {
 /// Decode one planned track: the accessors read and checked as [`read_animations_in`] does.
 pub(crate) fn decode_track(
     doc: &Value,
-    buffers: &[Vec<u8>],
+    buffers: &[Bytes],
     plan: &TrackPlan<'_>,
 ) -> Result<(Track, Vec<Warning>)> {
     let mut warnings = Vec::new();
@@ -104,7 +102,7 @@ pub(crate) fn decode_track(
 /// come from this part.
 pub(crate) fn check_track_times(
     doc: &Value,
-    buffers: &[Vec<u8>],
+    buffers: &[Bytes],
     plan: &TrackPlan<'_>,
 ) -> Result<Track> {
     read_track(doc, buffers, plan, Values::Skip, &mut Vec::new())
@@ -130,7 +128,7 @@ struct Target {
 
 fn read_animation(
     doc: &Value,
-    buffers: &[Vec<u8>],
+    buffers: &[Bytes],
     a: usize,
     anim: &Value,
     warnings: &mut Vec<Warning>,
@@ -522,7 +520,7 @@ fn output_shape(
 
 fn read_track(
     doc: &Value,
-    buffers: &[Vec<u8>],
+    buffers: &[Bytes],
     plan: &TrackPlan<'_>,
     decode: Values,
     warnings: &mut Vec<Warning>,
@@ -922,7 +920,7 @@ mod tests {
         }
 
         fn read(&self) -> Result<(AnimationSet, Vec<Warning>)> {
-            read_animations_in(&self.json, std::slice::from_ref(&self.buf))
+            read_animations_in(&self.json, &[self.buf.clone().into()])
         }
 
         fn err(&self) -> Error {

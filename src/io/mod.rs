@@ -2,6 +2,7 @@
 
 pub mod accessor;
 pub mod animation;
+pub mod bytes;
 pub mod glb;
 pub mod json;
 pub(crate) mod read;

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 use crate::error::{Error, Result, Warning};
+use crate::io::bytes::Bytes;
 use crate::io::{glb, json, uri};
 
 /// The largest `byteLength` of one buffer, and of all buffers together, the loader accepts
@@ -38,10 +39,11 @@ pub struct Asset {
     pub container: Container,
     /// The document, key order preserved.
     pub json: Value,
-    /// `buffers[i]`'s bytes, exactly `byteLength` long (a GLB BIN chunk's padding cut).
+    /// `buffers[i]`'s bytes, exactly `byteLength` long (a GLB BIN chunk's padding cut);
+    /// a large file's bytes are a mapping of it ([`Bytes`]).
     /// The one exception: an `EXT_meshopt_compression` fallback buffer without a `uri` has
     /// no data and is empty here (reading a view of it is an error).
-    pub buffers: Vec<Vec<u8>>,
+    pub buffers: Vec<Bytes>,
     /// Size of the input file in bytes.
     pub byte_len: u64,
     /// Legal but suspicious findings while reading.
@@ -77,7 +79,7 @@ pub fn read_asset(path: &Path) -> Result<Asset> {
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, &e))?;
     let bytes = super::read::read_len(&file, len).map_err(|e| Error::io(path, &e))?;
     drop(file);
-    parse_asset(path, bytes)
+    parse_inner(path, bytes).map_err(|e| e.in_file(path))
 }
 
 /// Parse `bytes` as the asset at `path` (buffers resolve relative to `path`'s folder).
@@ -85,10 +87,10 @@ pub fn read_asset(path: &Path) -> Result<Asset> {
 /// A file that starts with the GLB magic, or whose name ends in `.glb`, is read as GLB;
 /// anything else as JSON text.
 pub fn parse_asset(path: &Path, bytes: Vec<u8>) -> Result<Asset> {
-    parse_inner(path, bytes).map_err(|e| e.in_file(path))
+    parse_inner(path, Bytes::from(bytes)).map_err(|e| e.in_file(path))
 }
 
-fn parse_inner(path: &Path, mut bytes: Vec<u8>) -> Result<Asset> {
+fn parse_inner(path: &Path, bytes: Bytes) -> Result<Asset> {
     let byte_len = bytes.len() as u64;
     let dir = asset_dir(path);
     let mut warnings = Vec::new();
@@ -108,12 +110,8 @@ fn parse_inner(path: &Path, mut bytes: Vec<u8>) -> Result<Asset> {
             "GLB chunk 0",
             &mut warnings,
         )?;
-        let bin = chunks.bin.map(|r| {
-            // Reuse the file's allocation for the BIN chunk instead of copying it.
-            bytes.truncate(r.end);
-            bytes.drain(..r.start);
-            bytes
-        });
+        // The file's own bytes (its allocation or its mapping) serve the BIN chunk: no copy.
+        let bin = chunks.bin.map(|r| bytes.slice(r));
         (Container::Glb, doc, bin)
     } else {
         let doc = parse_json(&bytes, "", &mut warnings)?;
@@ -296,9 +294,9 @@ fn load_buffers(
     doc: &Value,
     dir: &Path,
     container: Container,
-    mut bin: Option<Vec<u8>>,
+    mut bin: Option<Bytes>,
     warnings: &mut Vec<Warning>,
-) -> Result<Vec<Vec<u8>>> {
+) -> Result<Vec<Bytes>> {
     let list = json::opt_array(doc, "buffers", "")?;
     // Sizes first: refuse an oversized asset before reading any of it.
     let mut lengths = Vec::with_capacity(list.len());
@@ -352,7 +350,7 @@ fn load_buffers(
                         ),
                     ));
                 }
-                d.bytes
+                Bytes::from(d.bytes)
             }
             Some(u) => {
                 let file =
@@ -389,7 +387,7 @@ fn load_buffers(
                 }
             },
             None if is_meshopt_fallback(b) => {
-                out.push(Vec::new());
+                out.push(Bytes::new());
                 continue;
             }
             None => {

@@ -9,6 +9,8 @@ use base64::engine::general_purpose::{GeneralPurpose, GeneralPurposeConfig};
 use base64::engine::DecodePaddingMode;
 use base64::Engine;
 
+use super::bytes::Bytes;
+
 /// Base64 as exporters write it: standard alphabet, padding optional.
 const BASE64: GeneralPurpose = GeneralPurpose::new(
     &base64::alphabet::STANDARD,
@@ -159,8 +161,9 @@ pub fn resolve_relative(dir: &Path, uri: &str) -> Result<PathBuf, String> {
     Ok(canonical)
 }
 
-/// Read the first `len` bytes of `path`; shorter files are an error (checked before reading).
-pub fn read_prefix(path: &Path, len: u64) -> Result<Vec<u8>, String> {
+/// Read the first `len` bytes of `path` (mapped when large, see [`Bytes`]); shorter files are
+/// an error (checked before reading).
+pub fn read_prefix(path: &Path, len: u64) -> Result<Bytes, String> {
     let file = std::fs::File::open(path).map_err(|e| format!("cannot open: {e}"))?;
     let have = file
         .metadata()

@@ -63,6 +63,8 @@ pub use content::Content;
 use std::collections::BTreeSet;
 use std::fs::{self, OpenOptions};
 use std::path::{Path, PathBuf};
+
+use crate::io::bytes::Bytes;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use serde_json::{Map, Value};
@@ -346,7 +348,7 @@ const MESHOPT: [&str; 2] = ["EXT_meshopt_compression", "KHR_meshopt_compression"
 
 /// Copy the `byteOffset` / `byteLength` range of `buffers[obj.buffer]` to the end of `bin`
 /// (keeping its offset modulo 4) and point `obj` at the copy in buffer 0.
-fn copy_range(obj: &mut Value, place: &str, buffers: &[Vec<u8>], bin: &mut Content) -> Result<()> {
+fn copy_range(obj: &mut Value, place: &str, buffers: &[Bytes], bin: &mut Content) -> Result<()> {
     let b = index_of(
         obj.get("buffer").unwrap_or(&Value::Null),
         &format!("{place}.buffer"),
@@ -355,7 +357,7 @@ fn copy_range(obj: &mut Value, place: &str, buffers: &[Vec<u8>], bin: &mut Conte
     )?;
     let offset = usize_field(obj, "byteOffset", Some(0), place)?;
     let length = usize_field(obj, "byteLength", None, place)?;
-    let src = buffers.get(b).map_or(&[][..], Vec::as_slice);
+    let src = buffers.get(b).map_or(&[][..], Bytes::as_slice);
     let bytes = offset
         .checked_add(length)
         .and_then(|end| src.get(offset..end))
@@ -386,7 +388,7 @@ fn copy_range(obj: &mut Value, place: &str, buffers: &[Vec<u8>], bin: &mut Conte
 fn copy_kept_views(
     doc: &mut Value,
     views_map: &[Option<usize>],
-    buffers: &[Vec<u8>],
+    buffers: &[Bytes],
     bin: &mut Content,
 ) -> Result<()> {
     let Some(views) = doc.get_mut("bufferViews").and_then(Value::as_array_mut) else {

@@ -125,7 +125,7 @@ fn asset(dir: &Path) -> Asset {
         dir: dir.to_path_buf(),
         container: Container::Gltf,
         json,
-        buffers: vec![b0, b1],
+        buffers: vec![b0.into(), b1.into()],
         byte_len: 0,
         warnings: Vec::new(),
     }
@@ -576,7 +576,7 @@ fn glb_without_buffers_has_no_bin_chunk() {
         container: Container::Gltf,
         json: json!({"asset": {"version": "2.0"}, "nodes": [{"name": "n"}],
                      "buffers": [{"byteLength": 4, "uri": "x.bin"}]}),
-        buffers: vec![vec![1, 2, 3, 4]],
+        buffers: vec![vec![1, 2, 3, 4].into()],
         byte_len: 0,
         warnings: Vec::new(),
     };
@@ -619,7 +619,7 @@ fn unaligned_views_keep_their_offset_modulo_4() {
             "buffers": [{"byteLength": 8}],
             "meshes": [{"primitives": [{"attributes": {"_X": 0}}]}]
         }),
-        buffers: vec![b0],
+        buffers: vec![b0.into()],
         byte_len: 0,
         warnings: Vec::new(),
     };
@@ -963,7 +963,7 @@ fn glb_input_to_gltf_output_gets_a_bin_uri() {
                      "buffers": [{"byteLength": 5, "name": "bin chunk"}],
                      "bufferViews": [{"buffer": 0, "byteLength": 5}],
                      "images": [{"bufferView": 0, "mimeType": "image/png"}]}),
-        buffers: vec![vec![1, 2, 3, 4, 5]],
+        buffers: vec![vec![1, 2, 3, 4, 5].into()],
         byte_len: 0,
         warnings: Vec::new(),
     };
@@ -1018,7 +1018,10 @@ fn meshopt_views_keep_their_compressed_bytes() {
             "buffers": [{"byteLength": 8, "uri": "a.bin"}, {"byteLength": 4, "uri": "b.bin"}],
             "meshes": [{"primitives": [{"attributes": {"_X": 0}}]}]
         }),
-        buffers: vec![vec![0, 0, 0, 0, 0, 0, 0x80, 0x3F], vec![9, 7, 8, 6]],
+        buffers: vec![
+            vec![0, 0, 0, 0, 0, 0, 0x80, 0x3F].into(),
+            vec![9, 7, 8, 6].into(),
+        ],
         byte_len: 0,
         warnings: Vec::new(),
     };
