@@ -21,8 +21,9 @@ pub struct BakedSampler {
     pub accessor_type: &'static str,
     /// Components per sample time (3, 4, or the morph-target count for weights).
     pub width: usize,
-    /// `times.len() * width` floats, sample-major.
-    pub values: Vec<f32>,
+    /// `times.len() * width` floats, sample-major (a run of the bake's one shared block:
+    /// [`Samples`]).
+    pub values: Samples,
 }
 
 use rayon::prelude::*;
@@ -33,7 +34,8 @@ use crate::io::animation::{check_track_times, decode_track, plan_animations, Pla
 use crate::io::bytes::Bytes;
 use crate::io::source::Asset;
 use crate::options::BakeOptions;
-use crate::spline::sample_grid;
+use crate::samples::{Block, Samples};
+use crate::spline::sample_grid_into;
 use crate::track::{AnimationSet, Interpolation, TargetPath, Track};
 
 /// Counts of one bake, for the summary line and JSON reports.
@@ -144,13 +146,13 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
             tracks: a.tracks.iter().map(TrackMeta::of).collect(),
         })
         .collect();
-    bake_core(&metas, opts, &|ai, ti, g| {
+    bake_core(&metas, opts, &|ai, ti, g, out| {
         let track = set
             .animations
             .get(ai)
             .and_then(|a| a.tracks.get(ti))
             .ok_or_else(|| crate::error::Error::input("", "internal: no such track"))?;
-        sample_track(track, g, opts)
+        sample_track(track, g, opts, out)
     })
 }
 
@@ -238,7 +240,7 @@ pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {
 /// [`bake`] of the animations [`decode_asset`] checked: the same result, each track decoded
 /// again by the worker that bakes it and dropped after.
 pub fn bake_decoded(decoded: &Decoded<'_>, opts: &BakeOptions) -> Result<Baked> {
-    bake_core(&decoded.metas, opts, &|ai, ti, g| {
+    bake_core(&decoded.metas, opts, &|ai, ti, g, out| {
         let plan = decoded
             .plans
             .get(ai)
@@ -247,19 +249,26 @@ pub fn bake_decoded(decoded: &Decoded<'_>, opts: &BakeOptions) -> Result<Baked> 
         // Only baked tracks come here: their values were not checked by decode_asset, so
         // their warnings are this decode's.
         let (track, mut warnings) = decode_track(decoded.doc, decoded.buffers, plan)?;
-        let (sampler, w) = sample_track(&track, g, opts)?;
+        let (sampler, w) = sample_track(&track, g, opts, out)?;
         warnings.extend(w);
         Ok((sampler, warnings))
     })
 }
 
-/// One track's curve sampled on its animation's grid.
+/// The sampler of one track, its values not yet attached (`values` is empty: they are in
+/// the run of the bake's block that [`sample_track`] filled).
+type Unattached = (BakedSampler, Vec<Warning>);
+
+/// One track's curve sampled on its animation's grid into `values` (`g.eval.len() *
+/// track.width` floats).
 fn sample_track(
     track: &Track,
     g: &Grid,
     opts: &BakeOptions,
-) -> Result<(BakedSampler, Vec<Warning>)> {
-    let (values, width, w) = sample_grid(track, &opts.spline, &g.eval)?;
+    values: &mut [f32],
+) -> Result<Unattached> {
+    let width = crate::spline::grid_width(track);
+    let w = sample_grid_into(track, &opts.spline, &g.eval, values)?;
     // Plain tangents between keys a few ULPs apart can overshoot past f32's range:
     // refuse here, naming the time, rather than write (or hand the writer) infinities.
     // A pass without an early exit (it vectorizes); the position only when one is bad.
@@ -282,13 +291,13 @@ fn sample_track(
         sampler: track.sampler,
         accessor_type: accessor_type(track),
         width,
-        values,
+        values: Samples::default(),
     };
     Ok((sampler, w))
 }
 
-/// Samples track `ti` of animation `ai` on a grid.
-type SampleFn<'s> = dyn Fn(usize, usize, &Grid) -> Result<(BakedSampler, Vec<Warning>)> + Sync + 's;
+/// Samples track `ti` of animation `ai` on a grid into the given run of floats.
+type SampleFn<'s> = dyn Fn(usize, usize, &Grid, &mut [f32]) -> Result<Unattached> + Sync + 's;
 
 fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> Result<Baked> {
     // The time range of every animation that has anything to bake.
@@ -366,9 +375,23 @@ fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> R
         })
         .collect();
 
-    let results: Vec<Result<(BakedSampler, Vec<Warning>)>> = jobs
+    // Every job's values in one block, its memory mapped before the workers start
+    // (src/samples.rs): `grid × width` floats each.
+    let lens: Vec<usize> = jobs
+        .iter()
+        .map(|&(ai, _, t)| {
+            let n = grids
+                .get(ai)
+                .and_then(Option::as_ref)
+                .map_or(0, |g| g.eval.len());
+            n.saturating_mul(t.width)
+        })
+        .collect();
+    let mut block = Block::new(lens);
+    let results: Vec<Result<Unattached>> = jobs
         .par_iter()
-        .map(|&(ai, ti, track)| {
+        .zip(block.runs())
+        .map(|(&(ai, ti, track), run)| {
             let g = grids.get(ai).and_then(Option::as_ref).ok_or_else(|| {
                 crate::error::Error::input(
                     format!(
@@ -378,15 +401,17 @@ fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> R
                     "internal: no grid for this animation",
                 )
             })?;
-            sample(ai, ti, g)
+            sample(ai, ti, g, run)
         })
         .collect();
+    let values = block.into_samples();
 
     let mut out: Vec<BakedAnimation> = Vec::new();
     let mut per_animation: Vec<AnimationStats> = Vec::new();
     let mut stats = BakeStats::default();
-    for (&(ai, _, track), res) in jobs.iter().zip(results) {
-        let (sampler, w) = res?;
+    for ((&(ai, _, track), res), values) in jobs.iter().zip(results).zip(values) {
+        let (mut sampler, w) = res?;
+        sampler.values = values;
         warnings.extend(w);
         let Some(anim) = anims.get(ai) else {
             continue;

@@ -96,6 +96,7 @@ pub mod io;
 pub mod options;
 pub mod plot;
 pub mod process;
+pub mod samples;
 mod scan;
 pub mod spline;
 pub mod track;

@@ -65,6 +65,7 @@ use std::fs::{self, OpenOptions};
 use std::path::{Path, PathBuf};
 
 use crate::io::bytes::Bytes;
+use crate::samples::Samples;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use serde_json::{Map, Value};
@@ -425,13 +426,14 @@ fn array_mut<'a>(doc: &'a mut Value, key: &str) -> Result<&'a mut Vec<Value>> {
 fn push_floats(
     doc: &mut Value,
     bin: &mut Content,
-    values: Vec<f32>,
+    values: impl Into<Samples>,
     count: usize,
     ty: &str,
     min_max: Option<(f32, f32)>,
 ) -> Result<usize> {
     bin.pad_to(0);
     let offset = bin.len();
+    let values = values.into();
     let byte_length = values.len() * 4;
     bin.push_floats(values);
     let views = array_mut(doc, "bufferViews")?;

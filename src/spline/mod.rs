@@ -222,62 +222,86 @@ pub fn sample_grid(
     opts: &SplineOptions,
     times: &[f64],
 ) -> Result<(Vec<f32>, usize, Vec<Warning>)> {
+    let width = grid_width(track);
+    let mut values = vec![0f32; times.len().saturating_mul(width)];
+    let warnings = sample_grid_into(track, opts, times, &mut values)?;
+    Ok((values, width, warnings))
+}
+
+/// The width of [`sample_grid`]'s samples of `track`: 4 for a rotation, else the track's.
+pub fn grid_width(track: &Track) -> usize {
+    if track.is_rotation() {
+        4
+    } else {
+        track.width
+    }
+}
+
+/// [`sample_grid`] into `out`, which has room for exactly `times.len() *`
+/// [`grid_width`]`(track)` floats (the bake hands each track its run of one shared block).
+pub fn sample_grid_into(
+    track: &Track,
+    opts: &SplineOptions,
+    times: &[f64],
+    out: &mut [f32],
+) -> Result<Vec<Warning>> {
+    let width = grid_width(track);
+    if Some(out.len()) != times.len().checked_mul(width) {
+        return Err(Error::input(
+            track.place(),
+            format!(
+                "internal: {} floats of room for {} times of width {width}",
+                out.len(),
+                times.len()
+            ),
+        ));
+    }
     let smoothed =
         track.interpolation == Interpolation::Linear && opts.linear == LinearMode::Smooth;
     if smoothed && track.is_rotation() && opts.rotation == RotationMode::Log {
         // One pass: each segment built when the grid reaches it.
         let place = track.place();
-        let mut values = vec![0f32; times.len().saturating_mul(4)];
         let (keys, ends, overshoot) = (&track.values, opts.ends, opts.overshoot);
-        let ends = log_grid::log_grid(&track.times, keys, ends, overshoot, times, &mut values)
+        let ends = log_grid::log_grid(&track.times, keys, ends, overshoot, times, out)
             .map_err(|e| e.at(&place))?;
-        let warnings = loop_warning(track, opts, ends, NOT_CYCLIC_LOG, place);
-        return Ok((values, 4, warnings));
+        return Ok(loop_warning(track, opts, ends, NOT_CYCLIC_LOG, place));
     }
     if smoothed {
         // Componentwise rotations and vector tracks: one pass without building the spline.
         let place = track.place();
         let rot = track.is_rotation();
-        let (width, kind) = if rot {
-            (4, NOT_CYCLIC_COMPONENTWISE)
+        let kind = if rot {
+            NOT_CYCLIC_COMPONENTWISE
         } else {
-            (track.width, NOT_CYCLIC_VECTOR)
+            NOT_CYCLIC_VECTOR
         };
-        let mut values = vec![0f32; times.len().saturating_mul(width)];
         let (keys, ends, overshoot) = (&track.values, opts.ends, opts.overshoot);
         let ends = if rot {
-            rotation::componentwise_grid(&track.times, keys, ends, overshoot, times, &mut values)
+            rotation::componentwise_grid(&track.times, keys, ends, overshoot, times, out)
         } else {
-            hermite::vector_grid(
-                &track.times,
-                keys,
-                width,
-                ends,
-                overshoot,
-                times,
-                &mut values,
-            )
+            hermite::vector_grid(&track.times, keys, width, ends, overshoot, times, out)
         }
         .map_err(|e| e.at(&place))?;
-        let warnings = loop_warning(track, opts, ends, kind, place);
-        return Ok((values, width, warnings));
+        return Ok(loop_warning(track, opts, ends, kind, place));
     }
     if track.interpolation == Interpolation::CubicSpline {
         // One pass too: the segments' coefficients as the walk enters them.
         let place = track.place();
-        let width = track.width;
-        let mut values = vec![0f32; times.len().saturating_mul(width)];
         let rot = track.is_rotation();
-        cubic::cubic_grid(&track.times, &track.values, width, rot, times, &mut values)
+        cubic::cubic_grid(&track.times, &track.values, width, rot, times, out)
             .map_err(|e| e.at(&place))?;
-        return Ok((values, width, Vec::new()));
+        return Ok(Vec::new());
     }
     // `--linear keep` (lerp / slerp) and STEP: the curve itself.
     let (c, w) = curve(track, opts)?;
-    let width = c.width();
-    let mut values = vec![0f32; times.len().saturating_mul(width)];
-    c.sample_grid(times, &mut values);
-    Ok((values, width, w))
+    if c.width() != width {
+        return Err(Error::input(
+            track.place(),
+            format!("internal: a curve of width {} for width {width}", c.width()),
+        ));
+    }
+    c.sample_grid(times, out);
+    Ok(w)
 }
 
 /// The vector spline of a (non-rotation) track's keys: [`smooth`] for inspect's

@@ -4,11 +4,13 @@
 //! The baked samples are most of an output (96 MB of the reference asset's 97 MB). Copying
 //! them into one contiguous buffer cost a second allocation of that size — its first-touch
 //! page faults, the copy, and for a `.glb` one more move to make room for the header — for
-//! bytes that go straight to a file. [`Content`] keeps each baked sampler's own `Vec<f32>`
-//! as a piece instead, and [`Content::write_to`] converts it through a small reused buffer
+//! bytes that go straight to a file. [`Content`] keeps each baked sampler's own values
+//! ([`Samples`]: a run of the bake's block) as a piece instead, and [`Content::write_to`] converts it through a small reused buffer
 //! that stays in cache (issue 6). The bytes are the same as the contiguous buffer's.
 
 use std::io::{self, Write};
+
+use crate::samples::Samples;
 
 /// Floats converted per write (256 KiB of bytes): large enough that the system call cost
 /// vanishes, small enough to stay in the L2 cache.
@@ -19,7 +21,7 @@ const CHUNK_FLOATS: usize = 1 << 16;
 enum Piece {
     Bytes(Vec<u8>),
     /// Written as little-endian IEEE 754 singles, 4 bytes each.
-    Floats(Vec<f32>),
+    Floats(Samples),
 }
 
 /// The bytes of one output file, as pieces (see the module documentation). Two contents
@@ -66,7 +68,8 @@ impl Content {
     }
 
     /// Append floats, written little-endian; the vector is kept, not copied.
-    pub fn push_floats(&mut self, floats: Vec<f32>) {
+    pub fn push_floats(&mut self, floats: impl Into<Samples>) {
+        let floats = floats.into();
         self.len += floats.len() * 4;
         self.pieces.push(Piece::Floats(floats));
     }

@@ -150,7 +150,7 @@ fn baked() -> Vec<BakedAnimation> {
                 sampler: 0,
                 accessor_type: "VEC3",
                 width: 3,
-                values: values0,
+                values: values0.into(),
             }],
         },
         BakedAnimation {
@@ -160,7 +160,7 @@ fn baked() -> Vec<BakedAnimation> {
                 sampler: 0,
                 accessor_type: "VEC4",
                 width: 4,
-                values: values1,
+                values: values1.into(),
             }],
         },
     ]
@@ -658,7 +658,8 @@ fn odd_documents_give_placed_errors() {
     assert_eq!(e.place, "animations[1].samplers[3]");
 
     let mut b = baked();
-    b[0].samplers[0].values.pop();
+    let short = &b[0].samplers[0].values;
+    b[0].samplers[0].values = short[..short.len() - 1].to_vec().into();
     let e = encode(&a, &b, &out, OutputFormat::Glb).unwrap_err();
     assert_eq!(e.place, "animations[0].samplers[0]");
 
@@ -690,7 +691,7 @@ fn weights_count_is_times_times_width() {
         sampler: 0,
         accessor_type: "SCALAR",
         width: 2,
-        values: vec![0.0, 1.0, 0.5, 0.5, 1.0, 0.0, 0.25, 0.75],
+        values: vec![0.0, 1.0, 0.5, 0.5, 1.0, 0.0, 0.25, 0.75].into(),
     };
     let enc = encode(&a, &b, &dir.path().join("o.glb"), OutputFormat::Glb).unwrap();
     let (json, bin) = split_glb(&enc.files[0].1.to_vec());
