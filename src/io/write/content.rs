@@ -5,16 +5,43 @@
 //! them into one contiguous buffer cost a second allocation of that size — its first-touch
 //! page faults, the copy, and for a `.glb` one more move to make room for the header — for
 //! bytes that go straight to a file. [`Content`] keeps each baked sampler's own values
-//! ([`Samples`]: a run of the bake's block) as a piece instead, and [`Content::write_to`] converts it through a small reused buffer
-//! that stays in cache (issue 6). The bytes are the same as the contiguous buffer's.
+//! ([`Samples`]: a run of the bake's block) as a piece instead, and [`Content::write_to`]
+//! hands it to the file as the little-endian bytes it already is in memory (converted
+//! through a small buffer on a big-endian machine), issue 6. The bytes are the same as the
+//! contiguous buffer's.
 
 use std::io::{self, Write};
 
 use crate::samples::Samples;
 
-/// Floats converted per write (256 KiB of bytes): large enough that the system call cost
-/// vanishes, small enough to stay in the L2 cache.
+/// Floats converted per write on a big-endian machine (256 KiB of bytes): large enough that
+/// the system call cost vanishes, small enough to stay in the L2 cache.
+#[cfg_attr(target_endian = "little", allow(dead_code))]
 const CHUNK_FLOATS: usize = 1 << 16;
+
+/// Call `f` with the little-endian bytes of `floats`, in slices, while it returns true.
+///
+/// Little-endian IEEE 754 is how the floats already sit in memory here: they are handed
+/// over as they are, so the kernel reads them once. Converting them into a buffer first
+/// read them from memory and wrote the buffer: the reference bake's write phase took ~70 ms
+/// for 97 MB, which `dd` writes in 30–40 ms (issue 6).
+#[cfg(target_endian = "little")]
+fn each_le_slice(floats: &[f32], f: &mut impl FnMut(&[u8]) -> bool) -> bool {
+    f(bytemuck::cast_slice::<f32, u8>(floats))
+}
+
+/// [`each_le_slice`] on a big-endian machine: converted through a buffer sized once.
+#[cfg(not(target_endian = "little"))]
+fn each_le_slice(floats: &[f32], f: &mut impl FnMut(&[u8]) -> bool) -> bool {
+    let mut buf: Vec<u8> = Vec::new();
+    floats.chunks(CHUNK_FLOATS).all(|chunk| {
+        buf.resize(chunk.len() * 4, 0);
+        for (b, x) in buf.chunks_exact_mut(4).zip(chunk) {
+            b.copy_from_slice(&x.to_le_bytes());
+        }
+        f(&buf)
+    })
+}
 
 /// One piece of a [`Content`].
 #[derive(Clone)]
@@ -89,31 +116,10 @@ impl Content {
     /// Call `f` with the bytes in order, in slices; stops early when `f` returns false.
     /// Returns whether every call returned true.
     fn each_slice(&self, mut f: impl FnMut(&[u8]) -> bool) -> bool {
-        let mut buf: Vec<u8> = Vec::new();
-        for piece in &self.pieces {
-            match piece {
-                Piece::Bytes(b) => {
-                    if !f(b) {
-                        return false;
-                    }
-                }
-                Piece::Floats(v) => {
-                    for chunk in v.chunks(CHUNK_FLOATS) {
-                        // A fixed-size store per float into a buffer sized once: on a
-                        // little-endian machine this compiles to a plain vector copy (a
-                        // push per float did a capacity check and a 4-byte copy each).
-                        buf.resize(chunk.len() * 4, 0);
-                        for (b, x) in buf.chunks_exact_mut(4).zip(chunk) {
-                            b.copy_from_slice(&x.to_le_bytes());
-                        }
-                        if !f(&buf) {
-                            return false;
-                        }
-                    }
-                }
-            }
-        }
-        true
+        self.pieces.iter().all(|piece| match piece {
+            Piece::Bytes(b) => f(b),
+            Piece::Floats(v) => each_le_slice(v, &mut f),
+        })
     }
 
     /// Write every byte to `w`, in order.
