@@ -64,11 +64,13 @@ use std::collections::BTreeSet;
 use std::fs::{self, OpenOptions};
 use std::path::{Path, PathBuf};
 
-use crate::io::bytes::Bytes;
-use crate::samples::Samples;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use rayon::prelude::*;
 use serde_json::{Map, Value};
+
+use crate::io::bytes::Bytes;
+use crate::samples::Samples;
 
 use crate::bake::BakedAnimation;
 use crate::error::{Error, Result, Warning};
@@ -194,7 +196,9 @@ pub fn encode_owned(
     out: &Path,
     format: OutputFormat,
 ) -> Result<Encoded> {
-    let mut doc = asset.json.clone();
+    // The copy of the document to edit, and the check that every baked value is finite
+    // (a pass over ~100 MB for the reference asset), side by side on the pool.
+    let (mut doc, finite) = rayon::join(|| asset.json.clone(), || all_finite(&baked));
     if !doc.is_object() {
         return Err(Error::input("", "the document is not a JSON object"));
     }
@@ -216,7 +220,7 @@ pub fn encode_owned(
     let mut bin = Content::new();
     copy_kept_views(&mut doc, &plan.views, &asset.buffers, &mut bin)?;
     compact::apply(&mut doc, &replaced, &plan)?;
-    append_baked(&mut doc, baked, &mut bin)?;
+    append_baked(&mut doc, baked, &finite, &mut bin)?;
 
     rewrite_images(&mut doc, asset, out, format, &mut bin, &mut warnings)?;
 
@@ -459,8 +463,25 @@ fn push_floats(
     Ok(index)
 }
 
-/// Write the baked animations' storage and point their samplers at it.
-fn append_baked(doc: &mut Value, baked: Vec<BakedAnimation>, bin: &mut Content) -> Result<()> {
+/// Whether each baked sampler's values are all finite, sampler by sampler in document
+/// order, the samplers in parallel (one pass each without an early exit: it vectorizes).
+fn all_finite(baked: &[BakedAnimation]) -> Vec<bool> {
+    baked
+        .par_iter()
+        .flat_map_iter(|a| a.samplers.iter())
+        .map(|s| s.values.iter().fold(true, |ok, v| ok & v.is_finite()))
+        .collect()
+}
+
+/// Write the baked animations' storage and point their samplers at it. `finite` is
+/// [`all_finite`] of `baked`.
+fn append_baked(
+    doc: &mut Value,
+    baked: Vec<BakedAnimation>,
+    finite: &[bool],
+    bin: &mut Content,
+) -> Result<()> {
+    let mut finite = finite.iter();
     for anim in baked {
         if anim.samplers.is_empty() {
             continue;
@@ -502,8 +523,7 @@ fn append_baked(doc: &mut Value, baked: Vec<BakedAnimation>, bin: &mut Content) 
                     ),
                 ));
             }
-            // One pass without an early exit, which vectorizes.
-            if !s.values.iter().fold(true, |ok, v| ok & v.is_finite()) {
+            if finite.next() != Some(&true) {
                 return Err(Error::input(place, "baked output values are not finite"));
             }
             let output = push_floats(doc, bin, s.values, count, s.accessor_type, None)?;

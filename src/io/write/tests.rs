@@ -667,6 +667,26 @@ fn odd_documents_give_placed_errors() {
     b[0].times.clear();
     assert!(encode(&a, &b, &out, OutputFormat::Glb).is_err());
 
+    // A value that is not finite is refused, naming its sampler: the second animation's
+    // here, after the first animation's finite one; then the first's before the second's.
+    for (bad, place) in [
+        (1, "animations[1].samplers[0]"),
+        (0, "animations[0].samplers[0]"),
+    ] {
+        let mut b = baked();
+        let mut v = b[bad].samplers[0].values.to_vec();
+        v[2] = f32::NAN;
+        b[bad].samplers[0].values = v.into();
+        let mut other = b[1].samplers[0].values.to_vec();
+        if bad == 0 {
+            other[0] = f32::INFINITY;
+            b[1].samplers[0].values = other.into();
+        }
+        let e = encode(&a, &b, &out, OutputFormat::Glb).unwrap_err();
+        assert_eq!(e.place, place);
+        assert_eq!(e.message, "baked output values are not finite");
+    }
+
     let mut a = asset(dir.path());
     a.json["bufferViews"][3]["extensions"] =
         json!({"EXT_meshopt_compression": {"buffer": 7, "byteLength": 4}});
