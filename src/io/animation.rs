@@ -629,7 +629,14 @@ fn read_track(
         });
     }
     let values = accessor::read_accessor(doc, buffers, output.index, &op)?.values;
-    if let Some(j) = values.iter().position(|v| !v.is_finite()) {
+    // The fast scan answers for finite values (a search per value stopped vectorization
+    // and was ~4 % of a reference bake); the search names the first bad one.
+    let bad = if crate::scan::all_finite(&values) {
+        None
+    } else {
+        values.iter().position(|v| !v.is_finite())
+    };
+    if let Some(j) = bad {
         return Err(Error::input(
             &op,
             format!(
