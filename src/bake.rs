@@ -107,7 +107,9 @@ struct TrackMeta {
     first: Option<f64>,
     last: Option<f64>,
     len: usize,
+    /// Floats per sample time of the baked output.
     width: usize,
+    accessor_type: &'static str,
     baked: bool,
 }
 
@@ -119,7 +121,8 @@ impl TrackMeta {
             first: track.times.first().copied(),
             last: track.times.last().copied(),
             len: track.len(),
-            width: track.width,
+            width: crate::spline::grid_width(track),
+            accessor_type: accessor_type(track),
             baked: is_baked(track),
         }
     }
@@ -249,24 +252,19 @@ pub fn bake_decoded(decoded: &Decoded<'_>, opts: &BakeOptions) -> Result<Baked> 
         // Only baked tracks come here: their values were not checked by decode_asset, so
         // their warnings are this decode's.
         let (track, mut warnings) = decode_track(decoded.doc, decoded.buffers, plan)?;
-        let (sampler, w) = sample_track(&track, g, opts, out)?;
-        warnings.extend(w);
-        Ok((sampler, warnings))
+        warnings.extend(sample_track(&track, g, opts, out)?);
+        Ok(warnings)
     })
 }
 
-/// The sampler of one track, its values not yet attached (`values` is empty: they are in
-/// the run of the bake's block that [`sample_track`] filled).
-type Unattached = (BakedSampler, Vec<Warning>);
-
-/// One track's curve sampled on its animation's grid into `values` (`g.eval.len() *
-/// track.width` floats).
+/// One track's curve sampled on its animation's grid into `values` (`g.eval.len() *`
+/// [`grid_width`](crate::spline::grid_width) floats); its warnings.
 fn sample_track(
     track: &Track,
     g: &Grid,
     opts: &BakeOptions,
     values: &mut [f32],
-) -> Result<Unattached> {
+) -> Result<Vec<Warning>> {
     let width = crate::spline::grid_width(track);
     let w = sample_grid_into(track, &opts.spline, &g.eval, values)?;
     // Plain tangents between keys a few ULPs apart can overshoot past f32's range:
@@ -287,19 +285,37 @@ fn sample_track(
             ),
         ));
     }
-    let sampler = BakedSampler {
-        sampler: track.sampler,
-        accessor_type: accessor_type(track),
-        width,
-        values: Samples::default(),
-    };
-    Ok((sampler, w))
+    Ok(w)
 }
 
 /// Samples track `ti` of animation `ai` on a grid into the given run of floats.
-type SampleFn<'s> = dyn Fn(usize, usize, &Grid, &mut [f32]) -> Result<Unattached> + Sync + 's;
+type SampleFn<'s> = dyn Fn(usize, usize, &Grid, &mut [f32]) -> Result<Vec<Warning>> + Sync + 's;
 
 fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> Result<Baked> {
+    let plan = plan_core(anims, opts)?;
+    // Every job's values in one block, its memory mapped before the workers start
+    // (src/samples.rs).
+    let mut block = Block::new(plan.lens.clone());
+    let run = run_jobs(&plan, sample, block.runs());
+    let mut baked = skeleton(anims, &plan, block.into_samples());
+    baked.warnings.extend(run?);
+    Ok(baked)
+}
+
+/// What a bake will do before any sample is computed: one grid per animation, the
+/// tracks to bake in document order, and the floats each will write.
+struct Plan<'m> {
+    grids: Vec<Option<Grid>>,
+    /// `(animation, track, meta)` of every baked track, in document order.
+    jobs: Vec<(usize, usize, &'m TrackMeta)>,
+    /// `grid × width` floats per job.
+    lens: Vec<usize>,
+    /// The grids' warnings.
+    warnings: Vec<Warning>,
+}
+
+/// The [`Plan`] of baking `anims`: the grids, with every size check made.
+fn plan_core<'m>(anims: &'m [AnimMeta], opts: &BakeOptions) -> Result<Plan<'m>> {
     // The time range of every animation that has anything to bake.
     let ranges: Vec<Option<(f64, f64)>> = anims
         .iter()
@@ -375,8 +391,6 @@ fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> R
         })
         .collect();
 
-    // Every job's values in one block, its memory mapped before the workers start
-    // (src/samples.rs): `grid × width` floats each.
     let lens: Vec<usize> = jobs
         .iter()
         .map(|&(ai, _, t)| {
@@ -387,12 +401,30 @@ fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> R
             n.saturating_mul(t.width)
         })
         .collect();
-    let mut block = Block::new(lens);
-    let results: Vec<Result<Unattached>> = jobs
+    Ok(Plan {
+        grids,
+        jobs,
+        lens,
+        warnings,
+    })
+}
+
+/// Sample every job of `plan` into its run (`runs[j]` has `plan.lens[j]` floats), in
+/// parallel on the current rayon pool. Returns the jobs' warnings in document order, or
+/// the first job's error in document order.
+fn run_jobs(plan: &Plan<'_>, sample: &SampleFn<'_>, runs: Vec<&mut [f32]>) -> Result<Vec<Warning>> {
+    if runs.len() != plan.jobs.len() {
+        return Err(crate::error::Error::input(
+            "animations",
+            "internal: a run per baked track is missing",
+        ));
+    }
+    let results: Vec<Result<Vec<Warning>>> = plan
+        .jobs
         .par_iter()
-        .zip(block.runs())
+        .zip(runs)
         .map(|(&(ai, ti, track), run)| {
-            let g = grids.get(ai).and_then(Option::as_ref).ok_or_else(|| {
+            let g = plan.grids.get(ai).and_then(Option::as_ref).ok_or_else(|| {
                 crate::error::Error::input(
                     format!(
                         "animations[{}].samplers[{}]",
@@ -404,20 +436,27 @@ fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> R
             sample(ai, ti, g, run)
         })
         .collect();
-    let values = block.into_samples();
+    let mut warnings = Vec::new();
+    for r in results {
+        warnings.extend(r?);
+    }
+    Ok(warnings)
+}
 
+/// The [`Baked`] of `plan` with `values[j]` as job `j`'s values and the grids' warnings
+/// (the jobs' own come from [`run_jobs`]).
+fn skeleton(anims: &[AnimMeta], plan: &Plan<'_>, values: Vec<Samples>) -> Baked {
+    let warnings = plan.warnings.clone();
     let mut out: Vec<BakedAnimation> = Vec::new();
     let mut per_animation: Vec<AnimationStats> = Vec::new();
     let mut stats = BakeStats::default();
-    for ((&(ai, _, track), res), values) in jobs.iter().zip(results).zip(values) {
-        let (mut sampler, w) = res?;
-        sampler.values = values;
-        warnings.extend(w);
+    for (&(ai, _, track), values) in plan.jobs.iter().zip(values) {
         let Some(anim) = anims.get(ai) else {
             continue;
         };
         if out.last().map(|b| b.index) != Some(anim.index) {
-            let times = grids
+            let times = plan
+                .grids
                 .get(ai)
                 .and_then(Option::as_ref)
                 .map(|g| g.times.clone());
@@ -442,7 +481,12 @@ fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> R
         stats.keys += track.len;
         if let Some(b) = out.last_mut() {
             stats.samples += b.times.len();
-            b.samplers.push(sampler);
+            b.samplers.push(BakedSampler {
+                sampler: track.sampler,
+                accessor_type: track.accessor_type,
+                width: track.width,
+                values,
+            });
         }
     }
     stats.animations = out.len();
@@ -451,12 +495,12 @@ fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> R
         .flat_map(|a| a.tracks.iter())
         .filter(|t| !t.baked)
         .count();
-    Ok(Baked {
+    Baked {
         animations: out,
         warnings,
         stats,
         per_animation,
-    })
+    }
 }
 
 #[cfg(test)]
