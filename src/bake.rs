@@ -244,17 +244,75 @@ pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {
 /// again by the worker that bakes it and dropped after.
 pub fn bake_decoded(decoded: &Decoded<'_>, opts: &BakeOptions) -> Result<Baked> {
     bake_core(&decoded.metas, opts, &|ai, ti, g, out| {
-        let plan = decoded
-            .plans
-            .get(ai)
-            .and_then(|p| p.get(ti))
-            .ok_or_else(|| crate::error::Error::input("", "internal: no such track"))?;
-        // Only baked tracks come here: their values were not checked by decode_asset, so
-        // their warnings are this decode's.
-        let (track, mut warnings) = decode_track(decoded.doc, decoded.buffers, plan)?;
-        warnings.extend(sample_track(&track, g, opts, out)?);
-        Ok(warnings)
+        sample_decoded(decoded, opts, ai, ti, g, out)
     })
+}
+
+/// Track `ti` of animation `ai` of `decoded`, decoded and sampled into `out`.
+fn sample_decoded(
+    decoded: &Decoded<'_>,
+    opts: &BakeOptions,
+    ai: usize,
+    ti: usize,
+    g: &Grid,
+    out: &mut [f32],
+) -> Result<Vec<Warning>> {
+    let plan = decoded
+        .plans
+        .get(ai)
+        .and_then(|p| p.get(ti))
+        .ok_or_else(|| crate::error::Error::input("", "internal: no such track"))?;
+    // Only baked tracks come here: their values were not checked by decode_asset, so
+    // their warnings are this decode's.
+    let (track, mut warnings) = decode_track(decoded.doc, decoded.buffers, plan)?;
+    warnings.extend(sample_track(&track, g, opts, out)?);
+    Ok(warnings)
+}
+
+/// [`bake_decoded`] planned but not run: the CLI's writer encodes the output's layout
+/// from the plan's shape, then runs the bake into the output file (`io::write::fill`).
+/// Baking the plan gives the same values, warnings and errors as [`bake_decoded`].
+pub(crate) struct PlannedBake<'d, 'a> {
+    decoded: &'d Decoded<'a>,
+    opts: &'d BakeOptions,
+    plan: Plan<'d>,
+}
+
+/// Plan the bake of `decoded`: its grids and sizes, checked (the errors of
+/// [`bake_decoded`] that come before any sample).
+pub(crate) fn plan_decoded<'d, 'a>(
+    decoded: &'d Decoded<'a>,
+    opts: &'d BakeOptions,
+) -> Result<PlannedBake<'d, 'a>> {
+    Ok(PlannedBake {
+        decoded,
+        opts,
+        plan: plan_core(&decoded.metas, opts)?,
+    })
+}
+
+impl PlannedBake<'_, '_> {
+    /// The floats each baked sampler writes, in document order.
+    pub(crate) fn lens(&self) -> &[usize] {
+        &self.plan.lens
+    }
+
+    /// The result of the bake with `values[j]` as the j-th baked sampler's values and only
+    /// the grids' warnings (the sampling's come from [`PlannedBake::run`]).
+    pub(crate) fn skeleton(&self, values: Vec<Samples>) -> Baked {
+        skeleton(&self.decoded.metas, &self.plan, values)
+    }
+
+    /// Bake every sampler into its run (`runs[j]`: `lens()[j]` floats), in parallel on the
+    /// current rayon pool: the warnings in document order, or the first error.
+    pub(crate) fn run(&self, runs: Vec<&mut [f32]>) -> Result<Vec<Warning>> {
+        let (decoded, opts) = (self.decoded, self.opts);
+        run_jobs(
+            &self.plan,
+            &|ai, ti, g, out| sample_decoded(decoded, opts, ai, ti, g, out),
+            runs,
+        )
+    }
 }
 
 /// One track's curve sampled on its animation's grid into `values` (`g.eval.len() *`

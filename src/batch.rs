@@ -21,9 +21,9 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use crate::error::{Error, Result};
-use crate::io::write::{write_atomic, Content, OutputFormat};
+use crate::io::write::{Content, OutputFormat};
 use crate::options::BakeOptions;
-use crate::process::{bake_to_memory, FileJob, FileReport};
+use crate::process::{bake_and_write, bake_to_memory, FileJob, FileReport};
 
 /// Where outputs go.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -392,26 +392,12 @@ pub fn run_one(
         format: job.format,
         in_place: job.in_place,
     };
-    match bake_to_memory(&fj, opts) {
-        Err(e) => (Err(e), None),
-        Ok((encoded, mut report)) => match mode {
-            Mode::Check => (Ok(report), Some(check_outputs(&encoded.files))),
-            Mode::Write => {
-                let t = std::time::Instant::now();
-                if let Some(dir) = job.output.parent().filter(|d| !d.as_os_str().is_empty()) {
-                    if let Err(e) = std::fs::create_dir_all(dir) {
-                        return (Err(Error::io(dir, &e)), None);
-                    }
-                }
-                match write_atomic(&encoded) {
-                    Ok(_) => {
-                        report.timings.write = t.elapsed();
-                        (Ok(report), None)
-                    }
-                    Err(e) => (Err(e), None),
-                }
-            }
+    match mode {
+        Mode::Check => match bake_to_memory(&fj, opts) {
+            Err(e) => (Err(e), None),
+            Ok((encoded, report)) => (Ok(report), Some(check_outputs(&encoded.files))),
         },
+        Mode::Write => (bake_and_write(&fj, opts), None),
     }
 }
 

@@ -6,11 +6,15 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use crate::bake::{bake_decoded, decode_asset, AnimationStats, BakeStats};
+use crate::bake::{bake_decoded, decode_asset, plan_decoded, AnimationStats, BakeStats, Decoded};
 use crate::error::{Error, Result, Warning};
-use crate::io::source::read_asset;
-use crate::io::write::{encode_owned, same_file, write_atomic, Encoded, OutputFormat};
+use crate::io::source::{read_asset, Asset};
+use crate::io::write::{
+    encode_layout, encode_owned, same_file, write_atomic, write_filling, Encoded, Filled,
+    OutputFormat,
+};
 use crate::options::BakeOptions;
+use crate::samples::placeholders;
 
 /// Wall time spent in each phase of one file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -64,8 +68,39 @@ pub struct FileJob<'a> {
 /// Bake a file in memory: everything but the write. The returned [`Encoded`] holds the
 /// output files; the report's `bytes_out` is their total size.
 pub fn bake_to_memory(job: &FileJob<'_>, opts: &BakeOptions) -> Result<(Encoded, FileReport)> {
+    with_decoded(job, |asset, decoded, warnings, timings| {
+        bake_in_memory(job, opts, asset, decoded, warnings, timings)
+    })
+}
+
+/// Bake a file and write its outputs: [`bake_to_memory`] then [`write_atomic`] (the output's
+/// folder created first), with the same files, report and errors. Where the output can be
+/// mapped (Linux), the baked values are computed straight into the output file instead of
+/// into memory first, so they are never copied (`io::write::fill`, issue 6); the report's
+/// `bake` phase is then the fill, and `write` the rest of the writing.
+pub fn bake_and_write(job: &FileJob<'_>, opts: &BakeOptions) -> Result<FileReport> {
+    with_decoded(job, |asset, decoded, warnings, timings| {
+        if let Some(report) = bake_into_file(job, opts, asset, &decoded, &warnings, timings)? {
+            return Ok(report);
+        }
+        // The files cannot be filled in place: bake into memory, then write.
+        let (encoded, mut report) = bake_in_memory(job, opts, asset, decoded, warnings, timings)?;
+        let t = Instant::now();
+        create_output_dir(job.output)?;
+        write_atomic(&encoded)?;
+        report.timings.write = t.elapsed();
+        Ok(report)
+    })
+}
+
+/// Read and check `job`'s input, then `then` with the asset, its decoded animations, the
+/// warnings so far and the timings so far; every error names the input file.
+fn with_decoded<R>(
+    job: &FileJob<'_>,
+    then: impl FnOnce(&Asset, Decoded<'_>, Vec<Warning>, Timings) -> Result<R>,
+) -> Result<R> {
     let (input, output) = (job.input, job.output);
-    let run = || -> Result<(Encoded, FileReport)> {
+    let run = || -> Result<R> {
         if !job.in_place && same_file(input, output) {
             return Err(Error::usage(
                 "the output is the input; choose another output path",
@@ -83,36 +118,122 @@ pub fn bake_to_memory(job: &FileJob<'_>, opts: &BakeOptions) -> Result<(Encoded,
         let mut all = asset.warnings.clone();
         all.append(&mut warnings);
         timings.decode = t.elapsed();
-
-        let t = Instant::now();
-        let baked = bake_decoded(&decoded, opts)?;
-        drop(decoded);
-        all.extend(baked.warnings.iter().cloned());
-        timings.bake = t.elapsed();
-
-        let t = Instant::now();
-        let format = job.format.unwrap_or_else(|| OutputFormat::of_asset(&asset));
-        let encoded = encode_owned(&asset, baked.animations, output, format)?;
-        all.extend(encoded.warnings.iter().cloned());
-        timings.encode = t.elapsed();
-        if job.in_place {
-            refuse_clobbering_beside(&asset, &encoded)?;
-        }
-
-        let bytes_out = encoded.files.iter().map(|(_, b)| b.len() as u64).sum();
-        let report = FileReport {
-            input: input.to_path_buf(),
-            output: output.to_path_buf(),
-            stats: baked.stats,
-            per_animation: baked.per_animation,
-            bytes_in: asset.byte_len,
-            bytes_out,
-            warnings: all,
-            timings,
-        };
-        Ok((encoded, report))
+        then(&asset, decoded, all, timings)
     };
     run().map_err(|e| e.in_file(input))
+}
+
+/// The bake into memory and the encoding of a decoded asset ([`bake_to_memory`] after
+/// the decode).
+fn bake_in_memory(
+    job: &FileJob<'_>,
+    opts: &BakeOptions,
+    asset: &Asset,
+    decoded: Decoded<'_>,
+    mut all: Vec<Warning>,
+    mut timings: Timings,
+) -> Result<(Encoded, FileReport)> {
+    let t = Instant::now();
+    let baked = bake_decoded(&decoded, opts)?;
+    drop(decoded);
+    all.extend(baked.warnings.iter().cloned());
+    timings.bake = t.elapsed();
+
+    let t = Instant::now();
+    let format = job.format.unwrap_or_else(|| OutputFormat::of_asset(asset));
+    let encoded = encode_owned(asset, baked.animations, job.output, format)?;
+    all.extend(encoded.warnings.iter().cloned());
+    timings.encode = t.elapsed();
+    if job.in_place {
+        refuse_clobbering_beside(asset, &encoded)?;
+    }
+    let report = FileReport {
+        input: job.input.to_path_buf(),
+        output: job.output.to_path_buf(),
+        stats: baked.stats,
+        per_animation: baked.per_animation,
+        bytes_in: asset.byte_len,
+        bytes_out: bytes_of(&encoded),
+        warnings: all,
+        timings,
+    };
+    Ok((encoded, report))
+}
+
+/// The folder of `output`, created if missing.
+fn create_output_dir(output: &Path) -> Result<()> {
+    match output.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(dir) => std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, &e)),
+        None => Ok(()),
+    }
+}
+
+/// The bytes of every output file together.
+fn bytes_of(encoded: &Encoded) -> u64 {
+    encoded.files.iter().map(|(_, b)| b.len() as u64).sum()
+}
+
+/// [`bake_and_write`]'s bake into the output file: the output encoded from the bake's
+/// shape, then its values computed in place. `None` when anything stands in the way
+/// before the bake starts (an encoding or folder error, an embedded output, a file that
+/// cannot be mapped): then nothing was written, and baking in memory gives the result
+/// and the error the user would have had, in their order.
+fn bake_into_file(
+    job: &FileJob<'_>,
+    opts: &BakeOptions,
+    asset: &Asset,
+    decoded: &Decoded<'_>,
+    warnings: &[Warning],
+    mut timings: Timings,
+) -> Result<Option<FileReport>> {
+    let format = job.format.unwrap_or_else(|| OutputFormat::of_asset(asset));
+    if format == OutputFormat::Embedded {
+        return Ok(None);
+    }
+    let t = Instant::now();
+    let Ok(planned) = plan_decoded(decoded, opts) else {
+        return Ok(None);
+    };
+    let shape = placeholders(planned.lens());
+    let Some(marker) = shape.first().cloned() else {
+        return Ok(None);
+    };
+    let skeleton = planned.skeleton(shape);
+    let Ok(encoded) = encode_layout(asset, skeleton.animations, job.output, format) else {
+        return Ok(None);
+    };
+    if job.in_place && refuse_clobbering_beside(asset, &encoded).is_err() {
+        return Ok(None);
+    }
+    if create_output_dir(job.output).is_err() {
+        return Ok(None);
+    }
+    timings.encode = t.elapsed();
+    let t = Instant::now();
+    let runs = planned.lens().len();
+    let mut fill = |runs: Vec<&mut [f32]>| planned.run(runs);
+    let (fill_warnings, fill_time) = match write_filling(&encoded, &marker, runs, &mut fill)? {
+        Filled::Done { warnings, fill } => (warnings, fill),
+        Filled::Unavailable => return Ok(None),
+    };
+    timings.bake = fill_time;
+    timings.write = t.elapsed().saturating_sub(fill_time);
+    // The order of bake_to_memory: the input's and the decode's, the bake's (the grids'
+    // then the samplers'), the encoder's.
+    let mut all = warnings.to_vec();
+    all.extend(skeleton.warnings);
+    all.extend(fill_warnings);
+    all.extend(encoded.warnings.iter().cloned());
+    Ok(Some(FileReport {
+        input: job.input.to_path_buf(),
+        output: job.output.to_path_buf(),
+        stats: skeleton.stats,
+        per_animation: skeleton.per_animation,
+        bytes_in: asset.byte_len,
+        bytes_out: bytes_of(&encoded),
+        warnings: all,
+        timings,
+    }))
 }
 
 /// `--in-place` must replace the input and nothing else by surprise: a `.gltf` whose buffer
@@ -153,11 +274,7 @@ pub fn bake_file(input: &Path, output: &Path, opts: &BakeOptions) -> Result<File
         format: Some(format),
         in_place: false,
     };
-    let (encoded, mut report) = bake_to_memory(&job, opts)?;
-    let t = Instant::now();
-    write_atomic(&encoded)?;
-    report.timings.write = t.elapsed();
-    Ok(report)
+    bake_and_write(&job, opts)
 }
 
 impl FileReport {
@@ -215,6 +332,146 @@ pub fn human_bytes(n: u64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::options::Overshoot;
+
+    fn fixture(rel: &str) -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("fixtures")
+            .join(rel)
+    }
+
+    /// Every file of `dir`, by name, with its bytes.
+    fn files_in(dir: &Path) -> Vec<(String, Vec<u8>)> {
+        let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| {
+                let e = e.unwrap();
+                (
+                    e.file_name().to_string_lossy().into_owned(),
+                    std::fs::read(e.path()).unwrap(),
+                )
+            })
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// The files `bake_to_memory` would write for `job`, by name.
+    fn in_memory(job: &FileJob<'_>, opts: &BakeOptions) -> Vec<(String, Vec<u8>)> {
+        let (encoded, _) = bake_to_memory(job, opts).unwrap();
+        let mut v: Vec<(String, Vec<u8>)> = encoded
+            .files
+            .iter()
+            .map(|(p, c)| {
+                let name = p.file_name().unwrap().to_string_lossy().into_owned();
+                (name, c.to_vec())
+            })
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// walk.gltf with its animation twice, in `dir`: two baked animations, so the second's sample times lie between baked values in
+    /// the output (inside the span the bake fills in the file).
+    fn two_animations(dir: &Path) -> PathBuf {
+        let mut doc: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(fixture("walk.gltf")).unwrap()).unwrap();
+        let anim = doc["animations"][0].clone();
+        doc["animations"].as_array_mut().unwrap().push(anim);
+        std::fs::copy(fixture("walk.bin"), dir.join("walk.bin")).unwrap();
+        let path = dir.join("two.gltf");
+        std::fs::write(&path, serde_json::to_vec(&doc).unwrap()).unwrap();
+        path
+    }
+
+    #[test]
+    fn baking_into_the_file_writes_the_bytes_of_the_in_memory_bake() {
+        let src = tempfile::tempdir().unwrap();
+        let two = two_animations(src.path());
+        let inputs = [
+            fixture("walk.gltf"),
+            fixture("morph.glb"),
+            fixture("mixed.gltf"),
+            fixture("cubic.gltf"),
+            two,
+        ];
+        let formats = [
+            OutputFormat::Glb,
+            OutputFormat::Gltf,
+            OutputFormat::Embedded,
+        ];
+        for input in &inputs {
+            let name = input.file_name().unwrap().to_string_lossy();
+            for format in formats {
+                let dir = tempfile::tempdir().unwrap();
+                let out = dir.path().join(match format {
+                    OutputFormat::Glb => "out.glb",
+                    _ => "out.gltf",
+                });
+                let job = FileJob {
+                    input,
+                    output: &out,
+                    format: Some(format),
+                    in_place: false,
+                };
+                let opts = BakeOptions::default();
+                let want = in_memory(&job, &opts);
+                let asset = read_asset(input).unwrap();
+                let (decoded, w) = decode_asset(&asset).unwrap();
+                let report =
+                    bake_into_file(&job, &opts, &asset, &decoded, &w, Timings::default()).unwrap();
+                // On Linux the values are computed in the file for .glb and .gltf + .bin;
+                // an embedded output (base64 in the JSON) is baked in memory.
+                let filled = cfg!(all(target_os = "linux", target_env = "gnu"))
+                    && format != OutputFormat::Embedded;
+                assert_eq!(report.is_some(), filled, "{name} {format:?}");
+                if report.is_none() {
+                    bake_and_write(&job, &opts).unwrap();
+                }
+                assert_eq!(files_in(dir.path()), want, "{name} {format:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_bake_error_in_the_file_is_the_in_memory_error_and_leaves_nothing() {
+        let input = fixture("bad/keys_denormal_apart.gltf");
+        let opts = BakeOptions {
+            spline: crate::options::SplineOptions {
+                overshoot: Overshoot::Allow,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        for (out, format) in [
+            ("out.glb", OutputFormat::Glb),
+            ("out.gltf", OutputFormat::Gltf),
+        ] {
+            let dir = tempfile::tempdir().unwrap();
+            let out = dir.path().join(out);
+            let job = FileJob {
+                input: &input,
+                output: &out,
+                format: Some(format),
+                in_place: false,
+            };
+            let want = bake_to_memory(&job, &opts).unwrap_err();
+            // The error comes from the bake into the file (on Linux), not from a fallback.
+            let asset = read_asset(&input).unwrap();
+            let (decoded, w) = decode_asset(&asset).unwrap();
+            let direct = bake_into_file(&job, &opts, &asset, &decoded, &w, Timings::default());
+            if cfg!(all(target_os = "linux", target_env = "gnu")) {
+                let e = direct.expect_err("the fill fails");
+                assert_eq!(e.in_file(&input).to_string(), want.to_string());
+                assert_eq!(files_in(dir.path()), Vec::new(), "no output, no temporary");
+            }
+            let want = bake_to_memory(&job, &opts).unwrap_err();
+            let got = bake_and_write(&job, &opts).unwrap_err();
+            assert_eq!(got.to_string(), want.to_string());
+            assert!(got.message.contains("not finite"), "{got}");
+            assert_eq!(files_in(dir.path()), Vec::new(), "no output, no temporary");
+        }
+    }
 
     #[test]
     fn human_bytes_uses_decimal_units() {

@@ -34,6 +34,41 @@ impl Samples {
     pub fn to_vec(&self) -> Vec<f32> {
         self.as_slice().to_vec()
     }
+
+    /// Whether `self` and `other` are runs of the same block.
+    pub(crate) fn same_block(&self, other: &Samples) -> bool {
+        Arc::ptr_eq(&self.store, &other.store)
+    }
+
+    /// Where in its block the run is, in floats.
+    pub(crate) fn range(&self) -> Range<usize> {
+        self.range.clone()
+    }
+}
+
+/// Runs of `lens` floats of one block that is never written: the shape of a bake whose
+/// values are computed elsewhere (into the output file, `io::write::fill`), for encoding
+/// its layout first. The block is zeroed memory that nothing touches, so even a large one
+/// costs address space, not memory.
+pub(crate) fn placeholders(lens: &[usize]) -> Vec<Samples> {
+    let total = lens.iter().fold(0usize, |a, l| a.saturating_add(*l));
+    runs_of(Arc::new(vec![0f32; total]), lens)
+}
+
+/// `store` as back-to-back runs of `lens` floats.
+fn runs_of(store: Arc<Vec<f32>>, lens: &[usize]) -> Vec<Samples> {
+    let mut start = 0usize;
+    lens.iter()
+        .map(|&len| {
+            let end = start.saturating_add(len).min(store.len());
+            let s = Samples {
+                store: Arc::clone(&store),
+                range: start..end,
+            };
+            start = end;
+            s
+        })
+        .collect()
 }
 
 impl Default for Samples {
@@ -126,20 +161,7 @@ impl Block {
 
     /// The filled runs as [`Samples`] sharing this block, in order.
     pub(crate) fn into_samples(self) -> Vec<Samples> {
-        let store = Arc::new(self.floats);
-        let mut start = 0usize;
-        self.lens
-            .iter()
-            .map(|&len| {
-                let end = start.saturating_add(len).min(store.len());
-                let s = Samples {
-                    store: Arc::clone(&store),
-                    range: start..end,
-                };
-                start = end;
-                s
-            })
-            .collect()
+        runs_of(Arc::new(self.floats), &self.lens)
     }
 }
 

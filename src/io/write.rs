@@ -56,6 +56,9 @@
 
 mod compact;
 mod content;
+mod fill;
+
+pub(crate) use fill::{write_filling, Filled};
 mod uri;
 
 pub use content::Content;
@@ -196,9 +199,41 @@ pub fn encode_owned(
     out: &Path,
     format: OutputFormat,
 ) -> Result<Encoded> {
+    encode_with(asset, baked, out, format, true)
+}
+
+/// [`encode_owned`] of a bake whose values are not computed yet (`samples::placeholders`):
+/// the files and their layout, which do not depend on the values, for a writer that
+/// computes the values in place (`fill`). Nothing checks the values here: the bake checks
+/// every value it computes.
+pub(crate) fn encode_layout(
+    asset: &Asset,
+    baked: Vec<BakedAnimation>,
+    out: &Path,
+    format: OutputFormat,
+) -> Result<Encoded> {
+    encode_with(asset, baked, out, format, false)
+}
+
+fn encode_with(
+    asset: &Asset,
+    baked: Vec<BakedAnimation>,
+    out: &Path,
+    format: OutputFormat,
+    check_values: bool,
+) -> Result<Encoded> {
     // The copy of the document to edit, and the check that every baked value is finite
     // (a pass over ~100 MB for the reference asset), side by side on the pool.
-    let (mut doc, finite) = rayon::join(|| asset.json.clone(), || all_finite(&baked));
+    let (mut doc, finite) = rayon::join(
+        || asset.json.clone(),
+        || {
+            if check_values {
+                all_finite(&baked)
+            } else {
+                vec![true; baked.iter().map(|a| a.samplers.len()).sum()]
+            }
+        },
+    );
     if !doc.is_object() {
         return Err(Error::input("", "the document is not a JSON object"));
     }
@@ -801,6 +836,21 @@ static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 /// — and is left to the caller (`sync`, or the build system that owns the files).
 /// Measured in issue 6.
 fn write_temp(dest: &Path, content: &Content) -> Result<PathBuf> {
+    let (tmp, mut file) = create_temp(dest)?;
+    let written = content.write_to(&mut file);
+    drop(file);
+    match written {
+        Ok(()) => Ok(tmp),
+        Err(e) => {
+            let _ = fs::remove_file(&tmp);
+            Err(Error::io(dest, &e))
+        }
+    }
+}
+
+/// A new, empty temporary file beside `dest` (`.NAME.tmp-PID-N`), open for reading and
+/// writing (a mapping of it needs both), and its path.
+fn create_temp(dest: &Path) -> Result<(PathBuf, fs::File)> {
     let name = dest.file_name().ok_or_else(|| {
         Error::io(
             dest,
@@ -813,23 +863,18 @@ fn write_temp(dest: &Path, content: &Content) -> Result<PathBuf> {
     loop {
         let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
         let tmp = dir.join(format!(".{}.tmp-{pid}-{n}", name.to_string_lossy()));
-        let mut file = match OpenOptions::new().write(true).create_new(true).open(&tmp) {
-            Ok(f) => f,
+        match OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+        {
+            Ok(f) => return Ok((tmp, f)),
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempts < 100 => {
                 attempts += 1;
-                continue;
             }
             Err(e) => return Err(Error::io(dest, &e)),
-        };
-        let written = content.write_to(&mut file);
-        drop(file);
-        return match written {
-            Ok(()) => Ok(tmp),
-            Err(e) => {
-                let _ = fs::remove_file(&tmp);
-                Err(Error::io(dest, &e))
-            }
-        };
+        }
     }
 }
 
@@ -872,6 +917,14 @@ pub fn write_atomic(encoded: &Encoded) -> Result<u64> {
             }
         }
     }
+    rename_all(result, temps)?;
+    Ok(encoded.files.iter().map(|(_, b)| b.len() as u64).sum())
+}
+
+/// The end of [`write_atomic`]: when `written` is Ok, rename every temporary over its
+/// destination, the first (the main file) last; then remove any temporary left.
+fn rename_all(written: Result<()>, mut temps: Vec<(PathBuf, &Path)>) -> Result<()> {
+    let mut result = written;
     if result.is_ok() {
         fault_before_rename();
         while let Some((tmp, dest)) = temps.pop() {
@@ -885,8 +938,7 @@ pub fn write_atomic(encoded: &Encoded) -> Result<u64> {
     for (tmp, _) in temps {
         let _ = fs::remove_file(tmp);
     }
-    result?;
-    Ok(encoded.files.iter().map(|(_, b)| b.len() as u64).sum())
+    result
 }
 
 /// Whether `a` and `b` name the same file: canonical paths (and on Unix the same device and

@@ -51,6 +51,24 @@ enum Piece {
     Floats(Samples),
 }
 
+/// One piece of a [`Content`], as [`Content::layout`] lists them.
+pub(crate) enum PieceRef<'a> {
+    /// Plain bytes.
+    Bytes(&'a [u8]),
+    /// Floats, written little-endian.
+    Floats(&'a Samples),
+}
+
+impl PieceRef<'_> {
+    /// Call `f` with the piece's bytes as written, in slices, while it returns true.
+    pub(crate) fn each_slice(&self, f: &mut impl FnMut(&[u8]) -> bool) -> bool {
+        match self {
+            PieceRef::Bytes(b) => f(b),
+            PieceRef::Floats(v) => each_le_slice(v, f),
+        }
+    }
+}
+
 /// The bytes of one output file, as pieces (see the module documentation). Two contents
 /// are equal when their bytes are, however they are split.
 #[derive(Clone, Default)]
@@ -111,6 +129,23 @@ impl Content {
     pub fn pad_to(&mut self, residue: usize) {
         let n = (residue % 4 + 4 - self.len % 4) % 4;
         self.push_bytes(&[0; 3][..n]);
+    }
+
+    /// The pieces in order, each with the offset of its first byte.
+    pub(crate) fn layout(&self) -> Vec<(usize, PieceRef<'_>)> {
+        let mut at = 0;
+        self.pieces
+            .iter()
+            .map(|p| {
+                let (r, len) = match p {
+                    Piece::Bytes(b) => (PieceRef::Bytes(b), b.len()),
+                    Piece::Floats(v) => (PieceRef::Floats(v), v.len() * 4),
+                };
+                let here = at;
+                at += len;
+                (here, r)
+            })
+            .collect()
     }
 
     /// Call `f` with the bytes in order, in slices; stops early when `f` returns false.
