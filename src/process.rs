@@ -27,7 +27,9 @@ pub struct Timings {
     pub bake: Duration,
     /// Building the output document and bytes.
     pub encode: Duration,
-    /// Writing the files.
+    /// Writing the files. When the bake goes straight into the output file
+    /// ([`bake_and_write`]), this is the writing around it: the bytes before and after the
+    /// baked values, mapping and populating their span, and the renames.
     pub write: Duration,
 }
 

@@ -282,3 +282,45 @@ mod linux {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::write::Content;
+    use crate::samples::placeholders;
+
+    /// A content of a header, `runs` of the block in order (times between them, as a
+    /// second animation's), and a tail.
+    fn content(runs: &[Samples], times_after: usize) -> Content {
+        let mut c = Content::new();
+        c.push_bytes(b"head");
+        for (i, r) in runs.iter().enumerate() {
+            c.push_floats(r.clone());
+            if i == times_after {
+                c.push_floats(vec![0.5f32, 1.0]);
+            }
+        }
+        c.push_bytes(b"tail");
+        c
+    }
+
+    #[test]
+    fn the_span_of_the_runs_is_found_only_for_the_layout_the_encoder_gives() {
+        let runs = placeholders(&[3, 2, 4]);
+        let marker = runs[0].clone();
+        let c = content(&runs, 0);
+        // head 4 bytes, run 12, times 8, run 8, run 16: the span is [4, 48).
+        assert_eq!(run_span(&c.layout(), &marker, 3), Some((4, 48)));
+        // Another count of runs than the plan's.
+        assert_eq!(run_span(&c.layout(), &marker, 2), None);
+        // Runs out of block order.
+        let swapped = content(&[runs[1].clone(), runs[0].clone(), runs[2].clone()], 9);
+        assert_eq!(run_span(&swapped.layout(), &marker, 3), None);
+        // A run missing from the file.
+        let missing = content(&[runs[0].clone(), runs[2].clone()], 9);
+        assert_eq!(run_span(&missing.layout(), &marker, 2), None);
+        // No run of this block at all.
+        let other = placeholders(&[3]);
+        assert_eq!(run_span(&c.layout(), &other[0], 1), None);
+    }
+}
