@@ -14,6 +14,7 @@ use std::fmt;
 use std::ops::{Deref, Range};
 use std::sync::Arc;
 
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
 use rayon::prelude::*;
 
 /// One baked sampler's values: a range of a bake's shared block, or a vector of their

@@ -65,11 +65,13 @@ pub(crate) fn write_filling(
 }
 
 /// Whether a piece is a run of `marker`'s block.
+#[cfg_attr(not(all(target_os = "linux", target_env = "gnu")), allow(dead_code))]
 fn is_run(p: &PieceRef<'_>, marker: &Samples) -> bool {
     matches!(p, PieceRef::Floats(v) if v.same_block(marker))
 }
 
 /// The number of bytes a piece writes.
+#[cfg_attr(not(all(target_os = "linux", target_env = "gnu")), allow(dead_code))]
 fn piece_len(p: &PieceRef<'_>) -> usize {
     match p {
         PieceRef::Bytes(b) => b.len(),
@@ -79,6 +81,7 @@ fn piece_len(p: &PieceRef<'_>) -> usize {
 
 /// The span `[lo, hi)` of a file's layout that the runs of `marker` fill, when they are
 /// `runs` runs covering the block from its start, in order (what `encode_layout` gives).
+#[cfg_attr(not(all(target_os = "linux", target_env = "gnu")), allow(dead_code))]
 fn run_span(
     layout: &[(usize, PieceRef<'_>)],
     marker: &Samples,
