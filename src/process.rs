@@ -359,8 +359,8 @@ mod tests {
     }
 
     /// The files `bake_to_memory` would write for `job`, by name.
-    fn in_memory(job: &FileJob<'_>, opts: &BakeOptions) -> Vec<(String, Vec<u8>)> {
-        let (encoded, _) = bake_to_memory(job, opts).unwrap();
+    fn in_memory(job: &FileJob<'_>, opts: &BakeOptions) -> (Vec<(String, Vec<u8>)>, FileReport) {
+        let (encoded, report) = bake_to_memory(job, opts).unwrap();
         let mut v: Vec<(String, Vec<u8>)> = encoded
             .files
             .iter()
@@ -370,11 +370,23 @@ mod tests {
             })
             .collect();
         v.sort();
-        v
+        (v, report)
     }
 
-    /// walk.gltf with its animation twice, in `dir`: two baked animations, so the second's sample times lie between baked values in
-    /// the output (inside the span the bake fills in the file).
+    /// What a user reads of two reports of one file: all but the timings.
+    fn counts(r: &FileReport) -> impl PartialEq + std::fmt::Debug + '_ {
+        (
+            &r.stats,
+            &r.per_animation,
+            r.bytes_in,
+            r.bytes_out,
+            &r.warnings,
+        )
+    }
+
+    /// walk.gltf with its animation twice, in `dir`: two baked animations, so the second's
+    /// sample times lie between baked values in the output (inside the span the bake fills
+    /// in the file).
     fn two_animations(dir: &Path) -> PathBuf {
         let mut doc: serde_json::Value =
             serde_json::from_slice(&std::fs::read(fixture("walk.gltf")).unwrap()).unwrap();
@@ -402,7 +414,18 @@ mod tests {
             OutputFormat::Gltf,
             OutputFormat::Embedded,
         ];
-        for input in &inputs {
+        // Default options, and --ends loop, which warns per sampler during the bake.
+        let loop_ends = BakeOptions {
+            spline: crate::options::SplineOptions {
+                ends: crate::options::Ends::Loop,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        for (input, opts) in inputs
+            .iter()
+            .flat_map(|i| [(i, BakeOptions::default()), (i, loop_ends)])
+        {
             let name = input.file_name().unwrap().to_string_lossy();
             for format in formats {
                 let dir = tempfile::tempdir().unwrap();
@@ -416,10 +439,10 @@ mod tests {
                     format: Some(format),
                     in_place: false,
                 };
-                let opts = BakeOptions::default();
-                let want = in_memory(&job, &opts);
+                let (want, want_report) = in_memory(&job, &opts);
                 let asset = read_asset(input).unwrap();
                 let (decoded, w) = decode_asset(&asset).unwrap();
+                let w = [asset.warnings.clone(), w].concat();
                 let report =
                     bake_into_file(&job, &opts, &asset, &decoded, &w, Timings::default()).unwrap();
                 // On Linux the values are computed in the file for .glb and .gltf + .bin;
@@ -427,10 +450,13 @@ mod tests {
                 let filled = cfg!(all(target_os = "linux", target_env = "gnu"))
                     && format != OutputFormat::Embedded;
                 assert_eq!(report.is_some(), filled, "{name} {format:?}");
-                if report.is_none() {
-                    bake_and_write(&job, &opts).unwrap();
-                }
+                let report = match report {
+                    Some(r) => r,
+                    None => bake_and_write(&job, &opts).unwrap(),
+                };
                 assert_eq!(files_in(dir.path()), want, "{name} {format:?}");
+                // The same report: counts, sizes and warnings, in their order.
+                assert_eq!(counts(&report), counts(&want_report), "{name} {format:?}");
             }
         }
     }
