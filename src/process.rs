@@ -6,12 +6,14 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use serde_json::Value;
+
 use crate::bake::{bake_decoded, decode_asset, plan_decoded, AnimationStats, BakeStats, Decoded};
 use crate::error::{Error, Result, Warning};
 use crate::io::source::{read_asset, Asset};
 use crate::io::write::{
-    encode_layout, encode_owned, same_file, write_atomic, write_filling, Encoded, Filled,
-    OutputFormat,
+    encode_copy, encode_layout, encode_owned, same_file, write_atomic, write_filling, Encoded,
+    Filled, OutputFormat,
 };
 use crate::options::BakeOptions;
 use crate::samples::placeholders;
@@ -70,8 +72,8 @@ pub struct FileJob<'a> {
 /// Bake a file in memory: everything but the write. The returned [`Encoded`] holds the
 /// output files; the report's `bytes_out` is their total size.
 pub fn bake_to_memory(job: &FileJob<'_>, opts: &BakeOptions) -> Result<(Encoded, FileReport)> {
-    with_decoded(job, |asset, decoded, warnings, timings| {
-        bake_in_memory(job, opts, asset, decoded, warnings, timings)
+    with_decoded(job, |asset, decoded, doc, warnings, timings| {
+        bake_in_memory(job, opts, asset, decoded, Some(doc), warnings, timings)
     })
 }
 
@@ -81,12 +83,16 @@ pub fn bake_to_memory(job: &FileJob<'_>, opts: &BakeOptions) -> Result<(Encoded,
 /// into memory first, so they are never copied (`io::write::fill`, issue 6); the report's
 /// `bake` phase is then the fill, and `write` the rest of the writing.
 pub fn bake_and_write(job: &FileJob<'_>, opts: &BakeOptions) -> Result<FileReport> {
-    with_decoded(job, |asset, decoded, warnings, timings| {
-        if let Some(report) = bake_into_file(job, opts, asset, &decoded, &warnings, timings)? {
+    with_decoded(job, |asset, decoded, doc, warnings, timings| {
+        let mut doc = Some(doc);
+        if let Some(report) =
+            bake_into_file(job, opts, asset, &decoded, &mut doc, &warnings, timings)?
+        {
             return Ok(report);
         }
         // The files cannot be filled in place: bake into memory, then write.
-        let (encoded, mut report) = bake_in_memory(job, opts, asset, decoded, warnings, timings)?;
+        let (encoded, mut report) =
+            bake_in_memory(job, opts, asset, decoded, doc, warnings, timings)?;
         let t = Instant::now();
         create_output_dir(job.output)?;
         write_atomic(&encoded)?;
@@ -99,7 +105,7 @@ pub fn bake_and_write(job: &FileJob<'_>, opts: &BakeOptions) -> Result<FileRepor
 /// warnings so far and the timings so far; every error names the input file.
 fn with_decoded<R>(
     job: &FileJob<'_>,
-    then: impl FnOnce(&Asset, Decoded<'_>, Vec<Warning>, Timings) -> Result<R>,
+    then: impl FnOnce(&Asset, Decoded<'_>, Value, Vec<Warning>, Timings) -> Result<R>,
 ) -> Result<R> {
     let (input, output) = (job.input, job.output);
     let run = || -> Result<R> {
@@ -115,23 +121,27 @@ fn with_decoded<R>(
 
         let t = Instant::now();
         // Tracks are checked here and decoded again where they are baked, one per worker,
-        // so the decoded tracks never all sit in memory at once (issue 6).
-        let (decoded, mut warnings) = decode_asset(&asset)?;
+        // so the decoded tracks never all sit in memory at once (issue 6). The copy of the
+        // document the encoder edits is made meanwhile, on the same pool: the encode is
+        // one thread, the decode many.
+        let (decoded, doc) = rayon::join(|| decode_asset(&asset), || asset.json.clone());
+        let (decoded, mut warnings) = decoded?;
         let mut all = asset.warnings.clone();
         all.append(&mut warnings);
         timings.decode = t.elapsed();
-        then(&asset, decoded, all, timings)
+        then(&asset, decoded, doc, all, timings)
     };
     run().map_err(|e| e.in_file(input))
 }
 
 /// The bake into memory and the encoding of a decoded asset ([`bake_to_memory`] after
-/// the decode).
+/// the decode); `doc` is the copy of the document to edit, if one was made.
 fn bake_in_memory(
     job: &FileJob<'_>,
     opts: &BakeOptions,
     asset: &Asset,
     decoded: Decoded<'_>,
+    doc: Option<Value>,
     mut all: Vec<Warning>,
     mut timings: Timings,
 ) -> Result<(Encoded, FileReport)> {
@@ -143,7 +153,10 @@ fn bake_in_memory(
 
     let t = Instant::now();
     let format = job.format.unwrap_or_else(|| OutputFormat::of_asset(asset));
-    let encoded = encode_owned(asset, baked.animations, job.output, format)?;
+    let encoded = match doc {
+        Some(doc) => encode_copy(asset, doc, baked.animations, job.output, format)?,
+        None => encode_owned(asset, baked.animations, job.output, format)?,
+    };
     all.extend(encoded.warnings.iter().cloned());
     timings.encode = t.elapsed();
     if job.in_place {
@@ -185,6 +198,7 @@ fn bake_into_file(
     opts: &BakeOptions,
     asset: &Asset,
     decoded: &Decoded<'_>,
+    doc: &mut Option<Value>,
     warnings: &[Warning],
     mut timings: Timings,
 ) -> Result<Option<FileReport>> {
@@ -201,7 +215,9 @@ fn bake_into_file(
         return Ok(None);
     };
     let skeleton = planned.skeleton(shape);
-    let Ok(encoded) = encode_layout(asset, skeleton.animations, job.output, format) else {
+    // The copy of the document is used up here: a fallback after this copies again.
+    let copy = doc.take().unwrap_or_else(|| asset.json.clone());
+    let Ok(encoded) = encode_layout(asset, copy, skeleton.animations, job.output, format) else {
         return Ok(None);
     };
     if job.in_place && refuse_clobbering_beside(asset, &encoded).is_err() {
@@ -443,8 +459,16 @@ mod tests {
                 let asset = read_asset(input).unwrap();
                 let (decoded, w) = decode_asset(&asset).unwrap();
                 let w = [asset.warnings.clone(), w].concat();
-                let report =
-                    bake_into_file(&job, &opts, &asset, &decoded, &w, Timings::default()).unwrap();
+                let report = bake_into_file(
+                    &job,
+                    &opts,
+                    &asset,
+                    &decoded,
+                    &mut None,
+                    &w,
+                    Timings::default(),
+                )
+                .unwrap();
                 // On Linux the values are computed in the file for .glb and .gltf + .bin;
                 // an embedded output (base64 in the JSON) is baked in memory.
                 let filled = cfg!(all(target_os = "linux", target_env = "gnu"))
@@ -487,7 +511,15 @@ mod tests {
             // The error comes from the bake into the file (on Linux), not from a fallback.
             let asset = read_asset(&input).unwrap();
             let (decoded, w) = decode_asset(&asset).unwrap();
-            let direct = bake_into_file(&job, &opts, &asset, &decoded, &w, Timings::default());
+            let direct = bake_into_file(
+                &job,
+                &opts,
+                &asset,
+                &decoded,
+                &mut None,
+                &w,
+                Timings::default(),
+            );
             if cfg!(all(target_os = "linux", target_env = "gnu")) {
                 let e = direct.expect_err("the fill fails");
                 assert_eq!(e.in_file(&input).to_string(), want.to_string());

@@ -199,41 +199,58 @@ pub fn encode_owned(
     out: &Path,
     format: OutputFormat,
 ) -> Result<Encoded> {
-    encode_with(asset, baked, out, format, true)
+    encode_with(asset, None, baked, out, format, true)
+}
+
+/// [`encode_owned`] editing `doc`, a copy of `asset.json` the caller made (the CLI makes it
+/// while the tracks are decoded, off the single-threaded encode).
+pub(crate) fn encode_copy(
+    asset: &Asset,
+    doc: Value,
+    baked: Vec<BakedAnimation>,
+    out: &Path,
+    format: OutputFormat,
+) -> Result<Encoded> {
+    encode_with(asset, Some(doc), baked, out, format, true)
 }
 
 /// [`encode_owned`] of a bake whose values are not computed yet (`samples::placeholders`):
 /// the files and their layout, which do not depend on the values, for a writer that
 /// computes the values in place (`fill`). Nothing checks the values here: the bake checks
 /// every value it computes.
+/// `doc` is a copy of `asset.json` to edit, as for [`encode_copy`].
 pub(crate) fn encode_layout(
     asset: &Asset,
+    doc: Value,
     baked: Vec<BakedAnimation>,
     out: &Path,
     format: OutputFormat,
 ) -> Result<Encoded> {
-    encode_with(asset, baked, out, format, false)
+    encode_with(asset, Some(doc), baked, out, format, false)
 }
 
+/// The encoder: `doc` is the copy of `asset.json` to edit (`None`: copied here).
 fn encode_with(
     asset: &Asset,
+    doc: Option<Value>,
     baked: Vec<BakedAnimation>,
     out: &Path,
     format: OutputFormat,
     check_values: bool,
 ) -> Result<Encoded> {
+    let finite = || {
+        if check_values {
+            all_finite(&baked)
+        } else {
+            vec![true; baked.iter().map(|a| a.samplers.len()).sum()]
+        }
+    };
     // The copy of the document to edit, and the check that every baked value is finite
     // (a pass over ~100 MB for the reference asset), side by side on the pool.
-    let (mut doc, finite) = rayon::join(
-        || asset.json.clone(),
-        || {
-            if check_values {
-                all_finite(&baked)
-            } else {
-                vec![true; baked.iter().map(|a| a.samplers.len()).sum()]
-            }
-        },
-    );
+    let (mut doc, finite) = match doc {
+        Some(doc) => (doc, finite()),
+        None => rayon::join(|| asset.json.clone(), finite),
+    };
     if !doc.is_object() {
         return Err(Error::input("", "the document is not a JSON object"));
     }
