@@ -389,6 +389,37 @@ mod tests {
         (v, report)
     }
 
+    /// Whether files in `dir` can be filled in place here: Linux with glibc, a kernel with
+    /// `MADV_POPULATE_WRITE` (5.14) and a file system that maps files for writing. Where
+    /// not, the writer falls back to the in-memory bake, and the tests expect that.
+    fn can_fill(dir: &Path) -> bool {
+        if !cfg!(all(target_os = "linux", target_env = "gnu")) {
+            return false;
+        }
+        #[cfg(target_os = "linux")]
+        {
+            let path = dir.join("probe");
+            let file = std::fs::OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create_new(true)
+                .open(&path)
+                .unwrap();
+            file.set_len(8192).unwrap();
+            // SAFETY: a new file of this test's own, mapped and dropped here.
+            let map = unsafe { memmap2::MmapOptions::new().len(8192).map_mut(&file) };
+            let ok = map.is_ok_and(|m| m.advise(memmap2::Advice::PopulateWrite).is_ok());
+            drop(file);
+            std::fs::remove_file(&path).unwrap();
+            ok
+        }
+        #[cfg(not(target_os = "linux"))]
+        {
+            let _ = dir;
+            false
+        }
+    }
+
     /// What a user reads of two reports of one file: all but the timings.
     fn counts(r: &FileReport) -> impl PartialEq + std::fmt::Debug + '_ {
         (
@@ -469,10 +500,10 @@ mod tests {
                     Timings::default(),
                 )
                 .unwrap();
-                // On Linux the values are computed in the file for .glb and .gltf + .bin;
-                // an embedded output (base64 in the JSON) is baked in memory.
-                let filled = cfg!(all(target_os = "linux", target_env = "gnu"))
-                    && format != OutputFormat::Embedded;
+                // Where files can be filled (Linux), the values are computed in the file for
+                // .glb and .gltf + .bin; an embedded output (base64 in the JSON) is baked in
+                // memory.
+                let filled = can_fill(dir.path()) && format != OutputFormat::Embedded;
                 assert_eq!(report.is_some(), filled, "{name} {format:?}");
                 let report = match report {
                     Some(r) => r,
@@ -520,7 +551,7 @@ mod tests {
                 &w,
                 Timings::default(),
             );
-            if cfg!(all(target_os = "linux", target_env = "gnu")) {
+            if can_fill(dir.path()) {
                 let e = direct.expect_err("the fill fails");
                 assert_eq!(e.in_file(&input).to_string(), want.to_string());
                 assert_eq!(files_in(dir.path()), Vec::new(), "no output, no temporary");
