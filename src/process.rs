@@ -12,8 +12,8 @@ use crate::bake::{bake_decoded, decode_asset, plan_decoded, AnimationStats, Bake
 use crate::error::{Error, Result, Warning};
 use crate::io::source::{read_asset, Asset};
 use crate::io::write::{
-    encode_copy, encode_layout, encode_owned, same_file, write_atomic, write_filling, Encoded,
-    Filled, OutputFormat,
+    encode_copy, encode_owned, same_file, write_atomic, write_filling, Encoded, Filled,
+    OutputFormat, Values,
 };
 use crate::options::BakeOptions;
 use crate::samples::placeholders;
@@ -154,7 +154,14 @@ fn bake_in_memory(
     let t = Instant::now();
     let format = job.format.unwrap_or_else(|| OutputFormat::of_asset(asset));
     let encoded = match doc {
-        Some(doc) => encode_copy(asset, doc, baked.animations, job.output, format)?,
+        Some(doc) => encode_copy(
+            asset,
+            doc,
+            baked.animations,
+            Values::Baked,
+            job.output,
+            format,
+        )?,
         None => encode_owned(asset, baked.animations, job.output, format)?,
     };
     all.extend(encoded.warnings.iter().cloned());
@@ -217,7 +224,15 @@ fn bake_into_file(
     let skeleton = planned.skeleton(shape);
     // The copy of the document is used up here: a fallback after this copies again.
     let copy = doc.take().unwrap_or_else(|| asset.json.clone());
-    let Ok(encoded) = encode_layout(asset, copy, skeleton.animations, job.output, format) else {
+    let layout = encode_copy(
+        asset,
+        copy,
+        skeleton.animations,
+        Values::Placeholders,
+        job.output,
+        format,
+    );
+    let Ok(encoded) = layout else {
         return Ok(None);
     };
     if job.in_place && refuse_clobbering_beside(asset, &encoded).is_err() {
@@ -420,6 +435,22 @@ mod tests {
         }
     }
 
+    /// [`bake_into_file`] of `job` from the start: read, decode, then the bake into the file.
+    fn into_file(job: &FileJob<'_>, opts: &BakeOptions) -> Result<Option<FileReport>> {
+        let asset = read_asset(job.input).unwrap();
+        let (decoded, w) = decode_asset(&asset).unwrap();
+        let w = [asset.warnings.clone(), w].concat();
+        bake_into_file(
+            job,
+            opts,
+            &asset,
+            &decoded,
+            &mut None,
+            &w,
+            Timings::default(),
+        )
+    }
+
     /// What a user reads of two reports of one file: all but the timings.
     fn counts(r: &FileReport) -> impl PartialEq + std::fmt::Debug + '_ {
         (
@@ -487,19 +518,7 @@ mod tests {
                     in_place: false,
                 };
                 let (want, want_report) = in_memory(&job, &opts);
-                let asset = read_asset(input).unwrap();
-                let (decoded, w) = decode_asset(&asset).unwrap();
-                let w = [asset.warnings.clone(), w].concat();
-                let report = bake_into_file(
-                    &job,
-                    &opts,
-                    &asset,
-                    &decoded,
-                    &mut None,
-                    &w,
-                    Timings::default(),
-                )
-                .unwrap();
+                let report = into_file(&job, &opts).unwrap();
                 // Where files can be filled (Linux), the values are computed in the file for
                 // .glb and .gltf + .bin; an embedded output (base64 in the JSON) is baked in
                 // memory.
@@ -540,17 +559,7 @@ mod tests {
             };
             let want = bake_to_memory(&job, &opts).unwrap_err();
             // The error comes from the bake into the file (on Linux), not from a fallback.
-            let asset = read_asset(&input).unwrap();
-            let (decoded, w) = decode_asset(&asset).unwrap();
-            let direct = bake_into_file(
-                &job,
-                &opts,
-                &asset,
-                &decoded,
-                &mut None,
-                &w,
-                Timings::default(),
-            );
+            let direct = into_file(&job, &opts);
             if can_fill(dir.path()) {
                 let e = direct.expect_err("the fill fails");
                 assert_eq!(e.in_file(&input).to_string(), want.to_string());

@@ -202,31 +202,35 @@ pub fn encode_owned(
     encode_with(asset, None, baked, out, format, true)
 }
 
+/// What the baked values handed to [`encode_copy`] are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Values {
+    /// The bake's values: each is checked to be finite.
+    Baked,
+    /// The shape of a bake whose values are not computed yet (`samples::placeholders`),
+    /// for a writer that computes them in place (`fill`): the files and their layout do not
+    /// depend on the values, and the bake checks every value it computes.
+    Placeholders,
+}
+
 /// [`encode_owned`] editing `doc`, a copy of `asset.json` the caller made (the CLI makes it
 /// while the tracks are decoded, off the single-threaded encode).
 pub(crate) fn encode_copy(
     asset: &Asset,
     doc: Value,
     baked: Vec<BakedAnimation>,
+    values: Values,
     out: &Path,
     format: OutputFormat,
 ) -> Result<Encoded> {
-    encode_with(asset, Some(doc), baked, out, format, true)
-}
-
-/// [`encode_owned`] of a bake whose values are not computed yet (`samples::placeholders`):
-/// the files and their layout, which do not depend on the values, for a writer that
-/// computes the values in place (`fill`). Nothing checks the values here: the bake checks
-/// every value it computes.
-/// `doc` is a copy of `asset.json` to edit, as for [`encode_copy`].
-pub(crate) fn encode_layout(
-    asset: &Asset,
-    doc: Value,
-    baked: Vec<BakedAnimation>,
-    out: &Path,
-    format: OutputFormat,
-) -> Result<Encoded> {
-    encode_with(asset, Some(doc), baked, out, format, false)
+    encode_with(
+        asset,
+        Some(doc),
+        baked,
+        out,
+        format,
+        values == Values::Baked,
+    )
 }
 
 /// The encoder: `doc` is the copy of `asset.json` to edit (`None`: copied here).

@@ -80,7 +80,7 @@ fn piece_len(p: &PieceRef<'_>) -> usize {
 }
 
 /// The span `[lo, hi)` of a file's layout that the runs of `marker` fill, when they are
-/// `runs` runs covering the block from its start, in order (what `encode_layout` gives).
+/// `runs` runs covering the block from its start, in order (what `encode_copy` of placeholders gives).
 #[cfg_attr(not(all(target_os = "linux", target_env = "gnu")), allow(dead_code))]
 fn run_span(
     layout: &[(usize, PieceRef<'_>)],
