@@ -16,6 +16,17 @@ pub(crate) enum At {
     After,
 }
 
+impl At {
+    /// The segment index, if the time is inside one.
+    #[inline(always)]
+    pub(crate) fn segment(self) -> Option<usize> {
+        match self {
+            At::Segment(i) => Some(i),
+            _ => None,
+        }
+    }
+}
+
 /// The segment of `t` by binary search. `times` must be strictly increasing.
 pub(crate) fn locate(times: &[f64], t: f64) -> At {
     let (Some(&first), Some(&last)) = (times.first(), times.last()) else {
@@ -46,10 +57,9 @@ impl<'a> Walk<'a> {
     }
 
     /// The segment of `t`, moving forward from the previous answer.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn at(&mut self, t: f64) -> At {
         let times = self.times;
-        let n = times.len();
         let (Some(&first), Some(&last)) = (times.first(), times.last()) else {
             return At::Before;
         };
@@ -59,20 +69,32 @@ impl<'a> Walk<'a> {
         if t >= last {
             return At::After;
         }
-        // Here n >= 2 and first < t < last; `seg <= n - 2` is kept as an invariant.
-        match times.get(self.seg) {
+        // Here n >= 2 and first < t < last. The segments' start times, `times[..n - 1]`:
+        // `seg` indexes them (an invariant).
+        let starts = times.split_last().map_or(&[][..], |(_, s)| s);
+        match starts.get(self.seg) {
             Some(&start) if t >= start => {
-                while self.seg + 2 < n && times.get(self.seg + 1).is_some_and(|&x| t >= x) {
+                while let Some(&next) = starts.get(self.seg + 1) {
+                    if t < next {
+                        break;
+                    }
                     self.seg += 1;
                 }
             }
-            _ => {
-                if let At::Segment(i) = locate(times, t) {
-                    self.seg = i;
-                }
-            }
+            _ => self.seg = back(times, t),
         }
         At::Segment(self.seg)
+    }
+}
+
+/// The segment of `t` (`first < t < last`) for a walk that went backwards, by binary
+/// search: out of line, so that the forward walk stays small.
+#[cold]
+#[inline(never)]
+fn back(times: &[f64], t: f64) -> usize {
+    match locate(times, t) {
+        At::Segment(i) => i,
+        _ => 0,
     }
 }
 

@@ -19,6 +19,7 @@ use super::lanes::{self, Lanes, Scalars, BLOCK};
 use super::locate::{At, Walk};
 use super::quat::Quat;
 use super::rotation::{quat_at, LogRates, LogSegment};
+use super::transpose::{self, Form};
 use crate::error::Result;
 use crate::options::{Ends, Overshoot};
 
@@ -37,68 +38,81 @@ fn end_value(keys: &[f64], n: usize, at: At) -> Quat {
 /// Sample the spline with key `times` and aligned `keys` at `grid` (any order; ascending
 /// fastest) into `out`, four numbers per time stored through `conv`.
 #[inline(always)]
-fn sample_blocks<T>(
+fn sample_blocks<T: Stored>(
     times: &[f64],
     keys: &[f64],
     segments: &[LogSegment],
     grid: &[f64],
     out: &mut [T],
-    conv: impl Fn(f64) -> T + Copy,
 ) {
     let n = times.len();
+    let form = Form::detect();
     let mut walk = Walk::new(times);
     for (tc, oc) in grid.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
+        // A lane outside the segments (or past the end of a short last block) takes the
+        // zero segment at t = 0, so s = 0, and is replaced in `finish_block`.
         let mut at = [At::Before; BLOCK];
-        let mut idx = [None; BLOCK];
-        for l in 0..BLOCK {
-            let Some(&t) = tc.get(l) else { break };
-            at[l] = walk.at(t);
-            if let At::Segment(i) = at[l] {
-                idx[l] = Some(i);
+        let mut segs = [&LogSegment::ZERO; BLOCK];
+        let mut t = [0.0; BLOCK];
+        for (l, &time) in tc.iter().enumerate().take(BLOCK) {
+            at[l] = walk.at(time);
+            if let Some(seg) = at[l].segment().and_then(|i| segments.get(i)) {
+                segs[l] = seg;
+                t[l] = time;
             }
         }
-        let segs: [&LogSegment; BLOCK] = std::array::from_fn(|l| {
-            idx[l]
-                .and_then(|i| segments.get(i))
-                .unwrap_or(&LogSegment::ZERO)
-        });
-        // A lane outside the segments (or past the end of a short last block) evaluates
-        // at s = 0, and is replaced below.
-        let mut s = [0.0; BLOCK];
-        for l in 0..BLOCK {
-            if let (Some(_), Some(&t)) = (idx[l], tc.get(l)) {
-                s[l] = (t - segs[l].t0) * segs[l].inv_dt;
-            }
-        }
-        // Level 1 on the fixed arcs: the trigonometry across the lanes, then each lane's
-        // three points from its segment's arcs (four components at once).
-        let mut sc = [([0.0; BLOCK], [0.0; BLOCK]); 3];
-        for (j, sc) in sc.iter_mut().enumerate() {
-            let mut x = [0.0; BLOCK];
-            for l in 0..BLOCK {
-                x[l] = s[l] * segs[l].arcs[j].phi();
-            }
-            *sc = lanes::sin_cos(&x);
-        }
+        let s = transpose::fractions(form, &segs, &t);
+        // Level 1 on the fixed arcs: the angles and their trigonometry across the lanes,
+        // then the points.
         let mut level = [Lanes::ZERO; 3];
-        for l in 0..BLOCK {
-            for ((lv, arc), (sn, cs)) in level.iter_mut().zip(&segs[l].arcs).zip(&sc) {
-                let q = arc.point(s[l], sn[l], cs[l]);
-                for (lc, v) in lv.c.iter_mut().zip(q) {
-                    lc[l] = v;
-                }
-            }
+        for (j, lv) in level.iter_mut().enumerate() {
+            let x = transpose::angles(form, &segs, j, &s);
+            let (sn, cs) = lanes::sin_cos(&x);
+            transpose::points(form, &segs, j, &s, (&sn, &cs), lv);
         }
-        finish_block(&level, &s, &at, keys, n, oc, tc.len(), conv);
+        finish_block(form, &level, &s, &at, keys, n, oc, tc.len());
+    }
+}
+
+/// The number types the blocks store: f32 (the bake's samples) and f64 (`sample_many`).
+trait Stored: Copy {
+    /// `v` rounded to this type.
+    fn from_f64(v: f64) -> Self;
+    /// Store a whole block of quaternions `q` into `out` (`4 * BLOCK` numbers) in one go,
+    /// if this type has such a form; false if not (nothing written).
+    fn store_block(form: Form, q: &Lanes, out: &mut [Self]) -> bool;
+}
+
+impl Stored for f32 {
+    #[inline(always)]
+    fn from_f64(v: f64) -> Self {
+        v as f32
+    }
+    #[inline(always)]
+    fn store_block(form: Form, q: &Lanes, out: &mut [Self]) -> bool {
+        transpose::store_f32(form, q, out);
+        true
+    }
+}
+
+impl Stored for f64 {
+    #[inline(always)]
+    fn from_f64(v: f64) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn store_block(_: Form, _: &Lanes, _: &mut [Self]) -> bool {
+        false
     }
 }
 
 /// Levels 2 and 3 of a block by slerp from the first level's points `level`, normalized,
-/// stored through `conv` into the block's `out` (`len` samples); lanes outside the
-/// segments take the end keys.
+/// stored into the block's `out` (`len` samples); lanes outside the segments take the end
+/// keys.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn finish_block<T>(
+fn finish_block<T: Stored>(
+    form: Form,
     level: &[Lanes; 3],
     s: &[f64; BLOCK],
     at: &[At; BLOCK],
@@ -106,13 +120,20 @@ fn finish_block<T>(
     n: usize,
     out: &mut [T],
     len: usize,
-    conv: impl Fn(f64) -> T + Copy,
 ) {
     let [a, b, c] = level;
     let d = lanes::slerp(a, b, s);
     let e = lanes::slerp(b, c, s);
     let f = lanes::slerp(&d, &e, s);
     let (unit, ok) = lanes::normalized(&f);
+    // The usual block: every lane inside a segment with a usable length.
+    let mut whole = len == BLOCK;
+    for l in 0..BLOCK {
+        whole &= ok[l] & matches!(at[l], At::Segment(_));
+    }
+    if whole && T::store_block(form, &unit, out) {
+        return;
+    }
     for (l, o) in out.chunks_exact_mut(4).enumerate().take(len) {
         let lane = |q: &Lanes| [q.c[0][l], q.c[1][l], q.c[2][l], q.c[3][l]];
         let q = match at[l] {
@@ -120,7 +141,7 @@ fn finish_block<T>(
             At::Segment(_) => lane(a),
             other => end_value(keys, n, other),
         };
-        o.iter_mut().zip(q).for_each(|(o, v)| *o = conv(v));
+        o.iter_mut().zip(q).for_each(|(o, v)| *o = T::from_f64(v));
     }
 }
 
@@ -183,6 +204,7 @@ fn arc_points(p: &Lanes, r: &Lanes, phi: &Scalars, s: &Scalars) -> Lanes {
 fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) {
     let (keys, kr) = (rates.keys(), rates.key_rates());
     let n = times.len();
+    let form = Form::detect();
     let mut walk = Walk::new(times);
     for (tc, oc) in grid.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
         let mut at = [At::Before; BLOCK];
@@ -287,7 +309,7 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
                 }
             }
         }
-        finish_block(&level, &s, &at, keys, n, oc, tc.len(), |v| v as f32);
+        finish_block(form, &level, &s, &at, keys, n, oc, tc.len());
     }
 }
 
@@ -354,14 +376,14 @@ lanes::wide_vectors! {
     /// A built spline (key `times`, aligned `keys`, its `segments`) sampled at `grid` (any
     /// order) into `out` as f32: [`RotationSpline`]'s `sample_grid`.
     pub(super) fn built_f32(times: &[f64], keys: &[f64], segments: &[LogSegment], grid: &[f64], out: &mut [f32]) {
-        sample_blocks(times, keys, segments, grid, out, |v| v as f32)
+        sample_blocks(times, keys, segments, grid, out)
     }
 }
 
 lanes::wide_vectors! {
     /// [`built_f32`] in f64: [`RotationSpline`]'s `sample_many`.
     pub(super) fn built_f64(times: &[f64], keys: &[f64], segments: &[LogSegment], grid: &[f64], out: &mut [f64]) {
-        sample_blocks(times, keys, segments, grid, out, |v| v)
+        sample_blocks(times, keys, segments, grid, out)
     }
 }
 
@@ -490,9 +512,7 @@ mod tests {
                         .filter_map(|i| rates.segment(&times, i))
                         .map(|x| x.1)
                         .collect();
-                    sample_blocks(&times, rates.keys(), &segs, &grid, &mut portable, |v| {
-                        v as f32
-                    });
+                    sample_blocks(&times, rates.keys(), &segs, &grid, &mut portable);
                     got.push(("portable".into(), portable));
                     got.push(("portable, built in lanes".into(), portable_lanes));
                     for (k, &t) in grid.iter().enumerate() {

@@ -22,6 +22,7 @@ mod log_grid;
 pub mod quat;
 pub mod rotation;
 pub mod tangents;
+mod transpose;
 
 use std::borrow::Cow;
 

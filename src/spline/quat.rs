@@ -248,6 +248,13 @@ impl Arc {
         self.phi
     }
 
+    /// The start `p`, the direction `r` and the chord, in the order [`Arc::point`] uses
+    /// them.
+    #[inline(always)]
+    pub(crate) fn parts(&self) -> [&Quat; 3] {
+        [&self.p, &self.r, &self.chord]
+    }
+
     /// The point at fraction `s`, given `(sin sφ, cos sφ)`: [`Arc::at`] with the
     /// trigonometry done by the caller.
     #[inline(always)]
