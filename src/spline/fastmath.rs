@@ -137,18 +137,19 @@ pub(crate) fn sin_cos_lane(x: f64) -> (f64, f64) {
     let shifted = x * FRAC_2_PI + ROUND;
     let k = shifted - ROUND;
     // ROUND + k lies in [2^52, 2^53), whose ulp is 1: the low bits are k mod 4.
-    // The quadrant's swap and sign flips as bit masks (no integer compares, which
-    // would not vectorize): odd q swaps (s, c) to (c, -s), q & 2 negates both.
+    // Odd q swaps (s, c) to (c, -s), q & 2 negates both.
     let q = shifted.to_bits();
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let (s, c) = kernel(r);
-    let (s, c) = (s.to_bits(), c.to_bits());
-    let swap = (q & 1).wrapping_neg();
+    // The quadrant's bits at the sign: `odd` is q's bit 0 there, `flip2` its bit 1. A
+    // select on a sign bit is one blend instruction per pair (AVX), where the same
+    // selection by masks took 17 instructions for the four lanes of a vector.
+    let odd = q << 63;
     let flip2 = (q << 62) & SIGN;
-    let flip1 = (q << 63) & SIGN;
+    let (a, b) = if (odd as i64) < 0 { (c, s) } else { (s, c) };
     (
-        f64::from_bits(((c & swap) | (s & !swap)) ^ flip2),
-        f64::from_bits(((s & swap) | (c & !swap)) ^ flip2 ^ flip1),
+        f64::from_bits(a.to_bits() ^ flip2),
+        f64::from_bits(b.to_bits() ^ flip2 ^ odd),
     )
 }
 

@@ -16,7 +16,7 @@
 
 use super::fastmath;
 use super::lanes::{self, Lanes, Scalars, BLOCK};
-use super::locate::{At, Walk};
+use super::locate::{locate, At, Walk};
 use super::quat::Quat;
 use super::rotation::{quat_at, LogRates, LogSegment};
 use super::transpose::{self, Form};
@@ -45,20 +45,18 @@ fn sample_blocks<T: Stored>(
     grid: &[f64],
     out: &mut [T],
 ) {
-    let n = times.len();
     let form = Form::detect();
     let mut walk = Walk::new(times);
     for (tc, oc) in grid.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
         // A lane outside the segments (or past the end of a short last block) takes the
         // zero segment at t = 0, so s = 0, and is replaced in `finish_block`.
-        let mut at = [At::Before; BLOCK];
         let mut segs = [&LogSegment::ZERO; BLOCK];
         let mut t = [0.0; BLOCK];
-        for (l, &time) in tc.iter().enumerate().take(BLOCK) {
-            at[l] = walk.at(time);
-            if let Some(seg) = at[l].segment().and_then(|i| segments.get(i)) {
-                segs[l] = seg;
-                t[l] = time;
+        let mut inside = 0;
+        for ((seg, tl), &time) in segs.iter_mut().zip(&mut t).zip(tc) {
+            if let Some(found) = walk.at(time).segment().and_then(|i| segments.get(i)) {
+                (*seg, *tl) = (found, time);
+                inside += 1;
             }
         }
         let s = transpose::fractions(form, &segs, &t);
@@ -70,7 +68,7 @@ fn sample_blocks<T: Stored>(
             let (sn, cs) = lanes::sin_cos(&x);
             transpose::points(form, &segs, j, &s, (&sn, &cs), lv);
         }
-        finish_block(form, &level, &s, &at, keys, n, oc, tc.len());
+        finish_block(form, &level, &s, times, keys, tc, inside, oc);
     }
 }
 
@@ -107,19 +105,19 @@ impl Stored for f64 {
 }
 
 /// Levels 2 and 3 of a block by slerp from the first level's points `level`, normalized,
-/// stored into the block's `out` (`len` samples); lanes outside the segments take the end
-/// keys.
+/// stored into the block's `out`, one sample per time of `block` (`inside` of which fall
+/// inside the segments of key `times`); lanes outside the segments take the end keys.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn finish_block<T: Stored>(
     form: Form,
     level: &[Lanes; 3],
     s: &[f64; BLOCK],
-    at: &[At; BLOCK],
+    times: &[f64],
     keys: &[f64],
-    n: usize,
+    block: &[f64],
+    inside: usize,
     out: &mut [T],
-    len: usize,
 ) {
     let [a, b, c] = level;
     let d = lanes::slerp(a, b, s);
@@ -127,19 +125,17 @@ fn finish_block<T: Stored>(
     let f = lanes::slerp(&d, &e, s);
     let (unit, ok) = lanes::normalized(&f);
     // The usual block: every lane inside a segment with a usable length.
-    let mut whole = len == BLOCK;
-    for l in 0..BLOCK {
-        whole &= ok[l] & matches!(at[l], At::Segment(_));
-    }
-    if whole && T::store_block(form, &unit, out) {
+    if inside == BLOCK && ok.iter().all(|&ok| ok) && T::store_block(form, &unit, out) {
         return;
     }
-    for (l, o) in out.chunks_exact_mut(4).enumerate().take(len) {
+    // Otherwise lane by lane, each time placed again (the walk's answer, as `locate`
+    // gives the same).
+    for (l, (o, &t)) in out.chunks_exact_mut(4).zip(block).enumerate() {
         let lane = |q: &Lanes| [q.c[0][l], q.c[1][l], q.c[2][l], q.c[3][l]];
-        let q = match at[l] {
-            At::Segment(_) if ok[l] => lane(&unit),
+        let q = match locate(times, t) {
+            At::Segment(_) if ok.get(l) == Some(&true) => lane(&unit),
             At::Segment(_) => lane(a),
-            other => end_value(keys, n, other),
+            other => end_value(keys, times.len(), other),
         };
         o.iter_mut().zip(q).for_each(|(o, v)| *o = T::from_f64(v));
     }
@@ -203,20 +199,19 @@ fn arc_points(p: &Lanes, r: &Lanes, phi: &Scalars, s: &Scalars) -> Lanes {
 #[inline(always)]
 fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) {
     let (keys, kr) = (rates.keys(), rates.key_rates());
-    let n = times.len();
     let form = Form::detect();
     let mut walk = Walk::new(times);
     for (tc, oc) in grid.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
-        let mut at = [At::Before; BLOCK];
         let mut idx = [usize::MAX; BLOCK];
         let mut s = [0.0; BLOCK];
         let mut dt = [0.0; BLOCK];
         let (mut c0, mut c3) = (Lanes::ZERO, Lanes::ZERO);
         let (mut w0, mut w1) = ([[0.0; BLOCK]; 3], [[0.0; BLOCK]; 3]);
+        let mut inside = 0;
         for l in 0..BLOCK {
             let Some(&t) = tc.get(l) else { break };
-            at[l] = walk.at(t);
-            let At::Segment(i) = at[l] else { continue };
+            let At::Segment(i) = walk.at(t) else { continue };
+            inside += 1;
             let (Some(&t0), Some(&t1)) = (times.get(i), times.get(i + 1)) else {
                 continue;
             };
@@ -309,7 +304,7 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
                 }
             }
         }
-        finish_block(form, &level, &s, &at, keys, n, oc, tc.len());
+        finish_block(form, &level, &s, times, keys, tc, inside, oc);
     }
 }
 
