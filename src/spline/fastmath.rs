@@ -9,6 +9,9 @@
 
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI};
 
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod x86;
+
 /// π/2 in two parts: the high part has 33 significant bits, so `k * PIO2_HI` is exact for
 /// the small quotients `k` used here.
 const PIO2_HI: f64 = 1.570_796_326_734_125_614_17;
@@ -36,27 +39,29 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// The polynomials of [`kernel`]: `S` for sin, `C` for cos.
+const S: [f64; 6] = [
+    -0.166_666_666_666_666_646_22,
+    0.008_333_333_333_330_947_294_5,
+    -0.000_198_412_698_367_567_725_28,
+    2.755_731_610_161_787_443_7e-6,
+    -2.505_113_165_023_518_147e-8,
+    1.591_811_526_326_597_519_5e-10,
+];
+const C: [f64; 6] = [
+    0.041_666_666_666_666_665_388,
+    -0.001_388_888_888_888_739_649_2,
+    0.000_024_801_587_298_764_560_771,
+    -2.755_731_727_114_514_596_2e-7,
+    2.087_614_614_655_861_158_2e-9,
+    -1.138_262_364_747_460_463e-11,
+];
+
 /// sin and cos on |r| <= π/4 (plus rounding): `sin r = r + r³ S(r²)`,
 /// `cos r = 1 - r²/2 + r⁴ C(r²)`, with `S` and `C` Chebyshev fits of degree 5 on
 /// [0, (π/4)²], whose errors in sin and cos are below 1e-17.
 #[inline(always)]
 fn kernel(r: f64) -> (f64, f64) {
-    const S: [f64; 6] = [
-        -0.166_666_666_666_666_646_22,
-        0.008_333_333_333_330_947_294_5,
-        -0.000_198_412_698_367_567_725_28,
-        2.755_731_610_161_787_443_7e-6,
-        -2.505_113_165_023_518_147e-8,
-        1.591_811_526_326_597_519_5e-10,
-    ];
-    const C: [f64; 6] = [
-        0.041_666_666_666_666_665_388,
-        -0.001_388_888_888_888_739_649_2,
-        0.000_024_801_587_298_764_560_771,
-        -2.755_731_727_114_514_596_2e-7,
-        2.087_614_614_655_861_158_2e-9,
-        -1.138_262_364_747_460_463e-11,
-    ];
     let r2 = r * r;
     let ps = poly(r2, &S);
     let pc = poly(r2, &C);
@@ -64,27 +69,39 @@ fn kernel(r: f64) -> (f64, f64) {
 }
 
 /// `c[0] + c[1] u + c[2] u² + …` by Estrin's scheme: pairs first, so the dependency chain
-/// is logarithmic in the degree (the loops unroll; `N` is a constant).
+/// is logarithmic in the degree (the loops unroll; the length is a constant). `$buf` is
+/// the coefficients as an array of the number type, `$add` and `$mul` its operations: the
+/// one statement of the order of operations, shared by the scalar and the vector forms so
+/// that they round alike.
+macro_rules! estrin {
+    ($u:expr, $buf:expr, $add:expr, $mul:expr) => {{
+        let mut buf = $buf;
+        let mut len = buf.len();
+        let mut p = $u;
+        while len > 1 {
+            let half = len.div_ceil(2);
+            for i in 0..half {
+                // An odd length's last term has no partner: kept as is (`+ 0 p` would
+                // cost a multiply and an add, and IEEE rules do not let the compiler drop
+                // it).
+                buf[i] = if 2 * i + 1 < len {
+                    $add(buf[2 * i], $mul(buf[2 * i + 1], p))
+                } else {
+                    buf[2 * i]
+                };
+            }
+            len = half;
+            p = $mul(p, p);
+        }
+        buf[0]
+    }};
+}
+use estrin;
+
+/// [`estrin!`] on one number.
 #[inline(always)]
 fn poly<const N: usize>(u: f64, c: &[f64; N]) -> f64 {
-    let mut buf = *c;
-    let mut len = N;
-    let mut p = u;
-    while len > 1 {
-        let half = len.div_ceil(2);
-        for i in 0..half {
-            // An odd length's last term has no partner: kept as is (`+ 0 p` would cost
-            // a multiply and an add, and IEEE rules do not let the compiler drop it).
-            buf[i] = if 2 * i + 1 < len {
-                buf[2 * i] + buf[2 * i + 1] * p
-            } else {
-                buf[2 * i]
-            };
-        }
-        len = half;
-        p *= p;
-    }
-    buf[0]
+    estrin!(u, *c, |a: f64, b: f64| a + b, |a: f64, b: f64| a * b)
 }
 
 /// `(asin(x) / x - 1) / x²` as a polynomial in `u = x²` on [0, 1/4]: a Chebyshev fit of

@@ -54,13 +54,36 @@ pub(crate) fn dot(p: &Lanes, q: &Lanes) -> Scalars {
 
 /// Per-lane [`fastmath::sin_cos_lane`].
 #[inline(always)]
-pub(crate) fn sin_cos(x: &Scalars) -> (Scalars, Scalars) {
+pub(crate) fn sin_cos(cpu: Cpu, x: &Scalars) -> (Scalars, Scalars) {
     let mut sin = [0.0; BLOCK];
     let mut cos = [0.0; BLOCK];
+    #[cfg(target_arch = "x86_64")]
+    if cpu.avx2_only() {
+        // SAFETY: the CPU supports AVX2 (`Cpu` is made only by detection), the only
+        // requirement of calling a function compiled with it enabled.
+        unsafe { fastmath::x86::sin_cos(x, &mut sin, &mut cos) };
+        return (sin, cos);
+    }
     for l in 0..BLOCK {
         (sin[l], cos[l]) = fastmath::sin_cos_lane(x[l]);
     }
     (sin, cos)
+}
+
+/// Per-lane [`fastmath::acos_lane`].
+#[inline(always)]
+pub(crate) fn acos(cpu: Cpu, d: &Scalars) -> Scalars {
+    let mut phi = [0.0; BLOCK];
+    #[cfg(target_arch = "x86_64")]
+    if cpu.avx2_only() {
+        // SAFETY: as in `sin_cos`.
+        unsafe { fastmath::x86::acos(d, &mut phi) };
+        return phi;
+    }
+    for l in 0..BLOCK {
+        phi[l] = fastmath::acos_lane(d[l]);
+    }
+    phi
 }
 
 /// Per-lane [`super::quat::mul`]`(a, b)`, the same expression.
@@ -80,20 +103,17 @@ pub(crate) fn mul(a: &Lanes, b: &Lanes) -> Lanes {
 
 /// Per-lane [`super::quat::slerp`]`(p, q, s)`, branch-free.
 #[inline(always)]
-pub(crate) fn slerp(p: &Lanes, q: &Lanes, s: &Scalars) -> Lanes {
+pub(crate) fn slerp(cpu: Cpu, p: &Lanes, q: &Lanes, s: &Scalars) -> Lanes {
     let mut d = dot(p, q);
     for x in d.iter_mut() {
         *x = x.clamp(-1.0, 1.0);
     }
-    let mut phi = [0.0; BLOCK];
-    for l in 0..BLOCK {
-        phi[l] = fastmath::acos_lane(d[l]);
-    }
+    let phi = acos(cpu, &d);
     let mut x = [0.0; BLOCK];
     for l in 0..BLOCK {
         x[l] = s[l] * phi[l];
     }
-    let (ss, cs) = sin_cos(&x);
+    let (ss, cs) = sin_cos(cpu, &x);
     let mut a = [0.0; BLOCK];
     let mut b = [0.0; BLOCK];
     for l in 0..BLOCK {
@@ -138,6 +158,32 @@ pub(crate) fn normalized(q: &Lanes) -> (Lanes, [bool; BLOCK]) {
     (out, ok)
 }
 
+/// AVX2 loads and stores of four lanes, for the intrinsic forms of `fastmath` and
+/// `transpose`.
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod x86 {
+    use super::Scalars;
+    use std::arch::x86_64::{__m256d, _mm256_loadu_pd, _mm256_storeu_pd};
+
+    /// Lanes `g..g + 4` of `v` as one vector (`g + 4 <= BLOCK`; BLOCK is a multiple of 4).
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(crate) fn load4(v: &Scalars, g: usize) -> __m256d {
+        let four = &v[g..g + 4];
+        // SAFETY: `four` is four readable f64; the load is unaligned.
+        unsafe { _mm256_loadu_pd(four.as_ptr()) }
+    }
+
+    /// Store `x` into lanes `g..g + 4` of `v`.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(crate) fn store4(v: &mut Scalars, g: usize, x: __m256d) {
+        let four = &mut v[g..g + 4];
+        // SAFETY: `four` is four writable f64; the store is unaligned.
+        unsafe { _mm256_storeu_pd(four.as_mut_ptr(), x) }
+    }
+}
+
 /// The instruction sets [`wide_vectors!`] compiles a copy for, in increasing order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub(crate) enum Isa {
@@ -147,6 +193,34 @@ pub(crate) enum Isa {
     Avx2,
     /// AVX-512F: eight lanes per instruction, and 32 vector registers instead of 16.
     Avx512,
+}
+
+/// The instruction set detected on this CPU, as a token: only [`Cpu::detect`] makes one
+/// (the field is private), so a function given a `Cpu` may use what it names. Detected once
+/// per call of a bake loop and passed down, because detection is an atomic load and a test:
+/// too much for every block.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Cpu(Isa);
+
+impl Cpu {
+    /// [`isa`], now.
+    #[inline(always)]
+    pub(crate) fn detect() -> Cpu {
+        Cpu(isa())
+    }
+
+    /// Whether the CPU runs AVX2 (x86-64).
+    #[inline(always)]
+    pub(crate) fn avx2(self) -> bool {
+        cfg!(target_arch = "x86_64") && self.0 >= Isa::Avx2
+    }
+
+    /// Whether AVX2 is the widest it runs: where the AVX2 intrinsic forms beat the
+    /// AVX-512 copy's auto-vectorized code, but not that copy's 8-lane vectors.
+    #[inline(always)]
+    pub(crate) fn avx2_only(self) -> bool {
+        cfg!(target_arch = "x86_64") && self.0 == Isa::Avx2
+    }
 }
 
 /// The widest [`Isa`] this CPU runs (the standard library caches the answer). Under
@@ -267,7 +341,7 @@ mod tests {
     #[test]
     fn slerp_lanes_give_the_scalar_bits() {
         let (p, q, s) = samples();
-        let out = slerp(&lanes(&p), &lanes(&q), &s);
+        let out = slerp(Cpu::detect(), &lanes(&p), &lanes(&q), &s);
         for l in 0..BLOCK {
             assert_eq!(lane(&out, l), quat::slerp(&p[l], &q[l], s[l]), "lane {l}");
         }
@@ -288,7 +362,7 @@ mod tests {
         for (l, x) in x.iter_mut().enumerate() {
             *x = (l as f64 - 7.5) * 0.83;
         }
-        let (sn, cs) = sin_cos(&x);
+        let (sn, cs) = sin_cos(Cpu::detect(), &x);
         for l in 0..BLOCK {
             assert_eq!((sn[l], cs[l]), fastmath::sin_cos(x[l]), "lane {l}");
         }

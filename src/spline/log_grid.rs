@@ -15,11 +15,11 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::fastmath;
-use super::lanes::{self, Lanes, Scalars, BLOCK};
+use super::lanes::{self, Cpu, Lanes, Scalars, BLOCK};
 use super::locate::{locate, At, Walk};
 use super::quat::Quat;
 use super::rotation::{quat_at, LogRates, LogSegment};
-use super::transpose::{self, Form};
+use super::transpose;
 use crate::error::Result;
 use crate::options::{Ends, Overshoot};
 
@@ -45,8 +45,11 @@ fn sample_blocks<T: Stored>(
     grid: &[f64],
     out: &mut [T],
 ) {
-    let form = Form::detect();
+    let cpu = Cpu::detect();
     let mut walk = Walk::new(times);
+    // Every block writes all of it (made once: zeroing it per block cost 9 instructions
+    // per sample).
+    let mut level = [Lanes::ZERO; 3];
     for (tc, oc) in grid.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
         // A lane outside the segments (or past the end of a short last block) takes the
         // zero segment at t = 0, so s = 0, and is replaced in `finish_block`.
@@ -59,16 +62,15 @@ fn sample_blocks<T: Stored>(
                 inside += 1;
             }
         }
-        let s = transpose::fractions(form, &segs, &t);
+        let s = transpose::fractions(cpu, &segs, &t);
         // Level 1 on the fixed arcs: the angles and their trigonometry across the lanes,
         // then the points.
-        let mut level = [Lanes::ZERO; 3];
         for (j, lv) in level.iter_mut().enumerate() {
-            let x = transpose::angles(form, &segs, j, &s);
-            let (sn, cs) = lanes::sin_cos(&x);
-            transpose::points(form, &segs, j, &s, (&sn, &cs), lv);
+            let x = transpose::angles(cpu, &segs, j, &s);
+            let (sn, cs) = lanes::sin_cos(cpu, &x);
+            transpose::points(cpu, &segs, j, &s, (&sn, &cs), lv);
         }
-        finish_block(form, &level, &s, times, keys, tc, inside, oc);
+        finish_block(cpu, &level, &s, times, keys, tc, inside, oc);
     }
 }
 
@@ -78,7 +80,7 @@ trait Stored: Copy {
     fn from_f64(v: f64) -> Self;
     /// Store a whole block of quaternions `q` into `out` (`4 * BLOCK` numbers) in one go,
     /// if this type has such a form; false if not (nothing written).
-    fn store_block(form: Form, q: &Lanes, out: &mut [Self]) -> bool;
+    fn store_block(cpu: Cpu, q: &Lanes, out: &mut [Self]) -> bool;
 }
 
 impl Stored for f32 {
@@ -87,8 +89,8 @@ impl Stored for f32 {
         v as f32
     }
     #[inline(always)]
-    fn store_block(form: Form, q: &Lanes, out: &mut [Self]) -> bool {
-        transpose::store_f32(form, q, out);
+    fn store_block(cpu: Cpu, q: &Lanes, out: &mut [Self]) -> bool {
+        transpose::store_f32(cpu, q, out);
         true
     }
 }
@@ -99,7 +101,7 @@ impl Stored for f64 {
         v
     }
     #[inline(always)]
-    fn store_block(_: Form, _: &Lanes, _: &mut [Self]) -> bool {
+    fn store_block(_: Cpu, _: &Lanes, _: &mut [Self]) -> bool {
         false
     }
 }
@@ -110,7 +112,7 @@ impl Stored for f64 {
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn finish_block<T: Stored>(
-    form: Form,
+    cpu: Cpu,
     level: &[Lanes; 3],
     s: &[f64; BLOCK],
     times: &[f64],
@@ -120,12 +122,12 @@ fn finish_block<T: Stored>(
     out: &mut [T],
 ) {
     let [a, b, c] = level;
-    let d = lanes::slerp(a, b, s);
-    let e = lanes::slerp(b, c, s);
-    let f = lanes::slerp(&d, &e, s);
+    let d = lanes::slerp(cpu, a, b, s);
+    let e = lanes::slerp(cpu, b, c, s);
+    let f = lanes::slerp(cpu, &d, &e, s);
     let (unit, ok) = lanes::normalized(&f);
     // The usual block: every lane inside a segment with a usable length.
-    if inside == BLOCK && ok.iter().all(|&ok| ok) && T::store_block(form, &unit, out) {
+    if inside == BLOCK && ok.iter().all(|&ok| ok) && T::store_block(cpu, &unit, out) {
         return;
     }
     // Otherwise lane by lane, each time placed again (the walk's answer, as `locate`
@@ -144,8 +146,8 @@ fn finish_block<T: Stored>(
 /// Per-lane `quat::exp_fast` of the rotation vectors `v` with lengths `th`.
 // A function, not a closure: a closure is compiled without the caller's AVX2 or AVX-512.
 #[inline(always)]
-fn exp_lanes(v: &[Scalars; 3], th: &Scalars) -> Lanes {
-    let (sn, cs) = lanes::sin_cos(th);
+fn exp_lanes(cpu: Cpu, v: &[Scalars; 3], th: &Scalars) -> Lanes {
+    let (sn, cs) = lanes::sin_cos(cpu, th);
     let mut e = Lanes::ZERO;
     for l in 0..BLOCK {
         let k = sn[l] / th[l];
@@ -175,12 +177,12 @@ fn about_lanes(v: &[Scalars; 3], th: &Scalars, sign: f64, p: &Lanes) -> Lanes {
 /// `p cos(sφ) + r sin(sφ) + s·0`. A function returning a new block, so that nothing it
 /// writes can alias what it reads.
 #[inline(always)]
-fn arc_points(p: &Lanes, r: &Lanes, phi: &Scalars, s: &Scalars) -> Lanes {
+fn arc_points(cpu: Cpu, p: &Lanes, r: &Lanes, phi: &Scalars, s: &Scalars) -> Lanes {
     let mut x = [0.0; BLOCK];
     for l in 0..BLOCK {
         x[l] = s[l] * phi[l];
     }
-    let (sn, cs) = lanes::sin_cos(&x);
+    let (sn, cs) = lanes::sin_cos(cpu, &x);
     let mut out = Lanes::ZERO;
     for c in 0..4 {
         for l in 0..BLOCK {
@@ -199,7 +201,7 @@ fn arc_points(p: &Lanes, r: &Lanes, phi: &Scalars, s: &Scalars) -> Lanes {
 #[inline(always)]
 fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) {
     let (keys, kr) = (rates.keys(), rates.key_rates());
-    let form = Form::detect();
+    let cpu = Cpu::detect();
     let mut walk = Walk::new(times);
     for (tc, oc) in grid.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
         let mut idx = [usize::MAX; BLOCK];
@@ -248,8 +250,8 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
             th0[l] = (v0[0][l] * v0[0][l] + v0[1][l] * v0[1][l] + v0[2][l] * v0[2][l]).sqrt();
             th3[l] = (v3[0][l] * v3[0][l] + v3[1][l] * v3[1][l] + v3[2][l] * v3[2][l]).sqrt();
         }
-        let c1 = lanes::mul(&exp_lanes(&v0, &th0), &c0);
-        let c2 = lanes::mul(&exp_lanes(&v3, &th3), &c3);
+        let c1 = lanes::mul(&exp_lanes(cpu, &v0, &th0), &c0);
+        let c2 = lanes::mul(&exp_lanes(cpu, &v3, &th3), &c3);
         // The outer arcs about their rotation vectors (`Arc::about`): r = v̂ p, φ = |v|.
         let r0 = about_lanes(&v0, &th0, 1.0, &c0);
         let r2 = about_lanes(&v3, &th3, -1.0, &c2);
@@ -287,9 +289,9 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
         }
         // The first level: a point on each arc at s (`Arc::at`; the chords are zero).
         let mut level = [
-            arc_points(&c0, &r0, &th0, &s),
-            arc_points(&c1, &r1, &phi1, &s),
-            arc_points(&c2, &r2, &th3, &s),
+            arc_points(cpu, &c0, &r0, &th0, &s),
+            arc_points(cpu, &c1, &r1, &phi1, &s),
+            arc_points(cpu, &c2, &r2, &th3, &s),
         ];
         for l in 0..BLOCK {
             if !fallback[l] {
@@ -304,7 +306,7 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
                 }
             }
         }
-        finish_block(form, &level, &s, times, keys, tc, inside, oc);
+        finish_block(cpu, &level, &s, times, keys, tc, inside, oc);
     }
 }
 

@@ -5,7 +5,7 @@
 //!
 //! Each lane computes what [`LogSegment`]'s fields and [`Arc::point`] define, operation for
 //! operation, and f32 conversion rounds as `as f32` does, so the results are the same bits
-//! in every [`Form`]. The portable form works lane by lane, one number at a time. With
+//! in every form. The portable form works lane by lane, one number at a time. With
 //! AVX2 (x86-64), four lanes' numbers are gathered into one vector, a point's four
 //! components are computed in one vector, and four lanes are transposed at once: about a
 //! third of the instructions.
@@ -13,43 +13,20 @@
 // Lanes are indexed explicitly, as in `lanes.rs`.
 #![allow(clippy::needless_range_loop)]
 
-use super::lanes::{Lanes, Scalars, BLOCK};
+use super::lanes::{Cpu, Lanes, Scalars, BLOCK};
 use super::rotation::LogSegment;
 
 #[cfg(doc)]
 use super::quat::Arc;
 
-/// Which form of this module's functions runs: chosen once per call of the bake's
-/// sampling (the choice is an atomic load and a test, too much for every block).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Form {
-    /// Lane by lane.
-    Portable,
-    /// AVX2 vectors, where the CPU has them (x86-64).
-    #[cfg(target_arch = "x86_64")]
-    Avx2,
-}
-
-impl Form {
-    /// The widest form this CPU runs (under `cfg(test)`, at most `lanes::forcing`'s).
-    #[inline(always)]
-    pub(crate) fn detect() -> Form {
-        #[cfg(target_arch = "x86_64")]
-        if super::lanes::isa() >= super::lanes::Isa::Avx2 {
-            return Form::Avx2;
-        }
-        Form::Portable
-    }
-}
-
 /// Per lane `l`, the fraction `(t[l] - t0) / Δ` (as `(t - t0) · (1/Δ)`) of its segment
 /// `segs[l]`.
 #[inline(always)]
-pub(crate) fn fractions(form: Form, segs: &[&LogSegment; BLOCK], t: &Scalars) -> Scalars {
+pub(crate) fn fractions(cpu: Cpu, segs: &[&LogSegment; BLOCK], t: &Scalars) -> Scalars {
     let mut s = [0.0; BLOCK];
     #[cfg(target_arch = "x86_64")]
-    if form == Form::Avx2 {
-        // SAFETY: the CPU supports AVX2 (`Form::detect` checked it), the only
+    if cpu.avx2() {
+        // SAFETY: the CPU supports AVX2 (`Cpu` is made only by detection), the only
         // requirement of calling a function compiled with it enabled.
         unsafe { x86::fractions(segs, t, &mut s) };
         return s;
@@ -62,10 +39,10 @@ pub(crate) fn fractions(form: Form, segs: &[&LogSegment; BLOCK], t: &Scalars) ->
 
 /// Per lane `l`, `s[l] φ` of arc `j` of its segment.
 #[inline(always)]
-pub(crate) fn angles(form: Form, segs: &[&LogSegment; BLOCK], j: usize, s: &Scalars) -> Scalars {
+pub(crate) fn angles(cpu: Cpu, segs: &[&LogSegment; BLOCK], j: usize, s: &Scalars) -> Scalars {
     let mut x = [0.0; BLOCK];
     #[cfg(target_arch = "x86_64")]
-    if form == Form::Avx2 {
+    if cpu.avx2() {
         // SAFETY: as in `fractions`.
         unsafe { x86::angles(segs, j, s, &mut x) };
         return x;
@@ -83,7 +60,7 @@ pub(crate) fn angles(form: Form, segs: &[&LogSegment; BLOCK], j: usize, s: &Scal
 /// returned block is copied, which costs more than the points).
 #[inline(always)]
 pub(crate) fn points(
-    form: Form,
+    cpu: Cpu,
     segs: &[&LogSegment; BLOCK],
     j: usize,
     s: &Scalars,
@@ -91,7 +68,7 @@ pub(crate) fn points(
     out: &mut Lanes,
 ) {
     #[cfg(target_arch = "x86_64")]
-    if form == Form::Avx2 {
+    if cpu.avx2() {
         // SAFETY: as in `fractions`.
         unsafe { x86::points(segs, j, s, sn, cs, out) };
         return;
@@ -109,9 +86,9 @@ pub(crate) fn points(
 /// A block of quaternions `q` as f32 samples, four numbers per lane, into `out` (which
 /// holds `4 * BLOCK`; shorter, only its whole samples are written).
 #[inline(always)]
-pub(crate) fn store_f32(form: Form, q: &Lanes, out: &mut [f32]) {
+pub(crate) fn store_f32(cpu: Cpu, q: &Lanes, out: &mut [f32]) {
     #[cfg(target_arch = "x86_64")]
-    if form == Form::Avx2 {
+    if cpu.avx2() {
         if let Some(out) = out.get_mut(..4 * BLOCK) {
             // SAFETY: as in `fractions`.
             unsafe { x86::store_f32(q, out) };
@@ -129,35 +106,18 @@ pub(crate) fn store_f32(form: Form, q: &Lanes, out: &mut [f32]) {
 /// form's.
 #[cfg(target_arch = "x86_64")]
 mod x86 {
+    use super::super::lanes::x86::{load4 as load, store4 as store};
     use super::super::lanes::{Lanes, Scalars, BLOCK};
     use super::super::quat::Arc;
     use super::super::rotation::LogSegment;
     use std::arch::x86_64::{
         __m256d, _mm256_add_pd, _mm256_cvtpd_ps, _mm256_loadu_pd, _mm256_mul_pd,
-        _mm256_permute2f128_pd, _mm256_set1_pd, _mm256_set_pd, _mm256_storeu_pd, _mm256_sub_pd,
-        _mm256_unpackhi_pd, _mm256_unpacklo_pd, _mm_movehl_ps, _mm_movelh_ps, _mm_storeu_ps,
-        _mm_unpackhi_ps, _mm_unpacklo_ps,
+        _mm256_permute2f128_pd, _mm256_set1_pd, _mm256_set_pd, _mm256_sub_pd, _mm256_unpackhi_pd,
+        _mm256_unpacklo_pd, _mm_movehl_ps, _mm_movelh_ps, _mm_storeu_ps, _mm_unpackhi_ps,
+        _mm_unpacklo_ps,
     };
 
     const _: () = assert!(BLOCK.is_multiple_of(4));
-
-    /// Four numbers from `v` at lane `g`.
-    #[target_feature(enable = "avx2")]
-    #[inline]
-    fn load(v: &Scalars, g: usize) -> __m256d {
-        let four = &v[g..g + 4];
-        // SAFETY: `four` is four readable f64 (BLOCK is a multiple of 4); unaligned load.
-        unsafe { _mm256_loadu_pd(four.as_ptr()) }
-    }
-
-    /// Store four numbers into `v` at lane `g`.
-    #[target_feature(enable = "avx2")]
-    #[inline]
-    fn store(v: &mut Scalars, g: usize, x: __m256d) {
-        let four = &mut v[g..g + 4];
-        // SAFETY: `four` is four writable f64; unaligned store.
-        unsafe { _mm256_storeu_pd(four.as_mut_ptr(), x) }
-    }
 
     /// `f` of the four lanes from `g`, as one vector (lane `g` lowest).
     #[target_feature(enable = "avx2")]
@@ -301,18 +261,18 @@ mod tests {
         let segs: [&LogSegment; BLOCK] = std::array::from_fn(|l| &segments[l]);
         let t: Scalars = std::array::from_fn(|l| 0.1 * l as f64 + 0.0007 * (l * l) as f64);
         for isa in ISAS {
-            let form = forcing(isa, Form::detect);
-            let s = fractions(form, &segs, &t);
+            let cpu = forcing(isa, Cpu::detect);
+            let s = fractions(cpu, &segs, &t);
             for l in 0..BLOCK {
                 let want = (t[l] - segs[l].t0) * segs[l].inv_dt;
                 assert_eq!(s[l].to_bits(), want.to_bits(), "{isa:?} s lane {l}");
             }
             for j in 0..3 {
-                let x = angles(form, &segs, j, &s);
+                let x = angles(cpu, &segs, j, &s);
                 let sn: Scalars = std::array::from_fn(|l| x[l].sin());
                 let cs: Scalars = std::array::from_fn(|l| x[l].cos());
                 let mut out = Lanes::ZERO;
-                points(form, &segs, j, &s, (&sn, &cs), &mut out);
+                points(cpu, &segs, j, &s, (&sn, &cs), &mut out);
                 for l in 0..BLOCK {
                     let arc = &segs[l].arcs[j];
                     assert_eq!(x[l].to_bits(), (s[l] * arc.phi()).to_bits(), "{isa:?} x");
@@ -326,9 +286,9 @@ mod tests {
                     }
                 }
                 let mut stored = vec![0f32; 4 * BLOCK + 3];
-                store_f32(form, &out, &mut stored);
+                store_f32(cpu, &out, &mut stored);
                 let mut short = vec![0f32; 4 * BLOCK - 5];
-                store_f32(form, &out, &mut short);
+                store_f32(cpu, &out, &mut short);
                 for l in 0..BLOCK {
                     for c in 0..4 {
                         let want = (out.c[c][l] as f32).to_bits();
