@@ -57,12 +57,14 @@ pub(crate) fn dot(p: &Lanes, q: &Lanes) -> Scalars {
 pub(crate) fn sin_cos(cpu: Cpu, x: &Scalars) -> (Scalars, Scalars) {
     let mut sin = [0.0; BLOCK];
     let mut cos = [0.0; BLOCK];
-    #[cfg(target_arch = "x86_64")]
     if cpu.avx2_only() {
-        // SAFETY: the CPU supports AVX2 (`Cpu` is made only by detection), the only
-        // requirement of calling a function compiled with it enabled.
-        unsafe { fastmath::x86::sin_cos(x, &mut sin, &mut cos) };
-        return (sin, cos);
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: the CPU supports AVX2 (`Cpu` is made only by detection), the only
+            // requirement of calling a function compiled with it enabled.
+            unsafe { fastmath::x86::sin_cos(x, &mut sin, &mut cos) };
+            return (sin, cos);
+        }
     }
     for l in 0..BLOCK {
         (sin[l], cos[l]) = fastmath::sin_cos_lane(x[l]);
@@ -74,11 +76,13 @@ pub(crate) fn sin_cos(cpu: Cpu, x: &Scalars) -> (Scalars, Scalars) {
 #[inline(always)]
 pub(crate) fn acos(cpu: Cpu, d: &Scalars) -> Scalars {
     let mut phi = [0.0; BLOCK];
-    #[cfg(target_arch = "x86_64")]
     if cpu.avx2_only() {
-        // SAFETY: as in `sin_cos`.
-        unsafe { fastmath::x86::acos(d, &mut phi) };
-        return phi;
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: as in `sin_cos`.
+            unsafe { fastmath::x86::acos(d, &mut phi) };
+            return phi;
+        }
     }
     for l in 0..BLOCK {
         phi[l] = fastmath::acos_lane(d[l]);

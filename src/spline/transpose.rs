@@ -24,12 +24,14 @@ use super::quat::Arc;
 #[inline(always)]
 pub(crate) fn fractions(cpu: Cpu, segs: &[&LogSegment; BLOCK], t: &Scalars) -> Scalars {
     let mut s = [0.0; BLOCK];
-    #[cfg(target_arch = "x86_64")]
     if cpu.avx2() {
-        // SAFETY: the CPU supports AVX2 (`Cpu` is made only by detection), the only
-        // requirement of calling a function compiled with it enabled.
-        unsafe { x86::fractions(segs, t, &mut s) };
-        return s;
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: the CPU supports AVX2 (`Cpu` is made only by detection), the only
+            // requirement of calling a function compiled with it enabled.
+            unsafe { x86::fractions(segs, t, &mut s) };
+            return s;
+        }
     }
     for l in 0..BLOCK {
         s[l] = (t[l] - segs[l].t0) * segs[l].inv_dt;
@@ -41,11 +43,13 @@ pub(crate) fn fractions(cpu: Cpu, segs: &[&LogSegment; BLOCK], t: &Scalars) -> S
 #[inline(always)]
 pub(crate) fn angles(cpu: Cpu, segs: &[&LogSegment; BLOCK], j: usize, s: &Scalars) -> Scalars {
     let mut x = [0.0; BLOCK];
-    #[cfg(target_arch = "x86_64")]
     if cpu.avx2() {
-        // SAFETY: as in `fractions`.
-        unsafe { x86::angles(segs, j, s, &mut x) };
-        return x;
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: as in `fractions`.
+            unsafe { x86::angles(segs, j, s, &mut x) };
+            return x;
+        }
     }
     for l in 0..BLOCK {
         if let Some(arc) = segs[l].arcs.get(j) {
@@ -67,11 +71,13 @@ pub(crate) fn points(
     (sn, cs): (&Scalars, &Scalars),
     out: &mut Lanes,
 ) {
-    #[cfg(target_arch = "x86_64")]
     if cpu.avx2() {
-        // SAFETY: as in `fractions`.
-        unsafe { x86::points(segs, j, s, sn, cs, out) };
-        return;
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: as in `fractions`.
+            unsafe { x86::points(segs, j, s, sn, cs, out) };
+            return;
+        }
     }
     for l in 0..BLOCK {
         if let Some(arc) = segs[l].arcs.get(j) {
@@ -87,12 +93,14 @@ pub(crate) fn points(
 /// holds `4 * BLOCK`; shorter, only its whole samples are written).
 #[inline(always)]
 pub(crate) fn store_f32(cpu: Cpu, q: &Lanes, out: &mut [f32]) {
-    #[cfg(target_arch = "x86_64")]
     if cpu.avx2() {
-        if let Some(out) = out.get_mut(..4 * BLOCK) {
-            // SAFETY: as in `fractions`.
-            unsafe { x86::store_f32(q, out) };
-            return;
+        #[cfg(target_arch = "x86_64")]
+        {
+            if let Some(out) = out.get_mut(..4 * BLOCK) {
+                // SAFETY: as in `fractions`.
+                unsafe { x86::store_f32(q, out) };
+                return;
+            }
         }
     }
     for (l, o) in out.chunks_exact_mut(4).enumerate().take(BLOCK) {
