@@ -57,19 +57,25 @@ pub(crate) fn dot(p: &Lanes, q: &Lanes) -> Scalars {
 pub(crate) fn sin_cos(cpu: Cpu, x: &Scalars) -> (Scalars, Scalars) {
     let mut sin = [0.0; BLOCK];
     let mut cos = [0.0; BLOCK];
+    sin_cos_into(cpu, x, &mut sin, &mut cos);
+    (sin, cos)
+}
+
+/// [`sin_cos`] into `sin` and `cos`.
+#[inline(always)]
+pub(crate) fn sin_cos_into(cpu: Cpu, x: &Scalars, sin: &mut Scalars, cos: &mut Scalars) {
     if cpu.avx2_only() {
         #[cfg(target_arch = "x86_64")]
         {
             // SAFETY: the CPU supports AVX2 (`Cpu` is made only by detection), the only
             // requirement of calling a function compiled with it enabled.
-            unsafe { fastmath::x86::sin_cos(x, &mut sin, &mut cos) };
-            return (sin, cos);
+            unsafe { fastmath::x86::sin_cos(x, sin, cos) };
+            return;
         }
     }
     for l in 0..BLOCK {
         (sin[l], cos[l]) = fastmath::sin_cos_lane(x[l]);
     }
-    (sin, cos)
 }
 
 /// Per-lane [`fastmath::acos_lane`].

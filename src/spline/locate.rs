@@ -69,8 +69,28 @@ impl<'a> Walk<'a> {
         if t >= last {
             return At::After;
         }
+        At::Segment(self.inside(t))
+    }
+
+    /// Whether every one of `ts` lies strictly between the first and the last key (no
+    /// NaN): then [`Walk::inside`] answers for each, as [`Walk::at`] would. Without an
+    /// early exit, so that it vectorizes.
+    #[inline(always)]
+    pub(crate) fn all_inside(&self, ts: &[f64]) -> bool {
+        let (Some(&first), Some(&last)) = (self.times.first(), self.times.last()) else {
+            return false;
+        };
+        ts.iter()
+            .fold(true, |all, &t| all & (t > first) & (t < last))
+    }
+
+    /// The segment of `t`, which must lie strictly between the first and the last key:
+    /// [`Walk::at`] without its checks.
+    #[inline(always)]
+    pub(crate) fn inside(&mut self, t: f64) -> usize {
         // Here n >= 2 and first < t < last. The segments' start times, `times[..n - 1]`:
         // `seg` indexes them (an invariant).
+        let times = self.times;
         let starts = times.split_last().map_or(&[][..], |(_, s)| s);
         match starts.get(self.seg) {
             Some(&start) if t >= start => {
@@ -83,7 +103,7 @@ impl<'a> Walk<'a> {
             }
             _ => self.seg = back(times, t),
         }
-        At::Segment(self.seg)
+        self.seg
     }
 }
 

@@ -47,29 +47,40 @@ fn sample_blocks<T: Stored>(
 ) {
     let cpu = Cpu::detect();
     let mut walk = Walk::new(times);
-    // Every block writes all of it (made once: zeroing it per block cost 9 instructions
-    // per sample).
+    // Every block writes all of these (made once: zeroing the level per block cost 9
+    // instructions per sample).
     let mut level = [Lanes::ZERO; 3];
+    let mut trig = [([0.0; BLOCK], [0.0; BLOCK]); 3];
     for (tc, oc) in grid.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
         // A lane outside the segments (or past the end of a short last block) takes the
         // zero segment at t = 0, so s = 0, and is replaced in `finish_block`.
         let mut segs = [&LogSegment::ZERO; BLOCK];
         let mut t = [0.0; BLOCK];
         let mut inside = 0;
-        for ((seg, tl), &time) in segs.iter_mut().zip(&mut t).zip(tc) {
-            if let Some(found) = walk.at(time).segment().and_then(|i| segments.get(i)) {
-                (*seg, *tl) = (found, time);
-                inside += 1;
+        if walk.all_inside(tc) {
+            // The usual block: the checks of `Walk::at` once for all its times.
+            for ((seg, tl), &time) in segs.iter_mut().zip(&mut t).zip(tc) {
+                if let Some(found) = segments.get(walk.inside(time)) {
+                    (*seg, *tl) = (found, time);
+                    inside += 1;
+                }
+            }
+        } else {
+            for ((seg, tl), &time) in segs.iter_mut().zip(&mut t).zip(tc) {
+                if let Some(found) = walk.at(time).segment().and_then(|i| segments.get(i)) {
+                    (*seg, *tl) = (found, time);
+                    inside += 1;
+                }
             }
         }
         let s = transpose::fractions(cpu, &segs, &t);
         // Level 1 on the fixed arcs: the angles and their trigonometry across the lanes,
         // then the points.
-        for (j, lv) in level.iter_mut().enumerate() {
+        for (j, (sn, cs)) in trig.iter_mut().enumerate() {
             let x = transpose::angles(cpu, &segs, j, &s);
-            let (sn, cs) = lanes::sin_cos(cpu, &x);
-            transpose::points(cpu, &segs, j, &s, (&sn, &cs), lv);
+            lanes::sin_cos_into(cpu, &x, sn, cs);
         }
+        transpose::points(cpu, &segs, &s, &trig, &mut level);
         finish_block(cpu, &level, &s, times, keys, tc, inside, oc);
     }
 }

@@ -59,30 +59,29 @@ pub(crate) fn angles(cpu: Cpu, segs: &[&LogSegment; BLOCK], j: usize, s: &Scalar
     x
 }
 
-/// Per lane `l`, arc `j` of its segment at `s[l]` given `(sin, cos)` of its angle:
-/// [`Arc::point`]`(s[l], sn[l], cs[l])`, into lane `l` of `out` (an out parameter: a
-/// returned block is copied, which costs more than the points).
+/// Per lane `l` and arc `j` of its segment, the point at `s[l]` given `(sin, cos)` of its
+/// angle in `trig[j]`: [`Arc::point`]`(s[l], sin[l], cos[l])`, into lane `l` of `out[j]`
+/// (an out parameter: a returned block is copied, which costs more than the points).
 #[inline(always)]
 pub(crate) fn points(
     cpu: Cpu,
     segs: &[&LogSegment; BLOCK],
-    j: usize,
     s: &Scalars,
-    (sn, cs): (&Scalars, &Scalars),
-    out: &mut Lanes,
+    trig: &[(Scalars, Scalars); 3],
+    out: &mut [Lanes; 3],
 ) {
     if cpu.avx2() {
         #[cfg(target_arch = "x86_64")]
         {
             // SAFETY: as in `fractions`.
-            unsafe { x86::points(segs, j, s, sn, cs, out) };
+            unsafe { x86::points(segs, s, trig, out) };
             return;
         }
     }
     for l in 0..BLOCK {
-        if let Some(arc) = segs[l].arcs.get(j) {
+        for ((arc, (sn, cs)), lv) in segs[l].arcs.iter().zip(trig).zip(out.iter_mut()) {
             let q = arc.point(s[l], sn[l], cs[l]);
-            for (oc, v) in out.c.iter_mut().zip(q) {
+            for (oc, v) in lv.c.iter_mut().zip(q) {
                 oc[l] = v;
             }
         }
@@ -161,45 +160,48 @@ mod x86 {
 
     /// Per lane `(p cs + r sn) + s chord` on all four components in one vector (the
     /// operations and order of [`Arc::point`]), then each four lanes' quaternions
-    /// transposed into the block's component arrays.
+    /// transposed into the block's component arrays; the three arcs of a lane share its
+    /// `s`.
     #[target_feature(enable = "avx2")]
     #[inline]
     pub(super) fn points(
         segs: &[&LogSegment; BLOCK],
-        j: usize,
         s: &Scalars,
-        sn: &Scalars,
-        cs: &Scalars,
-        out: &mut Lanes,
+        trig: &[(Scalars, Scalars); 3],
+        out: &mut [Lanes; 3],
     ) {
-        for g in (0..BLOCK).step_by(4) {
-            let q: [__m256d; 4] = std::array::from_fn(|k| {
-                let l = g + k;
-                let [p, r, c] = arc(segs[l], j).parts();
-                // SAFETY: each part is a `[f64; 4]`: four readable f64, unaligned loads.
-                let (p, r, c) = unsafe {
-                    (
-                        _mm256_loadu_pd(p.as_ptr()),
-                        _mm256_loadu_pd(r.as_ptr()),
-                        _mm256_loadu_pd(c.as_ptr()),
-                    )
-                };
-                let pc = _mm256_mul_pd(p, _mm256_set1_pd(cs[l]));
-                let rs = _mm256_mul_pd(r, _mm256_set1_pd(sn[l]));
-                let sc = _mm256_mul_pd(_mm256_set1_pd(s[l]), c);
-                _mm256_add_pd(_mm256_add_pd(pc, rs), sc)
-            });
-            // [x0 x1 z0 z1], [y0 y1 w0 w1] and the same of lanes 2 and 3 …
-            let xz01 = _mm256_unpacklo_pd(q[0], q[1]);
-            let yw01 = _mm256_unpackhi_pd(q[0], q[1]);
-            let xz23 = _mm256_unpacklo_pd(q[2], q[3]);
-            let yw23 = _mm256_unpackhi_pd(q[2], q[3]);
-            // … then the low halves together (x, y) and the high halves (z, w).
-            let [x, y, z, w] = &mut out.c;
-            store(x, g, _mm256_permute2f128_pd::<0x20>(xz01, xz23));
-            store(y, g, _mm256_permute2f128_pd::<0x20>(yw01, yw23));
-            store(z, g, _mm256_permute2f128_pd::<0x31>(xz01, xz23));
-            store(w, g, _mm256_permute2f128_pd::<0x31>(yw01, yw23));
+        for g in [0, 4, 8, 12] {
+            let sb: [__m256d; 4] = std::array::from_fn(|k| _mm256_set1_pd(s[g + k]));
+            for (j, ((sn, cs), lv)) in trig.iter().zip(out.iter_mut()).enumerate() {
+                let q: [__m256d; 4] = std::array::from_fn(|k| {
+                    let l = g + k;
+                    let [p, r, c] = arc(segs[l], j).parts();
+                    // SAFETY: each part is a `[f64; 4]`: four readable f64, unaligned
+                    // loads.
+                    let (p, r, c) = unsafe {
+                        (
+                            _mm256_loadu_pd(p.as_ptr()),
+                            _mm256_loadu_pd(r.as_ptr()),
+                            _mm256_loadu_pd(c.as_ptr()),
+                        )
+                    };
+                    let pc = _mm256_mul_pd(p, _mm256_set1_pd(cs[l]));
+                    let rs = _mm256_mul_pd(r, _mm256_set1_pd(sn[l]));
+                    let sc = _mm256_mul_pd(sb[k], c);
+                    _mm256_add_pd(_mm256_add_pd(pc, rs), sc)
+                });
+                // [x0 x1 z0 z1], [y0 y1 w0 w1] and the same of lanes 2 and 3 …
+                let xz01 = _mm256_unpacklo_pd(q[0], q[1]);
+                let yw01 = _mm256_unpackhi_pd(q[0], q[1]);
+                let xz23 = _mm256_unpacklo_pd(q[2], q[3]);
+                let yw23 = _mm256_unpackhi_pd(q[2], q[3]);
+                // … then the low halves together (x, y) and the high halves (z, w).
+                let [x, y, z, w] = &mut lv.c;
+                store(x, g, _mm256_permute2f128_pd::<0x20>(xz01, xz23));
+                store(y, g, _mm256_permute2f128_pd::<0x20>(yw01, yw23));
+                store(z, g, _mm256_permute2f128_pd::<0x31>(xz01, xz23));
+                store(w, g, _mm256_permute2f128_pd::<0x31>(yw01, yw23));
+            }
         }
     }
 
@@ -275,16 +277,23 @@ mod tests {
                 let want = (t[l] - segs[l].t0) * segs[l].inv_dt;
                 assert_eq!(s[l].to_bits(), want.to_bits(), "{isa:?} s lane {l}");
             }
-            for j in 0..3 {
+            let mut trig = [([0.0; BLOCK], [0.0; BLOCK]); 3];
+            for (j, (sn, cs)) in trig.iter_mut().enumerate() {
                 let x = angles(cpu, &segs, j, &s);
-                let sn: Scalars = std::array::from_fn(|l| x[l].sin());
-                let cs: Scalars = std::array::from_fn(|l| x[l].cos());
-                let mut out = Lanes::ZERO;
-                points(cpu, &segs, j, &s, (&sn, &cs), &mut out);
                 for l in 0..BLOCK {
-                    let arc = &segs[l].arcs[j];
-                    assert_eq!(x[l].to_bits(), (s[l] * arc.phi()).to_bits(), "{isa:?} x");
-                    let want = arc.point(s[l], sn[l], cs[l]);
+                    assert_eq!(
+                        x[l].to_bits(),
+                        (s[l] * segs[l].arcs[j].phi()).to_bits(),
+                        "{isa:?} x"
+                    );
+                    (sn[l], cs[l]) = (x[l].sin(), x[l].cos());
+                }
+            }
+            let mut level = [Lanes::ZERO; 3];
+            points(cpu, &segs, &s, &trig, &mut level);
+            for (j, (out, (sn, cs))) in level.iter().zip(&trig).enumerate() {
+                for l in 0..BLOCK {
+                    let want = segs[l].arcs[j].point(s[l], sn[l], cs[l]);
                     for c in 0..4 {
                         assert_eq!(
                             out.c[c][l].to_bits(),
@@ -294,9 +303,9 @@ mod tests {
                     }
                 }
                 let mut stored = vec![0f32; 4 * BLOCK + 3];
-                store_f32(cpu, &out, &mut stored);
+                store_f32(cpu, out, &mut stored);
                 let mut short = vec![0f32; 4 * BLOCK - 5];
-                store_f32(cpu, &out, &mut short);
+                store_f32(cpu, out, &mut short);
                 for l in 0..BLOCK {
                     for c in 0..4 {
                         let want = (out.c[c][l] as f32).to_bits();
