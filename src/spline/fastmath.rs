@@ -1,7 +1,8 @@
 //! Inline `sin_cos`, `acos` and `atan2` for the rotation curves' inner loop and their
 //! construction, where library calls dominate the cost: short polynomials, no calls, almost no branches, so the work of
 //! neighbouring samples overlaps. Accurate to a few ulps; the tests hold them to the
-//! standard library within 5e-16.
+//! standard library within 5e-16. [`x86`] has AVX2 intrinsic forms of the lane functions,
+//! with the same operations (the Estrin scheme is one macro, [`estrin!`], for both).
 
 // The constants keep the digits they were derived with (fdlibm's split of π/2 and its atan,
 // a 40-digit Chebyshev fit); f64 rounds them.

@@ -10,7 +10,10 @@
 //!
 //! [`wide_vectors!`] defines a function compiled for AVX-512F or AVX2 when the CPU has it
 //! (x86-64): the same operations on eight or four lanes per instruction instead of two. It
-//! enables no FMA, so no rounding changes.
+//! enables no FMA, so no rounding changes. Where AVX2 is the widest, `sin_cos` and `acos`
+//! go to the intrinsic forms of `fastmath::x86` instead. [`Cpu`] is the detected instruction
+//! set as a token that only detection makes, passed down so that each block does not ask
+//! the CPU again; [`x86`] holds the four-lane loads and stores the intrinsic forms share.
 
 // Lanes are indexed explicitly: every loop reads several arrays at the same lane, the
 // form the vectorizer handles best.
@@ -234,7 +237,7 @@ impl Cpu {
 }
 
 /// The widest [`Isa`] this CPU runs (the standard library caches the answer). Under
-/// `cfg(test)`, [`forcing`] can lower it.
+/// `cfg(test)`, `forcing` can lower it.
 #[inline(always)]
 pub(crate) fn isa() -> Isa {
     let best = detected();

@@ -7,7 +7,7 @@
 //! `sample_clamped`.
 //!
 //! A built spline's lanes gather their segments' precomputed arcs ([`built_f32`],
-//! [`built_f64`]). The one-pass bake ([`log_grid`]) stores no segments at all: each lane
+//! [`built_f64`]; the gathers and the f32 stores are `transpose.rs`'s). The one-pass bake ([`log_grid`]) stores no segments at all: each lane
 //! builds its own segment's first level from the keys and key rates, across the lanes too,
 //! so a track's 330 bytes per segment are never written or read back.
 
