@@ -7,9 +7,10 @@
 //! `sample_clamped`.
 //!
 //! A built spline's lanes gather their segments' precomputed arcs ([`built_f32`],
-//! [`built_f64`]; the gathers and the f32 stores are `transpose.rs`'s). The one-pass bake ([`log_grid`]) stores no segments at all: each lane
-//! builds its own segment's first level from the keys and key rates, across the lanes too,
-//! so a track's 330 bytes per segment are never written or read back.
+//! [`built_f64`]; the gathers and the f32 stores are `transpose.rs`'s). The one-pass bake
+//! ([`log_grid`]) stores no segments at all: each lane builds its own segment's first level
+//! from the keys and key rates, across the lanes too, so a track's 330 bytes per segment are
+//! never written or read back.
 
 // Lanes are indexed explicitly, as in `lanes.rs`: the form the vectorizer handles best.
 #![allow(clippy::needless_range_loop)]
@@ -36,7 +37,7 @@ fn end_value(keys: &[f64], n: usize, at: At) -> Quat {
 }
 
 /// Sample the spline with key `times` and aligned `keys` at `grid` (any order; ascending
-/// fastest) into `out`, four numbers per time stored through `conv`.
+/// fastest) into `out`, four numbers per time.
 #[inline(always)]
 fn sample_blocks<T: Stored>(
     times: &[f64],
@@ -58,7 +59,8 @@ fn sample_blocks<T: Stored>(
         let mut t = [0.0; BLOCK];
         let mut inside = 0;
         if walk.all_inside(tc) {
-            // The usual block: the checks of `Walk::at` once for all its times.
+            // The usual block: the checks of `Walk::at` once for all its times (one loop
+            // per case: a test of the case in one loop cost 2 instructions per sample).
             for ((seg, tl), &time) in segs.iter_mut().zip(&mut t).zip(tc) {
                 if let Some(found) = segments.get(walk.inside(time)) {
                     (*seg, *tl) = (found, time);
