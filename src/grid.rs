@@ -24,11 +24,7 @@ pub struct Grid {
 /// its length: times that collide after f32 rounding are dropped), without allocating; the
 /// same errors as [`grid`]. Lets a caller check a whole document's size before any grid exists.
 pub fn grid_len(t0: f64, t1: f64, fps: f64) -> Result<usize> {
-    if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
-        return Err(Error::usage(format!(
-            "--fps must be a finite number in (0, 1000], got {fps}"
-        )));
-    }
+    crate::options::check_fps(fps)?;
     if !(t0.is_finite() && t1.is_finite()) || t1 < t0 {
         return Err(Error::input(
             "",

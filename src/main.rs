@@ -6,13 +6,13 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand};
 
 use gltf_resample::batch::{plan, run, Destination, Freshness, Mode, Outcome, Summary};
 use gltf_resample::inspect::{inspect_file, report, Filter, Gates, InspectOptions, PerKind};
 use gltf_resample::io::write::{write_atomic, Content, Encoded};
 use gltf_resample::options::{
-    BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions,
+    check_fps, BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions,
 };
 use gltf_resample::plot::{plot_file, PlotKind};
 use gltf_resample::process::human_bytes;
@@ -113,17 +113,17 @@ struct PlotArgs {
 #[derive(Args, Debug, Clone)]
 struct CurveArgs {
     /// End condition of each track.
-    #[arg(long, value_enum, default_value_t = EndsArg::Reflect)]
-    ends: EndsArg,
+    #[arg(long, value_enum, default_value_t = Ends::Reflect)]
+    ends: Ends,
     /// Whether a segment may leave the range of its two keys.
-    #[arg(long, value_enum, default_value_t = OvershootArg::Clamp)]
-    overshoot: OvershootArg,
+    #[arg(long, value_enum, default_value_t = Overshoot::Clamp)]
+    overshoot: Overshoot,
     /// How rotations are smoothed.
-    #[arg(long, value_enum, default_value_t = RotationArg::Log)]
-    rotation: RotationArg,
+    #[arg(long, value_enum, default_value_t = RotationMode::Log)]
+    rotation: RotationMode,
     /// What LINEAR source samplers become: smoothed, or resampled as the straight segments.
-    #[arg(long, value_enum, default_value_t = LinearArg::Smooth)]
-    linear: LinearArg,
+    #[arg(long, value_enum, default_value_t = LinearMode::Smooth)]
+    linear: LinearMode,
     /// Samples per second of the baked grid, in (0, 1000].
     #[arg(long, default_value_t = 30.0)]
     fps: f64,
@@ -146,7 +146,7 @@ struct BakeArgs {
     in_place: bool,
     /// Output encoding with --out-dir (default: each input's own).
     #[arg(long, value_enum, value_name = "FORMAT")]
-    format: Option<FormatArg>,
+    format: Option<OutputFormat>,
     /// With a .gltf output: embed the buffer as a data: URI instead of writing a .bin.
     #[arg(long)]
     embed: bool,
@@ -177,69 +177,16 @@ struct BakeArgs {
     curve: CurveArgs,
 }
 
-#[derive(ValueEnum, Clone, Copy, Debug)]
-enum FormatArg {
-    Glb,
-    Gltf,
-    Embedded,
-}
-
-#[derive(ValueEnum, Clone, Copy, Debug)]
-enum EndsArg {
-    Reflect,
-    Natural,
-    Zero,
-    Loop,
-}
-
-#[derive(ValueEnum, Clone, Copy, Debug)]
-enum OvershootArg {
-    Clamp,
-    Allow,
-}
-
-#[derive(ValueEnum, Clone, Copy, Debug)]
-enum RotationArg {
-    Log,
-    Componentwise,
-}
-
-#[derive(ValueEnum, Clone, Copy, Debug)]
-enum LinearArg {
-    Smooth,
-    Keep,
-}
-
 impl CurveArgs {
     fn options(&self) -> Result<BakeOptions, Error> {
-        if !(self.fps.is_finite() && self.fps > 0.0 && self.fps <= 1000.0) {
-            return Err(Error::usage(format!(
-                "--fps {} is outside (0, 1000]",
-                self.fps
-            )));
-        }
-        let spline = SplineOptions {
-            ends: match self.ends {
-                EndsArg::Reflect => Ends::Reflect,
-                EndsArg::Natural => Ends::Natural,
-                EndsArg::Zero => Ends::Zero,
-                EndsArg::Loop => Ends::Loop,
-            },
-            overshoot: match self.overshoot {
-                OvershootArg::Clamp => Overshoot::Clamp,
-                OvershootArg::Allow => Overshoot::Allow,
-            },
-            rotation: match self.rotation {
-                RotationArg::Log => RotationMode::Log,
-                RotationArg::Componentwise => RotationMode::Componentwise,
-            },
-            linear: match self.linear {
-                LinearArg::Smooth => LinearMode::Smooth,
-                LinearArg::Keep => LinearMode::Keep,
-            },
-        };
+        check_fps(self.fps)?;
         Ok(BakeOptions {
-            spline,
+            spline: SplineOptions {
+                ends: self.ends,
+                overshoot: self.overshoot,
+                rotation: self.rotation,
+                linear: self.linear,
+            },
             fps: self.fps,
         })
     }
@@ -347,12 +294,7 @@ fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
             ))
         }
     };
-    let format = args.format.map(|f| match f {
-        FormatArg::Glb => OutputFormat::Glb,
-        FormatArg::Gltf => OutputFormat::Gltf,
-        FormatArg::Embedded => OutputFormat::Embedded,
-    });
-    let jobs = plan(&args.inputs, &dest, format, args.embed)?;
+    let jobs = plan(&args.inputs, &dest, args.format, args.embed)?;
     if args.dry_run {
         let mut out = std::io::stdout().lock();
         for j in &jobs {
