@@ -1,0 +1,64 @@
+//! `gltf-resample bake`: the destination from the flags, the plan, then either the dry-run
+//! list or the batch run on a pool of `-j` threads, reported file by file, and the exit code
+//! from the summary (2 if a file failed, 1 if a check found an output not up to date).
+
+use std::process::ExitCode;
+use std::time::Instant;
+
+use gltf_resample::batch::{plan, run, Destination, Mode, Summary};
+use gltf_resample::Error;
+
+use super::args::BakeArgs;
+use super::report::{self, Reporter};
+use super::{dry_run, pool, EXIT_ERROR, EXIT_FINDINGS};
+
+/// Plan, run, report. Errors here are usage errors (nothing was processed).
+pub fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
+    let opts = args.curve.options()?;
+    let dest = match (&args.output, &args.out_dir, args.in_place) {
+        (Some(o), _, _) => Destination::File(o.clone()),
+        (_, Some(d), _) => Destination::OutDir(d.clone()),
+        (_, _, true) => Destination::InPlace,
+        _ if args.check || args.dry_run => {
+            return Err(Error::usage(
+                "--check and --dry-run need -o OUT, --out-dir DIR or --in-place",
+            ))
+        }
+        _ => {
+            return Err(Error::usage(
+                "no destination: give -o OUT (one input), --out-dir DIR or --in-place",
+            ))
+        }
+    };
+    let jobs = plan(&args.inputs, &dest, args.format, args.embed)?;
+    if args.dry_run {
+        dry_run::list(&jobs, args.json);
+        return Ok(ExitCode::SUCCESS);
+    }
+    let pool = pool(args.jobs)?;
+    let mode = if args.check { Mode::Check } else { Mode::Write };
+    let bar = report::progress_bar(args, jobs.len());
+    let started = Instant::now();
+    let reporter = Reporter { args, bar: &bar };
+    let outcomes = pool.install(|| {
+        run(
+            &jobs,
+            mode,
+            &opts,
+            pool.current_num_threads(),
+            args.fail_fast,
+            &|job| bar.set_message(job.input.display().to_string()),
+            &|o| reporter.file(o),
+        )
+    });
+    bar.finish_and_clear();
+    let summary = Summary::of(&outcomes, started.elapsed());
+    reporter.summary(&summary, jobs.len());
+    Ok(if summary.failed > 0 {
+        ExitCode::from(EXIT_ERROR)
+    } else if summary.not_fresh > 0 {
+        ExitCode::from(EXIT_FINDINGS)
+    } else {
+        ExitCode::SUCCESS
+    })
+}

@@ -1,0 +1,91 @@
+//! `gltf-resample inspect`: the thresholds from the flags, each file measured by the library
+//! and printed as a table (or gathered into one JSON document), and the exit code: 2 if a
+//! file could not be read, 1 if a channel exceeds a threshold. Also the option parsing that
+//! `plot` shares.
+
+use std::io::Write;
+use std::process::ExitCode;
+
+use gltf_resample::inspect::{inspect_file, report, Gates, InspectOptions, PerKind};
+use gltf_resample::Error;
+
+use super::args::{CurveArgs, InspectArgs};
+use super::{pool, print_error, EXIT_ERROR, EXIT_FINDINGS};
+
+/// `base` with each `KIND=VALUE,...` spec of `flag` parsed over it, in order; a usage error
+/// naming the flag and the spec that does not parse.
+pub fn per_kind(base: PerKind, specs: &[String], flag: &str) -> Result<PerKind, Error> {
+    specs.iter().try_fold(base, |acc, s| {
+        acc.parse_over(s)
+            .map_err(|m| Error::usage(format!("{flag} {s}: {m}")))
+    })
+}
+
+/// The options of `inspect` and `plot`: the curve flags and `--tolerance`, no gates.
+pub fn inspect_options(curve: &CurveArgs, tolerance: &str) -> Result<InspectOptions, Error> {
+    let bake = curve.options()?;
+    Ok(InspectOptions {
+        spline: bake.spline,
+        fps: bake.fps,
+        tolerance: per_kind(PerKind::default(), &[tolerance.to_string()], "--tolerance")?,
+        gates: Gates::default(),
+    })
+}
+
+/// `inspect`: every file reported (an unreadable one as an error line), exit 2 if any could
+/// not be read, else 1 if any channel exceeds a threshold, else 0.
+pub fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
+    let mut opts = inspect_options(&args.curve, &args.tolerance)?;
+    opts.gates = Gates {
+        bake_error: per_kind(PerKind::default(), &args.max_bake_error, "--max-bake-error")?,
+        overshoot: per_kind(PerKind::default(), &args.max_overshoot, "--max-overshoot")?,
+        kink: per_kind(PerKind::default(), &args.max_kink, "--max-kink")?,
+    };
+    let filter = args.filter.filter();
+    let pool = pool(args.jobs)?;
+    let (mut failed, mut exceeded) = (0usize, 0usize);
+    let mut docs = Vec::new();
+    let mut out = std::io::stdout().lock();
+    for file in &args.files {
+        match pool.install(|| inspect_file(file, &opts, &filter)) {
+            Ok(f) => {
+                for w in &f.warnings {
+                    let _ = writeln!(std::io::stderr(), "warning: {}: {w}", file.display());
+                }
+                exceeded += f.channels.iter().filter(|r| !r.exceeded.is_empty()).count();
+                if args.json {
+                    docs.push(report::file_json(&f));
+                } else {
+                    let _ = write!(out, "{}", report::table(&f, &opts));
+                }
+            }
+            Err(e) => {
+                failed += 1;
+                print_error(&e);
+                if args.json {
+                    docs.push(report::error_json(file, &e));
+                }
+            }
+        }
+    }
+    if args.json {
+        let doc = report::document_json(docs, &opts);
+        let text = serde_json::to_string_pretty(&doc).map_err(|e| Error::usage(e.to_string()))?;
+        let _ = writeln!(out, "{text}");
+    } else if args.files.len() > 1 {
+        let _ = writeln!(
+            out,
+            "{} files ({} unreadable), {} channels exceed thresholds",
+            args.files.len(),
+            failed,
+            exceeded
+        );
+    }
+    Ok(if failed > 0 {
+        ExitCode::from(EXIT_ERROR)
+    } else if exceeded > 0 {
+        ExitCode::from(EXIT_FINDINGS)
+    } else {
+        ExitCode::SUCCESS
+    })
+}

@@ -1,0 +1,70 @@
+//! The command line's side of every command: its grammar ([`args`]), what each subcommand does
+//! with its arguments ([`bake`], [`inspect`], [`plot`]), how a bake is reported ([`report`],
+//! [`dry_run`]), and what the commands share: the exit codes (0 ok, 1 findings, 2 error), how
+//! an error is printed, the worker pool. The library does the work; nothing here computes an
+//! output.
+
+pub mod allocator;
+pub mod args;
+pub mod bake;
+mod dry_run;
+pub mod inspect;
+pub mod plot;
+mod report;
+
+use std::io::Write;
+use std::process::ExitCode;
+
+use gltf_resample::Error;
+
+/// Exit code of a run whose check found something (a stale output, a threshold exceeded).
+pub const EXIT_FINDINGS: u8 = 1;
+/// Exit code of a run that failed on an error.
+pub const EXIT_ERROR: u8 = 2;
+
+/// A command's exit code: its own, or [`EXIT_ERROR`] after printing the error that stopped it.
+pub fn exit_code(outcome: Result<ExitCode, Error>) -> ExitCode {
+    match outcome {
+        Ok(code) => code,
+        Err(e) => {
+            print_error(&e);
+            ExitCode::from(EXIT_ERROR)
+        }
+    }
+}
+
+/// Help and version as clap prints them (exit 0); any parse error as one line (exit 2).
+pub fn clap_error(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+        let _ = e.print();
+        return ExitCode::from(EXIT_ERROR);
+    }
+    let text = e.render().to_string();
+    let first = text.lines().next().unwrap_or("invalid arguments");
+    let first = first.strip_prefix("error: ").unwrap_or(first);
+    let _ = writeln!(std::io::stderr(), "error: {first} (see --help)");
+    ExitCode::from(EXIT_ERROR)
+}
+
+/// An error as one `error: ...` line on stderr.
+pub fn print_error(err: &Error) {
+    let _ = writeln!(std::io::stderr(), "error: {err}");
+}
+
+/// A thread pool of `jobs` threads (all cores when `None`).
+pub fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, Error> {
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = jobs {
+        if n == 0 {
+            return Err(Error::usage("-j/--jobs must be at least 1"));
+        }
+        b = b.num_threads(n);
+    }
+    b.build()
+        .map_err(|e| Error::usage(format!("cannot start {jobs:?} threads: {e}")))
+}
