@@ -14,7 +14,7 @@ use super::{pool, print_error, EXIT_ERROR, EXIT_FINDINGS};
 
 /// `base` with each `KIND=VALUE,...` spec of `flag` parsed over it, in order; a usage error
 /// naming the flag and the spec that does not parse.
-pub fn per_kind(base: PerKind, specs: &[String], flag: &str) -> Result<PerKind, Error> {
+fn per_kind(base: PerKind, specs: &[String], flag: &str) -> Result<PerKind, Error> {
     specs.iter().try_fold(base, |acc, s| {
         acc.parse_over(s)
             .map_err(|m| Error::usage(format!("{flag} {s}: {m}")))
