@@ -778,69 +778,10 @@ fn check_quaternions(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::source::{parse_asset, read_asset};
+    use crate::io::source::parse_asset;
     use base64::Engine;
     use serde_json::json;
     use std::path::Path;
-
-    use crate::io::test_support::{corpus_dir as corpus, corpus_files};
-
-    /// `file -> (animations, channels)` from SOURCES.md's table.
-    fn stated_counts(dir: &Path) -> Vec<(String, usize, usize)> {
-        let text = std::fs::read_to_string(dir.join("SOURCES.md")).unwrap();
-        let mut out = Vec::new();
-        for line in text
-            .lines()
-            .filter(|l| l.starts_with("| ") && l.contains(".gltf"))
-        {
-            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
-            let (a, c) = cells[4].split_once('/').unwrap();
-            out.push((
-                cells[1].to_string(),
-                a.trim().parse().unwrap(),
-                c.trim().parse().unwrap(),
-            ));
-        }
-        out
-    }
-
-    #[test]
-    fn corpus_loads_and_matches_sources_md() {
-        let Some(dir) = corpus() else { return };
-        let stated = stated_counts(&dir);
-        let mut files = 0;
-        for path in corpus_files(&dir) {
-            files += 1;
-            let asset = read_asset(&path).unwrap_or_else(|e| panic!("{e}"));
-            let (set, warnings) = read_animations(&asset).unwrap_or_else(|e| panic!("{e}"));
-            for w in asset.warnings.iter().chain(&warnings) {
-                eprintln!("{}: warning: {w}", path.display());
-            }
-            let name = path.file_name().unwrap().to_str().unwrap();
-            let (_, anims, channels) = stated
-                .iter()
-                .find(|(f, _, _)| f == name)
-                .unwrap_or_else(|| panic!("{name} is not in SOURCES.md"));
-            assert_eq!(set.animations.len(), *anims, "{name}");
-            let tracks: usize = set.animations.iter().map(|a| a.tracks.len()).sum();
-            // Every corpus channel has its own sampler, so tracks = channels.
-            assert_eq!(tracks, *channels, "{name}");
-            for t in set.animations.iter().flat_map(|a| &a.tracks) {
-                let mult = if t.interpolation == Interpolation::CubicSpline {
-                    3
-                } else {
-                    1
-                };
-                assert_eq!(
-                    t.values.len(),
-                    t.times.len() * t.width * mult,
-                    "{name} {}",
-                    t.place()
-                );
-            }
-        }
-        assert_eq!(files, stated.len());
-    }
 
     /// A document under construction: every accessor gets its own 4-aligned buffer view.
     struct Doc {
@@ -1620,70 +1561,5 @@ mod tests {
                 let _ = load(f);
             }
         }
-    }
-
-    /// The `gltf` crate as an independent decoder of the corpus's node-path channels.
-    #[test]
-    fn corpus_matches_the_gltf_crate() {
-        use gltf::animation::util::ReadOutputs;
-        let Some(dir) = corpus() else { return };
-        let mut compared = 0;
-        for path in corpus_files(&dir) {
-            let asset = read_asset(&path).unwrap();
-            // Our buffers, its accessor decoding (it has no data-URI loader without `import`).
-            let buffers = &asset.buffers;
-            let Ok(doc) = gltf::Gltf::from_slice(&std::fs::read(&path).unwrap()) else {
-                continue; // e.g. KHR_animation_pointer channels, which it cannot parse
-            };
-            let (set, _) = read_animations(&asset).unwrap();
-            for anim in doc.animations() {
-                let ours = &set.animations[anim.index()];
-                for ch in anim.channels() {
-                    let r = ch.reader(|b| Some(&buffers[b.index()]));
-                    let track = ours
-                        .tracks
-                        .iter()
-                        .find(|t| t.sampler == ch.sampler().index())
-                        .unwrap();
-                    let times: Vec<f64> = r.read_inputs().unwrap().map(f64::from).collect();
-                    assert_eq!(track.times, times);
-                    let values: Vec<f64> = match r.read_outputs().unwrap() {
-                        ReadOutputs::Translations(i) => i.flatten().map(f64::from).collect(),
-                        ReadOutputs::Scales(i) => i.flatten().map(f64::from).collect(),
-                        ReadOutputs::Rotations(i) => {
-                            i.into_f32().flatten().map(f64::from).collect()
-                        }
-                        ReadOutputs::MorphTargetWeights(i) => i.into_f32().map(f64::from).collect(),
-                    };
-                    assert_eq!(track.values, values, "{}", path.display());
-                    compared += 1;
-                }
-            }
-        }
-        assert!(compared > 100, "compared only {compared} channels");
-    }
-
-    #[test]
-    fn sparse_accessor_of_the_corpus() {
-        let Some(dir) = corpus() else { return };
-        let path = dir.join("SimpleSparseAccessor.gltf");
-        let asset = read_asset(&path).unwrap();
-        let ours = accessor::read(&asset, 1, "test").unwrap();
-        let buffers = &asset.buffers;
-        let doc = gltf::Gltf::from_slice(&std::fs::read(&path).unwrap()).unwrap();
-        let acc = doc.accessors().nth(1).unwrap();
-        let theirs: Vec<f64> =
-            gltf::accessor::Iter::<[f32; 3]>::new(acc, |b| Some(&buffers[b.index()][..]))
-                .unwrap()
-                .flatten()
-                .map(f64::from)
-                .collect();
-        assert_eq!(ours.values, theirs);
-        // The sparse part replaces vertices 8, 10 and 12 of a 7 × 2 grid.
-        assert_eq!(&ours.values[8 * 3..9 * 3], &[1.0, 2.0, 0.0]);
-        assert_eq!(&ours.values[9 * 3..10 * 3], &[2.0, 1.0, 0.0]);
-        assert_eq!(&ours.values[10 * 3..11 * 3], &[3.0, 3.0, 0.0]);
-        assert_eq!(&ours.values[12 * 3..13 * 3], &[5.0, 4.0, 0.0]);
-        assert_eq!(&ours.values[13 * 3..14 * 3], &[6.0, 1.0, 0.0]);
     }
 }

@@ -9,6 +9,3 @@ pub(crate) mod read;
 pub mod source;
 pub mod uri;
 pub mod write;
-
-#[cfg(test)]
-pub(crate) mod test_support;

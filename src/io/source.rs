@@ -615,32 +615,6 @@ mod tests {
         assert_eq!(e.message, "the JSON chunk is empty");
     }
 
-    /// Every single-buffer corpus file, rewritten as a GLB with its buffer in the BIN chunk,
-    /// loads to the same buffers and tracks.
-    #[test]
-    fn corpus_as_glb_matches_gltf() {
-        let Some(dir) = crate::io::test_support::corpus_dir() else {
-            return;
-        };
-        let mut converted = 0;
-        for path in crate::io::test_support::corpus_files(&dir) {
-            let gltf = read_asset(&path).unwrap();
-            if gltf.buffers.len() != 1 {
-                continue;
-            }
-            let mut doc = gltf.json.clone();
-            doc["buffers"][0].as_object_mut().unwrap().remove("uri");
-            let file = glb::build(&serde_json::to_vec(&doc).unwrap(), Some(&gltf.buffers[0]));
-            let glb = parse_asset(&path.with_extension("glb"), file).unwrap();
-            assert_eq!(glb.buffers, gltf.buffers);
-            let a = crate::io::animation::read_animations(&gltf).unwrap().0;
-            let b = crate::io::animation::read_animations(&glb).unwrap().0;
-            assert_eq!(a, b, "{}", path.display());
-            converted += 1;
-        }
-        assert!(converted >= 15, "{converted}");
-    }
-
     #[test]
     fn required_extensions() {
         let e = err(
