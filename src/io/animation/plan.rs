@@ -1,0 +1,157 @@
+//! The order of the reader's work: channels resolved first, samplers decoded one at a time.
+//!
+//! [`plan_animations`] walks the document's animations as the eager reader does but stops
+//! short of the samplers' accessors: it resolves every channel's target, puts each warning
+//! where the eager reader would have pushed it, and leaves one [`TrackPlan`] per used
+//! sampler. [`decode_track`] turns a plan into its track later, in any order and on any
+//! thread; [`check_track_times`] checks all but the values. The bake works from the plan so
+//! that it holds only the tracks its workers are baking; [`read_animations_in`] walks the
+//! same plan eagerly, so both see the same tracks, warnings and first error.
+//!
+//! [`read_animations_in`]: super::read_animations_in
+
+use serde_json::Value;
+
+use super::samplers::{read_track, Values};
+use super::targets::{self, Target};
+use crate::error::{Error, Result, Warning};
+use crate::io::bytes::Bytes;
+use crate::io::json;
+use crate::track::Track;
+
+/// One step of [`plan_animations`], in the order the eager reader
+/// ([`read_animations_in`](super::read_animations_in)) would take it.
+#[derive(Debug, Clone)]
+pub(crate) enum PlanItem<'a> {
+    /// `animations[index]` starts.
+    Animation {
+        /// Index in `animations`.
+        index: usize,
+        /// Its `name`.
+        name: Option<String>,
+    },
+    /// A warning, where the eager reader would have pushed it.
+    Warning(Warning),
+    /// A sampler that a channel uses: [`decode_track`] reads it.
+    Track(TrackPlan<'a>),
+    /// The error the eager reader stops at (nothing follows it).
+    Error(Error),
+}
+
+/// A used sampler, its channels resolved, its accessors not yet read.
+#[derive(Debug, Clone)]
+pub(crate) struct TrackPlan<'a> {
+    /// Index of the animation in `animations`.
+    pub(super) a: usize,
+    /// Index of the sampler in the animation's `samplers`.
+    pub(super) s: usize,
+    /// The sampler's JSON.
+    pub(super) sampler: &'a Value,
+    /// The channels using the sampler: `(channel index, target)`, in channel order.
+    pub(super) users: Vec<(usize, Target)>,
+}
+
+/// Everything [`read_animations_in`](super::read_animations_in) does except decoding the
+/// samplers' accessors: the channel targets resolved, and one [`PlanItem::Track`] per used
+/// sampler to decode later (one at a time, in any order, on any thread) with
+/// [`decode_track`]. Walking the items in order and decoding each track gives exactly the
+/// eager reader's tracks, warnings and first error; the bake uses this to hold only the
+/// tracks its workers are baking.
+pub(crate) fn plan_animations(doc: &Value) -> Vec<PlanItem<'_>> {
+    let mut items = Vec::new();
+    let list = match json::opt_array(doc, "animations", "") {
+        Ok(l) => l,
+        Err(e) => {
+            items.push(PlanItem::Error(e));
+            return items;
+        }
+    };
+    for (a, anim) in list.iter().enumerate() {
+        if let Err(e) = plan_animation(doc, a, anim, &mut items) {
+            items.push(PlanItem::Error(e));
+            break;
+        }
+    }
+    items
+}
+
+/// Decode one planned track: the accessors read and checked as
+/// [`read_animations_in`](super::read_animations_in) does.
+pub(crate) fn decode_track(
+    doc: &Value,
+    buffers: &[Bytes],
+    plan: &TrackPlan<'_>,
+) -> Result<(Track, Vec<Warning>)> {
+    let mut warnings = Vec::new();
+    let t = read_track(doc, buffers, plan, Values::Decode, &mut warnings)?;
+    Ok((t, warnings))
+}
+
+/// [`decode_track`] up to the values: the sampler, the key times (decoded and checked) and
+/// the output accessor's header (type, count, packing) — every check but those of the
+/// values themselves (their bytes in the buffer, finiteness, quaternion lengths), which
+/// [`decode_track`] of the same plan makes. The track's `values` are empty. No warnings
+/// come from this part.
+pub(crate) fn check_track_times(
+    doc: &Value,
+    buffers: &[Bytes],
+    plan: &TrackPlan<'_>,
+) -> Result<Track> {
+    read_track(doc, buffers, plan, Values::Skip, &mut Vec::new())
+}
+
+/// Resolve `animations[a]`'s channels and push its items (an error stops it: the items
+/// pushed so far stay, as the eager reader would have taken them).
+pub(super) fn plan_animation<'a>(
+    doc: &'a Value,
+    a: usize,
+    anim: &'a Value,
+    items: &mut Vec<PlanItem<'a>>,
+) -> Result<()> {
+    let mut warnings = Vec::new();
+    let r = plan_animation_inner(doc, a, anim, items, &mut warnings);
+    // Channel warnings come before the samplers' items.
+    let at = items
+        .iter()
+        .rposition(|i| matches!(i, PlanItem::Animation { index, .. } if *index == a))
+        .map_or(items.len(), |p| p + 1);
+    items.splice(at..at, warnings.into_iter().map(PlanItem::Warning));
+    r
+}
+
+fn plan_animation_inner<'a>(
+    doc: &'a Value,
+    a: usize,
+    anim: &'a Value,
+    items: &mut Vec<PlanItem<'a>>,
+    warnings: &mut Vec<Warning>,
+) -> Result<()> {
+    let ap = format!("animations[{a}]");
+    let anim = json::object(anim, &ap)?;
+    let name = json::opt_str(anim, "name", &ap)?.map(str::to_string);
+    let channels = json::opt_array(anim, "channels", &ap)?;
+    let samplers = json::opt_array(anim, "samplers", &ap)?;
+    items.push(PlanItem::Animation { index: a, name });
+    if channels.is_empty() {
+        warnings.push(Warning::new(&ap, "the animation has no channels"));
+    }
+    // Channels: resolve targets, refuse duplicates, group by sampler.
+    let users = targets::resolve_channels(doc, &ap, channels, samplers.len(), warnings)?;
+
+    for (s, (sampler, users)) in samplers.iter().zip(users).enumerate() {
+        if users.is_empty() {
+            items.push(PlanItem::Warning(Warning::new(
+                format!("{ap}.samplers[{s}]"),
+                "the sampler is not used by any channel",
+            )));
+            continue;
+        }
+        items.push(PlanItem::Track(TrackPlan {
+            a,
+            s,
+            sampler,
+            users,
+        }));
+    }
+    Ok(())
+}

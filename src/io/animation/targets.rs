@@ -1,0 +1,480 @@
+//! What a channel animates: its target resolved and checked.
+//!
+//! A channel names a node and a path (`translation`, `rotation`, `scale`, `weights`) or,
+//! with `KHR_animation_pointer`, a JSON pointer into the document. This module owns turning
+//! that into a [`Target`]: the node checked to exist, the morph-target count that gives a
+//! weights track its width (from the node's mesh, or from a `/nodes/N/weights` or
+//! `/meshes/M/weights` pointer), the default `weights` checked against that count, and the
+//! rule of one channel per target within an animation. The sampler's data is not read here
+//! (see `samplers.rs`): a target is known before any accessor is touched, so the plan can
+//! be made without decoding.
+
+use std::collections::HashMap;
+
+use serde_json::Value;
+
+use crate::error::{Error, Result, Warning};
+use crate::io::json;
+use crate::track::TargetPath;
+
+/// What one channel animates, resolved.
+#[derive(Debug, Clone)]
+pub(super) struct Target {
+    /// The target node (`None` for a pointer).
+    pub(super) node: Option<usize>,
+    /// The animated property.
+    pub(super) path: TargetPath,
+    /// The morph-target count for weights (node path or a resolvable weights pointer).
+    pub(super) morph_count: Option<usize>,
+    /// The place of the channel's target, for messages.
+    pub(super) place: String,
+}
+
+/// Resolve the channels of the animation at `ap` and group them by the sampler they use:
+/// `users[s]` lists `(channel index, target)` of the channels of `samplers[s]`, in channel
+/// order (the animation has `sampler_count` samplers). A channel without a node is left
+/// out with a warning; a second channel on a node's (node, path) is an error, a second one
+/// on a pointer a warning.
+pub(super) fn resolve_channels(
+    doc: &Value,
+    ap: &str,
+    channels: &[Value],
+    sampler_count: usize,
+    warnings: &mut Vec<Warning>,
+) -> Result<Vec<Vec<(usize, Target)>>> {
+    let mut users: Vec<Vec<(usize, Target)>> = vec![Vec::new(); sampler_count];
+    let mut seen: HashMap<String, (usize, bool)> = HashMap::new();
+    for (c, ch) in channels.iter().enumerate() {
+        let cp = format!("{ap}.channels[{c}]");
+        let ch = json::object(ch, &cp)?;
+        let s = json::req_usize(ch, "sampler", &cp)?;
+        let tp = json::join(&cp, "target");
+        let target = json::object(
+            ch.get("target")
+                .ok_or_else(|| Error::input(&tp, "is required but missing"))?,
+            &tp,
+        )?;
+        let Some((t, key)) = channel_target(doc, target, &tp, warnings)? else {
+            continue;
+        };
+        let slot = users.get_mut(s).ok_or_else(|| {
+            Error::input(
+                json::join(&cp, "sampler"),
+                format!("refers to samplers[{s}], but the animation has {sampler_count} samplers"),
+            )
+        })?;
+        if let Some((prev, prev_is_pointer)) = seen.insert(key.clone(), (c, t.node.is_none())) {
+            let message = format!(
+                "animates {key}, which channels[{prev}] of this animation already animates"
+            );
+            // glTF forbids a (node, path) target twice. Pointer duplicates are refused by the
+            // extension too, but real exporters (UnityGLTF) write them: warn, keep both.
+            if t.node.is_some() && !prev_is_pointer {
+                return Err(Error::input(&tp, message));
+            }
+            warnings.push(Warning::new(&tp, message));
+        }
+        slot.push((c, t));
+    }
+    Ok(users)
+}
+
+/// Resolve a channel's target; `None` for a channel to ignore (no node). Also returns the
+/// target's identity (`/nodes/3/rotation`, or the pointer) for the duplicate check.
+fn channel_target(
+    doc: &Value,
+    target: &Value,
+    tp: &str,
+    warnings: &mut Vec<Warning>,
+) -> Result<Option<(Target, String)>> {
+    let path = json::opt_str(target, "path", tp)?
+        .ok_or_else(|| Error::input(json::join(tp, "path"), "is required but missing"))?;
+    let node = json::opt_usize(target, "node", tp)?;
+    let node_path = match path {
+        "translation" => Some(TargetPath::Translation),
+        "rotation" => Some(TargetPath::Rotation),
+        "scale" => Some(TargetPath::Scale),
+        "weights" => Some(TargetPath::Weights),
+        "pointer" => None,
+        other => {
+            return Err(Error::input(
+                json::join(tp, "path"),
+                format!("unknown target path \"{other}\" (translation, rotation, scale, weights or pointer)"),
+            ))
+        }
+    };
+    if let Some(path_kind) = node_path {
+        let np = json::join(tp, "node");
+        let Some(n) = node else {
+            warnings.push(Warning::new(
+                tp,
+                "the channel has no target node and is ignored",
+            ));
+            return Ok(None);
+        };
+        json::item(doc, "nodes", n, &np)?;
+        let morph_count = match path_kind {
+            TargetPath::Weights => Some(node_morph_count(doc, n, &np)?),
+            _ => None,
+        };
+        let key = format!("/nodes/{n}/{path}");
+        return Ok(Some((
+            Target {
+                node: Some(n),
+                path: path_kind,
+                morph_count,
+                place: tp.to_string(),
+            },
+            key,
+        )));
+    }
+
+    // KHR_animation_pointer.
+    let pp = json::join(tp, "extensions.KHR_animation_pointer.pointer");
+    let pointer = target
+        .get("extensions")
+        .and_then(|e| e.get("KHR_animation_pointer"))
+        .and_then(|e| e.get("pointer"))
+        .ok_or_else(|| Error::input(&pp, "is required for path \"pointer\" but missing"))?;
+    let pointer = pointer
+        .as_str()
+        .ok_or_else(|| Error::input(&pp, "must be a string"))?;
+    if !pointer.starts_with('/') {
+        return Err(Error::input(
+            &pp,
+            format!("\"{pointer}\" is not a JSON pointer (it must start with '/')"),
+        ));
+    }
+    if node.is_some() {
+        warnings.push(Warning::new(
+            json::join(tp, "node"),
+            "a pointer channel must not have a node; the node is ignored",
+        ));
+    }
+    if let Some(missing) = missing_array_item(doc, pointer) {
+        warnings.push(Warning::new(
+            &pp,
+            format!("\"{pointer}\" refers to {missing}, which is not in the document"),
+        ));
+    }
+    let morph_count = pointer_morph_count(doc, pointer, &pp)?;
+    Ok(Some((
+        Target {
+            node: None,
+            path: TargetPath::Pointer(pointer.to_string()),
+            morph_count,
+            place: tp.to_string(),
+        },
+        pointer.to_string(),
+    )))
+}
+
+/// The first array element on the way to `pointer` that does not exist (`/materials/4`), if
+/// any, or a missing top-level property. Missing nested keys are fine: properties with
+/// defaults (`pbrMetallicRoughness`, …) may be absent.
+fn missing_array_item(doc: &Value, pointer: &str) -> Option<String> {
+    let mut cur = doc;
+    let mut walked = String::new();
+    for seg in pointer.split('/').skip(1) {
+        walked.push('/');
+        walked.push_str(seg);
+        cur = match cur {
+            Value::Array(items) => match seg.parse::<usize>().ok().and_then(|i| items.get(i)) {
+                Some(v) => v,
+                None => return Some(walked),
+            },
+            Value::Object(map) => match map.get(&seg.replace("~1", "/").replace("~0", "~")) {
+                Some(v) => v,
+                // Top-level arrays and extensions are never implied by defaults.
+                None if std::ptr::eq(cur, doc) => return Some(walked),
+                None => return None,
+            },
+            _ => return None,
+        };
+    }
+    None
+}
+
+/// Morph-target count of a `/nodes/N/weights` or `/meshes/M/weights` pointer, when it
+/// resolves to a mesh with targets.
+fn pointer_morph_count(doc: &Value, pointer: &str, pp: &str) -> Result<Option<usize>> {
+    let parts: Vec<&str> = pointer.split('/').collect();
+    let (kind, index) = match parts.as_slice() {
+        ["", kind @ ("nodes" | "meshes"), i, "weights"] => match i.parse::<usize>() {
+            Ok(i) => (*kind, i),
+            Err(_) => return Ok(None),
+        },
+        _ => return Ok(None),
+    };
+    let exists = json::opt_array(doc, kind, "")?.get(index).is_some();
+    if !exists {
+        return Err(Error::input(
+            pp,
+            format!("\"{pointer}\" refers to {kind}[{index}], which does not exist"),
+        ));
+    }
+    Ok(Some(if kind == "nodes" {
+        node_morph_count(doc, index, pp)?
+    } else {
+        mesh_morph_count(doc, index, pp)?
+    }))
+}
+
+/// The morph-target count of `nodes[n]`'s mesh (error when it has none); `place` is the
+/// property naming the node.
+fn node_morph_count(doc: &Value, n: usize, place: &str) -> Result<usize> {
+    let np = format!("nodes[{n}]");
+    let node = json::item(doc, "nodes", n, place)?;
+    let Some(m) = json::opt_usize(node, "mesh", &np)? else {
+        return Err(Error::input(
+            place,
+            format!("nodes[{n}] has no mesh, so it has no morph weights to animate"),
+        ));
+    };
+    let count = mesh_morph_count(doc, m, &json::join(&np, "mesh"))?;
+    check_default_weights(node, &np, count, &format!("meshes[{m}]"))?;
+    Ok(count)
+}
+
+/// The morph-target count of `meshes[m]` (`primitives[0].targets`), checked against the other
+/// primitives and `weights`; no targets is an error at `place`.
+fn mesh_morph_count(doc: &Value, m: usize, place: &str) -> Result<usize> {
+    let mp = format!("meshes[{m}]");
+    let mesh = json::item(doc, "meshes", m, place)?;
+    let prims = json::opt_array(mesh, "primitives", &mp)?;
+    let mut count = None;
+    for (k, prim) in prims.iter().enumerate() {
+        let pp = format!("{mp}.primitives[{k}]");
+        let n = json::opt_array(json::object(prim, &pp)?, "targets", &pp)?.len();
+        match count {
+            None => count = Some(n),
+            Some(c) if c != n => {
+                return Err(Error::input(
+                    json::join(&pp, "targets"),
+                    format!("has {n} morph targets but primitives[0] has {c}"),
+                ))
+            }
+            Some(_) => {}
+        }
+    }
+    let count = count.unwrap_or(0);
+    if count == 0 {
+        return Err(Error::input(
+            place,
+            format!("meshes[{m}] has no morph targets, so it has no weights to animate"),
+        ));
+    }
+    check_default_weights(mesh, &mp, count, "the mesh")?;
+    Ok(count)
+}
+
+/// A node's or mesh's default `weights`, when present, must have one entry per morph target
+/// (`owner` names the mesh in the message).
+fn check_default_weights(obj: &Value, place: &str, count: usize, owner: &str) -> Result<()> {
+    match obj.get("weights") {
+        Some(w) if w.as_array().map_or(0, Vec::len) != count => Err(Error::input(
+            json::join(place, "weights"),
+            format!(
+                "has {} weights but {owner} has {count} morph targets",
+                w.as_array().map_or(0, Vec::len)
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use serde_json::json;
+
+    use crate::io::animation::test_doc::{assert_err, translation, Doc};
+
+    #[test]
+    fn channel_errors() {
+        let mut d = Doc::new();
+        d.channel(translation(0), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        let base = d;
+
+        let mut d = Doc {
+            json: base.json.clone(),
+            buf: base.buf.clone(),
+        };
+        d.json["animations"][0]["channels"][0]["sampler"] = json!(5);
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].sampler",
+            "samplers[5], but the animation has 1",
+        );
+
+        d.json["animations"][0]["channels"][0]["sampler"] = json!(-1);
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].sampler",
+            "non-negative integer",
+        );
+
+        let mut d = Doc {
+            json: base.json.clone(),
+            buf: base.buf.clone(),
+        };
+        d.json["animations"][0]["channels"][0]["target"]["node"] = json!(7);
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].target.node",
+            "nodes[7], but the document has 3",
+        );
+
+        d.json["animations"][0]["channels"][0]["target"] = json!({"node": 0, "path": "colour"});
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].target.path",
+            "unknown target path \"colour\"",
+        );
+
+        d.json["animations"][0]["channels"][0]["target"] = json!({"path": "pointer"});
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer",
+            "required",
+        );
+
+        d.json["animations"][0]["channels"][0]["target"] = json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": "nodes/0/translation"}}});
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer",
+            "not a JSON pointer",
+        );
+
+        // No node: ignored with a warning, no track.
+        d.json["animations"][0]["channels"][0]["target"] = json!({"path": "translation"});
+        let (set, w) = d.read().unwrap();
+        assert!(set.animations[0].tracks.is_empty());
+        assert_eq!(w[0].place, "animations[0].channels[0].target");
+
+        // Two channels on one (node, path).
+        let mut d = Doc {
+            json: base.json.clone(),
+            buf: base.buf.clone(),
+        };
+        d.channel(translation(0), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        assert_err(
+            &d.err(),
+            "animations[0].channels[1].target",
+            "animates /nodes/0/translation, which channels[0]",
+        );
+        // The same pointer twice: warned, both kept (a real exporter writes this).
+        let p = json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": "/nodes/0/translation"}}});
+        d.json["animations"][0]["channels"][0]["target"] = p.clone();
+        d.json["animations"][0]["channels"][1]["target"] = p;
+        let (set, w) = d.read().unwrap();
+        assert_eq!(set.animations[0].tracks.len(), 2);
+        assert_eq!(w.len(), 1);
+        // Other animations may animate the same target.
+        let mut d = Doc {
+            json: base.json.clone(),
+            buf: base.buf.clone(),
+        };
+        let second = d.json["animations"][0].clone();
+        d.json["animations"].as_array_mut().unwrap().push(second);
+        assert_eq!(d.read().unwrap().0.animations.len(), 2);
+    }
+
+    #[test]
+    fn weights_checks() {
+        let sp = "animations[0].samplers[0]";
+        let tp = "animations[0].channels[0].target.node";
+        let mut d = Doc::new();
+        d.channel(
+            json!({"node": 0, "path": "weights"}),
+            "LINEAR",
+            &[0.0],
+            "SCALAR",
+            &[0.0, 1.0],
+        );
+        assert_err(
+            &d.err(),
+            tp,
+            "nodes[0] has no mesh, so it has no morph weights",
+        );
+        let mut d = Doc::new();
+        d.channel(
+            json!({"node": 2, "path": "weights"}),
+            "LINEAR",
+            &[0.0],
+            "SCALAR",
+            &[0.0],
+        );
+        assert_err(&d.err(), "nodes[2].mesh", "meshes[1] has no morph targets");
+        let mut d = Doc::new();
+        d.channel(
+            json!({"node": 1, "path": "weights"}),
+            "LINEAR",
+            &[0.0, 1.0],
+            "SCALAR",
+            &[0.0, 1.0, 0.5],
+        );
+        assert_err(
+            &d.err(),
+            &format!("{sp}.output"),
+            "output count 3 does not match the input: 2 keys × 2 morph targets need 4",
+        );
+        d.json["accessors"][1]["count"] = json!(4);
+        d.json["accessors"][1]["type"] = json!("VEC2");
+        d.json["accessors"][1]["count"] = json!(2);
+        assert_err(
+            &d.err(),
+            &format!("{sp}.output"),
+            "needs SCALAR FLOAT or a normalized",
+        );
+
+        let mut d = Doc::new();
+        d.channel(
+            json!({"node": 1, "path": "weights"}),
+            "LINEAR",
+            &[0.0],
+            "SCALAR",
+            &[0.0, 1.0],
+        );
+        d.json["meshes"][0]["weights"] = json!([0.0, 0.0, 0.0]);
+        assert_err(
+            &d.err(),
+            "meshes[0].weights",
+            "has 3 weights but the mesh has 2 morph targets",
+        );
+        d.json["meshes"][0]["weights"] = json!([0.0, 0.0]);
+        assert!(d.read().is_ok());
+        d.json["nodes"][1]["weights"] = json!([0.0]);
+        assert_err(
+            &d.err(),
+            "nodes[1].weights",
+            "has 1 weights but meshes[0] has 2 morph targets",
+        );
+        d.json["nodes"][1]
+            .as_object_mut()
+            .unwrap()
+            .remove("weights");
+        d.json["meshes"][0]["primitives"]
+            .as_array_mut()
+            .unwrap()
+            .push(json!({"attributes": {}, "targets": [{}]}));
+        assert_err(
+            &d.err(),
+            "meshes[0].primitives[1].targets",
+            "has 1 morph targets but primitives[0] has 2",
+        );
+
+        // A weights pointer takes its width from the node's mesh.
+        let mut d = Doc::new();
+        d.channel(json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": "/nodes/1/weights"}}}),
+            "LINEAR", &[0.0, 1.0], "SCALAR", &[0.0, 1.0, 1.0, 0.0]);
+        let (set, _) = d.read().unwrap();
+        assert_eq!(set.animations[0].tracks[0].width, 2);
+        d.json["animations"][0]["channels"][0]["target"]["extensions"]["KHR_animation_pointer"]
+            ["pointer"] = json!("/nodes/9/weights");
+        assert_err(
+            &d.err(),
+            "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer",
+            "nodes[9], which does not exist",
+        );
+    }
+}
