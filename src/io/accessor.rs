@@ -483,7 +483,8 @@ fn decode_strided(
     let (cols, rows) = info.ty.shape();
     let col_stride = info.column_stride();
     // Tightly packed float32 (all animation data the big exporters write): one pass over
-    // the bytes, the same values as the general loop below (f32 -> f64 is exact), ~3x faster.
+    // the bytes that vectorizes, the same values as the general loop below (f32 -> f64 is
+    // exact).
     if info.component_type == ComponentType::F32
         && stride == cols * rows * 4
         && col_stride == rows * 4

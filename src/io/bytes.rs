@@ -1,11 +1,11 @@
 //! The bytes of an input file or buffer as the reader holds them: in memory, or mapped.
 //!
 //! Reading a large file copies every byte from the page cache into fresh memory, and each
-//! fresh page costs a fault and a zeroing first: on the reference asset of issue 6 (106 MB)
-//! that was 100–190 ms of a 0.7–1.0 s bake, on two cores. A read-only mapping of the file
-//! shares the page cache's pages instead (16 pages per fault, nothing copied), so a large
-//! file is mapped where the platform can ([`Bytes`] is the same slice either way) and read
-//! into memory where it cannot.
+//! fresh page costs a fault and a zeroing first; for an input of a hundred megabytes that
+//! is a large part of a bake. A read-only mapping of the file shares the page cache's pages
+//! instead (many pages per fault, nothing copied), so a large file is mapped where the
+//! platform can ([`Bytes`] is the same slice either way) and read into memory where it
+//! cannot.
 //!
 //! A mapping sees the file as it is when a page is touched. A file another process changes
 //! while it is being baked is a race whatever the reader does; a file another process

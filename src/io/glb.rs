@@ -1,7 +1,8 @@
 //! The binary glTF container: a 12-byte header, a JSON chunk, an optional BIN chunk.
 //!
 //! [`split`] checks the header and chunk lengths against the file and returns where the chunks
-//! are; it never copies. Errors are placed at `GLB header` or `GLB chunk N`.
+//! are; it never copies. Errors are placed at `GLB header` or `GLB chunk N`. [`build`] is the
+//! inverse for a JSON text and a BIN payload held whole, for tests and minimal containers.
 
 use std::ops::Range;
 

@@ -1,10 +1,10 @@
 //! A file's bytes: a large file mapped, or read into memory by several threads at once.
 //!
-//! Reading a 100 MB input from the page cache is a memory copy (and the first touch of the
+//! Reading a large input from the page cache is a memory copy (and the first touch of the
 //! pages it lands in), work that one thread does at about the speed of one core. On Unix a
 //! large file is mapped instead ([`Bytes::map`]: no copy at all). Where it cannot be mapped
 //! and the platform can read at an offset (`pread`), a large file is read in pieces by the
-//! current rayon pool, so with `-j 2` both cores copy (issue 6). The bytes are the same.
+//! current rayon pool, so that with `-j 2` both cores copy. The bytes are the same.
 
 use std::fs::File;
 use std::io::{self, Read};
