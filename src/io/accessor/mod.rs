@@ -4,7 +4,9 @@
 //! normalization) without touching data, so callers can check counts before decoding.
 //! [`read_accessor`] decodes it to `f64`s: every offset and length is computed with checked
 //! arithmetic and compared with the buffer view and buffer before anything is allocated.
-//! Errors are placed at `accessors[i]…` and name the numbers involved.
+//! Errors are placed at `accessors[i]…` and name the numbers involved. Sparse substitution,
+//! which has rules of its own (its indices and values, their packing and order), is in
+//! `sparse.rs`.
 
 use serde_json::Value;
 
@@ -12,6 +14,8 @@ use crate::error::{Error, Result};
 use crate::io::bytes::Bytes;
 use crate::io::json;
 use crate::io::source::Asset;
+
+mod sparse;
 
 /// The most values (components) an accessor without a `bufferView` may expand to. Such an
 /// accessor is all zeros (plus sparse substitutions), so its size is not backed by any data;
@@ -309,6 +313,7 @@ pub fn accessor_info(doc: &Value, index: usize, user: &str) -> Result<AccessorIn
 
 /// A buffer view's bytes and stride.
 struct View<'a> {
+    /// The view's bytes.
     bytes: &'a [u8],
     /// Offset of the view in its buffer (for alignment checks).
     offset: usize,
@@ -466,7 +471,7 @@ pub fn read_accessor(doc: &Value, buffers: &[Bytes], index: usize, user: &str) -
     };
 
     if let Some(sparse) = acc.get("sparse") {
-        apply_sparse(doc, buffers, &info, sparse, &mut values)?;
+        sparse::apply_sparse(doc, buffers, &info, sparse, &mut values)?;
     }
     Ok(Accessor { info, values })
 }
@@ -510,143 +515,6 @@ fn decode_strided(
         }
     }
     Some(out)
-}
-
-/// Apply `accessors[i].sparse`: strictly increasing indices below `count`, tightly packed values.
-fn apply_sparse(
-    doc: &Value,
-    buffers: &[Bytes],
-    info: &AccessorInfo,
-    sparse: &Value,
-    values: &mut [f64],
-) -> Result<()> {
-    let place = format!("{}.sparse", place_of(info.index));
-    let sparse = json::object(sparse, &place)?;
-    let n = json::req_usize(sparse, "count", &place)?;
-    if n == 0 || n > info.count {
-        return Err(Error::input(
-            json::join(&place, "count"),
-            format!(
-                "is {n}; it must be between 1 and the accessor's count {}",
-                info.count
-            ),
-        ));
-    }
-    let ncomp = info.components();
-
-    // Indices.
-    let ip = json::join(&place, "indices");
-    let indices = json::object(
-        sparse
-            .get("indices")
-            .ok_or_else(|| Error::input(&ip, "is required but missing"))?,
-        &ip,
-    )?;
-    let code = json::opt_u64(indices, "componentType", &ip)?
-        .ok_or_else(|| Error::input(json::join(&ip, "componentType"), "is required but missing"))?;
-    let ict = match ComponentType::from_gltf(code) {
-        Some(t @ (ComponentType::U8 | ComponentType::U16 | ComponentType::U32)) => t,
-        _ => {
-            return Err(Error::input(
-                json::join(&ip, "componentType"),
-                format!("{code} is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT"),
-            ))
-        }
-    };
-    let idx_bytes = packed(doc, buffers, indices, &ip, n, ict.size(), ict.size())?;
-
-    // Values.
-    let vp = json::join(&place, "values");
-    let vals = json::object(
-        sparse
-            .get("values")
-            .ok_or_else(|| Error::input(&vp, "is required but missing"))?,
-        &vp,
-    )?;
-    let elem = info.element_size();
-    let val_bytes = packed(doc, buffers, vals, &vp, n, elem, info.component_type.size())?;
-    let sub_info = AccessorInfo { count: n, ..*info };
-    let sub = decode_strided(val_bytes, &sub_info, elem, n * ncomp)
-        .ok_or_else(|| Error::input(&vp, "data out of range"))?;
-
-    let mut prev: Option<usize> = None;
-    for k in 0..n {
-        let at = k * ict.size();
-        let raw = idx_bytes
-            .get(at..at + ict.size())
-            .and_then(|b| ict.decode(b, false))
-            .ok_or_else(|| Error::input(&ip, "data out of range"))?;
-        // Indices are unsigned integers below 2^32: exact in f64.
-        let i = raw as usize;
-        if i >= info.count {
-            return Err(Error::input(
-                &ip,
-                format!(
-                    "index {i} (entry {k}) is not below the accessor's count {}",
-                    info.count
-                ),
-            ));
-        }
-        if prev.is_some_and(|p| i <= p) {
-            return Err(Error::input(
-                &ip,
-                format!(
-                    "indices must be strictly increasing: entry {k} is {i} after {}",
-                    prev.unwrap_or(0)
-                ),
-            ));
-        }
-        prev = Some(i);
-        let dst = values
-            .get_mut(i * ncomp..(i + 1) * ncomp)
-            .ok_or_else(|| Error::input(&ip, "index out of range"))?;
-        let src = sub
-            .get(k * ncomp..(k + 1) * ncomp)
-            .ok_or_else(|| Error::input(&vp, "data out of range"))?;
-        dst.copy_from_slice(src);
-    }
-    Ok(())
-}
-
-/// The `n * elem` tightly packed bytes a sparse `indices` / `values` object refers to.
-fn packed<'a>(
-    doc: &Value,
-    buffers: &'a [Bytes],
-    obj: &Value,
-    place: &str,
-    n: usize,
-    elem: usize,
-    align: usize,
-) -> Result<&'a [u8]> {
-    let vi = json::req_usize(obj, "bufferView", place)?;
-    let v = view(doc, buffers, vi, &json::join(place, "bufferView"))?;
-    if v.stride.is_some() {
-        return Err(Error::input(
-            json::join(place, "bufferView"),
-            format!("bufferViews[{vi}] has a byteStride; sparse data must be tightly packed"),
-        ));
-    }
-    let offset = json::opt_usize(obj, "byteOffset", place)?.unwrap_or(0);
-    if v.offset.checked_add(offset).is_none_or(|o| o % align != 0) {
-        return Err(Error::input(
-            json::join(place, "byteOffset"),
-            format!("{offset} is not a multiple of the {align}-byte component size"),
-        ));
-    }
-    let needed = n.checked_mul(elem);
-    needed
-        .and_then(|len| offset.checked_add(len))
-        .and_then(|end| v.bytes.get(offset..end))
-        .ok_or_else(|| {
-            Error::input(
-                place,
-                format!(
-                    "needs {} bytes at offset {offset} but bufferViews[{vi}] has {}",
-                    needed.map_or_else(|| "more than 2^64".to_string(), |n| n.to_string()),
-                    v.bytes.len()
-                ),
-            )
-        })
 }
 
 #[cfg(test)]
@@ -863,75 +731,5 @@ mod tests {
         );
         let e = read1(&doc, &buf).unwrap_err();
         assert_eq!(e.kind, ErrorKind::Limit);
-    }
-
-    fn sparse_doc(indices: &[u16]) -> (Value, Vec<u8>) {
-        // Base: 4 floats 1..4; sparse replaces given indices with 10, 20, ...
-        let mut buf = f32s(&[1.0, 2.0, 3.0, 4.0]);
-        let idx_at = buf.len();
-        buf.extend(indices.iter().flat_map(|i| i.to_le_bytes()));
-        while !buf.len().is_multiple_of(4) {
-            buf.push(0);
-        }
-        let val_at = buf.len();
-        let vals: Vec<f32> = (1..=indices.len()).map(|k| 10.0 * k as f32).collect();
-        buf.extend(f32s(&vals));
-        let doc = json!({
-            "accessors": [{"bufferView": 0, "componentType": 5126, "type": "SCALAR", "count": 4,
-                "sparse": {"count": indices.len(),
-                    "indices": {"bufferView": 1, "componentType": 5123},
-                    "values": {"bufferView": 2}}}],
-            "bufferViews": [
-                {"buffer": 0, "byteLength": 16},
-                {"buffer": 0, "byteOffset": idx_at, "byteLength": 2 * indices.len()},
-                {"buffer": 0, "byteOffset": val_at, "byteLength": 4 * indices.len()}]
-        });
-        (doc, buf)
-    }
-
-    #[test]
-    fn sparse_substitution_and_errors() {
-        let (doc, buf) = sparse_doc(&[1, 3]);
-        assert_eq!(
-            read1(&doc, &buf).unwrap().values,
-            vec![1.0, 10.0, 3.0, 20.0]
-        );
-
-        let (mut doc, buf) = sparse_doc(&[2]);
-        doc["accessors"][0]
-            .as_object_mut()
-            .unwrap()
-            .remove("bufferView");
-        assert_eq!(read1(&doc, &buf).unwrap().values, vec![0.0, 0.0, 10.0, 0.0]);
-
-        let (doc, buf) = sparse_doc(&[2, 2]);
-        let e = read1(&doc, &buf).unwrap_err();
-        assert_eq!(e.place, "accessors[0].sparse.indices");
-        assert!(
-            e.message
-                .contains("strictly increasing: entry 1 is 2 after 2"),
-            "{e}"
-        );
-        let (doc, buf) = sparse_doc(&[1, 4]);
-        let e = read1(&doc, &buf).unwrap_err();
-        assert_eq!(e.place, "accessors[0].sparse.indices");
-        assert!(
-            e.message
-                .contains("index 4 (entry 1) is not below the accessor's count 4"),
-            "{e}"
-        );
-
-        let (mut doc, buf) = sparse_doc(&[1]);
-        doc["accessors"][0]["sparse"]["count"] = json!(3);
-        let e = read1(&doc, &buf).unwrap_err();
-        assert_eq!(e.place, "accessors[0].sparse.indices");
-        assert!(e.message.contains("needs 6 bytes"), "{e}");
-        doc["accessors"][0]["sparse"]["count"] = json!(9);
-        let e = read1(&doc, &buf).unwrap_err();
-        assert_eq!(e.place, "accessors[0].sparse.count");
-        doc["accessors"][0]["sparse"]["count"] = json!(1);
-        doc["accessors"][0]["sparse"]["indices"]["componentType"] = json!(5126);
-        let e = read1(&doc, &buf).unwrap_err();
-        assert_eq!(e.place, "accessors[0].sparse.indices.componentType");
     }
 }
