@@ -16,7 +16,8 @@ mod targets;
 #[cfg(test)]
 mod test_doc;
 
-pub(crate) use plan::{check_track_times, decode_track, plan_animations, PlanItem, TrackPlan};
+pub(crate) use plan::{plan_animations, PlanItem, TrackPlan};
+pub(crate) use samplers::{check_track_times, decode_track};
 
 use serde_json::Value;
 

@@ -3,21 +3,19 @@
 //! [`plan_animations`] walks the document's animations as the eager reader does but stops
 //! short of the samplers' accessors: it resolves every channel's target, puts each warning
 //! where the eager reader would have pushed it, and leaves one [`TrackPlan`] per used
-//! sampler. [`decode_track`] turns a plan into its track later, in any order and on any
-//! thread; [`check_track_times`] checks all but the values. The bake works from the plan so
-//! that it holds only the tracks its workers are baking; [`read_animations_in`] walks the
-//! same plan eagerly, so both see the same tracks, warnings and first error.
+//! sampler, which `samplers.rs` turns into its track later ([`decode_track`]), in any order
+//! and on any thread. The bake works from the plan so that it holds only the tracks its
+//! workers are baking; [`read_animations_in`] walks the same plan eagerly, so both see the
+//! same tracks, warnings and first error.
 //!
 //! [`read_animations_in`]: super::read_animations_in
+//! [`decode_track`]: super::decode_track
 
 use serde_json::Value;
 
-use super::samplers::{read_track, Values};
 use super::targets::{self, Target};
 use crate::error::{Error, Result, Warning};
-use crate::io::bytes::Bytes;
 use crate::io::json;
-use crate::track::Track;
 
 /// One step of [`plan_animations`], in the order the eager reader
 /// ([`read_animations_in`](super::read_animations_in)) would take it.
@@ -32,7 +30,7 @@ pub(crate) enum PlanItem<'a> {
     },
     /// A warning, where the eager reader would have pushed it.
     Warning(Warning),
-    /// A sampler that a channel uses: [`decode_track`] reads it.
+    /// A sampler that a channel uses: [`decode_track`](super::decode_track) reads it.
     Track(TrackPlan<'a>),
     /// The error the eager reader stops at (nothing follows it).
     Error(Error),
@@ -54,9 +52,9 @@ pub(crate) struct TrackPlan<'a> {
 /// Everything [`read_animations_in`](super::read_animations_in) does except decoding the
 /// samplers' accessors: the channel targets resolved, and one [`PlanItem::Track`] per used
 /// sampler to decode later (one at a time, in any order, on any thread) with
-/// [`decode_track`]. Walking the items in order and decoding each track gives exactly the
-/// eager reader's tracks, warnings and first error; the bake uses this to hold only the
-/// tracks its workers are baking.
+/// [`decode_track`](super::decode_track). Walking the items in order and decoding each
+/// track gives exactly the eager reader's tracks, warnings and first error; the bake uses
+/// this to hold only the tracks its workers are baking.
 pub(crate) fn plan_animations(doc: &Value) -> Vec<PlanItem<'_>> {
     let mut items = Vec::new();
     let list = match json::opt_array(doc, "animations", "") {
@@ -73,31 +71,6 @@ pub(crate) fn plan_animations(doc: &Value) -> Vec<PlanItem<'_>> {
         }
     }
     items
-}
-
-/// Decode one planned track: the accessors read and checked as
-/// [`read_animations_in`](super::read_animations_in) does.
-pub(crate) fn decode_track(
-    doc: &Value,
-    buffers: &[Bytes],
-    plan: &TrackPlan<'_>,
-) -> Result<(Track, Vec<Warning>)> {
-    let mut warnings = Vec::new();
-    let t = read_track(doc, buffers, plan, Values::Decode, &mut warnings)?;
-    Ok((t, warnings))
-}
-
-/// [`decode_track`] up to the values: the sampler, the key times (decoded and checked) and
-/// the output accessor's header (type, count, packing) — every check but those of the
-/// values themselves (their bytes in the buffer, finiteness, quaternion lengths), which
-/// [`decode_track`] of the same plan makes. The track's `values` are empty. No warnings
-/// come from this part.
-pub(crate) fn check_track_times(
-    doc: &Value,
-    buffers: &[Bytes],
-    plan: &TrackPlan<'_>,
-) -> Result<Track> {
-    read_track(doc, buffers, plan, Values::Skip, &mut Vec::new())
 }
 
 /// Resolve `animations[a]`'s channels and push its items (an error stops it: the items

@@ -7,7 +7,8 @@
 //! × the morph-target count for weights), tight packing, finite values, and rotation keys
 //! that are quaternions (zero is an error, off unit length a warning). The key times and the
 //! output header are checked before the values are decoded, so the bake can check a track's
-//! times without holding its values.
+//! times ([`check_track_times`]) without holding its values, and decode it
+//! ([`decode_track`]) when a worker takes it.
 
 use serde_json::Value;
 
@@ -18,6 +19,31 @@ use crate::io::accessor::{self, AccessorInfo, AccessorType, ComponentType};
 use crate::io::bytes::Bytes;
 use crate::io::json;
 use crate::track::{Interpolation, TargetPath, Track};
+
+/// Decode one planned track: the accessors read and checked as
+/// [`read_animations_in`](super::read_animations_in) does.
+pub(crate) fn decode_track(
+    doc: &Value,
+    buffers: &[Bytes],
+    plan: &TrackPlan<'_>,
+) -> Result<(Track, Vec<Warning>)> {
+    let mut warnings = Vec::new();
+    let t = read_track(doc, buffers, plan, Values::Decode, &mut warnings)?;
+    Ok((t, warnings))
+}
+
+/// [`decode_track`] up to the values: the sampler, the key times (decoded and checked) and
+/// the output accessor's header (type, count, packing) — every check but those of the
+/// values themselves (their bytes in the buffer, finiteness, quaternion lengths), which
+/// [`decode_track`] of the same plan makes. The track's `values` are empty. No warnings
+/// come from this part.
+pub(crate) fn check_track_times(
+    doc: &Value,
+    buffers: &[Bytes],
+    plan: &TrackPlan<'_>,
+) -> Result<Track> {
+    read_track(doc, buffers, plan, Values::Skip, &mut Vec::new())
+}
 
 /// Whether [`read_track`] decodes the output values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
