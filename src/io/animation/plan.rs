@@ -128,3 +128,36 @@ fn plan_animation_inner<'a>(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use serde_json::json;
+
+    use crate::io::animation::test_doc::{translation, Doc};
+    use crate::track::Interpolation;
+
+    #[test]
+    fn one_track_per_used_sampler_in_sampler_order() {
+        let mut d = Doc::new();
+        let s0 = d.channel(translation(2), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        d.channel(translation(0), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        // A channel on node 1 reusing sampler 1, listed before it in a new order.
+        let chans = d.json["animations"][0]["channels"].as_array_mut().unwrap();
+        chans.insert(0, json!({"sampler": 1, "target": translation(1)}));
+        // An unused sampler.
+        let input = d.floats("SCALAR", &[0.0]);
+        let output = d.floats("VEC3", &[0.0, 0.0, 0.0]);
+        d.json["animations"][0]["samplers"]
+            .as_array_mut()
+            .unwrap()
+            .push(json!({"input": input, "output": output}));
+        let (set, warnings) = d.read().unwrap();
+        let t = &set.animations[0].tracks;
+        assert_eq!(t.len(), 2);
+        assert_eq!((t[0].sampler, t[0].channel, t[0].node), (s0, 1, Some(2)));
+        assert_eq!((t[1].sampler, t[1].channel, t[1].node), (1, 0, Some(1)));
+        assert_eq!(t[0].interpolation, Interpolation::Linear);
+        assert_eq!(warnings.len(), 1);
+        assert_eq!(warnings[0].place, "animations[0].samplers[2]");
+    }
+}
