@@ -1,33 +1,8 @@
 //! Baking: every channel of an animation sampled on one grid, in parallel, deterministically.
 
-/// One animation after the bake.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BakedAnimation {
-    /// Index in `animations`.
-    pub index: usize,
-    /// The shared sample times (the new input accessor), strictly increasing.
-    pub times: Vec<f32>,
-    /// The samplers that were baked; samplers not listed (STEP, pointer channels, unused
-    /// samplers) are kept as they are.
-    pub samplers: Vec<BakedSampler>,
-}
-
-/// One baked sampler: LINEAR, float32 outputs on the animation's shared times.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BakedSampler {
-    /// Index in `animations[a].samplers`.
-    pub sampler: usize,
-    /// The accessor type of the output: `VEC3`, `VEC4` or `SCALAR` (weights).
-    pub accessor_type: &'static str,
-    /// Components per sample time (3, 4, or the morph-target count for weights).
-    pub width: usize,
-    /// `times.len() * width` floats, sample-major (a run of the bake's one shared block:
-    /// [`Samples`]).
-    pub values: Samples,
-}
-
 use rayon::prelude::*;
 
+use crate::baked::{BakedAnimation, BakedSampler};
 use crate::error::{Result, Warning};
 use crate::grid::{grid, grid_len, Grid};
 use crate::io::animation::{check_track_times, decode_track, plan_animations, PlanItem, TrackPlan};
@@ -36,7 +11,7 @@ use crate::io::source::Asset;
 use crate::options::BakeOptions;
 use crate::samples::{Block, Samples};
 use crate::spline::sample_grid_into;
-use crate::track::{AnimationSet, Interpolation, TargetPath, Track};
+use crate::track::{is_baked, AnimationSet, TargetPath, Track};
 
 /// Counts of one bake, for the summary line and JSON reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -83,11 +58,6 @@ pub struct Baked {
 
 /// The most sample bytes one document's bake may produce (4 GiB), checked before work starts.
 pub const MAX_BAKED_BYTES: u64 = 4 << 30;
-
-/// Whether the bake replaces this track's sampler (STEP and pointer targets are carried through).
-pub fn is_baked(track: &Track) -> bool {
-    !matches!(track.path, TargetPath::Pointer(_)) && track.interpolation != Interpolation::Step
-}
 
 /// The output accessor type of a baked track.
 fn accessor_type(track: &Track) -> &'static str {

@@ -88,6 +88,7 @@
 //! ```
 
 pub mod bake;
+pub mod baked;
 pub mod batch;
 pub mod error;
 pub mod grid;
@@ -101,7 +102,8 @@ mod scan;
 pub mod spline;
 pub mod track;
 
-pub use bake::{bake, BakeStats, Baked, BakedAnimation, BakedSampler};
+pub use bake::{bake, BakeStats, Baked};
+pub use baked::{BakedAnimation, BakedSampler};
 pub use error::{Error, ErrorKind, Result, Warning};
 pub use io::animation::read_animations;
 pub use io::source::{read_asset, Asset};

@@ -132,6 +132,11 @@ impl Track {
     }
 }
 
+/// Whether the bake replaces this track's sampler (STEP and pointer targets are carried through).
+pub fn is_baked(track: &Track) -> bool {
+    !matches!(track.path, TargetPath::Pointer(_)) && track.interpolation != Interpolation::Step
+}
+
 /// The decoded animations of one document.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct AnimationSet {

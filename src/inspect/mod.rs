@@ -13,11 +13,11 @@ use std::path::Path;
 use rayon::prelude::*;
 use serde_json::Value;
 
-use crate::bake::is_baked;
 use crate::error::{Result, Warning};
 use crate::io::animation::read_animations;
 use crate::io::source::read_asset;
 use crate::options::SplineOptions;
+use crate::track::is_baked;
 use crate::track::{Animation, AnimationSet, Interpolation, TargetPath, Track};
 use metrics::{measure, ChannelMetrics, Kind, MetricOptions};
 

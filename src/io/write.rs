@@ -44,7 +44,7 @@
 //! let asset = source::read_asset(Path::new("walk.gltf"))?;
 //! let out = Path::new("walk.baked.glb");
 //! let format = write::OutputFormat::from_path(out, false)?;
-//! let baked = Vec::new(); // from crate::bake
+//! let baked = Vec::new(); // from gltf_resample::bake
 //! let encoded = write::encode(&asset, &baked, out, format)?;
 //! for w in &encoded.warnings {
 //!     eprintln!("warning: {}: {w}", asset.path.display());
@@ -75,7 +75,7 @@ use serde_json::{Map, Value};
 use crate::io::bytes::Bytes;
 use crate::samples::Samples;
 
-use crate::bake::BakedAnimation;
+use crate::baked::BakedAnimation;
 use crate::error::{Error, Result, Warning};
 use crate::io::source::Asset;
 

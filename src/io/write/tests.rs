@@ -4,7 +4,7 @@
 //! sharing and not sharing inputs; outputs are read back with serde_json and the `gltf` crate.
 
 use super::*;
-use crate::bake::BakedSampler;
+use crate::baked::BakedSampler;
 use crate::io::source::Container;
 use serde_json::json;
 
