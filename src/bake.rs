@@ -119,7 +119,8 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
             tracks: a.tracks.iter().map(TrackMeta::of).collect(),
         })
         .collect();
-    bake_core(&metas, opts, &|ai, ti, g, out| {
+    let plan = plan_core(&metas, opts)?;
+    bake_plan(&metas, &plan, &|ai, ti, g, out| {
         let track = set
             .animations
             .get(ai)
@@ -213,9 +214,7 @@ pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {
 /// [`bake`] of the animations [`decode_asset`] checked: the same result, each track decoded
 /// again by the worker that bakes it and dropped after.
 pub fn bake_decoded(decoded: &Decoded<'_>, opts: &BakeOptions) -> Result<Baked> {
-    bake_core(&decoded.metas, opts, &|ai, ti, g, out| {
-        sample_decoded(decoded, opts, ai, ti, g, out)
-    })
+    plan_decoded(decoded, opts)?.bake()
 }
 
 /// Track `ti` of animation `ai` of `decoded`, decoded and sampled into `out`.
@@ -239,9 +238,10 @@ fn sample_decoded(
     Ok(warnings)
 }
 
-/// [`bake_decoded`] planned but not run: the CLI's writer encodes the output's layout
-/// from the plan's shape, then runs the bake into the output file (`io::write::fill`).
-/// Baking the plan gives the same values, warnings and errors as [`bake_decoded`].
+/// [`bake_decoded`] planned but not run: its grids and sizes known, no sample computed.
+/// The pipeline bakes it into memory ([`PlannedBake::bake`]), or encodes the output's
+/// layout from the plan's shape first and then runs the bake into the output file
+/// ([`PlannedBake::run`], `io::write::fill`): the same values, warnings and errors.
 pub(crate) struct PlannedBake<'d, 'a> {
     decoded: &'d Decoded<'a>,
     opts: &'d BakeOptions,
@@ -283,6 +283,14 @@ impl PlannedBake<'_, '_> {
             runs,
         )
     }
+
+    /// Bake every sampler into one block of memory ([`bake_decoded`] after its plan).
+    pub(crate) fn bake(&self) -> Result<Baked> {
+        let (decoded, opts) = (self.decoded, self.opts);
+        bake_plan(&decoded.metas, &self.plan, &|ai, ti, g, out| {
+            sample_decoded(decoded, opts, ai, ti, g, out)
+        })
+    }
 }
 
 /// One track's curve sampled on its animation's grid into `values` (`g.eval.len() *`
@@ -319,13 +327,13 @@ fn sample_track(
 /// Samples track `ti` of animation `ai` on a grid into the given run of floats.
 type SampleFn<'s> = dyn Fn(usize, usize, &Grid, &mut [f32]) -> Result<Vec<Warning>> + Sync + 's;
 
-fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> Result<Baked> {
-    let plan = plan_core(anims, opts)?;
+/// Bake `plan` of `anims` into memory, each job sampled by `sample`.
+fn bake_plan(anims: &[AnimMeta], plan: &Plan<'_>, sample: &SampleFn<'_>) -> Result<Baked> {
     // Every job's values in one block, its memory mapped before the workers start
     // (src/samples.rs).
     let mut block = Block::new(plan.lens.clone());
-    let run = run_jobs(&plan, sample, block.runs());
-    let mut baked = skeleton(anims, &plan, block.into_samples());
+    let run = run_jobs(plan, sample, block.runs());
+    let mut baked = skeleton(anims, plan, block.into_samples());
     baked.warnings.extend(run?);
     Ok(baked)
 }

@@ -21,9 +21,9 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use crate::error::{Error, Result};
-use crate::io::write::{Content, OutputFormat};
+use crate::io::write::{Content, OutputFormat, Sink};
 use crate::options::BakeOptions;
-use crate::process::{bake_and_write, bake_to_memory, FileJob, FileReport};
+use crate::process::{bake_job, FileJob, FileReport};
 
 /// Where outputs go.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -393,11 +393,11 @@ pub fn run_one(
         in_place: job.in_place,
     };
     match mode {
-        Mode::Check => match bake_to_memory(&fj, opts) {
+        Mode::Check => match bake_job(&fj, opts, Sink::Memory) {
             Err(e) => (Err(e), None),
-            Ok((encoded, report)) => (Ok(report), Some(check_outputs(&encoded.files))),
+            Ok(baked) => (Ok(baked.report), Some(check_outputs(&baked.files))),
         },
-        Mode::Write => (bake_and_write(&fj, opts), None),
+        Mode::Write => (bake_job(&fj, opts, Sink::Mapped).map(|b| b.report), None),
     }
 }
 

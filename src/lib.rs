@@ -6,7 +6,12 @@
 //! io::source (bytes, buffers) ─► io::animation (tracks) ─► spline (curves) ─► bake (grid, rayon) ─► io::write
 //! ```
 //!
-//! [`process::bake_file`] runs that chain for one file; [`batch::plan`] and [`batch::run`] are
+//! No module imports one to its right: what the bake hands the writer ([`baked`], with its
+//! values' storage in [`samples`]) lives below both.
+//!
+//! [`process::bake_job`] runs that chain for one file, into a [`Sink`]: kept in memory,
+//! written atomically, or (what [`process::bake_file`] and the CLI use) with the baked values
+//! computed straight into the mapped output file. [`batch::plan`] and [`batch::run`] are
 //! what the `gltf-resample bake` command does with its PATHs: find the inputs, decide each
 //! output, then bake them in parallel with at most a few files in memory, reporting each
 //! file in input order. Outputs are byte-identical whatever the thread count or input order.
@@ -46,8 +51,8 @@
 //!
 //! ```
 //! use gltf_resample::batch::{plan, run, Destination, Mode};
-//! use gltf_resample::process::bake_file;
-//! use gltf_resample::BakeOptions;
+//! use gltf_resample::process::{bake_file, bake_job, FileJob};
+//! use gltf_resample::{BakeOptions, Sink};
 //! use std::path::Path;
 //!
 //! # fn main() -> gltf_resample::Result<()> {
@@ -60,6 +65,16 @@
 //! let report = bake_file(input, &out_dir.join("single.gltf"), &opts)?;
 //! println!("{}", report.summary());
 //! assert!(out_dir.join("single.bin").is_file());
+//!
+//! // The same bake into memory: the files it would write, and nothing written.
+//! let single = out_dir.join("single.gltf");
+//! let job = FileJob { input, output: &single, format: None, in_place: false };
+//! let baked = bake_job(&job, &opts, Sink::Memory)?;
+//! assert_eq!(baked.report.bytes_out, report.bytes_out);
+//! for (path, bytes) in &baked.files {
+//!     let on_disk = std::fs::read(path).map_err(|e| gltf_resample::Error::io(path, &e))?;
+//!     assert!(bytes.eq_bytes(&on_disk));
+//! }
 //!
 //! // A batch: PATHs (files or folders) and a destination become jobs, run on rayon's pool.
 //! let jobs = plan(
@@ -107,7 +122,7 @@ pub use baked::{BakedAnimation, BakedSampler};
 pub use error::{Error, ErrorKind, Result, Warning};
 pub use io::animation::read_animations;
 pub use io::source::{read_asset, Asset};
-pub use io::write::{encode, write_atomic, OutputFormat};
+pub use io::write::{encode, write_atomic, OutputFormat, Sink};
 pub use options::{BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions};
-pub use process::{bake_file, bake_to_memory, FileReport};
+pub use process::{bake_file, bake_job, BakedFile, FileJob, FileReport};
 pub use track::{Animation, AnimationSet, Interpolation, TargetPath, Track};

@@ -1,5 +1,7 @@
-//! One file, end to end: read → decode tracks → bake → encode → write. The function the CLI
-//! calls for every input, and the one a build script calls.
+//! One file, end to end: read → decode tracks → plan → bake → encode → deliver. One
+//! pipeline whatever the destination ([`Sink`]): the output kept in memory, written
+//! atomically, or baked straight into the mapped output file. The function the CLI calls
+//! for every input, and the one a build script calls.
 
 #![warn(missing_docs)]
 
@@ -8,12 +10,12 @@ use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-use crate::bake::{bake_decoded, decode_asset, plan_decoded, AnimationStats, BakeStats, Decoded};
+use crate::bake::{decode_asset, plan_decoded, AnimationStats, BakeStats, PlannedBake};
 use crate::error::{Error, Result, Warning};
 use crate::io::source::{read_asset, Asset};
 use crate::io::write::{
-    encode_copy, encode_owned, same_file, write_atomic, write_filling, Encoded, Filled,
-    OutputFormat, Values,
+    create_output_dir, deliver, encode_with, same_file, write_filling, Content, Encoded, Filled,
+    OutputFormat, Sink, Values,
 };
 use crate::options::BakeOptions;
 use crate::samples::placeholders;
@@ -25,12 +27,13 @@ pub struct Timings {
     pub read: Duration,
     /// Decoding and checking every track (in parallel; each is dropped once checked).
     pub decode: Duration,
-    /// Decoding each track again where it is baked, building its curve and sampling it.
+    /// Planning the grids, then decoding each track again where it is baked, building its
+    /// curve and sampling it.
     pub bake: Duration,
     /// Building the output document and bytes.
     pub encode: Duration,
     /// Writing the files. When the bake goes straight into the output file
-    /// ([`bake_and_write`]), this is the writing around it: the bytes before and after the
+    /// ([`Sink::Mapped`]), this is the writing around it: the bytes before and after the
     /// baked values, mapping and populating their span, and the renames.
     pub write: Duration,
 }
@@ -69,124 +72,209 @@ pub struct FileJob<'a> {
     pub in_place: bool,
 }
 
-/// Bake a file in memory: everything but the write. The returned [`Encoded`] holds the
-/// output files; the report's `bytes_out` is their total size.
-pub fn bake_to_memory(job: &FileJob<'_>, opts: &BakeOptions) -> Result<(Encoded, FileReport)> {
-    with_decoded(job, |asset, decoded, doc, warnings, timings| {
-        bake_in_memory(job, opts, asset, decoded, Some(doc), warnings, timings)
-    })
+/// What [`bake_job`] gives back.
+#[derive(Debug)]
+pub struct BakedFile {
+    /// What happened.
+    pub report: FileReport,
+    /// With [`Sink::Memory`], every output file (`(path, bytes)`, the main file first);
+    /// otherwise empty: the files are on disk.
+    pub files: Vec<(PathBuf, Content)>,
 }
 
-/// Bake a file and write its outputs: [`bake_to_memory`] then [`write_atomic`] (the output's
-/// folder created first), with the same files, report and errors. Where the output can be
-/// mapped (Linux), the baked values are computed straight into the output file instead of
-/// into memory first, so they are never copied (`io::write::fill`, issue 6); the report's
-/// `bake` phase is then the fill, and `write` the rest of the writing.
-pub fn bake_and_write(job: &FileJob<'_>, opts: &BakeOptions) -> Result<FileReport> {
-    with_decoded(job, |asset, decoded, doc, warnings, timings| {
-        let mut doc = Some(doc);
-        if let Some(report) =
-            bake_into_file(job, opts, asset, &decoded, &mut doc, &warnings, timings)?
-        {
-            return Ok(report);
-        }
-        // The files cannot be filled in place: bake into memory, then write.
-        let (encoded, mut report) =
-            bake_in_memory(job, opts, asset, decoded, doc, warnings, timings)?;
-        let t = Instant::now();
-        create_output_dir(job.output)?;
-        write_atomic(&encoded)?;
-        report.timings.write = t.elapsed();
-        Ok(report)
-    })
-}
-
-/// Read and check `job`'s input, then `then` with the asset, its decoded animations, the
-/// warnings so far and the timings so far; every error names the input file.
-fn with_decoded<R>(
-    job: &FileJob<'_>,
-    then: impl FnOnce(&Asset, Decoded<'_>, Value, Vec<Warning>, Timings) -> Result<R>,
-) -> Result<R> {
-    let (input, output) = (job.input, job.output);
-    let run = || -> Result<R> {
-        if !job.in_place && same_file(input, output) {
+/// Bake `job`'s input and deliver its output files to `sink`: read the asset, check and
+/// measure its tracks, plan the grids, bake, encode, then keep the files in memory or write
+/// them atomically (nothing is written on error). The files, the report and the errors are
+/// the same for every sink; every error names the input file.
+pub fn bake_job(job: &FileJob<'_>, opts: &BakeOptions, sink: Sink) -> Result<BakedFile> {
+    let run = || -> Result<BakedFile> {
+        if !job.in_place && same_file(job.input, job.output) {
             return Err(Error::usage(
                 "the output is the input; choose another output path",
             ));
         }
         let mut timings = Timings::default();
         let t = Instant::now();
-        let asset = read_asset(input)?;
+        let asset = read_asset(job.input)?;
         timings.read = t.elapsed();
 
         let t = Instant::now();
         // Tracks are checked here and decoded again where they are baked, one per worker,
-        // so the decoded tracks never all sit in memory at once (issue 6). The copy of the
-        // document the encoder edits is made meanwhile, on the same pool: the encode is
-        // one thread, the decode many.
+        // so the decoded tracks never all sit in memory at once. The copy of the document
+        // the encoder edits is made meanwhile, on the same pool: the encode is one thread,
+        // the decode many.
         let (decoded, doc) = rayon::join(|| decode_asset(&asset), || asset.json.clone());
-        let (decoded, mut warnings) = decoded?;
-        let mut all = asset.warnings.clone();
-        all.append(&mut warnings);
+        let (decoded, mut decode_warnings) = decoded?;
+        let mut warnings = asset.warnings.clone();
+        warnings.append(&mut decode_warnings);
         timings.decode = t.elapsed();
-        then(&asset, decoded, doc, all, timings)
+
+        let t = Instant::now();
+        let planned = plan_decoded(&decoded, opts)?;
+        timings.bake = t.elapsed();
+        let file = Stage {
+            job,
+            asset: &asset,
+            format: job.format.unwrap_or_else(|| OutputFormat::of_asset(&asset)),
+            warnings,
+            timings,
+        };
+        let mut doc = Some(doc);
+        if sink == Sink::Mapped {
+            if let Some(report) = file.fill_in_place(&planned, &mut doc)? {
+                return Ok(BakedFile {
+                    report,
+                    files: Vec::new(),
+                });
+            }
+        }
+        let (encoded, mut report) = file.in_memory(&planned, doc)?;
+        let t = Instant::now();
+        let files = deliver(encoded, sink)?;
+        if sink != Sink::Memory {
+            report.timings.write = t.elapsed();
+        }
+        Ok(BakedFile { report, files })
     };
-    run().map_err(|e| e.in_file(input))
+    run().map_err(|e| e.in_file(job.input))
 }
 
-/// The bake into memory and the encoding of a decoded asset ([`bake_to_memory`] after
-/// the decode); `doc` is the copy of the document to edit, if one was made.
-fn bake_in_memory(
-    job: &FileJob<'_>,
-    opts: &BakeOptions,
-    asset: &Asset,
-    decoded: Decoded<'_>,
-    doc: Option<Value>,
-    mut all: Vec<Warning>,
-    mut timings: Timings,
-) -> Result<(Encoded, FileReport)> {
-    let t = Instant::now();
-    let baked = bake_decoded(&decoded, opts)?;
-    drop(decoded);
-    all.extend(baked.warnings.iter().cloned());
-    timings.bake = t.elapsed();
+/// Bake `input` and write the result to `output` atomically (nothing is written on error):
+/// [`bake_job`] into [`Sink::Mapped`]. The output name decides the format (see
+/// [`OutputFormat::from_path`]).
+pub fn bake_file(input: &Path, output: &Path, opts: &BakeOptions) -> Result<FileReport> {
+    let format = OutputFormat::from_path(output, false).map_err(|e| e.in_file(output))?;
+    let job = FileJob {
+        input,
+        output,
+        format: Some(format),
+        in_place: false,
+    };
+    bake_job(&job, opts, Sink::Mapped).map(|b| b.report)
+}
 
-    let t = Instant::now();
-    let format = job.format.unwrap_or_else(|| OutputFormat::of_asset(asset));
-    let encoded = match doc {
-        Some(doc) => encode_copy(
+/// A file read, its tracks checked and its bake planned: what both ways of baking it take.
+struct Stage<'s> {
+    job: &'s FileJob<'s>,
+    asset: &'s Asset,
+    /// The output encoding, the job's or the input's own.
+    format: OutputFormat,
+    /// The input's warnings, then the decode's.
+    warnings: Vec<Warning>,
+    /// The phases so far.
+    timings: Timings,
+}
+
+impl Stage<'_> {
+    /// The bake into memory and the encoding of its values; `doc` is the copy of the
+    /// document to edit, if one is left.
+    fn in_memory(
+        self,
+        planned: &PlannedBake<'_, '_>,
+        doc: Option<Value>,
+    ) -> Result<(Encoded, FileReport)> {
+        let mut timings = self.timings;
+        let t = Instant::now();
+        let baked = planned.bake()?;
+        timings.bake += t.elapsed();
+
+        let t = Instant::now();
+        let (asset, job) = (self.asset, self.job);
+        let encoded = encode_with(
             asset,
             doc,
             baked.animations,
             Values::Baked,
             job.output,
-            format,
-        )?,
-        None => encode_owned(asset, baked.animations, job.output, format)?,
-    };
-    all.extend(encoded.warnings.iter().cloned());
-    timings.encode = t.elapsed();
-    if job.in_place {
-        refuse_clobbering_beside(asset, &encoded)?;
+            self.format,
+        )?;
+        timings.encode = t.elapsed();
+        if job.in_place {
+            refuse_clobbering_beside(asset, &encoded)?;
+        }
+        // The input's and the decode's warnings, the bake's (the grids' then the
+        // samplers'), the encoder's.
+        let mut warnings = self.warnings;
+        warnings.extend(baked.warnings);
+        warnings.extend(encoded.warnings.iter().cloned());
+        let report = FileReport {
+            input: job.input.to_path_buf(),
+            output: job.output.to_path_buf(),
+            stats: baked.stats,
+            per_animation: baked.per_animation,
+            bytes_in: asset.byte_len,
+            bytes_out: bytes_of(&encoded),
+            warnings,
+            timings,
+        };
+        Ok((encoded, report))
     }
-    let report = FileReport {
-        input: job.input.to_path_buf(),
-        output: job.output.to_path_buf(),
-        stats: baked.stats,
-        per_animation: baked.per_animation,
-        bytes_in: asset.byte_len,
-        bytes_out: bytes_of(&encoded),
-        warnings: all,
-        timings,
-    };
-    Ok((encoded, report))
-}
 
-/// The folder of `output`, created if missing.
-fn create_output_dir(output: &Path) -> Result<()> {
-    match output.parent().filter(|d| !d.as_os_str().is_empty()) {
-        Some(dir) => std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, &e)),
-        None => Ok(()),
+    /// The bake into the output file ([`Sink::Mapped`]): the output encoded from the bake's
+    /// shape, then its values computed in place. `None` when anything stands in the way
+    /// before the bake starts (an encoding or folder error, an embedded output, a file that
+    /// cannot be mapped): then nothing was written, and [`Stage::in_memory`] gives the
+    /// result and the error the user would have had, in their order.
+    fn fill_in_place(
+        &self,
+        planned: &PlannedBake<'_, '_>,
+        doc: &mut Option<Value>,
+    ) -> Result<Option<FileReport>> {
+        let (asset, job) = (self.asset, self.job);
+        if self.format == OutputFormat::Embedded {
+            return Ok(None);
+        }
+        let mut timings = self.timings;
+        let t = Instant::now();
+        let shape = placeholders(planned.lens());
+        let Some(marker) = shape.first().cloned() else {
+            return Ok(None);
+        };
+        let skeleton = planned.skeleton(shape);
+        // The copy of the document is used up here: a fallback after this copies again.
+        let layout = encode_with(
+            asset,
+            doc.take(),
+            skeleton.animations,
+            Values::Placeholders,
+            job.output,
+            self.format,
+        );
+        let Ok(encoded) = layout else {
+            return Ok(None);
+        };
+        if job.in_place && refuse_clobbering_beside(asset, &encoded).is_err() {
+            return Ok(None);
+        }
+        if create_output_dir(job.output).is_err() {
+            return Ok(None);
+        }
+        timings.encode = t.elapsed();
+        let t = Instant::now();
+        let runs = planned.lens().len();
+        let mut fill = |runs: Vec<&mut [f32]>| planned.run(runs);
+        let (fill_warnings, fill_time) = match write_filling(&encoded, &marker, runs, &mut fill)? {
+            Filled::Done { warnings, fill } => (warnings, fill),
+            Filled::Unavailable => return Ok(None),
+        };
+        timings.bake += fill_time;
+        timings.write = t.elapsed().saturating_sub(fill_time);
+        // The order of the bake into memory: the input's and the decode's, the bake's (the
+        // grids' then the samplers'), the encoder's.
+        let mut warnings = self.warnings.clone();
+        warnings.extend(skeleton.warnings);
+        warnings.extend(fill_warnings);
+        warnings.extend(encoded.warnings.iter().cloned());
+        Ok(Some(FileReport {
+            input: job.input.to_path_buf(),
+            output: job.output.to_path_buf(),
+            stats: skeleton.stats,
+            per_animation: skeleton.per_animation,
+            bytes_in: asset.byte_len,
+            bytes_out: bytes_of(&encoded),
+            warnings,
+            timings,
+        }))
     }
 }
 
@@ -195,93 +283,19 @@ fn bytes_of(encoded: &Encoded) -> u64 {
     encoded.files.iter().map(|(_, b)| b.len() as u64).sum()
 }
 
-/// [`bake_and_write`]'s bake into the output file: the output encoded from the bake's
-/// shape, then its values computed in place. `None` when anything stands in the way
-/// before the bake starts (an encoding or folder error, an embedded output, a file that
-/// cannot be mapped): then nothing was written, and baking in memory gives the result
-/// and the error the user would have had, in their order.
-fn bake_into_file(
-    job: &FileJob<'_>,
-    opts: &BakeOptions,
-    asset: &Asset,
-    decoded: &Decoded<'_>,
-    doc: &mut Option<Value>,
-    warnings: &[Warning],
-    mut timings: Timings,
-) -> Result<Option<FileReport>> {
-    let format = job.format.unwrap_or_else(|| OutputFormat::of_asset(asset));
-    if format == OutputFormat::Embedded {
-        return Ok(None);
-    }
-    let t = Instant::now();
-    let Ok(planned) = plan_decoded(decoded, opts) else {
-        return Ok(None);
-    };
-    let shape = placeholders(planned.lens());
-    let Some(marker) = shape.first().cloned() else {
-        return Ok(None);
-    };
-    let skeleton = planned.skeleton(shape);
-    // The copy of the document is used up here: a fallback after this copies again.
-    let copy = doc.take().unwrap_or_else(|| asset.json.clone());
-    let layout = encode_copy(
-        asset,
-        copy,
-        skeleton.animations,
-        Values::Placeholders,
-        job.output,
-        format,
-    );
-    let Ok(encoded) = layout else {
-        return Ok(None);
-    };
-    if job.in_place && refuse_clobbering_beside(asset, &encoded).is_err() {
-        return Ok(None);
-    }
-    if create_output_dir(job.output).is_err() {
-        return Ok(None);
-    }
-    timings.encode = t.elapsed();
-    let t = Instant::now();
-    let runs = planned.lens().len();
-    let mut fill = |runs: Vec<&mut [f32]>| planned.run(runs);
-    let (fill_warnings, fill_time) = match write_filling(&encoded, &marker, runs, &mut fill)? {
-        Filled::Done { warnings, fill } => (warnings, fill),
-        Filled::Unavailable => return Ok(None),
-    };
-    timings.bake = fill_time;
-    timings.write = t.elapsed().saturating_sub(fill_time);
-    // The order of bake_to_memory: the input's and the decode's, the bake's (the grids'
-    // then the samplers'), the encoder's.
-    let mut all = warnings.to_vec();
-    all.extend(skeleton.warnings);
-    all.extend(fill_warnings);
-    all.extend(encoded.warnings.iter().cloned());
-    Ok(Some(FileReport {
-        input: job.input.to_path_buf(),
-        output: job.output.to_path_buf(),
-        stats: skeleton.stats,
-        per_animation: skeleton.per_animation,
-        bytes_in: asset.byte_len,
-        bytes_out: bytes_of(&encoded),
-        warnings: all,
-        timings,
-    }))
-}
-
 /// `--in-place` must replace the input and nothing else by surprise: a `.gltf` whose buffer
 /// is `data.bin` gets a new `NAME.bin` beside it, and if a `NAME.bin` already exists that
 /// the input does not read (another asset's buffer, say), replacing it would break that
 /// other file. The input's own buffer files may be replaced (the new document is their only
 /// reader here).
-fn refuse_clobbering_beside(asset: &crate::io::source::Asset, encoded: &Encoded) -> Result<()> {
+fn refuse_clobbering_beside(asset: &Asset, encoded: &Encoded) -> Result<()> {
     let own: Vec<PathBuf> = asset
         .json
         .get("buffers")
-        .and_then(serde_json::Value::as_array)
+        .and_then(Value::as_array)
         .into_iter()
         .flatten()
-        .filter_map(|b| b.get("uri").and_then(serde_json::Value::as_str))
+        .filter_map(|b| b.get("uri").and_then(Value::as_str))
         .filter(|u| !crate::io::uri::is_data_uri(u))
         .filter_map(|u| crate::io::uri::resolve_relative(&asset.dir, u).ok())
         .collect();
@@ -295,19 +309,6 @@ fn refuse_clobbering_beside(asset: &crate::io::source::Asset, encoded: &Encoded)
         }
     }
     Ok(())
-}
-
-/// Bake `input` and write the result to `output` atomically (nothing is written on error).
-/// The output name decides the format (see [`OutputFormat::from_path`]).
-pub fn bake_file(input: &Path, output: &Path, opts: &BakeOptions) -> Result<FileReport> {
-    let format = OutputFormat::from_path(output, false).map_err(|e| e.in_file(output))?;
-    let job = FileJob {
-        input,
-        output,
-        format: Some(format),
-        in_place: false,
-    };
-    bake_and_write(&job, opts)
 }
 
 impl FileReport {
@@ -389,10 +390,10 @@ mod tests {
         v
     }
 
-    /// The files `bake_to_memory` would write for `job`, by name.
+    /// The files [`Sink::Memory`] gives for `job`, by name.
     fn in_memory(job: &FileJob<'_>, opts: &BakeOptions) -> (Vec<(String, Vec<u8>)>, FileReport) {
-        let (encoded, report) = bake_to_memory(job, opts).unwrap();
-        let mut v: Vec<(String, Vec<u8>)> = encoded
+        let baked = bake_job(job, opts, Sink::Memory).unwrap();
+        let mut v: Vec<(String, Vec<u8>)> = baked
             .files
             .iter()
             .map(|(p, c)| {
@@ -401,7 +402,7 @@ mod tests {
             })
             .collect();
         v.sort();
-        (v, report)
+        (v, baked.report)
     }
 
     /// Whether files in `dir` can be filled in place here: Linux with glibc, a kernel with
@@ -435,20 +436,20 @@ mod tests {
         }
     }
 
-    /// [`bake_into_file`] of `job` from the start: read, decode, then the bake into the file.
-    fn into_file(job: &FileJob<'_>, opts: &BakeOptions) -> Result<Option<FileReport>> {
+    /// [`Stage::fill_in_place`] of `job` from the start: read, decode, plan, then the bake into
+    /// the file.
+    fn fill_in_place(job: &FileJob<'_>, opts: &BakeOptions) -> Result<Option<FileReport>> {
         let asset = read_asset(job.input).unwrap();
         let (decoded, w) = decode_asset(&asset).unwrap();
-        let w = [asset.warnings.clone(), w].concat();
-        bake_into_file(
+        let planned = plan_decoded(&decoded, opts).unwrap();
+        let stage = Stage {
             job,
-            opts,
-            &asset,
-            &decoded,
-            &mut None,
-            &w,
-            Timings::default(),
-        )
+            asset: &asset,
+            format: job.format.unwrap_or_else(|| OutputFormat::of_asset(&asset)),
+            warnings: [asset.warnings.clone(), w].concat(),
+            timings: Timings::default(),
+        };
+        stage.fill_in_place(&planned, &mut None)
     }
 
     /// What a user reads of two reports of one file: all but the timings.
@@ -518,7 +519,7 @@ mod tests {
                     in_place: false,
                 };
                 let (want, want_report) = in_memory(&job, &opts);
-                let report = into_file(&job, &opts).unwrap();
+                let report = fill_in_place(&job, &opts).unwrap();
                 // Where files can be filled (Linux), the values are computed in the file for
                 // .glb and .gltf + .bin; an embedded output (base64 in the JSON) is baked in
                 // memory.
@@ -526,10 +527,20 @@ mod tests {
                 assert_eq!(report.is_some(), filled, "{name} {format:?}");
                 let report = match report {
                     Some(r) => r,
-                    None => bake_and_write(&job, &opts).unwrap(),
+                    None => bake_job(&job, &opts, Sink::Mapped).unwrap().report,
                 };
                 assert_eq!(files_in(dir.path()), want, "{name} {format:?}");
                 // The same report: counts, sizes and warnings, in their order.
+                assert_eq!(counts(&report), counts(&want_report), "{name} {format:?}");
+                // And the same files and report written from memory.
+                let files = tempfile::tempdir().unwrap();
+                let out = files.path().join(out.file_name().unwrap());
+                let job = FileJob {
+                    output: &out,
+                    ..job
+                };
+                let report = bake_job(&job, &opts, Sink::Files).unwrap().report;
+                assert_eq!(files_in(files.path()), want, "{name} {format:?}");
                 assert_eq!(counts(&report), counts(&want_report), "{name} {format:?}");
             }
         }
@@ -557,19 +568,21 @@ mod tests {
                 format: Some(format),
                 in_place: false,
             };
-            let want = bake_to_memory(&job, &opts).unwrap_err();
+            let want = bake_job(&job, &opts, Sink::Memory).unwrap_err();
             // The error comes from the bake into the file (on Linux), not from a fallback.
-            let direct = into_file(&job, &opts);
+            let direct = fill_in_place(&job, &opts);
             if can_fill(dir.path()) {
                 let e = direct.expect_err("the fill fails");
                 assert_eq!(e.in_file(&input).to_string(), want.to_string());
                 assert_eq!(files_in(dir.path()), Vec::new(), "no output, no temporary");
             }
-            let want = bake_to_memory(&job, &opts).unwrap_err();
-            let got = bake_and_write(&job, &opts).unwrap_err();
-            assert_eq!(got.to_string(), want.to_string());
-            assert!(got.message.contains("not finite"), "{got}");
-            assert_eq!(files_in(dir.path()), Vec::new(), "no output, no temporary");
+            let want = bake_job(&job, &opts, Sink::Memory).unwrap_err();
+            for sink in [Sink::Mapped, Sink::Files] {
+                let got = bake_job(&job, &opts, sink).unwrap_err();
+                assert_eq!(got.to_string(), want.to_string(), "{sink:?}");
+                assert!(got.message.contains("not finite"), "{got}");
+                assert_eq!(files_in(dir.path()), Vec::new(), "no output, no temporary");
+            }
         }
     }
 

@@ -29,7 +29,7 @@ use crate::error::{Error, Result};
 use crate::io::source;
 
 /// Extensions whose references the visitors below follow. (The meshopt pair, which the
-/// writer re-points itself, is `super::MESHOPT`.)
+/// writer re-points itself, is `super::storage::MESHOPT`.)
 const FOLLOWED: &[&str] = &[
     "EXT_mesh_gpu_instancing",
     "EXT_structural_metadata",
@@ -84,7 +84,7 @@ pub(crate) struct Held {
 }
 
 /// The first extension object, in document order, that may hold indices the writer does
-/// not follow: its name is in none of [`FOLLOWED`], `super::MESHOPT`, [`INDEX_FREE`] and
+/// not follow: its name is in none of [`FOLLOWED`], `super::storage::MESHOPT`, [`INDEX_FREE`] and
 /// the loader's pass-through list, and it holds a non-negative integer somewhere. `extras`
 /// are application data, not extensions, and are not searched.
 pub(crate) fn opaque_extension(doc: &Value) -> Option<Opaque> {
@@ -126,7 +126,7 @@ pub(crate) fn opaque_extension(doc: &Value) -> Option<Opaque> {
                         path.push(Step::Key(name));
                         let n = name.as_str();
                         let known = FOLLOWED.contains(&n)
-                            || super::MESHOPT.contains(&n)
+                            || super::storage::MESHOPT.contains(&n)
                             || INDEX_FREE.contains(&n)
                             || source::known_pass_through(n);
                         let found = if !known && holds_integer(e) {

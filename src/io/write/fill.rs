@@ -80,7 +80,8 @@ fn piece_len(p: &PieceRef<'_>) -> usize {
 }
 
 /// The span `[lo, hi)` of a file's layout that the runs of `marker` fill, when they are
-/// `runs` runs covering the block from its start, in order (what `encode_copy` of placeholders gives).
+/// `runs` runs covering the block from its start, in order (what `encode_with` of
+/// placeholders gives).
 #[cfg_attr(not(all(target_os = "linux", target_env = "gnu")), allow(dead_code))]
 fn run_span(
     layout: &[(usize, PieceRef<'_>)],
@@ -141,7 +142,7 @@ mod linux {
         let Some((lo, hi)) = run_span(layout, marker, runs) else {
             return Ok(Filled::Unavailable);
         };
-        let (tmp, file) = super::super::create_temp(dest)?;
+        let (tmp, file) = super::super::atomic::create_temp(dest)?;
         let outcome = fill_file(dest, &file, layout, content.len(), (lo, hi), marker, fill);
         drop(file);
         let (warnings, took) = match outcome {
@@ -166,7 +167,7 @@ mod linux {
                 }
                 continue;
             }
-            match super::super::write_temp(d, c) {
+            match super::super::atomic::write_temp(d, c) {
                 Ok(t) => temps.push((t, d)),
                 Err(e) => {
                     written = Err(e);
@@ -177,7 +178,7 @@ mod linux {
         if let Some(t) = filled {
             let _ = fs::remove_file(t);
         }
-        super::super::rename_all(written, temps)?;
+        super::super::atomic::rename_all(written, temps)?;
         Ok(Filled::Done {
             warnings,
             fill: took,

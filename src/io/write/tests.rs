@@ -7,6 +7,7 @@ use super::*;
 use crate::baked::BakedSampler;
 use crate::io::source::Container;
 use serde_json::json;
+use std::fs;
 
 use base64::Engine as _;
 

@@ -1,0 +1,31 @@
+//! The bake's output as data: per animation, the shared sample times and the values of each
+//! sampler it replaces. The bake produces these and the writer consumes them; they live
+//! below both so that neither depends on the other.
+
+use crate::samples::Samples;
+
+/// One animation after the bake.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BakedAnimation {
+    /// Index in `animations`.
+    pub index: usize,
+    /// The shared sample times (the new input accessor), strictly increasing.
+    pub times: Vec<f32>,
+    /// The samplers that were baked; samplers not listed (STEP, pointer channels, unused
+    /// samplers) are kept as they are.
+    pub samplers: Vec<BakedSampler>,
+}
+
+/// One baked sampler: LINEAR, float32 outputs on the animation's shared times.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BakedSampler {
+    /// Index in `animations[a].samplers`.
+    pub sampler: usize,
+    /// The accessor type of the output: `VEC3`, `VEC4` or `SCALAR` (weights).
+    pub accessor_type: &'static str,
+    /// Components per sample time (3, 4, or the morph-target count for weights).
+    pub width: usize,
+    /// `times.len() * width` floats, sample-major (a run of the bake's one shared block:
+    /// [`Samples`]).
+    pub values: Samples,
+}
