@@ -146,7 +146,7 @@ pub struct Decoded<'a> {
 /// A track the bake replaces is checked up to its values here (the key times decoded and
 /// checked, the output accessor's type and count): that is all the grids need. Its values
 /// are decoded, checked and warned about once, by [`bake_decoded`], where they are baked —
-/// decoding them here as well cost a second pass over most of the input (issue 6). A track
+/// decoding them here as well would cost a second pass over most of the input. A track
 /// that is kept as it is (STEP, pointer targets) is decoded and checked completely here.
 /// Every check of [`read_animations`](crate::read_animations) is made before anything is
 /// written; a file with several faults may name a different one first.

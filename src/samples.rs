@@ -1,13 +1,12 @@
 //! Baked sample values ([`Samples`]) and their storage: one block for every sampler of a
 //! bake, its memory faulted in up front, in parallel.
 //!
-//! A bake's output is most of its memory (96 MB of the reference asset of issue 6), all of
-//! it fresh. Each sampler's own vector cost a page fault per 4 KB page on first write: 24 k
-//! faults, ~110 ms of one core in the kernel on the development VM, plus a `memset` when the
-//! heap handed back used memory. A block holds every sampler's values in one zeroed
+//! A bake's output is most of its memory, all of it fresh. A vector per sampler would cost
+//! a page fault per 4 KB page on first write, in the kernel, plus a `memset` when the heap
+//! hands back used memory. A block holds every sampler's values in one zeroed
 //! allocation (fresh pages from the system, so nothing to clear) and asks the kernel to map
 //! all its pages at once (`MADV_POPULATE_WRITE`, Linux 5.14+), in pieces on the rayon pool:
-//! the same pages at about half the cost, and no fault in the bake. Where that is not
+//! the same pages at a lower cost, and no fault in the bake. Where that is not
 //! available the pages fault in as before. The values are the same either way.
 
 use std::fmt;

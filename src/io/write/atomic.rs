@@ -20,9 +20,8 @@ static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 /// process is killed mid-write, and renaming a complete temporary over the destination
 /// keeps it (the kernel has every byte once `write` returns). Surviving a power cut or a
 /// kernel crash is a different promise (durability), which would cost an fsync of every
-/// output — on the reference asset that was 100–400 ms of a ~2 s bake, waiting on the disk
-/// — and is left to the caller (`sync`, or the build system that owns the files).
-/// Measured in issue 6.
+/// output, waiting on the disk, and is left to the caller (`sync`, or the build system that
+/// owns the files).
 pub(super) fn write_temp(dest: &Path, content: &Content) -> Result<PathBuf> {
     let (tmp, mut file) = create_temp(dest)?;
     let written = content.write_to(&mut file);

@@ -1,13 +1,12 @@
 //! A file's bytes held as pieces: plain bytes, and runs of `f32` that become little-endian
 //! bytes only as they are written.
 //!
-//! The baked samples are most of an output (96 MB of the reference asset's 97 MB). Copying
-//! them into one contiguous buffer cost a second allocation of that size — its first-touch
-//! page faults, the copy, and for a `.glb` one more move to make room for the header — for
-//! bytes that go straight to a file. [`Content`] keeps each baked sampler's own values
+//! The baked samples are most of an output. Copying them into one contiguous buffer would
+//! cost a second allocation of that size — its first-touch page faults, the copy, and for a
+//! `.glb` one more move to make room for the header — for bytes that go straight to a file. [`Content`] keeps each baked sampler's own values
 //! ([`Samples`]: a run of the bake's block) as a piece instead, and [`Content::write_to`]
 //! hands it to the file as the little-endian bytes it already is in memory (converted
-//! through a small buffer on a big-endian machine), issue 6. The bytes are the same as the
+//! through a small buffer on a big-endian machine). The bytes are the same as the
 //! contiguous buffer's.
 
 use std::io::{self, Write};
@@ -22,9 +21,8 @@ const CHUNK_FLOATS: usize = 1 << 16;
 /// Call `f` with the little-endian bytes of `floats`, in slices, while it returns true.
 ///
 /// Little-endian IEEE 754 is how the floats already sit in memory here: they are handed
-/// over as they are, so the kernel reads them once. Converting them into a buffer first
-/// read them from memory and wrote the buffer: the reference bake's write phase took ~70 ms
-/// for 97 MB, which `dd` writes in 30–40 ms (issue 6).
+/// over as they are, so the kernel reads them once (converting them into a buffer first
+/// would read them and write the buffer too).
 #[cfg(target_endian = "little")]
 fn each_le_slice(floats: &[f32], f: &mut impl FnMut(&[u8]) -> bool) -> bool {
     f(bytemuck::cast_slice::<f32, u8>(floats))

@@ -1,13 +1,11 @@
 //! Writing an output whose baked values are computed in place: the span of the file that
 //! holds them is mapped, and the bake writes its samples straight into it.
 //!
-//! Baking into memory and then writing the file handled every byte of the values twice:
+//! Baking into memory and then writing the file handles every byte of the values twice:
 //! fresh memory for the bake (page faults, or populating it), then a copy into the page
-//! cache by `write`, then the memory freed. For the reference asset of issue 6 that was
-//! ~50 ms of populating, 55–70 ms of writing and 11 ms of unmapping, for 96 MB. Mapping the
-//! output's own pages instead costs one populate of page-cache pages (~45 ms on one core
-//! for 97 MB, measured with a script on the development VM; in parallel pieces here) and
-//! nothing after: the bytes are in the file when the bake ends.
+//! cache by `write`, then the memory freed. Mapping the output's own pages instead costs one
+//! populate of page-cache pages (in parallel pieces here) and nothing after: the bytes are in
+//! the file when the bake ends.
 //!
 //! The caller encodes the files first from a bake's shape (`samples::placeholders`: the
 //! layout does not depend on the values), then hands [`write_filling`] the bake itself.

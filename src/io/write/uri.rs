@@ -1,5 +1,6 @@
-//! URI helpers for the writer: percent-encoding and -decoding, `data:` URIs, relative paths
-//! between folders, and image type sniffing.
+//! URI and path helpers for the writer: percent-encoding and -decoding, `data:` URIs,
+//! relative paths between folders, whether two paths name one file, and image type
+//! sniffing.
 
 use std::path::{Component, Path, PathBuf};
 
