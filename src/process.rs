@@ -169,7 +169,7 @@ impl Stage<'_> {
     /// The bake into memory and the encoding of its values; `doc` is the copy of the
     /// document to edit, if one is left.
     fn in_memory(
-        self,
+        &self,
         planned: &PlannedBake<'_, '_>,
         doc: Option<Value>,
     ) -> Result<(Encoded, FileReport)> {
@@ -192,21 +192,13 @@ impl Stage<'_> {
         if job.in_place {
             refuse_clobbering_beside(asset, &encoded)?;
         }
-        // The input's and the decode's warnings, the bake's (the grids' then the
-        // samplers'), the encoder's.
-        let mut warnings = self.warnings;
-        warnings.extend(baked.warnings);
-        warnings.extend(encoded.warnings.iter().cloned());
-        let report = FileReport {
-            input: job.input.to_path_buf(),
-            output: job.output.to_path_buf(),
-            stats: baked.stats,
-            per_animation: baked.per_animation,
-            bytes_in: asset.byte_len,
-            bytes_out: bytes_of(&encoded),
-            warnings,
+        let report = self.report(
+            baked.stats,
+            baked.per_animation,
+            baked.warnings,
+            &encoded,
             timings,
-        };
+        );
         Ok((encoded, report))
     }
 
@@ -259,28 +251,43 @@ impl Stage<'_> {
         };
         timings.bake += fill_time;
         timings.write = t.elapsed().saturating_sub(fill_time);
-        // The order of the bake into memory: the input's and the decode's, the bake's (the
-        // grids' then the samplers'), the encoder's.
+        // The bake's warnings as the bake into memory gives them: the grids', then the
+        // samplers'.
+        let mut bake_warnings = skeleton.warnings;
+        bake_warnings.extend(fill_warnings);
+        Ok(Some(self.report(
+            skeleton.stats,
+            skeleton.per_animation,
+            bake_warnings,
+            &encoded,
+            timings,
+        )))
+    }
+
+    /// The report of this file: the bake's counts, every warning in the order found (the
+    /// input's and the decode's, the bake's, the encoder's) and the size of `encoded`.
+    fn report(
+        &self,
+        stats: BakeStats,
+        per_animation: Vec<AnimationStats>,
+        bake_warnings: Vec<Warning>,
+        encoded: &Encoded,
+        timings: Timings,
+    ) -> FileReport {
         let mut warnings = self.warnings.clone();
-        warnings.extend(skeleton.warnings);
-        warnings.extend(fill_warnings);
+        warnings.extend(bake_warnings);
         warnings.extend(encoded.warnings.iter().cloned());
-        Ok(Some(FileReport {
-            input: job.input.to_path_buf(),
-            output: job.output.to_path_buf(),
-            stats: skeleton.stats,
-            per_animation: skeleton.per_animation,
-            bytes_in: asset.byte_len,
-            bytes_out: bytes_of(&encoded),
+        FileReport {
+            input: self.job.input.to_path_buf(),
+            output: self.job.output.to_path_buf(),
+            stats,
+            per_animation,
+            bytes_in: self.asset.byte_len,
+            bytes_out: encoded.files.iter().map(|(_, b)| b.len() as u64).sum(),
             warnings,
             timings,
-        }))
+        }
     }
-}
-
-/// The bytes of every output file together.
-fn bytes_of(encoded: &Encoded) -> u64 {
-    encoded.files.iter().map(|(_, b)| b.len() as u64).sum()
 }
 
 /// `--in-place` must replace the input and nothing else by surprise: a `.gltf` whose buffer
