@@ -127,3 +127,76 @@ pub(super) fn rename_all(written: Result<()>, mut temps: Vec<(PathBuf, &Path)>) 
     }
     result
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The names in `dir`, sorted.
+    fn listing(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn write_atomic_replaces_and_leaves_no_temporaries() {
+        let dir = tempfile::tempdir().unwrap();
+        let main = dir.path().join("o.gltf");
+        let bin = dir.path().join("o.bin");
+        fs::write(&main, b"old").unwrap();
+        let enc = Encoded {
+            files: vec![
+                (main.clone(), b"new main".to_vec().into()),
+                (bin.clone(), vec![1, 2, 3].into()),
+            ],
+            warnings: Vec::new(),
+        };
+        assert_eq!(write_atomic(&enc).unwrap(), 11);
+        assert_eq!(fs::read(&main).unwrap(), b"new main");
+        assert_eq!(fs::read(&bin).unwrap(), [1, 2, 3]);
+        assert_eq!(listing(dir.path()), ["o.bin", "o.gltf"]);
+        // Again over the existing files.
+        assert_eq!(write_atomic(&enc).unwrap(), 11);
+        assert_eq!(listing(dir.path()), ["o.bin", "o.gltf"]);
+    }
+
+    #[test]
+    fn write_atomic_failure_leaves_nothing_behind() {
+        let dir = tempfile::tempdir().unwrap();
+        let main = dir.path().join("o.gltf");
+        let missing = dir.path().join("no such folder").join("o.bin");
+        let enc = Encoded {
+            files: vec![
+                (main.clone(), b"main".to_vec().into()),
+                (missing.clone(), vec![1].into()),
+            ],
+            warnings: Vec::new(),
+        };
+        let e = write_atomic(&enc).unwrap_err();
+        assert_eq!(e.kind, crate::ErrorKind::Io);
+        assert_eq!(e.file.as_deref(), Some(missing.as_path()));
+        assert!(listing(dir.path()).is_empty(), "{:?}", listing(dir.path()));
+
+        // Renaming onto a folder fails after the temporaries exist: they are removed, and the
+        // main file (renamed last) was not replaced.
+        fs::write(&main, b"old").unwrap();
+        let blocker = dir.path().join("o.bin");
+        fs::create_dir(&blocker).unwrap();
+        fs::write(blocker.join("x"), b"x").unwrap();
+        let enc = Encoded {
+            files: vec![
+                (main.clone(), b"main".to_vec().into()),
+                (blocker.clone(), vec![1].into()),
+            ],
+            warnings: Vec::new(),
+        };
+        let e = write_atomic(&enc).unwrap_err();
+        assert_eq!(e.file.as_deref(), Some(blocker.as_path()));
+        assert_eq!(fs::read(&main).unwrap(), b"old");
+        assert_eq!(listing(dir.path()), ["o.bin", "o.gltf"]);
+    }
+}

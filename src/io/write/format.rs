@@ -91,3 +91,36 @@ pub(super) fn pretty(doc: &Value) -> Result<Vec<u8>> {
     bytes.push(b'\n');
     Ok(bytes)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formats_from_paths() {
+        use OutputFormat::*;
+        assert_eq!(OutputFormat::from_path(Path::new("a.glb"), false), Ok(Glb));
+        assert_eq!(
+            OutputFormat::from_path(Path::new("d/a.GLB"), false),
+            Ok(Glb)
+        );
+        assert_eq!(
+            OutputFormat::from_path(Path::new("a.gltf"), false),
+            Ok(Gltf)
+        );
+        assert_eq!(
+            OutputFormat::from_path(Path::new("a.gltf"), true),
+            Ok(Embedded)
+        );
+        for (p, embed) in [
+            ("a.glb", true),
+            ("a.obj", false),
+            ("a", false),
+            ("a.bin", true),
+        ] {
+            let e = OutputFormat::from_path(Path::new(p), embed).unwrap_err();
+            assert_eq!(e.kind, crate::ErrorKind::Usage);
+            assert!(e.message.contains(p), "{}", e.message);
+        }
+    }
+}

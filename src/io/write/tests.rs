@@ -722,64 +722,8 @@ fn weights_count_is_times_times_width() {
 }
 
 #[test]
-fn formats_from_paths() {
-    use OutputFormat::*;
-    assert_eq!(OutputFormat::from_path(Path::new("a.glb"), false), Ok(Glb));
-    assert_eq!(
-        OutputFormat::from_path(Path::new("d/a.GLB"), false),
-        Ok(Glb)
-    );
-    assert_eq!(
-        OutputFormat::from_path(Path::new("a.gltf"), false),
-        Ok(Gltf)
-    );
-    assert_eq!(
-        OutputFormat::from_path(Path::new("a.gltf"), true),
-        Ok(Embedded)
-    );
-    for (p, embed) in [
-        ("a.glb", true),
-        ("a.obj", false),
-        ("a", false),
-        ("a.bin", true),
-    ] {
-        let e = OutputFormat::from_path(Path::new(p), embed).unwrap_err();
-        assert_eq!(e.kind, crate::ErrorKind::Usage);
-        assert!(e.message.contains(p), "{}", e.message);
-    }
-}
-
-fn listing(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
-
-#[test]
-fn write_atomic_replaces_and_leaves_no_temporaries() {
+fn an_encoding_round_trips_through_write_atomic() {
     let dir = tempfile::tempdir().unwrap();
-    let main = dir.path().join("o.gltf");
-    let bin = dir.path().join("o.bin");
-    fs::write(&main, b"old").unwrap();
-    let enc = Encoded {
-        files: vec![
-            (main.clone(), b"new main".to_vec().into()),
-            (bin.clone(), vec![1, 2, 3].into()),
-        ],
-        warnings: Vec::new(),
-    };
-    assert_eq!(write_atomic(&enc).unwrap(), 11);
-    assert_eq!(fs::read(&main).unwrap(), b"new main");
-    assert_eq!(fs::read(&bin).unwrap(), [1, 2, 3]);
-    assert_eq!(listing(dir.path()), ["o.bin", "o.gltf"]);
-    // Again over the existing files.
-    assert_eq!(write_atomic(&enc).unwrap(), 11);
-    assert_eq!(listing(dir.path()), ["o.bin", "o.gltf"]);
-
-    // A real encoding round trip through the file system.
     let a = asset(dir.path());
     let out = dir.path().join("r.glb");
     let enc = encode(&a, &baked(), &out, OutputFormat::Glb).unwrap();
@@ -788,63 +732,6 @@ fn write_atomic_replaces_and_leaves_no_temporaries() {
     // Debug shows paths and sizes, not megabytes of bytes.
     let shown = format!("{enc:?}");
     assert!(shown.contains("r.glb") && shown.len() < 300, "{shown}");
-}
-
-#[test]
-fn write_atomic_failure_leaves_nothing_behind() {
-    let dir = tempfile::tempdir().unwrap();
-    let main = dir.path().join("o.gltf");
-    let missing = dir.path().join("no such folder").join("o.bin");
-    let enc = Encoded {
-        files: vec![
-            (main.clone(), b"main".to_vec().into()),
-            (missing.clone(), vec![1].into()),
-        ],
-        warnings: Vec::new(),
-    };
-    let e = write_atomic(&enc).unwrap_err();
-    assert_eq!(e.kind, crate::ErrorKind::Io);
-    assert_eq!(e.file.as_deref(), Some(missing.as_path()));
-    assert!(listing(dir.path()).is_empty(), "{:?}", listing(dir.path()));
-
-    // Renaming onto a folder fails after the temporaries exist: they are removed, and the
-    // main file (renamed last) was not replaced.
-    fs::write(&main, b"old").unwrap();
-    let blocker = dir.path().join("o.bin");
-    fs::create_dir(&blocker).unwrap();
-    fs::write(blocker.join("x"), b"x").unwrap();
-    let enc = Encoded {
-        files: vec![
-            (main.clone(), b"main".to_vec().into()),
-            (blocker.clone(), vec![1].into()),
-        ],
-        warnings: Vec::new(),
-    };
-    let e = write_atomic(&enc).unwrap_err();
-    assert_eq!(e.file.as_deref(), Some(blocker.as_path()));
-    assert_eq!(fs::read(&main).unwrap(), b"old");
-    assert_eq!(listing(dir.path()), ["o.bin", "o.gltf"]);
-}
-
-#[test]
-fn same_file_sees_through_spellings() {
-    let dir = tempfile::tempdir().unwrap();
-    let a = dir.path().join("a.glb");
-    fs::write(&a, b"x").unwrap();
-    fs::create_dir(dir.path().join("sub")).unwrap();
-    let spelled = dir.path().join("sub").join("..").join("a.glb");
-    assert!(same_file(&a, &spelled));
-    assert!(!same_file(&a, &dir.path().join("b.glb")));
-    assert!(same_file(
-        &dir.path().join("new.glb"),
-        &dir.path().join("sub/../new.glb")
-    ));
-    #[cfg(unix)]
-    {
-        let link = dir.path().join("hard.glb");
-        fs::hard_link(&a, &link).unwrap();
-        assert!(same_file(&a, &link));
-    }
 }
 
 /// Not a check: writes the fixture's outputs to `$GLTF_RESAMPLE_DUMP` for a manual run of

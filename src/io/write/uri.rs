@@ -225,6 +225,7 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::fs;
 
     #[test]
     fn percent_round_trip() {
@@ -279,5 +280,26 @@ mod tests {
             Some("image/webp")
         );
         assert_eq!(sniff_image_mime(b"GIF89a"), None);
+    }
+
+    #[test]
+    fn same_file_sees_through_spellings() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.glb");
+        fs::write(&a, b"x").unwrap();
+        fs::create_dir(dir.path().join("sub")).unwrap();
+        let spelled = dir.path().join("sub").join("..").join("a.glb");
+        assert!(same_file(&a, &spelled));
+        assert!(!same_file(&a, &dir.path().join("b.glb")));
+        assert!(same_file(
+            &dir.path().join("new.glb"),
+            &dir.path().join("sub/../new.glb")
+        ));
+        #[cfg(unix)]
+        {
+            let link = dir.path().join("hard.glb");
+            fs::hard_link(&a, &link).unwrap();
+            assert!(same_file(&a, &link));
+        }
     }
 }
