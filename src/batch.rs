@@ -23,7 +23,7 @@ use std::sync::Mutex;
 use crate::error::{Error, Result};
 use crate::io::write::{Content, OutputFormat, Sink};
 use crate::options::BakeOptions;
-use crate::process::{bake_job, FileJob, FileReport};
+use crate::process::{bake_job, FileReport};
 
 /// Where outputs go.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -36,18 +36,8 @@ pub enum Destination {
     InPlace,
 }
 
-/// One input and where its output goes.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Job {
-    /// The input asset.
-    pub input: PathBuf,
-    /// The main output file.
-    pub output: PathBuf,
-    /// The output encoding; `None` keeps the input's (GLB, `.gltf` + `.bin`, or embedded).
-    pub format: Option<OutputFormat>,
-    /// `--in-place`: the output replaces the input (otherwise OUT = IN is refused).
-    pub in_place: bool,
-}
+/// One input and where its output goes (what [`plan`] makes and [`run`] bakes).
+pub use crate::process::Job;
 
 /// The inputs a PATH stands for: itself if it is a file, or every `*.gltf` / `*.glb` below
 /// it (hidden folders and `skip` not entered), each with its path relative to the PATH's root.
@@ -386,18 +376,12 @@ pub fn run_one(
     mode: Mode,
     opts: &BakeOptions,
 ) -> (Result<FileReport>, Option<Freshness>) {
-    let fj = FileJob {
-        input: &job.input,
-        output: &job.output,
-        format: job.format,
-        in_place: job.in_place,
-    };
     match mode {
-        Mode::Check => match bake_job(&fj, opts, Sink::Memory) {
+        Mode::Check => match bake_job(job, opts, Sink::Memory) {
             Err(e) => (Err(e), None),
             Ok(baked) => (Ok(baked.report), Some(check_outputs(&baked.files))),
         },
-        Mode::Write => (bake_job(&fj, opts, Sink::Mapped).map(|b| b.report), None),
+        Mode::Write => (bake_job(job, opts, Sink::Mapped).map(|b| b.report), None),
     }
 }
 

@@ -51,7 +51,7 @@
 //!
 //! ```
 //! use gltf_resample::batch::{plan, run, Destination, Mode};
-//! use gltf_resample::process::{bake_file, bake_job, FileJob};
+//! use gltf_resample::process::{bake_file, bake_job, Job};
 //! use gltf_resample::{BakeOptions, Sink};
 //! use std::path::Path;
 //!
@@ -68,7 +68,7 @@
 //!
 //! // The same bake into memory: the files it would write, and nothing written.
 //! let single = out_dir.join("single.gltf");
-//! let job = FileJob { input, output: &single, format: None, in_place: false };
+//! let job = Job { input: input.to_path_buf(), output: single, format: None, in_place: false };
 //! let baked = bake_job(&job, &opts, Sink::Memory)?;
 //! assert_eq!(baked.report.bytes_out, report.bytes_out);
 //! for (path, bytes) in &baked.files {
@@ -124,5 +124,5 @@ pub use io::animation::read_animations;
 pub use io::source::{read_asset, Asset};
 pub use io::write::{encode, write_atomic, OutputFormat, Sink};
 pub use options::{BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions};
-pub use process::{bake_file, bake_job, BakedFile, FileJob, FileReport};
+pub use process::{bake_file, bake_job, BakedFile, FileReport};
 pub use track::{Animation, AnimationSet, Interpolation, TargetPath, Track};

@@ -60,12 +60,12 @@ pub struct FileReport {
 }
 
 /// One file to bake: where from, where to, in which encoding.
-#[derive(Debug, Clone, Copy)]
-pub struct FileJob<'a> {
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Job {
     /// The input asset.
-    pub input: &'a Path,
+    pub input: PathBuf,
     /// The main output file.
-    pub output: &'a Path,
+    pub output: PathBuf,
     /// The output encoding; `None` keeps the input's ([`OutputFormat::of_asset`]).
     pub format: Option<OutputFormat>,
     /// Whether the output may replace the input (`--in-place`); otherwise OUT = IN is refused.
@@ -86,16 +86,16 @@ pub struct BakedFile {
 /// measure its tracks, plan the grids, bake, encode, then keep the files in memory or write
 /// them atomically (nothing is written on error). The files, the report and the errors are
 /// the same for every sink; every error names the input file.
-pub fn bake_job(job: &FileJob<'_>, opts: &BakeOptions, sink: Sink) -> Result<BakedFile> {
+pub fn bake_job(job: &Job, opts: &BakeOptions, sink: Sink) -> Result<BakedFile> {
     let run = || -> Result<BakedFile> {
-        if !job.in_place && same_file(job.input, job.output) {
+        if !job.in_place && same_file(&job.input, &job.output) {
             return Err(Error::usage(
                 "the output is the input; choose another output path",
             ));
         }
         let mut timings = Timings::default();
         let t = Instant::now();
-        let asset = read_asset(job.input)?;
+        let asset = read_asset(&job.input)?;
         timings.read = t.elapsed();
 
         let t = Instant::now();
@@ -136,7 +136,7 @@ pub fn bake_job(job: &FileJob<'_>, opts: &BakeOptions, sink: Sink) -> Result<Bak
         }
         Ok(BakedFile { report, files })
     };
-    run().map_err(|e| e.in_file(job.input))
+    run().map_err(|e| e.in_file(&job.input))
 }
 
 /// Bake `input` and write the result to `output` atomically (nothing is written on error):
@@ -144,9 +144,9 @@ pub fn bake_job(job: &FileJob<'_>, opts: &BakeOptions, sink: Sink) -> Result<Bak
 /// [`OutputFormat::from_path`]).
 pub fn bake_file(input: &Path, output: &Path, opts: &BakeOptions) -> Result<FileReport> {
     let format = OutputFormat::from_path(output, false).map_err(|e| e.in_file(output))?;
-    let job = FileJob {
-        input,
-        output,
+    let job = Job {
+        input: input.to_path_buf(),
+        output: output.to_path_buf(),
         format: Some(format),
         in_place: false,
     };
@@ -155,7 +155,7 @@ pub fn bake_file(input: &Path, output: &Path, opts: &BakeOptions) -> Result<File
 
 /// A file read, its tracks checked and its bake planned: what both ways of baking it take.
 struct Stage<'s> {
-    job: &'s FileJob<'s>,
+    job: &'s Job,
     asset: &'s Asset,
     /// The output encoding, the job's or the input's own.
     format: OutputFormat,
@@ -185,7 +185,7 @@ impl Stage<'_> {
             doc,
             baked.animations,
             Values::Baked,
-            job.output,
+            &job.output,
             self.format,
         )?;
         timings.encode = t.elapsed();
@@ -229,7 +229,7 @@ impl Stage<'_> {
             doc.take(),
             skeleton.animations,
             Values::Placeholders,
-            job.output,
+            &job.output,
             self.format,
         );
         let Ok(encoded) = layout else {
@@ -238,7 +238,7 @@ impl Stage<'_> {
         if job.in_place && refuse_clobbering_beside(asset, &encoded).is_err() {
             return Ok(None);
         }
-        if create_output_dir(job.output).is_err() {
+        if create_output_dir(&job.output).is_err() {
             return Ok(None);
         }
         timings.encode = t.elapsed();
@@ -278,8 +278,8 @@ impl Stage<'_> {
         warnings.extend(bake_warnings);
         warnings.extend(encoded.warnings.iter().cloned());
         FileReport {
-            input: self.job.input.to_path_buf(),
-            output: self.job.output.to_path_buf(),
+            input: self.job.input.clone(),
+            output: self.job.output.clone(),
             stats,
             per_animation,
             bytes_in: self.asset.byte_len,
@@ -398,7 +398,7 @@ mod tests {
     }
 
     /// The files [`Sink::Memory`] gives for `job`, by name.
-    fn in_memory(job: &FileJob<'_>, opts: &BakeOptions) -> (Vec<(String, Vec<u8>)>, FileReport) {
+    fn in_memory(job: &Job, opts: &BakeOptions) -> (Vec<(String, Vec<u8>)>, FileReport) {
         let baked = bake_job(job, opts, Sink::Memory).unwrap();
         let mut v: Vec<(String, Vec<u8>)> = baked
             .files
@@ -445,8 +445,8 @@ mod tests {
 
     /// [`Stage::fill_in_place`] of `job` from the start: read, decode, plan, then the bake into
     /// the file.
-    fn fill_in_place(job: &FileJob<'_>, opts: &BakeOptions) -> Result<Option<FileReport>> {
-        let asset = read_asset(job.input).unwrap();
+    fn fill_in_place(job: &Job, opts: &BakeOptions) -> Result<Option<FileReport>> {
+        let asset = read_asset(&job.input).unwrap();
         let (decoded, w) = decode_asset(&asset).unwrap();
         let planned = plan_decoded(&decoded, opts).unwrap();
         let stage = Stage {
@@ -519,9 +519,9 @@ mod tests {
                     OutputFormat::Glb => "out.glb",
                     _ => "out.gltf",
                 });
-                let job = FileJob {
-                    input,
-                    output: &out,
+                let job = Job {
+                    input: input.clone(),
+                    output: out.clone(),
                     format: Some(format),
                     in_place: false,
                 };
@@ -542,10 +542,7 @@ mod tests {
                 // And the same files and report written from memory.
                 let files = tempfile::tempdir().unwrap();
                 let out = files.path().join(out.file_name().unwrap());
-                let job = FileJob {
-                    output: &out,
-                    ..job
-                };
+                let job = Job { output: out, ..job };
                 let report = bake_job(&job, &opts, Sink::Files).unwrap().report;
                 assert_eq!(files_in(files.path()), want, "{name} {format:?}");
                 assert_eq!(counts(&report), counts(&want_report), "{name} {format:?}");
@@ -569,9 +566,9 @@ mod tests {
         ] {
             let dir = tempfile::tempdir().unwrap();
             let out = dir.path().join(out);
-            let job = FileJob {
-                input: &input,
-                output: &out,
+            let job = Job {
+                input: input.clone(),
+                output: out.clone(),
                 format: Some(format),
                 in_place: false,
             };
