@@ -2,15 +2,15 @@
 //! image files are never copied, only re-pointed (a relative path from the output's folder
 //! to the original file) when the output goes to another folder.
 
+use std::path::Path;
+
 use serde_json::{Map, Value};
 
 use super::storage::array_mut;
 use super::uri::folder_of;
 use super::{compact, uri, Content, OutputFormat};
-use crate::error::Result;
-use crate::error::Warning;
+use crate::error::{Result, Warning};
 use crate::io::source::Asset;
-use std::path::Path;
 
 /// Move `data:` images into the BIN chunk (GLB) and keep relative image files reachable
 /// from the output's folder.
