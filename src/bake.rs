@@ -1,33 +1,8 @@
 //! Baking: every channel of an animation sampled on one grid, in parallel, deterministically.
 
-/// One animation after the bake.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BakedAnimation {
-    /// Index in `animations`.
-    pub index: usize,
-    /// The shared sample times (the new input accessor), strictly increasing.
-    pub times: Vec<f32>,
-    /// The samplers that were baked; samplers not listed (STEP, pointer channels, unused
-    /// samplers) are kept as they are.
-    pub samplers: Vec<BakedSampler>,
-}
-
-/// One baked sampler: LINEAR, float32 outputs on the animation's shared times.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BakedSampler {
-    /// Index in `animations[a].samplers`.
-    pub sampler: usize,
-    /// The accessor type of the output: `VEC3`, `VEC4` or `SCALAR` (weights).
-    pub accessor_type: &'static str,
-    /// Components per sample time (3, 4, or the morph-target count for weights).
-    pub width: usize,
-    /// `times.len() * width` floats, sample-major (a run of the bake's one shared block:
-    /// [`Samples`]).
-    pub values: Samples,
-}
-
 use rayon::prelude::*;
 
+use crate::baked::{BakedAnimation, BakedSampler};
 use crate::error::{Result, Warning};
 use crate::grid::{grid, grid_len, Grid};
 use crate::io::animation::{check_track_times, decode_track, plan_animations, PlanItem, TrackPlan};
@@ -36,7 +11,7 @@ use crate::io::source::Asset;
 use crate::options::BakeOptions;
 use crate::samples::{Block, Samples};
 use crate::spline::sample_grid_into;
-use crate::track::{AnimationSet, Interpolation, TargetPath, Track};
+use crate::track::{is_baked, AnimationSet, TargetPath, Track};
 
 /// Counts of one bake, for the summary line and JSON reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -83,11 +58,6 @@ pub struct Baked {
 
 /// The most sample bytes one document's bake may produce (4 GiB), checked before work starts.
 pub const MAX_BAKED_BYTES: u64 = 4 << 30;
-
-/// Whether the bake replaces this track's sampler (STEP and pointer targets are carried through).
-pub fn is_baked(track: &Track) -> bool {
-    !matches!(track.path, TargetPath::Pointer(_)) && track.interpolation != Interpolation::Step
-}
 
 /// The output accessor type of a baked track.
 fn accessor_type(track: &Track) -> &'static str {
@@ -149,7 +119,8 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
             tracks: a.tracks.iter().map(TrackMeta::of).collect(),
         })
         .collect();
-    bake_core(&metas, opts, &|ai, ti, g, out| {
+    let plan = plan_core(&metas, opts)?;
+    bake_plan(&metas, &plan, &|ai, ti, g, out| {
         let track = set
             .animations
             .get(ai)
@@ -175,7 +146,7 @@ pub struct Decoded<'a> {
 /// A track the bake replaces is checked up to its values here (the key times decoded and
 /// checked, the output accessor's type and count): that is all the grids need. Its values
 /// are decoded, checked and warned about once, by [`bake_decoded`], where they are baked —
-/// decoding them here as well cost a second pass over most of the input (issue 6). A track
+/// decoding them here as well would cost a second pass over most of the input. A track
 /// that is kept as it is (STEP, pointer targets) is decoded and checked completely here.
 /// Every check of [`read_animations`](crate::read_animations) is made before anything is
 /// written; a file with several faults may name a different one first.
@@ -243,9 +214,7 @@ pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {
 /// [`bake`] of the animations [`decode_asset`] checked: the same result, each track decoded
 /// again by the worker that bakes it and dropped after.
 pub fn bake_decoded(decoded: &Decoded<'_>, opts: &BakeOptions) -> Result<Baked> {
-    bake_core(&decoded.metas, opts, &|ai, ti, g, out| {
-        sample_decoded(decoded, opts, ai, ti, g, out)
-    })
+    plan_decoded(decoded, opts)?.bake()
 }
 
 /// Track `ti` of animation `ai` of `decoded`, decoded and sampled into `out`.
@@ -269,9 +238,10 @@ fn sample_decoded(
     Ok(warnings)
 }
 
-/// [`bake_decoded`] planned but not run: the CLI's writer encodes the output's layout
-/// from the plan's shape, then runs the bake into the output file (`io::write::fill`).
-/// Baking the plan gives the same values, warnings and errors as [`bake_decoded`].
+/// [`bake_decoded`] planned but not run: its grids and sizes known, no sample computed.
+/// The pipeline bakes it into memory ([`PlannedBake::bake`]), or encodes the output's
+/// layout from the plan's shape first and then runs the bake into the output file
+/// ([`PlannedBake::run`], `io::write::fill`): the same values, warnings and errors.
 pub(crate) struct PlannedBake<'d, 'a> {
     decoded: &'d Decoded<'a>,
     opts: &'d BakeOptions,
@@ -313,6 +283,14 @@ impl PlannedBake<'_, '_> {
             runs,
         )
     }
+
+    /// Bake every sampler into one block of memory ([`bake_decoded`] after its plan).
+    pub(crate) fn bake(&self) -> Result<Baked> {
+        let (decoded, opts) = (self.decoded, self.opts);
+        bake_plan(&decoded.metas, &self.plan, &|ai, ti, g, out| {
+            sample_decoded(decoded, opts, ai, ti, g, out)
+        })
+    }
 }
 
 /// One track's curve sampled on its animation's grid into `values` (`g.eval.len() *`
@@ -349,13 +327,13 @@ fn sample_track(
 /// Samples track `ti` of animation `ai` on a grid into the given run of floats.
 type SampleFn<'s> = dyn Fn(usize, usize, &Grid, &mut [f32]) -> Result<Vec<Warning>> + Sync + 's;
 
-fn bake_core(anims: &[AnimMeta], opts: &BakeOptions, sample: &SampleFn<'_>) -> Result<Baked> {
-    let plan = plan_core(anims, opts)?;
+/// Bake `plan` of `anims` into memory, each job sampled by `sample`.
+fn bake_plan(anims: &[AnimMeta], plan: &Plan<'_>, sample: &SampleFn<'_>) -> Result<Baked> {
     // Every job's values in one block, its memory mapped before the workers start
     // (src/samples.rs).
     let mut block = Block::new(plan.lens.clone());
-    let run = run_jobs(&plan, sample, block.runs());
-    let mut baked = skeleton(anims, &plan, block.into_samples());
+    let run = run_jobs(plan, sample, block.runs());
+    let mut baked = skeleton(anims, plan, block.into_samples());
     baked.warnings.extend(run?);
     Ok(baked)
 }

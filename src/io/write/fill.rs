@@ -1,13 +1,11 @@
 //! Writing an output whose baked values are computed in place: the span of the file that
 //! holds them is mapped, and the bake writes its samples straight into it.
 //!
-//! Baking into memory and then writing the file handled every byte of the values twice:
+//! Baking into memory and then writing the file handles every byte of the values twice:
 //! fresh memory for the bake (page faults, or populating it), then a copy into the page
-//! cache by `write`, then the memory freed. For the reference asset of issue 6 that was
-//! ~50 ms of populating, 55–70 ms of writing and 11 ms of unmapping, for 96 MB. Mapping the
-//! output's own pages instead costs one populate of page-cache pages (~45 ms on one core
-//! for 97 MB, measured with a script on the development VM; in parallel pieces here) and
-//! nothing after: the bytes are in the file when the bake ends.
+//! cache by `write`, then the memory freed. Mapping the output's own pages instead costs one
+//! populate of page-cache pages (in parallel pieces here) and nothing after: the bytes are in
+//! the file when the bake ends.
 //!
 //! The caller encodes the files first from a bake's shape (`samples::placeholders`: the
 //! layout does not depend on the values), then hands [`write_filling`] the bake itself.
@@ -80,7 +78,8 @@ fn piece_len(p: &PieceRef<'_>) -> usize {
 }
 
 /// The span `[lo, hi)` of a file's layout that the runs of `marker` fill, when they are
-/// `runs` runs covering the block from its start, in order (what `encode_copy` of placeholders gives).
+/// `runs` runs covering the block from its start, in order (what `encode_with` of
+/// placeholders gives).
 #[cfg_attr(not(all(target_os = "linux", target_env = "gnu")), allow(dead_code))]
 fn run_span(
     layout: &[(usize, PieceRef<'_>)],
@@ -141,7 +140,7 @@ mod linux {
         let Some((lo, hi)) = run_span(layout, marker, runs) else {
             return Ok(Filled::Unavailable);
         };
-        let (tmp, file) = super::super::create_temp(dest)?;
+        let (tmp, file) = super::super::atomic::create_temp(dest)?;
         let outcome = fill_file(dest, &file, layout, content.len(), (lo, hi), marker, fill);
         drop(file);
         let (warnings, took) = match outcome {
@@ -166,7 +165,7 @@ mod linux {
                 }
                 continue;
             }
-            match super::super::write_temp(d, c) {
+            match super::super::atomic::write_temp(d, c) {
                 Ok(t) => temps.push((t, d)),
                 Err(e) => {
                     written = Err(e);
@@ -177,7 +176,7 @@ mod linux {
         if let Some(t) = filled {
             let _ = fs::remove_file(t);
         }
-        super::super::rename_all(written, temps)?;
+        super::super::atomic::rename_all(written, temps)?;
         Ok(Filled::Done {
             warnings,
             fill: took,

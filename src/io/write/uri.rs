@@ -1,5 +1,6 @@
-//! URI helpers for the writer: percent-encoding and -decoding, `data:` URIs, relative paths
-//! between folders, and image type sniffing.
+//! URI and path helpers for the writer: percent-encoding and -decoding, `data:` URIs,
+//! relative paths between folders, whether two paths name one file, and image type
+//! sniffing.
 
 use std::path::{Component, Path, PathBuf};
 
@@ -194,9 +195,37 @@ pub(crate) fn relative_path(from: &Path, to: &Path) -> Option<String> {
     Some(parts.join("/"))
 }
 
+/// The folder a file's relative URIs resolve against.
+pub(crate) fn folder_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+/// Whether `a` and `b` name the same file: canonical paths (and on Unix the same device and
+/// inode, catching hard links) when both exist, resolved paths otherwise.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    if let (Ok(ca), Ok(cb)) = (a.canonicalize(), b.canonicalize()) {
+        if ca == cb {
+            return true;
+        }
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt as _;
+            if let (Ok(ma), Ok(mb)) = (std::fs::metadata(&ca), std::fs::metadata(&cb)) {
+                return ma.dev() == mb.dev() && ma.ino() == mb.ino();
+            }
+        }
+        return false;
+    }
+    resolve(a) == resolve(b)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::fs;
 
     #[test]
     fn percent_round_trip() {
@@ -251,5 +280,26 @@ mod tests {
             Some("image/webp")
         );
         assert_eq!(sniff_image_mime(b"GIF89a"), None);
+    }
+
+    #[test]
+    fn same_file_sees_through_spellings() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.glb");
+        fs::write(&a, b"x").unwrap();
+        fs::create_dir(dir.path().join("sub")).unwrap();
+        let spelled = dir.path().join("sub").join("..").join("a.glb");
+        assert!(same_file(&a, &spelled));
+        assert!(!same_file(&a, &dir.path().join("b.glb")));
+        assert!(same_file(
+            &dir.path().join("new.glb"),
+            &dir.path().join("sub/../new.glb")
+        ));
+        #[cfg(unix)]
+        {
+            let link = dir.path().join("hard.glb");
+            fs::hard_link(&a, &link).unwrap();
+            assert!(same_file(&a, &link));
+        }
     }
 }
