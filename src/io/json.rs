@@ -127,6 +127,18 @@ pub fn item<'a>(doc: &'a Value, key: &str, index: usize, user: &str) -> Result<&
     }
 }
 
+/// Read `v` as an index into an array of `len` objects of kind `what`.
+pub fn index_of(v: &Value, place: &str, what: &str, len: usize) -> Result<usize> {
+    let i = v
+        .as_u64()
+        .and_then(|i| usize::try_from(i).ok())
+        .ok_or_else(|| Error::input(place, format!("not a {what} index: {v}")))?;
+    if i >= len {
+        return Err(Error::input(place, format!("{what} {i} does not exist")));
+    }
+    Ok(i)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -26,6 +26,7 @@ use std::collections::BTreeSet;
 use serde_json::Value;
 
 use crate::error::{Error, Result};
+use crate::io::json::index_of;
 use crate::io::source;
 
 /// Extensions whose references the visitors below follow. (The meshopt pair, which the
@@ -160,18 +161,6 @@ pub(crate) fn opaque_extension(doc: &Value) -> Option<Opaque> {
 /// The length of the top-level array `key` (0 when absent).
 pub(crate) fn array_len(doc: &Value, key: &str) -> usize {
     doc.get(key).and_then(Value::as_array).map_or(0, Vec::len)
-}
-
-/// Read `v` as an index into an array of `len` objects of kind `what`.
-pub(crate) fn index_of(v: &Value, place: &str, what: &str, len: usize) -> Result<usize> {
-    let i = v
-        .as_u64()
-        .and_then(|i| usize::try_from(i).ok())
-        .ok_or_else(|| Error::input(place, format!("not a {what} index: {v}")))?;
-    if i >= len {
-        return Err(Error::input(place, format!("{what} {i} does not exist")));
-    }
-    Ok(i)
 }
 
 /// Call `f(value, place, replaced)` for every accessor reference in the document;

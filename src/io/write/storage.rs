@@ -6,11 +6,11 @@
 use rayon::prelude::*;
 use serde_json::{Map, Value};
 
-use super::compact::index_of;
 use super::{uri, Content, OutputFormat};
 use crate::baked::BakedAnimation;
 use crate::error::{Error, Result};
 use crate::io::bytes::Bytes;
+use crate::io::json::index_of;
 use crate::samples::Samples;
 
 /// `componentType` FLOAT.
