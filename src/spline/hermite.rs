@@ -8,7 +8,7 @@
 
 use super::lanes;
 use super::locate::{locate, At, Walk};
-use super::tangents::{key_tangents, scalar_tangent};
+use super::tangents::{interior, key_tangents, slope, tangent, Slopes};
 use super::{check_keys, Curve};
 use crate::error::Result;
 use crate::options::{Ends, Overshoot};
@@ -215,7 +215,7 @@ impl VectorSpline {
         for i in 0..n.saturating_sub(1) {
             let dt = times[i + 1] - times[i];
             for c in 0..w {
-                slopes.push((keys[(i + 1) * w + c] - keys[i * w + c]) / dt);
+                slopes.push(slope(keys[i * w + c], keys[(i + 1) * w + c], dt));
             }
         }
         let tangents = key_tangents(times, &slopes, w, 1, ends, overshoot);
@@ -549,8 +549,7 @@ const BLOCK: usize = 32;
 /// independent lanes that vectorizes, divisions included), each slope and tangent once per
 /// block; the power-basis coefficients are computed for the segments the grid lands in. A
 /// segment outside the block (the walk moved on, or jumped back) starts a new block at it.
-/// Every tangent is the rule of [`KeyTangents::at`], so the same bits wherever a block
-/// starts.
+/// Every tangent is the rule of [`tangent`], so the same bits wherever a block starts.
 struct CatmullRom<'a, const W: usize> {
     tan: KeyTangents<'a>,
     /// The first key of the block and the number of keys in it (0: none yet).
@@ -614,7 +613,7 @@ impl<'a, const W: usize> CatmullRom<'a, W> {
         let mut s = [[0.0; BLOCK + 1]; W];
         for c in 0..W {
             for j in 0..BLOCK + 1 {
-                s[c][j] = (v[c][j + 1] - v[c][j]) / d[j];
+                s[c][j] = slope(v[c][j], v[c][j + 1], d[j]);
             }
         }
         // `m[c][j]`: component `c` of the tangent of key `first + j`.
@@ -622,16 +621,15 @@ impl<'a, const W: usize> CatmullRom<'a, W> {
         let mut m = [[0.0; BLOCK + 1]; W];
         for c in 0..W {
             for j in 0..BLOCK {
-                let (dl, dr) = (d[j], d[j + 1]);
-                m[c][j] = scalar_tangent(dl, dr, dl + dr, s[c][j], s[c][j + 1], clamp);
+                let [t] = interior(d[j], d[j + 1], &[s[c][j]], &[s[c][j + 1]], clamp);
+                m[c][j] = t;
             }
         }
         // The keys without two segments: the ends, by their rules.
         for key in [0, n.saturating_sub(1)] {
             if let Some(j) = key.checked_sub(first).filter(|&j| j < len) {
-                let e = tan.at::<W>(key);
                 for c in 0..W {
-                    m[c][j] = e[c];
+                    [m[c][j]] = tan.at(c, key);
                 }
             }
         }
@@ -673,8 +671,9 @@ impl<const W: usize> Segments<W> for CatmullRom<'_, W> {
     }
 }
 
-/// One key's tangent on demand, components `c0 .. c0 + W` at a time: [`key_tangents`] with
-/// one-component groups, key by key (the same operations, so the same bits).
+/// The key tangents of components `c0 .. c0 + W` of a key-major track on demand, one
+/// component at a time: the slopes from the keys, the rules of [`tangent`] (one-component
+/// groups, as [`key_tangents`] for a vector track).
 struct KeyTangents<'a> {
     times: &'a [f64],
     keys: &'a [f64],
@@ -687,6 +686,32 @@ struct KeyTangents<'a> {
 }
 
 impl KeyTangents<'_> {
+    /// The tangent of component `c0 + c` of key `i`.
+    #[inline(always)]
+    fn at(&self, c: usize, i: usize) -> [f64; 1] {
+        let column = Column {
+            times: self.times,
+            keys: self.keys,
+            w: self.w,
+            c: self.c0 + c,
+        };
+        tangent(&column, i, self.ends, self.clamp)
+    }
+}
+
+/// Component `c` of a key-major track (`w` per key) as [`Slopes`].
+struct Column<'a> {
+    times: &'a [f64],
+    keys: &'a [f64],
+    w: usize,
+    c: usize,
+}
+
+impl Slopes<1> for Column<'_> {
+    #[inline(always)]
+    fn keys(&self) -> usize {
+        self.times.len()
+    }
     /// `Δ_i`, or NaN past the end (never reached: callers stay within `0..n-1`).
     #[inline(always)]
     fn dt(&self, i: usize) -> f64 {
@@ -695,78 +720,13 @@ impl KeyTangents<'_> {
             _ => f64::NAN,
         }
     }
-
-    /// Key `i`'s components `c0 .. c0 + W`.
+    /// Segment `i`'s slope (zero past the end).
     #[inline(always)]
-    fn key<const W: usize>(&self, i: usize) -> Option<&[f64; W]> {
-        self.keys.get(i * self.w + self.c0..)?.first_chunk::<W>()
-    }
-
-    /// Segment `i`'s slopes (zeros past the end).
-    #[inline(always)]
-    fn slopes<const W: usize>(&self, i: usize) -> [f64; W] {
-        let dt = self.dt(i);
-        match (self.key::<W>(i), self.key::<W>(i + 1)) {
-            (Some(a), Some(b)) => std::array::from_fn(|c| (b[c] - a[c]) / dt),
-            _ => [0.0; W],
-        }
-    }
-
-    /// The interior tangent from the left slopes `sl` over `dl` and the right slopes `sr`
-    /// over `dr`.
-    #[inline(always)]
-    fn interior<const W: usize>(&self, dl: f64, dr: f64, sl: &[f64; W], sr: &[f64; W]) -> [f64; W] {
-        let sum = dl + dr;
-        std::array::from_fn(|c| scalar_tangent(dl, dr, sum, sl[c], sr[c], self.clamp))
-    }
-
-    /// The interior tangent of a key from segments `l_seg` and `r_seg`.
-    #[inline(always)]
-    fn interior_of<const W: usize>(&self, l_seg: usize, r_seg: usize) -> [f64; W] {
-        let (sl, sr) = (self.slopes::<W>(l_seg), self.slopes::<W>(r_seg));
-        self.interior(self.dt(l_seg), self.dt(r_seg), &sl, &sr)
-    }
-
-    /// The tangent of key `i`.
-    fn at<const W: usize>(&self, i: usize) -> [f64; W] {
-        let n = self.times.len();
-        if n < 2 {
-            return [0.0; W];
-        }
-        let last = n - 1;
-        if n == 2 {
-            return self.slopes::<W>(0);
-        }
-        if i > 0 && i < last {
-            return self.interior_of::<W>(i - 1, i);
-        }
-        let (seg, nb) = if i == 0 { (0, 1) } else { (n - 2, n - 2) };
-        match self.ends {
-            Ends::Reflect => self.slopes::<W>(seg),
-            Ends::Zero => [0.0; W],
-            Ends::Loop => self.interior_of::<W>(n - 2, 0),
-            Ends::Natural => {
-                // `(3 S - m_nb) / 2`, then (when clamping) zero against `S`, capped at 3 |S|.
-                let m = self.interior_of::<W>(nb - 1, nb);
-                let s = self.slopes::<W>(seg);
-                std::array::from_fn(|c| {
-                    let (s, m) = (s[c], m[c]);
-                    let mut e = (3.0 * s - m) / 2.0;
-                    if self.clamp {
-                        let dot = e * s;
-                        if dot <= 0.0 {
-                            e = 0.0;
-                        } else {
-                            let cap = 3.0 * (s * s).sqrt();
-                            let len = (e * e).sqrt();
-                            if len > cap && len > 0.0 {
-                                e *= cap / len;
-                            }
-                        }
-                    }
-                    e
-                })
-            }
+    fn slope(&self, i: usize) -> [f64; 1] {
+        let key = |k: usize| self.keys.get(k * self.w + self.c).copied();
+        match (key(i), key(i + 1)) {
+            (Some(a), Some(b)) => [slope(a, b, self.dt(i))],
+            _ => [0.0],
         }
     }
 }

@@ -1,27 +1,224 @@
 //! Key tangents from segment slopes: the non-uniform Catmull-Rom interior formula
-//! (Barry-Goldman), the end conditions and the overshoot clamp of SPLINES.md.
+//! (Barry-Goldman), the end conditions and the overshoot clamp of SPLINES.md, each written
+//! once, per key and per group of components.
 //!
-//! The same rules serve vector tracks (slopes `S_i` per component, one-component groups)
-//! and log rotations (angular rates `ρ_i`, three-component groups): the clamp compares a
-//! group's two neighbouring slopes by their dot product and caps the tangent's length. For
-//! a one-component group that is exactly the scalar rule (`Sl * Sr <= 0` gives 0, else
-//! `sign(Sr) * min(|m|, 3 min(|Sl|, |Sr|))`).
+//! The same rules serve vector tracks (slopes `S_i`, one-component groups) and log rotations
+//! (angular rates `ρ_i`, three-component groups). [`interior`], [`natural`] and [`tangent`]
+//! (which picks the rule of a key: interior, an end mode, the short tracks) are the rules;
+//! [`key_tangents`] (every key of a stored slope track, in lanes for rotation rates) and the
+//! vector one-pass bake (the keys of a block, as the grid reaches them) drive them.
+
+use std::array::from_fn;
 
 use super::lanes;
 use crate::options::{Ends, Overshoot};
+
+/// The slope `S_i = (p_{i+1} - p_i) / Δ_i` of one component over one segment.
+#[inline(always)]
+pub(crate) fn slope(p0: f64, p1: f64, dt: f64) -> f64 {
+    (p1 - p0) / dt
+}
+
+/// The interior tangent of a key from its left slopes `sl` over `dl` and its right slopes
+/// `sr` over `dr`: `(Δ_r S_l + Δ_l S_r) / (Δ_l + Δ_r)` per component, then, when `clamp`,
+/// the overshoot clamp. With one component (vectors) the clamp is the scalar rule: 0 when
+/// `S_l S_r <= 0`, else `sign(S_r) min(|m|, 3 min(|S_l|, |S_r|))`. With a group (rotation
+/// rates) it is the grouped rule: 0 when `S_l · S_r <= 0`, else the length capped at
+/// `3 min(|S_l|, |S_r|)`.
+///
+/// Both outcomes of every test are computed and one is selected, so a loop of this over
+/// lanes vectorizes.
+#[inline(always)]
+pub(crate) fn interior<const G: usize>(
+    dl: f64,
+    dr: f64,
+    sl: &[f64; G],
+    sr: &[f64; G],
+    clamp: bool,
+) -> [f64; G] {
+    let sum = dl + dr;
+    let m: [f64; G] = from_fn(|c| (dr * sl[c] + dl * sr[c]) / sum);
+    if !clamp {
+        return m;
+    }
+    if G == 1 {
+        // `|x| = sqrt(x²)` (the one-element norm); `min(sqrt(l²), sqrt(r²))` takes one
+        // root, as the correctly rounded square root is monotone (the root of the smaller
+        // square is the smaller root; a NaN is dropped by `min` the same way in both
+        // forms): the bits of the grouped cap, in one root.
+        return from_fn(|c| {
+            let (l, r) = (sl[c], sr[c]);
+            let cap = 3.0 * (l * l).min(r * r).sqrt();
+            let capped = r.signum() * m[c].abs().min(cap);
+            if l * r <= 0.0 {
+                0.0
+            } else {
+                capped
+            }
+        });
+    }
+    let dot = dot(sl, sr);
+    let capped = cap_length(&m, 3.0 * norm(sl).min(norm(sr)));
+    from_fn(|c| if dot <= 0.0 { 0.0 } else { capped[c] })
+}
+
+/// The `natural` end tangent from the end segment's slopes `s` and the neighbouring key's
+/// tangent `nb`: `(3 S - m_nb) / 2`, then, when `clamp`, 0 if it points against `S`
+/// (`e · S <= 0`), else its length capped at `3 |S|` (for one component and for a group).
+#[inline(always)]
+pub(crate) fn natural<const G: usize>(s: &[f64; G], nb: &[f64; G], clamp: bool) -> [f64; G] {
+    let e: [f64; G] = from_fn(|c| (3.0 * s[c] - nb[c]) / 2.0);
+    if !clamp {
+        return e;
+    }
+    let dot = dot(&e, s);
+    let capped = cap_length(&e, 3.0 * norm(s));
+    from_fn(|c| if dot <= 0.0 { 0.0 } else { capped[c] })
+}
+
+/// Where the tangent rules read a track: its number of keys, its segment lengths and the
+/// slopes of one group of `G` components per segment.
+pub(crate) trait Slopes<const G: usize> {
+    /// The number of keys `n`.
+    fn keys(&self) -> usize;
+    /// `Δ_i = t_{i+1} - t_i` (callers stay within `0 ..= n - 2`).
+    fn dt(&self, i: usize) -> f64;
+    /// The group's slopes over segment `i`.
+    fn slope(&self, i: usize) -> [f64; G];
+}
+
+/// The tangent of key `i` of `track` under `ends` (`Loop` only when the caller has found the
+/// track cyclic), clamped when `clamp`: the interior formula for `0 < i < n - 1`; at the ends
+/// `reflect` (`m = S` of the end segment), `zero`, `natural` ([`natural`] with the
+/// neighbouring key's interior tangent) or `loop` (the interior formula across the seam: key
+/// 0's predecessor is key `n - 2` one last-segment before `t_0`, key `n - 1`'s successor is
+/// key 1 one first-segment after `t_{n-1}`, the same slopes at both ends, so
+/// `m_0 = m_{n-1}`). `n = 1` gives zeros (a constant) and `n = 2` gives `S_0` at both keys
+/// (a straight line), whatever the options; an `i` past the end is the last key.
+#[inline(always)]
+pub(crate) fn tangent<const G: usize>(
+    track: &impl Slopes<G>,
+    i: usize,
+    ends: Ends,
+    clamp: bool,
+) -> [f64; G] {
+    let n = track.keys();
+    if n < 2 {
+        return [0.0; G];
+    }
+    if n == 2 {
+        return track.slope(0);
+    }
+    let inner = |l: usize, r: usize| {
+        interior(
+            track.dt(l),
+            track.dt(r),
+            &track.slope(l),
+            &track.slope(r),
+            clamp,
+        )
+    };
+    if i > 0 && i < n - 1 {
+        return inner(i - 1, i);
+    }
+    let (seg, nb) = if i == 0 { (0, 1) } else { (n - 2, n - 2) };
+    match ends {
+        Ends::Reflect => track.slope(seg),
+        Ends::Zero => [0.0; G],
+        Ends::Natural => natural(&track.slope(seg), &inner(nb - 1, nb), clamp),
+        Ends::Loop => inner(n - 2, 0),
+    }
+}
+
+/// The interior tangents of keys `1 ..= n - 2` of `track`, each handed with its key to
+/// `put`, [`lanes::BLOCK`] keys at a time: the slopes of a block are copied
+/// component-major and each lane is [`interior`] of one key, so the loop over the lanes
+/// is plain arithmetic that vectorizes.
+// Lanes are indexed explicitly: each loop reads several arrays at the same lane.
+#[allow(clippy::needless_range_loop)]
+#[inline(always)]
+pub(crate) fn interior_blocks<const G: usize>(
+    track: &impl Slopes<G>,
+    clamp: bool,
+    mut put: impl FnMut(usize, [f64; G]),
+) {
+    const B: usize = lanes::BLOCK;
+    let keys = track.keys().saturating_sub(2);
+    for b in (0..keys).step_by(B) {
+        let count = B.min(keys - b);
+        // Key `b + 1 + l` in lane `l`: its left segment `b + l`, its right `b + l + 1`.
+        let (mut dl, mut dr) = ([1.0; B], [1.0; B]);
+        let (mut sl, mut sr) = ([[0.0; B]; G], [[0.0; B]; G]);
+        for l in 0..count {
+            let seg = b + l;
+            (dl[l], dr[l]) = (track.dt(seg), track.dt(seg + 1));
+            let (a, z) = (track.slope(seg), track.slope(seg + 1));
+            for c in 0..G {
+                (sl[c][l], sr[c][l]) = (a[c], z[c]);
+            }
+        }
+        let mut m = [[0.0; B]; G];
+        let mut lanes = |clamp: bool| {
+            for l in 0..B {
+                let (a, z) = (from_fn(|c| sl[c][l]), from_fn(|c| sr[c][l]));
+                let t = interior::<G>(dl[l], dr[l], &a, &z, clamp);
+                for c in 0..G {
+                    m[c][l] = t[c];
+                }
+            }
+        };
+        // The test out of the lanes: each loop is one case.
+        if clamp {
+            lanes(true)
+        } else {
+            lanes(false)
+        }
+        for l in 0..count {
+            put(b + 1 + l, from_fn(|c| m[c][l]));
+        }
+    }
+}
+
+/// Slopes stored segment-major (`width` per segment), the group at components
+/// `c0 .. c0 + G`; zeros where the slice is too short.
+struct Stored<'a> {
+    times: &'a [f64],
+    slopes: &'a [f64],
+    width: usize,
+    c0: usize,
+}
+
+impl<const G: usize> Slopes<G> for Stored<'_> {
+    #[inline(always)]
+    fn keys(&self) -> usize {
+        self.times.len()
+    }
+    #[inline(always)]
+    fn dt(&self, i: usize) -> f64 {
+        match (self.times.get(i), self.times.get(i + 1)) {
+            (Some(a), Some(b)) => b - a,
+            _ => f64::NAN,
+        }
+    }
+    #[inline(always)]
+    fn slope(&self, i: usize) -> [f64; G] {
+        let s = self.slopes.get(i * self.width + self.c0..);
+        s.and_then(|s| s.first_chunk::<G>())
+            .copied()
+            .unwrap_or([0.0; G])
+    }
+}
 
 /// The tangent `m_i` (value units per second) of every key.
 ///
 /// - `times`: the `n` key times, strictly increasing.
 /// - `slopes`: `(n - 1) * width` numbers, segment-major: `S_i` (or `ρ_i`) per component.
-/// - `group`: components clamped together (1 for vectors, 3 for rotation rates); a group
-///   that does not divide `width` is treated as 1.
-/// - `ends`: [`Ends::Loop`] means the caller has found the track cyclic; the ends then take
-///   the interior formula across the seam and `m_0 = m_{n-1}`.
+/// - `group`: 3 for rotation rates (three components clamped together, when 3 divides
+///   `width`); anything else clamps each component on its own.
+/// - `ends`: [`Ends::Loop`] means the caller has found the track cyclic.
 ///
-/// Returns `n * width` numbers, key-major. `n = 1` gives zeros (a constant) and `n = 2` gives
-/// `S_0` at both keys (a straight line), whatever the options. Slices that are too short
-/// give zero tangents where data is missing instead of panicking.
+/// Returns `n * width` numbers, key-major: [`tangent`] of every key and group. Slices that
+/// are too short give zero tangents instead of panicking.
 pub fn key_tangents(
     times: &[f64],
     slopes: &[f64],
@@ -31,236 +228,85 @@ pub fn key_tangents(
     overshoot: Overshoot,
 ) -> Vec<f64> {
     let n = times.len();
-    let w = width;
-    let mut m = vec![0.0; n * w];
-    if n < 2 || w == 0 || slopes.len() < (n - 1) * w {
+    let mut m = vec![0.0; n * width];
+    if n < 2 || width == 0 || slopes.len() < (n - 1) * width {
         return m;
     }
-    let g = if group == 0 || !w.is_multiple_of(group) {
-        1
-    } else {
-        group
-    };
     let clamp = overshoot == Overshoot::Clamp;
-    let dt = |i: usize| times[i + 1] - times[i];
-    let slope = |i: usize| &slopes[i * w..(i + 1) * w];
-
-    if n == 2 {
-        m[..w].copy_from_slice(slope(0));
-        m[w..].copy_from_slice(slope(0));
-        return m;
-    }
-
-    if w == 3 && g == 3 {
-        // Rotation rates: a fixed-size, branch-free body, across the lanes of a block of
-        // keys in the widest vectors the CPU has.
-        interior3_wide(times, slopes, m.get_mut(3..).unwrap_or_default(), clamp);
+    if group == 3 && width.is_multiple_of(3) {
+        groups3_wide(times, slopes, width, ends, clamp, &mut m);
     } else {
-        for i in 1..n - 1 {
-            let out = &mut m[i * w..(i + 1) * w];
-            interior(dt(i - 1), slope(i - 1), dt(i), slope(i), g, clamp, out);
-        }
-    }
-
-    let last = n - 1;
-    match ends {
-        Ends::Reflect => {
-            m[..w].copy_from_slice(slope(0));
-            m[last * w..].copy_from_slice(slope(n - 2));
-        }
-        Ends::Zero => {}
-        Ends::Natural => {
-            natural_end(slope(0), 1, &mut m, w, 0, g, clamp);
-            natural_end(slope(n - 2), n - 2, &mut m, w, last, g, clamp);
-        }
-        Ends::Loop => {
-            // Key 0's predecessor is key n-2 one last-segment before t_0; key n-1's successor
-            // is key 1 one first-segment after t_{n-1}: the same pair of slopes at both ends.
-            let (head, tail) = m.split_at_mut(last * w);
-            interior(
-                dt(n - 2),
-                slope(n - 2),
-                dt(0),
-                slope(0),
-                g,
-                clamp,
-                &mut head[..w],
-            );
-            tail.copy_from_slice(&head[..w]);
-        }
+        groups::<1>(times, slopes, width, ends, clamp, &mut m);
     }
     m
 }
 
-/// The interior Catmull-Rom tangent of one component from its left slope `l` over `dl` and
-/// right slope `r` over `dr` (`sum = dl + dr`), clamped when `clamp`: the one scalar rule,
-/// shared by the tangent pass and the one-pass vector bake.
+/// [`key_tangents`] for groups of `G` components into `m`: the interior keys in lanes
+/// ([`interior_blocks`]), the two end keys by [`tangent`].
 #[inline(always)]
-pub(crate) fn scalar_tangent(dl: f64, dr: f64, sum: f64, l: f64, r: f64, clamp: bool) -> f64 {
-    let m = (dr * l + dl * r) / sum;
-    if !clamp {
-        return m;
-    }
-    // Zero at an extremum (`l r <= 0`), else `sign(r) min(|m|, 3 min(|l|, |r|))` with
-    // `|x| = sqrt(x²)` (the one-element norm of the grouped rule). Both sides are computed
-    // and one is selected, so the rule is branch-free and vectorizes across components;
-    // `min(sqrt(l²), sqrt(r²))` takes one root, as the correctly rounded square root is
-    // monotone (the root of the smaller square is the smaller root; a NaN is dropped by
-    // `min` the same way in both forms): the same bits as the two roots.
-    let cap = 3.0 * (l * l).min(r * r).sqrt();
-    let capped = r.signum() * m.abs().min(cap);
-    if l * r <= 0.0 {
-        0.0
-    } else {
-        capped
-    }
-}
-
-/// The interior tangent from the left slope `sl` over `dl` and the right slope `sr` over
-/// `dr`, clamped per group when `clamp`.
-fn interior(dl: f64, sl: &[f64], dr: f64, sr: &[f64], g: usize, clamp: bool, out: &mut [f64]) {
-    let sum = dl + dr;
-    if g == 1 {
-        // The scalar rule in one pass: the same operations as the grouped code below
-        // (a one-element dot product is `l r`, a one-element norm `sqrt(l l)`), so the
-        // same bits, without the second pass and the group iterators.
-        for ((o, &l), &r) in out.iter_mut().zip(sl).zip(sr) {
-            *o = scalar_tangent(dl, dr, sum, l, r, clamp);
-        }
-        return;
-    }
-    for ((o, &l), &r) in out.iter_mut().zip(sl).zip(sr) {
-        *o = (dr * l + dl * r) / sum;
-    }
-    if !clamp {
-        return;
-    }
-    for ((o, l), r) in out
-        .chunks_exact_mut(g)
-        .zip(sl.chunks_exact(g))
-        .zip(sr.chunks_exact(g))
-    {
-        let dot: f64 = l.iter().zip(r).map(|(a, b)| a * b).sum();
-        if dot <= 0.0 {
-            o.fill(0.0);
-            continue;
-        }
-        let cap = 3.0 * norm(l).min(norm(r));
-        if g == 1 {
-            o[0] = r[0].signum() * o[0].abs().min(cap);
-        } else {
-            cap_length(o, cap);
-        }
-    }
-}
-
-/// The interior tangents of keys `1 ..= n - 2` of a track of three-component groups
-/// (rotation rates) into `out` (from key 1 on), [`lanes::BLOCK`] keys at a time: each lane
-/// does the operations of [`interior`] on one group, in the same order (a sum over three
-/// elements is `(a + b) + c` either way; the dot product's zero sign does not matter to
-/// `<= 0`), with both outcomes of each test computed and one selected: the same bits.
-#[inline(always)]
-#[allow(clippy::needless_range_loop)]
-fn interior3_blocks(times: &[f64], slopes: &[f64], out: &mut [f64], clamp: bool) {
-    const B: usize = lanes::BLOCK;
-    let keys = times.len().saturating_sub(2);
-    for (b, oc) in (0..keys).step_by(B).zip(out.chunks_mut(3 * B)) {
-        let count = B.min(keys - b);
-        // Key `b + 1 + l` in lane `l`: its left segment `b + l`, its right `b + l + 1`.
-        let (mut dl, mut dr) = ([1.0; B], [1.0; B]);
-        for (l, t) in times
-            .get(b..b + count + 2)
-            .unwrap_or_default()
-            .windows(3)
-            .enumerate()
-        {
-            dl[l] = t[1] - t[0];
-            dr[l] = t[2] - t[1];
-        }
-        let (mut sl, mut sr) = ([[0.0; B]; 3], [[0.0; B]; 3]);
-        let rows = slopes.get(3 * b..3 * (b + count + 1)).unwrap_or_default();
-        for (l, (a, z)) in rows
-            .chunks_exact(3)
-            .zip(rows.chunks_exact(3).skip(1))
-            .enumerate()
-        {
-            for c in 0..3 {
-                sl[c][l] = a[c];
-                sr[c][l] = z[c];
+fn groups<const G: usize>(
+    times: &[f64],
+    slopes: &[f64],
+    width: usize,
+    ends: Ends,
+    clamp: bool,
+    m: &mut [f64],
+) {
+    let n = times.len();
+    for c0 in (0..width).step_by(G) {
+        let track = Stored {
+            times,
+            slopes,
+            width,
+            c0,
+        };
+        let mut put = |i: usize, t: [f64; G]| {
+            let o = m.get_mut(i * width + c0..);
+            if let Some(o) = o.and_then(|o| o.first_chunk_mut::<G>()) {
+                *o = t;
             }
-        }
-        let mut m = [[0.0; B]; 3];
-        for l in 0..B {
-            let sum = dl[l] + dr[l];
-            for c in 0..3 {
-                m[c][l] = (dr[l] * sl[c][l] + dl[l] * sr[c][l]) / sum;
-            }
-        }
-        if clamp {
-            for l in 0..B {
-                let (lv, rv) = (
-                    [sl[0][l], sl[1][l], sl[2][l]],
-                    [sr[0][l], sr[1][l], sr[2][l]],
-                );
-                let dot = lv[0] * rv[0] + lv[1] * rv[1] + lv[2] * rv[2];
-                let norm3 = |v: &[f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-                let cap = 3.0 * norm3(&lv).min(norm3(&rv));
-                let mv = [m[0][l], m[1][l], m[2][l]];
-                let len = norm3(&mv);
-                let k = cap / len;
-                let scale = len > cap && len > 0.0;
-                for c in 0..3 {
-                    let capped = if scale { mv[c] * k } else { mv[c] };
-                    m[c][l] = if dot <= 0.0 { 0.0 } else { capped };
-                }
-            }
-        }
-        for (l, o) in oc.chunks_exact_mut(3).enumerate().take(count) {
-            for c in 0..3 {
-                o[c] = m[c][l];
-            }
+        };
+        interior_blocks(&track, clamp, &mut put);
+        for i in [0, n.saturating_sub(1)] {
+            put(i, tangent(&track, i, ends, clamp));
         }
     }
 }
 
 lanes::wide_vectors! {
-    /// [`interior3_blocks`] in the widest vectors the CPU has.
-    fn interior3_wide(times: &[f64], slopes: &[f64], out: &mut [f64], clamp: bool) {
-        interior3_blocks(times, slopes, out, clamp)
+    /// [`groups`] of three components (rotation rates) in the widest vectors the CPU has.
+    fn groups3_wide(
+        times: &[f64],
+        slopes: &[f64],
+        width: usize,
+        ends: Ends,
+        clamp: bool,
+        m: &mut [f64]
+    ) {
+        groups::<3>(times, slopes, width, ends, clamp, m)
     }
 }
 
-/// The `natural` end tangent at key `key` from its segment slope `s` and the neighbouring
-/// key `nb`'s tangent: `(3 S - m_nb) / 2`, then (when `clamp`) zero if it points against
-/// `S`, capped at `3 |S|`.
-fn natural_end(s: &[f64], nb: usize, m: &mut [f64], w: usize, key: usize, g: usize, clamp: bool) {
-    let mut end = vec![0.0; w];
-    for ((e, &sv), &mn) in end.iter_mut().zip(s).zip(&m[nb * w..(nb + 1) * w]) {
-        *e = (3.0 * sv - mn) / 2.0;
-    }
-    if clamp {
-        for (e, sg) in end.chunks_exact_mut(g).zip(s.chunks_exact(g)) {
-            let dot: f64 = e.iter().zip(sg).map(|(a, b)| a * b).sum();
-            if dot <= 0.0 {
-                e.fill(0.0);
-            } else {
-                cap_length(e, 3.0 * norm(sg));
-            }
-        }
-    }
-    m[key * w..(key + 1) * w].copy_from_slice(&end);
+/// `a · b`, summed in component order.
+#[inline(always)]
+fn dot<const G: usize>(a: &[f64; G], b: &[f64; G]) -> f64 {
+    let terms = a.iter().zip(b).map(|(x, y)| x * y);
+    terms.reduce(|s, x| s + x).unwrap_or(0.0)
 }
 
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+/// `|v|`.
+#[inline(always)]
+fn norm<const G: usize>(v: &[f64; G]) -> f64 {
+    dot(v, v).sqrt()
 }
 
-fn cap_length(v: &mut [f64], cap: f64) {
+/// `v` with its length capped at `cap` (scaled by `cap / |v|` when longer).
+#[inline(always)]
+fn cap_length<const G: usize>(v: &[f64; G], cap: f64) -> [f64; G] {
     let len = norm(v);
-    if len > cap && len > 0.0 {
-        let k = cap / len;
-        v.iter_mut().for_each(|x| *x *= k);
-    }
+    let k = cap / len;
+    let scale = len > cap && len > 0.0;
+    from_fn(|c| if scale { v[c] * k } else { v[c] })
 }
 
 #[cfg(test)]
@@ -312,9 +358,10 @@ mod tests {
     }
 
     #[test]
-    fn interior3_blocks_equal_the_grouped_rule() {
+    fn rate_lanes_equal_the_per_key_rule() {
         // Rates of all sizes and signs, including zeros, reversals and lengths past the cap,
-        // over more keys than a block, in every copy the CPU runs.
+        // over more keys than a block, under every end mode, in every copy the CPU runs:
+        // the lanes give the bits of [`tangent`] key by key.
         let mut x = 0.37_f64;
         let mut next = || {
             x = (x * 3.9 * (1.0 - x)).clamp(1e-9, 1.0 - 1e-9);
@@ -343,21 +390,28 @@ mod tests {
                 slopes.extend(r);
             }
             for clamp in [false, true] {
-                let mut want = vec![0.0; 3 * (n - 2)];
-                for (k, o) in want.chunks_exact_mut(3).enumerate() {
-                    let (dl, dr) = (times[k + 1] - times[k], times[k + 2] - times[k + 1]);
-                    let (l, r) = (&slopes[3 * k..3 * k + 3], &slopes[3 * k + 3..3 * k + 6]);
-                    interior(dl, l, dr, r, 3, clamp, o);
+                for ends in [Ends::Reflect, Ends::Natural, Ends::Zero, Ends::Loop] {
+                    let track = Stored {
+                        times: &times,
+                        slopes: &slopes,
+                        width: 3,
+                        c0: 0,
+                    };
+                    let want: Vec<f64> = (0..n)
+                        .flat_map(|i| tangent::<3>(&track, i, ends, clamp))
+                        .collect();
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    for isa in lanes::ISAS {
+                        let mut got = vec![0.0; 3 * n];
+                        lanes::forcing(isa, || {
+                            groups3_wide(&times, &slopes, 3, ends, clamp, &mut got)
+                        });
+                        assert_eq!(bits(&got), bits(&want), "{isa:?} n {n} {clamp} {ends:?}");
+                    }
+                    let mut got = vec![0.0; 3 * n];
+                    groups::<3>(&times, &slopes, 3, ends, clamp, &mut got);
+                    assert_eq!(bits(&got), bits(&want), "portable n {n} {clamp} {ends:?}");
                 }
-                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                for isa in lanes::ISAS {
-                    let mut got = vec![0.0; 3 * (n - 2)];
-                    lanes::forcing(isa, || interior3_wide(&times, &slopes, &mut got, clamp));
-                    assert_eq!(bits(&got), bits(&want), "{isa:?} n {n} clamp {clamp}");
-                }
-                let mut got = vec![0.0; 3 * (n - 2)];
-                interior3_blocks(&times, &slopes, &mut got, clamp);
-                assert_eq!(bits(&got), bits(&want), "portable n {n} clamp {clamp}");
             }
         }
     }
