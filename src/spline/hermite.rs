@@ -709,16 +709,8 @@ struct Column<'a> {
 
 impl Slopes<1> for Column<'_> {
     #[inline(always)]
-    fn keys(&self) -> usize {
-        self.times.len()
-    }
-    /// `Δ_i`, or NaN past the end (never reached: callers stay within `0..n-1`).
-    #[inline(always)]
-    fn dt(&self, i: usize) -> f64 {
-        match (self.times.get(i), self.times.get(i + 1)) {
-            (Some(a), Some(b)) => b - a,
-            _ => f64::NAN,
-        }
+    fn times(&self) -> &[f64] {
+        self.times
     }
     /// Segment `i`'s slope (zero past the end).
     #[inline(always)]

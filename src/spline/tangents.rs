@@ -76,15 +76,26 @@ pub(crate) fn natural<const G: usize>(s: &[f64; G], nb: &[f64; G], clamp: bool) 
     from_fn(|c| if dot <= 0.0 { 0.0 } else { capped[c] })
 }
 
-/// Where the tangent rules read a track: its number of keys, its segment lengths and the
-/// slopes of one group of `G` components per segment.
+/// Where the tangent rules read a track: its key times and the slopes of one group of `G`
+/// components per segment.
 pub(crate) trait Slopes<const G: usize> {
-    /// The number of keys `n`.
-    fn keys(&self) -> usize;
-    /// `Δ_i = t_{i+1} - t_i` (callers stay within `0 ..= n - 2`).
-    fn dt(&self, i: usize) -> f64;
-    /// The group's slopes over segment `i`.
+    /// The key times `t_i`.
+    fn times(&self) -> &[f64];
+    /// The group's slopes over segment `i` (callers stay within `0 ..= n - 2`).
     fn slope(&self, i: usize) -> [f64; G];
+    /// The number of keys `n`.
+    #[inline(always)]
+    fn keys(&self) -> usize {
+        self.times().len()
+    }
+    /// `Δ_i = t_{i+1} - t_i`, NaN past the end.
+    #[inline(always)]
+    fn dt(&self, i: usize) -> f64 {
+        match (self.times().get(i), self.times().get(i + 1)) {
+            (Some(a), Some(b)) => b - a,
+            _ => f64::NAN,
+        }
+    }
 }
 
 /// The tangent of key `i` of `track` under `ends` (`Loop` only when the caller has found the
@@ -190,15 +201,8 @@ struct Stored<'a> {
 
 impl<const G: usize> Slopes<G> for Stored<'_> {
     #[inline(always)]
-    fn keys(&self) -> usize {
-        self.times.len()
-    }
-    #[inline(always)]
-    fn dt(&self, i: usize) -> f64 {
-        match (self.times.get(i), self.times.get(i + 1)) {
-            (Some(a), Some(b)) => b - a,
-            _ => f64::NAN,
-        }
+    fn times(&self) -> &[f64] {
+        self.times
     }
     #[inline(always)]
     fn slope(&self, i: usize) -> [f64; G] {
