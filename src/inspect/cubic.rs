@@ -6,7 +6,7 @@
 //! here (roots of quadratics), not sampled.
 
 use crate::options::{LinearMode, SplineOptions};
-use crate::spline::hermite::VectorSpline;
+use crate::spline::VectorSpline;
 use crate::track::{Interpolation, Track};
 
 /// A vector track as a piecewise cubic in power form.

@@ -4,10 +4,9 @@
 //! `p(t) = h00 v_k + h10 Δ b_k + h01 v_{k+1} + h11 Δ a_{k+1}`. Rotations are normalized after
 //! evaluation, with no hemisphere flips (the tangents belong to the stored signs).
 
-use super::hermite::{
-    by_columns, power_rows, put_f32, row, walk, Columns, Hermite, Piece, Segments,
-};
+use super::hermite::{power_rows, Hermite};
 use super::rotation::{unit, UnitHermite};
+use super::walk::{by_columns, put_f32, row, walk, Columns, Piece, Segments};
 use super::{check_keys, Curve};
 use crate::error::{Error, Result};
 

@@ -6,7 +6,8 @@
 //! holds. The smoothed splines are public types ([`VectorSpline`], [`RotationSpline`]) so
 //! closed-form metrics can read their key tangents, rates and control points.
 //!
-//! Files: `tangents.rs` (tangent rules), `hermite.rs` (Hermite segments, vector spline),
+//! Files: `tangents.rs` (tangent rules), `hermite.rs` (Hermite segments), `vector.rs` (the
+//! vector spline), `vector_grid.rs` (its one-pass bake), `walk.rs` (the one-pass grid walk),
 //! `quat.rs` (quaternion math), `rotation.rs` (rotation curves), `cubic.rs` (CUBICSPLINE),
 //! `linear.rs` (lerp, hold), `locate.rs` (segment search), `fastmath.rs` (inline trigonometry
 //! for the rotation inner loop), `lanes.rs` (structure-of-arrays quaternion blocks for the
@@ -23,11 +24,14 @@ pub mod quat;
 pub mod rotation;
 pub mod tangents;
 mod transpose;
+pub mod vector;
+mod vector_grid;
+mod walk;
 
 use std::borrow::Cow;
 
-pub use hermite::{is_cyclic, VectorSpline};
 pub use rotation::{componentwise_spline, is_cyclic_rotation, RotationSpline};
+pub use vector::{is_cyclic, VectorSpline};
 
 use crate::error::{Error, Result, Warning};
 use crate::options::{Ends, LinearMode, RotationMode, SplineOptions};
@@ -217,7 +221,7 @@ fn loop_warning(
 /// width`), with [`curve`]'s warnings and errors: the same numbers as
 /// `curve(track, opts)?.0.sample_grid(times, ..)`, but a smoothed vector track, a
 /// smoothed rotation and a CUBICSPLINE track are baked in one pass without building
-/// their curve (`hermite::vector_grid`, `log_grid::log_grid`).
+/// their curve (`vector_grid::vector_grid`, `log_grid::log_grid`).
 pub fn sample_grid(
     track: &Track,
     opts: &SplineOptions,
@@ -280,7 +284,7 @@ pub fn sample_grid_into(
         let ends = if rot {
             rotation::componentwise_grid(&track.times, keys, ends, overshoot, times, out)
         } else {
-            hermite::vector_grid(&track.times, keys, width, ends, overshoot, times, out)
+            vector_grid::vector_grid(&track.times, keys, width, ends, overshoot, times, out)
         }
         .map_err(|e| e.at(&place))?;
         return Ok(loop_warning(track, opts, ends, kind, place));

@@ -12,12 +12,17 @@
 //! lanes, and the one-pass bake that builds each segment when the grid reaches it) is
 //! `log_grid.rs`; it gives the same bits as `sample_clamped`.
 
-use super::hermite::{catmull_rom_grid, is_cyclic, put_f32, Hermite, VectorSpline};
 use super::locate::{locate, At, Walk};
 use super::log_grid;
 use super::quat::{self, Arc, Quat};
 use super::tangents::key_tangents;
 use super::{check_keys, Curve};
+use super::{
+    hermite::Hermite,
+    vector::{is_cyclic, VectorSpline},
+    vector_grid::catmull_rom_grid,
+    walk::put_f32,
+};
 use crate::error::{Error, Result};
 use crate::options::{Ends, Overshoot};
 
