@@ -6,6 +6,8 @@
 //! here (roots of quadratics), not sampled.
 
 use crate::options::{LinearMode, SplineOptions};
+use crate::spline::cubic::cubic_segment;
+use crate::spline::hermite::{chord, eval, power_basis};
 use crate::spline::VectorSpline;
 use crate::track::{Interpolation, Track};
 
@@ -45,7 +47,7 @@ impl Piecewise {
                     for c in 0..w {
                         let p0 = *track.values.get(i * w + c)?;
                         let p1 = *track.values.get((i + 1) * w + c)?;
-                        coeffs.push([p0, p1 - p0, 0.0, 0.0]);
+                        coeffs.push(chord(p0, p1));
                     }
                 }
             }
@@ -54,11 +56,8 @@ impl Piecewise {
                 for i in 0..n.saturating_sub(1) {
                     let dt = track.times.get(i + 1)? - track.times.get(i)?;
                     for c in 0..w {
-                        let p0 = *v.get((3 * i + 1) * w + c)?;
-                        let d0 = dt * v.get((3 * i + 2) * w + c)?;
-                        let p1 = *v.get((3 * (i + 1) + 1) * w + c)?;
-                        let d1 = dt * v.get((3 * (i + 1)) * w + c)?;
-                        coeffs.push(hermite_to_power(p0, d0, p1, d1));
+                        let [p0, d0, p1, d1] = cubic_segment::<1>(v, w, c, i, dt)?;
+                        coeffs.push(power_basis(p0[0], d0[0], p1[0], d1[0]));
                     }
                 }
             }
@@ -93,22 +92,6 @@ impl Piecewise {
         let k = self.times.partition_point(|&x| x <= t);
         k.saturating_sub(1).min(self.segments().saturating_sub(1))
     }
-}
-
-/// Power-form coefficients of the Hermite segment `[p0, Δ m0, p1, Δ m1]`.
-pub fn hermite_to_power(p0: f64, d0: f64, p1: f64, d1: f64) -> [f64; 4] {
-    [
-        p0,
-        d0,
-        3.0 * (p1 - p0) - 2.0 * d0 - d1,
-        2.0 * (p0 - p1) + d0 + d1,
-    ]
-}
-
-/// `c0 + c1 s + c2 s² + c3 s³`.
-#[inline]
-pub fn eval(c: &[f64; 4], s: f64) -> f64 {
-    c[0] + s * (c[1] + s * (c[2] + s * c[3]))
 }
 
 /// Roots of `a + b s + c s²` strictly inside `(lo, hi)` (at most two), stable form.
@@ -175,18 +158,5 @@ mod tests {
         let small = r[0].min(r[1]);
         // The small root (≈ 1e-8 + 1e-16) keeps full relative precision.
         assert!(((small - 1e-8) / 1e-8).abs() < 1e-7, "{small}");
-    }
-
-    #[test]
-    fn hermite_to_power_matches_the_basis() {
-        let c = hermite_to_power(1.0, 0.5, 3.0, -2.0);
-        for s in [0.0, 0.3, 0.7, 1.0] {
-            let h00 = 2.0 * s * s * s - 3.0 * s * s + 1.0;
-            let h10 = s * s * s - 2.0 * s * s + s;
-            let h01 = -2.0 * s * s * s + 3.0 * s * s;
-            let h11 = s * s * s - s * s;
-            let want = h00 * 1.0 + h10 * 0.5 + h01 * 3.0 + h11 * -2.0;
-            assert!((eval(&c, s) - want).abs() < 1e-14);
-        }
     }
 }

@@ -5,10 +5,13 @@
 //! they are measured by sampling each segment (`ROTATION_STEPS` per segment, angles from a
 //! well-conditioned `atan2` formula in f64), which the doc of each field says.
 
-use super::cubic::{eval, quadratic_roots_in, range_on, Piecewise};
+use super::cubic::{quadratic_roots_in, range_on, Piecewise};
 use crate::grid::grid;
 use crate::options::SplineOptions;
+use crate::spline::cubic::{cubic_part, Part};
+use crate::spline::hermite::eval;
 use crate::spline::quat::{self, Quat};
+use crate::spline::tangents::slope;
 use crate::spline::{curve, Curve};
 use crate::track::{Interpolation, TargetPath, Track};
 
@@ -360,7 +363,7 @@ fn source_metrics(track: &Track, rotation: bool) -> SourceMetrics {
                         - track.times.get(i).copied().unwrap_or(0.0);
                     let val = |k: usize| keys.get(k).copied().unwrap_or(0.0);
                     let s: Vec<f64> = (0..w)
-                        .map(|c| (val((i + 1) * w + c) - val(i * w + c)) / dt)
+                        .map(|c| slope(val(i * w + c), val((i + 1) * w + c), dt))
                         .collect();
                     if let Some(p) = &prev {
                         let d: Vec<f64> = s.iter().zip(p).map(|(a, b)| a - b).collect();
@@ -381,8 +384,8 @@ fn source_metrics(track: &Track, rotation: bool) -> SourceMetrics {
         }
         Interpolation::CubicSpline => {
             for k in 0..n {
-                let a = track.values.get(3 * k * w..(3 * k + 1) * w);
-                let b = track.values.get((3 * k + 2) * w..(3 * k + 3) * w);
+                let a = cubic_part(&track.values, w, k, Part::In);
+                let b = cubic_part(&track.values, w, k, Part::Out);
                 if let (Some(a), Some(b)) = (a, b) {
                     let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
                     let gap = norm(&d);

@@ -4,7 +4,7 @@
 //! `p(t) = h00 v_k + h10 Δ b_k + h01 v_{k+1} + h11 Δ a_{k+1}`. Rotations are normalized after
 //! evaluation, with no hemisphere flips (the tangents belong to the stored signs).
 
-use super::hermite::{power_rows, Hermite};
+use super::hermite::{power_basis, power_rows, Hermite};
 use super::rotation::{unit, UnitHermite};
 use super::walk::{by_columns, put_f32, row, walk, Columns, Piece, Segments};
 use super::{check_keys, Curve};
@@ -20,25 +20,56 @@ pub fn cubic_curve(
     rotation: bool,
 ) -> Result<Box<dyn Curve>> {
     check(times, values, width, rotation)?;
-    let n = times.len();
-    let w = width;
-    let value = |k: usize, c: usize| values[(3 * k + 1) * w + c];
-    let first: Vec<f64> = (0..w).map(|c| value(0, c)).collect();
-    let last: Vec<f64> = (0..w).map(|c| value(n - 1, c)).collect();
-    let curve = Hermite::new(times, w, &first, &last, |k, c| {
-        let dt = times[k + 1] - times[k];
-        [
-            value(k, c),
-            dt * values[(3 * k + 2) * w + c],
-            value(k + 1, c),
-            dt * values[3 * (k + 1) * w + c],
-        ]
+    let value = |k: usize| cubic_part(values, width, k, Part::Value).unwrap_or_default();
+    let (first, last) = (value(0), value(times.len().saturating_sub(1)));
+    let curve = Hermite::new(times, width, first, last, |k, c, dt| {
+        let [p0, d0, p1, d1] = cubic_segment::<1>(values, width, c, k, dt).unwrap_or_default();
+        power_basis(p0[0], d0[0], p1[0], d1[0])
     });
-    if rotation && w == 4 {
+    if rotation && width == 4 {
         Ok(Box::new(UnitHermite::new(curve)))
     } else {
         Ok(Box::new(curve))
     }
+}
+
+/// The parts of a CUBICSPLINE key, in the order glTF stores them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Part {
+    /// The in-tangent `a_k`.
+    In = 0,
+    /// The value `v_k`.
+    Value = 1,
+    /// The out-tangent `b_k`.
+    Out = 2,
+}
+
+/// `part` of key `k` of CUBICSPLINE `values` (`3 width` numbers per key: `a_k v_k b_k`),
+/// `width` numbers; `None` where `values` is too short.
+#[inline(always)]
+pub(crate) fn cubic_part(values: &[f64], width: usize, k: usize, part: Part) -> Option<&[f64]> {
+    let start = (3 * k + part as usize) * width;
+    values.get(start..start + width)
+}
+
+/// Segment `k`'s Hermite data (the arguments of [`power_basis`]) of components
+/// `c0 .. c0 + W` from CUBICSPLINE `values`, the tangents scaled by the segment length `dt`:
+/// `[v_k, Δ b_k, v_{k+1}, Δ a_{k+1}]`; `None` where `values` is too short.
+#[inline(always)]
+pub(crate) fn cubic_segment<const W: usize>(
+    values: &[f64],
+    width: usize,
+    c0: usize,
+    k: usize,
+    dt: f64,
+) -> Option<[[f64; W]; 4]> {
+    let get = |k: usize, part: Part| {
+        let p = cubic_part(values, width, k, part)?;
+        p.get(c0..)?.first_chunk::<W>().copied()
+    };
+    let (v0, b0) = (get(k, Part::Value)?, get(k, Part::Out)?);
+    let (a1, v1) = (get(k + 1, Part::In)?, get(k + 1, Part::Value)?);
+    Some([v0, b0.map(|b| dt * b), v1, a1.map(|a| dt * a)])
 }
 
 /// What [`cubic_curve`] checks: the keys, and with `rotation` that no value key has zero
@@ -46,8 +77,8 @@ pub fn cubic_curve(
 fn check(times: &[f64], values: &[f64], width: usize, rotation: bool) -> Result<()> {
     check_keys(times, values, width, 3)?;
     if rotation {
-        for (k, key) in values.chunks_exact(3 * width).enumerate() {
-            let v = key.get(width..2 * width).unwrap_or_default();
+        for k in 0..times.len() {
+            let v = cubic_part(values, width, k, Part::Value).unwrap_or_default();
             let len2: f64 = v.iter().map(|x| x * x).sum();
             if len2.is_nan() || len2 <= 0.0 {
                 return Err(Error::input(
@@ -83,8 +114,10 @@ pub(crate) fn cubic_grid(
     impl Columns for Job<'_> {
         fn run<const W: usize>(&mut self, c0: usize) {
             let (w, n) = (self.width, self.times.len());
-            let value =
-                |k: usize| row::<W>(self.values.get((3 * k + 1) * w..).unwrap_or_default(), c0);
+            let value = |k: usize| {
+                let v = cubic_part(self.values, w, k, Part::Value).unwrap_or_default();
+                row::<W>(v, c0)
+            };
             let (first, last) = (value(0), value(n.saturating_sub(1)));
             let mut segs = Stored {
                 values: self.values,
@@ -124,26 +157,13 @@ struct Stored<'a> {
     c0: usize,
 }
 
-impl Stored<'_> {
-    /// Element `e` (0 in-tangent, 1 value, 2 out-tangent) of key `k`.
-    #[inline(always)]
-    fn get<const W: usize>(&self, k: usize, e: usize) -> Option<&[f64; W]> {
-        self.values
-            .get((3 * k + e) * self.w + self.c0..)?
-            .first_chunk::<W>()
-    }
-}
-
 impl<const W: usize> Segments<W> for Stored<'_> {
     #[inline(always)]
     fn piece(&mut self, seg: usize, t0: f64, t1: f64) -> Option<Piece<W>> {
         let dt = t1 - t0;
-        let (p0, b0) = (self.get::<W>(seg, 1)?, self.get::<W>(seg, 2)?);
-        let (a1, p1) = (self.get::<W>(seg + 1, 0)?, self.get::<W>(seg + 1, 1)?);
-        let d0 = b0.map(|b| dt * b);
-        let d1 = a1.map(|a| dt * a);
+        let [p0, d0, p1, d1] = cubic_segment::<W>(self.values, self.w, self.c0, seg, dt)?;
         Some(Piece {
-            coef: power_rows(p0, &d0, p1, &d1),
+            coef: power_rows(&p0, &d0, &p1, &d1),
             k: 1.0 / dt,
         })
     }

@@ -62,23 +62,22 @@ pub(crate) struct Hermite {
 
 impl Hermite {
     /// Segments from `n` times, the end key values, and per segment `i` and component `c`
-    /// the Hermite data `[p_i, Δ_i m_out, p_{i+1}, Δ_i m_in]` given by `seg(i, c)`.
+    /// the power-form coefficients given by `seg(i, c, Δ_i)` ([`power_basis`] of the
+    /// segment's Hermite data, or a [`chord`]).
     pub(crate) fn new(
         times: &[f64],
         width: usize,
         first: &[f64],
         last: &[f64],
-        mut seg: impl FnMut(usize, usize) -> [f64; 4],
+        mut seg: impl FnMut(usize, usize, f64) -> [f64; 4],
     ) -> Self {
         let nseg = times.len().saturating_sub(1);
         let mut coeffs = Vec::with_capacity(nseg * width);
         let mut inv_dt = Vec::with_capacity(nseg);
-        for i in 0..nseg {
-            inv_dt.push(1.0 / (times[i + 1] - times[i]));
-            for c in 0..width {
-                let [p0, d0, p1, d1] = seg(i, c);
-                coeffs.push(power_basis(p0, d0, p1, d1));
-            }
+        for (i, t) in times.windows(2).enumerate() {
+            let dt = t[1] - t[0];
+            inv_dt.push(1.0 / dt);
+            coeffs.extend((0..width).map(|c| seg(i, c, dt)));
         }
         Hermite {
             times: times.to_vec(),
@@ -90,28 +89,14 @@ impl Hermite {
         }
     }
 
-    /// Straight segments between `keys` (`n * width`, key-major): lerp.
+    /// Straight segments between `keys` (`n * width`, key-major, at least one key): lerp.
     pub(crate) fn linear(times: &[f64], keys: &[f64], width: usize) -> Self {
-        let n = times.len();
-        let w = width;
-        let nseg = n.saturating_sub(1);
-        let mut coeffs = Vec::with_capacity(nseg * w);
-        let mut inv_dt = Vec::with_capacity(nseg);
-        for i in 0..nseg {
-            inv_dt.push(1.0 / (times[i + 1] - times[i]));
-            for c in 0..w {
-                let (p0, p1) = (keys[i * w + c], keys[(i + 1) * w + c]);
-                coeffs.push(chord(p0, p1));
-            }
-        }
-        Hermite {
-            times: times.to_vec(),
-            width,
-            inv_dt,
-            coeffs,
-            first: keys[..w].to_vec(),
-            last: keys[nseg * w..n * w].to_vec(),
-        }
+        let key = |i: usize| keys.get(i * width..(i + 1) * width).unwrap_or_default();
+        let (first, last) = (key(0), key(times.len().saturating_sub(1)));
+        Hermite::new(times, width, first, last, |i, c, _| {
+            let p = |k: usize| key(k).get(c).copied().unwrap_or(0.0);
+            chord(p(i), p(i + 1))
+        })
     }
 
     /// The key times.

@@ -3,7 +3,7 @@
 //! segments), keeping its tangents for closed-form metrics; [`is_cyclic`] decides
 //! `--ends loop`. Every component is its own 1-D spline.
 
-use super::hermite::Hermite;
+use super::hermite::{power_basis, Hermite};
 use super::tangents::{key_tangents, slope};
 use super::{check_keys, Curve};
 use crate::error::Result;
@@ -51,14 +51,13 @@ impl VectorSpline {
             }
         }
         let tangents = key_tangents(times, &slopes, w, 1, ends, overshoot);
-        let curve = Hermite::new(times, w, &keys[..w], &keys[(n - 1) * w..], |i, c| {
-            let dt = times[i + 1] - times[i];
-            [
+        let curve = Hermite::new(times, w, &keys[..w], &keys[(n - 1) * w..], |i, c, dt| {
+            power_basis(
                 keys[i * w + c],
                 dt * tangents[i * w + c],
                 keys[(i + 1) * w + c],
                 dt * tangents[(i + 1) * w + c],
-            ]
+            )
         });
         Ok(VectorSpline {
             keys: keys.to_vec(),
