@@ -1,0 +1,211 @@
+//! The smoothed curve and the bake of a rotation track, measured by sampling: rotation
+//! curves have no closed form for these quantities, so each key segment is sampled
+//! (`ROTATION_STEPS` per segment) and each grid interval probed where a chord strays most.
+
+use super::{
+    angular_velocity, lowest_fps, norm, BakeMetrics, MetricOptions, SmoothMetrics, ROTATION_STEPS,
+};
+use crate::grid::grid;
+use crate::options::SplineOptions;
+use crate::spline::quat::{self, Quat};
+use crate::spline::{curve, Curve};
+use crate::track::Track;
+
+/// The rotation angle between unit quaternions (radians, 0..π).
+fn rotation_angle(a: &Quat, b: &Quat) -> f64 {
+    2.0 * quat::angle_between(a, b)
+}
+
+/// The smoothed curve's metrics of a rotation track, sampled `ROTATION_STEPS` times per
+/// key segment.
+pub(super) fn rotation_smooth(track: &Track, opts: &SplineOptions) -> Option<SmoothMetrics> {
+    let (c, _) = curve(track, opts).ok()?;
+    let mut m = SmoothMetrics {
+        overshoot: None,
+        overshoot_share: None,
+        ..Default::default()
+    };
+    let steps = ROTATION_STEPS;
+    let mut prev_end_acc: Option<[f64; 3]> = None;
+    // The samples of SEGMENTS segments at a time, in one bulk call; all buffers reused.
+    const SEGMENTS: usize = 64;
+    let n_seg = track.len().saturating_sub(1);
+    let mut times: Vec<f64> = Vec::with_capacity(SEGMENTS * (steps + 1));
+    let mut raw: Vec<f64> = Vec::new();
+    let mut q: Vec<Quat> = Vec::with_capacity(steps + 1);
+    let mut vel: Vec<[f64; 3]> = Vec::with_capacity(steps);
+    let mut acc: Vec<[f64; 3]> = Vec::with_capacity(steps);
+    for chunk in (0..n_seg).step_by(SEGMENTS) {
+        let segs = chunk..(chunk + SEGMENTS).min(n_seg);
+        times.clear();
+        for i in segs.clone() {
+            let (Some(&t0), Some(&t1)) = (track.times.get(i), track.times.get(i + 1)) else {
+                break;
+            };
+            let h = (t1 - t0) / steps as f64;
+            times.extend((0..=steps).map(|k| t0 + h * k as f64));
+        }
+        raw.clear();
+        raw.resize(times.len() * 4, 0.0);
+        c.sample_many(&times, &mut raw);
+        let mut per_seg = raw.chunks_exact(4 * (steps + 1));
+        for i in segs {
+            let (Some(&t0), Some(&t1), Some(seg)) =
+                (track.times.get(i), track.times.get(i + 1), per_seg.next())
+            else {
+                break;
+            };
+            let h = (t1 - t0) / steps as f64;
+            q.clear();
+            q.extend(
+                seg.chunks_exact(4)
+                    .map(|v| quat::normalized(&[v[0], v[1], v[2], v[3]]).unwrap_or(quat::IDENTITY)),
+            );
+            vel.clear();
+            vel.extend(q.windows(2).map(|p| angular_velocity(&p[0], &p[1], h)));
+            acc.clear();
+            acc.extend(vel.windows(2).map(|p| {
+                [
+                    (p[1][0] - p[0][0]) / h,
+                    (p[1][1] - p[0][1]) / h,
+                    (p[1][2] - p[0][2]) / h,
+                ]
+            }));
+            for a in &acc {
+                m.peak_acceleration = m.peak_acceleration.max(norm(a).to_degrees());
+            }
+            for p in acc.windows(2) {
+                let j = [
+                    (p[1][0] - p[0][0]) / h,
+                    (p[1][1] - p[0][1]) / h,
+                    (p[1][2] - p[0][2]) / h,
+                ];
+                let jd = norm(&j).to_degrees();
+                m.jerk_integral += jd * jd * h;
+            }
+            if let (Some(first), Some(prev)) = (acc.first(), prev_end_acc) {
+                let d = [first[0] - prev[0], first[1] - prev[1], first[2] - prev[2]];
+                m.max_c2_jump = m.max_c2_jump.max(norm(&d).to_degrees());
+            }
+            prev_end_acc = acc.last().copied();
+        }
+    }
+    Some(m)
+}
+
+/// The rotation bake error at `fps`: the largest angle between the slerp of neighbouring
+/// baked samples and the curve. Inside each grid interval it is measured where a chord strays
+/// most: at a quarter, half and three quarters of it (the smooth pieces' extremes), and at
+/// every key time and domain end inside it (where the curve bends or stops).
+fn rotation_bake_error(
+    c: &dyn Curve,
+    key_times: &[f64],
+    anim: (f64, f64),
+    fps: f64,
+) -> Option<(f64, f64, usize)> {
+    let g = grid(anim.0, anim.1, fps).ok()?;
+    let mut baked = vec![0f32; g.eval.len() * 4];
+    c.sample_grid(&g.eval, &mut baked);
+    let (d0, d1) = c.domain();
+    // Probe times, ascending, each with its interval's index.
+    let mut probes: Vec<(usize, f64)> = Vec::with_capacity(g.eval.len() * 3 + key_times.len());
+    let mut k = 0;
+    for (j, p) in g.eval.windows(2).enumerate() {
+        let (ta, tb) = (p[0], p[1]);
+        if tb <= d0 || ta >= d1 {
+            continue;
+        }
+        let quarters = [
+            ta + 0.25 * (tb - ta),
+            ta + 0.5 * (tb - ta),
+            ta + 0.75 * (tb - ta),
+        ];
+        while k < key_times.len() && key_times[k] <= ta {
+            k += 1;
+        }
+        // The quarters and the key times inside, merged in order (a quarter first on a tie).
+        let inside = key_times.get(k..).unwrap_or_default();
+        let inside = &inside[..inside.partition_point(|&x| x < tb)];
+        let (mut q, mut kk) = (quarters.iter().peekable(), inside.iter().peekable());
+        loop {
+            let next = match (q.peek(), kk.peek()) {
+                (Some(&&f), Some(&&kt)) if kt.total_cmp(&f).is_lt() => kk.next(),
+                (Some(_), _) => q.next(),
+                (None, Some(_)) => kk.next(),
+                (None, None) => break,
+            };
+            if let Some(&t) = next {
+                probes.push((j + 1, t));
+            }
+        }
+    }
+    let times: Vec<f64> = probes.iter().map(|p| p.1).collect();
+    let mut truth = vec![0f32; times.len() * 4];
+    c.sample_grid(&times, &mut truth);
+    let (mut worst, mut at) = (0.0f64, anim.0);
+    // The baked pair of the interval of the previous probe.
+    let mut pair: Option<(usize, Quat, Quat)> = None;
+    for (n, &(j, t)) in probes.iter().enumerate() {
+        let (Some(&ta), Some(&tb)) = (g.eval.get(j - 1), g.eval.get(j)) else {
+            continue;
+        };
+        let (qa, qb) = match pair {
+            Some((pj, qa, qb)) if pj == j => (qa, qb),
+            _ => {
+                let qa = quat::normalized(&quat_at_f32(&baked, j - 1))?;
+                let qb = quat::normalized(&quat_at_f32(&baked, j))?;
+                // What an engine plays: slerp along the shortest path.
+                let qb = if quat::dot(&qa, &qb) < 0.0 {
+                    qb.map(|x| -x)
+                } else {
+                    qb
+                };
+                pair = Some((j, qa, qb));
+                (qa, qb)
+            }
+        };
+        let played = quat::slerp(&qa, &qb, (t - ta) / (tb - ta));
+        let Some(q) = quat::normalized(&quat_at_f32(&truth, n)) else {
+            continue;
+        };
+        let err = rotation_angle(&played, &q).to_degrees();
+        if err > worst {
+            worst = err;
+            at = t;
+        }
+    }
+    Some((worst, at, g.eval.len()))
+}
+
+fn quat_at_f32(v: &[f32], i: usize) -> Quat {
+    let mut q = [0.0; 4];
+    if let Some(s) = v.get(4 * i..4 * i + 4) {
+        for (o, x) in q.iter_mut().zip(s) {
+            *o = *x as f64;
+        }
+    }
+    q
+}
+
+/// The bake's metrics of a rotation track at `opts.fps`, and the lowest fps within
+/// `opts.tolerance`.
+pub(super) fn rotation_bake(
+    track: &Track,
+    anim: (f64, f64),
+    opts: &MetricOptions,
+) -> Option<BakeMetrics> {
+    let (c, _) = curve(track, &opts.spline).ok()?;
+    let (max_error, at_time, samples) =
+        rotation_bake_error(c.as_ref(), &track.times, anim, opts.fps)?;
+    let min_fps = lowest_fps(opts.tolerance, |fps| {
+        rotation_bake_error(c.as_ref(), &track.times, anim, fps).map(|r| r.0)
+    });
+    Some(BakeMetrics {
+        fps: opts.fps,
+        samples,
+        max_error,
+        at_time,
+        min_fps,
+        tolerance: opts.tolerance,
+    })
+}
