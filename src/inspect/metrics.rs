@@ -287,6 +287,24 @@ pub(super) fn angular_velocity(a: &Quat, b: &Quat, dt: f64) -> [f64; 3] {
     quat::log(&rel).map(|x| 2.0 * x / dt)
 }
 
+/// The bake's metrics at `opts.fps` from `error(fps)` (the largest error, where it is, the
+/// samples), and the lowest fps whose error is within `opts.tolerance`.
+pub(super) fn bake_metrics(
+    opts: &MetricOptions,
+    error: impl Fn(f64) -> Option<(f64, f64, usize)>,
+) -> Option<BakeMetrics> {
+    let (max_error, at_time, samples) = error(opts.fps)?;
+    let min_fps = lowest_fps(opts.tolerance, |fps| error(fps).map(|r| r.0));
+    Some(BakeMetrics {
+        fps: opts.fps,
+        samples,
+        max_error,
+        at_time,
+        min_fps,
+        tolerance: opts.tolerance,
+    })
+}
+
 /// The lowest whole fps in 1..=MAX_FPS whose measured error is within `tol`, searched
 /// upward from 1 fps.
 ///
@@ -296,7 +314,7 @@ pub(super) fn angular_velocity(a: &Quat, b: &Quat, dt: f64) -> [f64; 3] {
 /// (a track that stops between two samples costs `O(h)`); it never jumps past an fps whose
 /// error it has not measured as too large by that law. The result does not depend on `--fps`;
 /// every fps it reports was measured.
-pub(super) fn lowest_fps(tol: f64, error: impl Fn(f64) -> Option<f64>) -> Option<u32> {
+fn lowest_fps(tol: f64, error: impl Fn(f64) -> Option<f64>) -> Option<u32> {
     let mut f = 1u32;
     for _ in 0..64 {
         let e = error(f as f64)?;

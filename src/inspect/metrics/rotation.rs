@@ -3,7 +3,7 @@
 //! (`ROTATION_STEPS` per segment) and each grid interval probed where a chord strays most.
 
 use super::{
-    angular_velocity, lowest_fps, norm, BakeMetrics, MetricOptions, SmoothMetrics, ROTATION_STEPS,
+    angular_velocity, bake_metrics, norm, BakeMetrics, MetricOptions, SmoothMetrics, ROTATION_STEPS,
 };
 use crate::grid::grid;
 use crate::options::SplineOptions;
@@ -195,17 +195,7 @@ pub(super) fn rotation_bake(
     opts: &MetricOptions,
 ) -> Option<BakeMetrics> {
     let (c, _) = curve(track, &opts.spline).ok()?;
-    let (max_error, at_time, samples) =
-        rotation_bake_error(c.as_ref(), &track.times, anim, opts.fps)?;
-    let min_fps = lowest_fps(opts.tolerance, |fps| {
-        rotation_bake_error(c.as_ref(), &track.times, anim, fps).map(|r| r.0)
-    });
-    Some(BakeMetrics {
-        fps: opts.fps,
-        samples,
-        max_error,
-        at_time,
-        min_fps,
-        tolerance: opts.tolerance,
+    bake_metrics(opts, |fps| {
+        rotation_bake_error(c.as_ref(), &track.times, anim, fps)
     })
 }

@@ -2,7 +2,7 @@
 //! ([`Piecewise`]): exact overshoot and range, acceleration, C2 jumps and jerk, and the
 //! exact chord error of the baked samples (the roots of each piece's error derivative).
 
-use super::{lowest_fps, norm, BakeMetrics, Kind, MetricOptions, SmoothMetrics};
+use super::{bake_metrics, norm, BakeMetrics, Kind, MetricOptions, SmoothMetrics};
 use crate::grid::grid;
 use crate::inspect::cubic::{quadratic_roots_in, range_on, Piecewise};
 use crate::spline::hermite::eval;
@@ -173,16 +173,5 @@ pub(super) fn vector_bake(
     anim: (f64, f64),
     opts: &MetricOptions,
 ) -> Option<BakeMetrics> {
-    let (max_error, at_time, samples) = vector_bake_error(pw, kind, anim, opts.fps)?;
-    let min_fps = lowest_fps(opts.tolerance, |fps| {
-        vector_bake_error(pw, kind, anim, fps).map(|r| r.0)
-    });
-    Some(BakeMetrics {
-        fps: opts.fps,
-        samples,
-        max_error,
-        at_time,
-        min_fps,
-        tolerance: opts.tolerance,
-    })
+    bake_metrics(opts, |fps| vector_bake_error(pw, kind, anim, fps))
 }
