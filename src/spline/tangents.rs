@@ -3,7 +3,7 @@
 //! once, per key and per group of components.
 //!
 //! The same rules serve vector tracks (slopes `S_i`, one-component groups) and log rotations
-//! (angular rates `ρ_i`, three-component groups). [`interior`], [`natural`] and [`tangent`]
+//! (angular rates `ρ_i`, three-component groups). [`interior`], [`natural`] and `tangent`
 //! (which picks the rule of a key: interior, an end mode, the short tracks) are the rules;
 //! [`key_tangents`] (every key of a stored slope track, in lanes for rotation rates) and the
 //! vector one-pass bake (the keys of a block, as the grid reaches them) drive them.
@@ -29,7 +29,7 @@ pub(crate) fn slope(p0: f64, p1: f64, dt: f64) -> f64 {
 /// Both outcomes of every test are computed and one is selected, so a loop of this over
 /// lanes vectorizes.
 #[inline(always)]
-pub(crate) fn interior<const G: usize>(
+pub fn interior<const G: usize>(
     dl: f64,
     dr: f64,
     sl: &[f64; G],
@@ -66,7 +66,7 @@ pub(crate) fn interior<const G: usize>(
 /// tangent `nb`: `(3 S - m_nb) / 2`, then, when `clamp`, 0 if it points against `S`
 /// (`e · S <= 0`), else its length capped at `3 |S|` (for one component and for a group).
 #[inline(always)]
-pub(crate) fn natural<const G: usize>(s: &[f64; G], nb: &[f64; G], clamp: bool) -> [f64; G] {
+pub fn natural<const G: usize>(s: &[f64; G], nb: &[f64; G], clamp: bool) -> [f64; G] {
     let e: [f64; G] = from_fn(|c| (3.0 * s[c] - nb[c]) / 2.0);
     if !clamp {
         return e;
@@ -221,7 +221,7 @@ impl<const G: usize> Slopes<G> for Stored<'_> {
 ///   `width`); anything else clamps each component on its own.
 /// - `ends`: [`Ends::Loop`] means the caller has found the track cyclic.
 ///
-/// Returns `n * width` numbers, key-major: [`tangent`] of every key and group. Slices that
+/// Returns `n * width` numbers, key-major: `tangent` of every key and group. Slices that
 /// are too short give zero tangents instead of panicking.
 pub fn key_tangents(
     times: &[f64],
