@@ -141,40 +141,49 @@ pub(crate) fn tangent<const G: usize>(
     }
 }
 
-/// The interior tangents of keys `1 ..= n - 2` of `track`, each handed with its key to
-/// `put`, [`lanes::BLOCK`] keys at a time: the slopes of a block are copied
-/// component-major and each lane is [`interior`] of one key, so the loop over the lanes
-/// is plain arithmetic that vectorizes.
+/// The interior tangents of keys `1 ..= n - 2` of the group at components `c0 .. c0 + G` of
+/// stored slopes (`width` per segment) into `m` (`width` per key), [`lanes::BLOCK`] keys at
+/// a time: the lengths and slopes of a block are copied component-major and each lane is
+/// [`interior`] of one key, so the loop over the lanes is plain arithmetic that vectorizes.
 // Lanes are indexed explicitly: each loop reads several arrays at the same lane.
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
-pub(crate) fn interior_blocks<const G: usize>(
-    track: &impl Slopes<G>,
+fn interior_blocks<const G: usize>(
+    times: &[f64],
+    slopes: &[f64],
+    width: usize,
+    c0: usize,
     clamp: bool,
-    mut put: impl FnMut(usize, [f64; G]),
+    m: &mut [f64],
 ) {
     const B: usize = lanes::BLOCK;
-    let keys = track.keys().saturating_sub(2);
+    let keys = times.len().saturating_sub(2);
+    let group = |row: &[f64]| row.get(c0..).and_then(|r| r.first_chunk::<G>()).copied();
     for b in (0..keys).step_by(B) {
         let count = B.min(keys - b);
         // Key `b + 1 + l` in lane `l`: its left segment `b + l`, its right `b + l + 1`.
         let (mut dl, mut dr) = ([1.0; B], [1.0; B]);
+        let ts = times.get(b..b + count + 2).unwrap_or_default();
+        for (l, t) in ts.windows(3).enumerate() {
+            (dl[l], dr[l]) = (t[1] - t[0], t[2] - t[1]);
+        }
         let (mut sl, mut sr) = ([[0.0; B]; G], [[0.0; B]; G]);
-        for l in 0..count {
-            let seg = b + l;
-            (dl[l], dr[l]) = (track.dt(seg), track.dt(seg + 1));
-            let (a, z) = (track.slope(seg), track.slope(seg + 1));
-            for c in 0..G {
-                (sl[c][l], sr[c][l]) = (a[c], z[c]);
+        let rows = slopes.get(width * b..width * (b + count + 1));
+        let rows = rows.unwrap_or_default().chunks_exact(width);
+        for (l, (a, z)) in rows.clone().zip(rows.skip(1)).enumerate() {
+            if let (Some(a), Some(z)) = (group(a), group(z)) {
+                for c in 0..G {
+                    (sl[c][l], sr[c][l]) = (a[c], z[c]);
+                }
             }
         }
-        let mut m = [[0.0; B]; G];
+        let mut t = [[0.0; B]; G];
         let mut lanes = |clamp: bool| {
             for l in 0..B {
                 let (a, z) = (from_fn(|c| sl[c][l]), from_fn(|c| sr[c][l]));
-                let t = interior::<G>(dl[l], dr[l], &a, &z, clamp);
+                let v = interior::<G>(dl[l], dr[l], &a, &z, clamp);
                 for c in 0..G {
-                    m[c][l] = t[c];
+                    t[c][l] = v[c];
                 }
             }
         };
@@ -184,8 +193,11 @@ pub(crate) fn interior_blocks<const G: usize>(
         } else {
             lanes(false)
         }
-        for l in 0..count {
-            put(b + 1 + l, from_fn(|c| m[c][l]));
+        let out = m.get_mut(width * (b + 1)..).unwrap_or_default();
+        for (l, o) in out.chunks_exact_mut(width).take(count).enumerate() {
+            if let Some(o) = o.get_mut(c0..).and_then(|o| o.first_chunk_mut::<G>()) {
+                *o = from_fn(|c| t[c][l]);
+            }
         }
     }
 }
@@ -264,15 +276,15 @@ fn groups<const G: usize>(
             width,
             c0,
         };
-        let mut put = |i: usize, t: [f64; G]| {
-            let o = m.get_mut(i * width + c0..);
-            if let Some(o) = o.and_then(|o| o.first_chunk_mut::<G>()) {
+        interior_blocks::<G>(times, slopes, width, c0, clamp, m);
+        for i in [0, n.saturating_sub(1)] {
+            let t = tangent(&track, i, ends, clamp);
+            if let Some(o) = m
+                .get_mut(i * width + c0..)
+                .and_then(|o| o.first_chunk_mut::<G>())
+            {
                 *o = t;
             }
-        };
-        interior_blocks(&track, clamp, &mut put);
-        for i in [0, n.saturating_sub(1)] {
-            put(i, tangent(&track, i, ends, clamp));
         }
     }
 }

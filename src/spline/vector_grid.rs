@@ -202,8 +202,9 @@ impl<'a, const W: usize> CatmullRom<'a, W> {
         // The keys without two segments: the ends, by their rules.
         for key in [0, n.saturating_sub(1)] {
             if let Some(j) = key.checked_sub(first).filter(|&j| j < len) {
+                let e = tan.at::<W>(key);
                 for c in 0..W {
-                    [m[c][j]] = tan.at(c, key);
+                    m[c][j] = e[c];
                 }
             }
         }
@@ -260,16 +261,18 @@ struct KeyTangents<'a> {
 }
 
 impl KeyTangents<'_> {
-    /// The tangent of component `c0 + c` of key `i`.
-    #[inline(always)]
-    fn at(&self, c: usize, i: usize) -> [f64; 1] {
-        let column = Column {
-            times: self.times,
-            keys: self.keys,
-            w: self.w,
-            c: self.c0 + c,
-        };
-        tangent(&column, i, self.ends, self.clamp)
+    /// The tangent of key `i` (out of line: only the two end keys come here).
+    fn at<const W: usize>(&self, i: usize) -> [f64; W] {
+        std::array::from_fn(|c| {
+            let column = Column {
+                times: self.times,
+                keys: self.keys,
+                w: self.w,
+                c: self.c0 + c,
+            };
+            let [t] = tangent(&column, i, self.ends, self.clamp);
+            t
+        })
     }
 }
 
