@@ -29,29 +29,18 @@ impl At {
 
 /// The segment of `t` by binary search. `times` must be strictly increasing.
 pub(crate) fn locate(times: &[f64], t: f64) -> At {
-    if let Some(end) = outside(times, t) {
-        return end;
+    let (Some(&first), Some(&last)) = (times.first(), times.last()) else {
+        return At::Before;
+    };
+    if t.is_nan() || t <= first {
+        return At::Before;
+    }
+    if t >= last {
+        return At::After;
     }
     // first < t < last, so n >= 2 and partition_point is in 1..n.
     let k = times.partition_point(|&x| x <= t);
     At::Segment(k.saturating_sub(1).min(times.len().saturating_sub(2)))
-}
-
-/// Where `t` falls when it is not strictly inside the domain: [`At::Before`] at or before
-/// the first key, for a NaN and when there are no keys, [`At::After`] at or after the last;
-/// `None` when `first < t < last`.
-#[inline(always)]
-fn outside(times: &[f64], t: f64) -> Option<At> {
-    let (Some(&first), Some(&last)) = (times.first(), times.last()) else {
-        return Some(At::Before);
-    };
-    if t.is_nan() || t <= first {
-        Some(At::Before)
-    } else if t >= last {
-        Some(At::After)
-    } else {
-        None
-    }
 }
 
 /// A cursor that walks the segments forward for ascending sample times; a time that goes
@@ -70,10 +59,17 @@ impl<'a> Walk<'a> {
     /// The segment of `t`, moving forward from the previous answer.
     #[inline(always)]
     pub(crate) fn at(&mut self, t: f64) -> At {
-        match outside(self.times, t) {
-            Some(end) => end,
-            None => At::Segment(self.inside(t)),
+        let times = self.times;
+        let (Some(&first), Some(&last)) = (times.first(), times.last()) else {
+            return At::Before;
+        };
+        if t.is_nan() || t <= first {
+            return At::Before;
         }
+        if t >= last {
+            return At::After;
+        }
+        At::Segment(self.inside(t))
     }
 
     /// Whether every one of `ts` lies strictly between the first and the last key (no
