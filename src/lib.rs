@@ -109,6 +109,9 @@ pub mod error;
 pub mod grid;
 pub mod inspect;
 pub mod io;
+// What exists for speed; the only module allowed `unsafe`.
+#[allow(unsafe_code)]
+mod kernels;
 pub mod options;
 pub mod plot;
 pub mod process;
@@ -123,6 +126,7 @@ pub use error::{Error, ErrorKind, Result, Warning};
 pub use io::animation::read_animations;
 pub use io::source::{read_asset, Asset};
 pub use io::write::{encode, write_atomic, OutputFormat, Sink};
+pub use kernels::memory::tune_allocator;
 pub use options::{BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions};
 pub use process::{bake_file, bake_job, BakedFile, FileReport};
 pub use track::{Animation, AnimationSet, Interpolation, TargetPath, Track};

@@ -10,7 +10,7 @@ use clap::Parser;
 use cli::args::{Cli, Command};
 
 fn main() -> ExitCode {
-    cli::allocator::tune_allocator();
+    gltf_resample::tune_allocator();
     let command = match Cli::try_parse() {
         Ok(cli) => cli.command,
         Err(e) => return cli::clap_error(&e),

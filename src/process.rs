@@ -429,8 +429,7 @@ mod tests {
                 .open(&path)
                 .unwrap();
             file.set_len(8192).unwrap();
-            // SAFETY: a new file of this test's own, mapped and dropped here.
-            let map = unsafe { memmap2::MmapOptions::new().len(8192).map_mut(&file) };
+            let map = crate::kernels::memory::map_own_temporary(&file, 0, 8192);
             let ok = map.is_ok_and(|m| m.advise(memmap2::Advice::PopulateWrite).is_ok());
             drop(file);
             std::fs::remove_file(&path).unwrap();

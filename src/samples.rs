@@ -16,6 +16,9 @@ use std::sync::Arc;
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 use rayon::prelude::*;
 
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+use crate::kernels::memory;
+
 /// One baked sampler's values: a range of a bake's shared block, or a vector of their
 /// own (`From<Vec<f32>>`). Immutable; cloning shares the storage.
 #[derive(Clone)]
@@ -176,43 +179,18 @@ const POPULATE_PIECE: usize = 1 << 20;
 fn populate(floats: &mut [f32]) {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     {
-        // SAFETY: sysconf has no preconditions.
-        let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) };
-        let Ok(page) = usize::try_from(page) else {
+        let Some(page) = memory::page_size() else {
             return;
         };
-        if page == 0 || floats.len() * 4 < 2 * page {
+        if floats.len() * 4 < 2 * page {
             return;
         }
         floats
             .par_chunks_mut(POPULATE_PIECE)
-            .for_each(|piece| populate_piece(piece, page));
+            .for_each(|piece| memory::populate_write(piece, page));
     }
     #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
     let _ = floats;
-}
-
-/// [`populate`] of one piece: its whole pages only, so no page outside it is touched.
-#[cfg(all(target_os = "linux", target_env = "gnu"))]
-fn populate_piece(piece: &mut [f32], page: usize) {
-    let range = piece.as_mut_ptr_range();
-    let (start, end) = (range.start as usize, range.end as usize);
-    let first = start.div_ceil(page) * page;
-    let last = end / page * page;
-    if last <= first {
-        return;
-    }
-    // SAFETY: [first, last) lies within `piece`, which this call borrows mutably, and is
-    // page-aligned as madvise requires. MADV_POPULATE_WRITE maps the pages as a write would,
-    // without changing a byte (the zeros stay zeros). An error (EINVAL before Linux 5.14)
-    // only means the pages fault in later.
-    let _ = unsafe {
-        libc::madvise(
-            first as *mut libc::c_void,
-            last - first,
-            libc::MADV_POPULATE_WRITE,
-        )
-    };
 }
 
 #[cfg(test)]

@@ -1,10 +1,8 @@
 //! The command line's side of every command: its grammar ([`args`]), what each subcommand does
 //! with its arguments ([`bake`], [`inspect`], [`plot`]), how a bake is reported ([`report`],
-//! [`dry_run`]), the allocator settings the binary starts with ([`allocator`]), and what the
-//! commands share: the exit codes (0 ok, 1 findings, 2 error), how an error is printed, the
+//! [`dry_run`]), and what the commands share: the exit codes (0 ok, 1 findings, 2 error), how an error is printed, the
 //! worker pool. The library does the work; nothing here computes an output.
 
-pub mod allocator;
 pub mod args;
 pub mod bake;
 mod dry_run;

@@ -68,11 +68,9 @@ impl Bytes {
         if len == 0 {
             return Ok(Some(Bytes::new()));
         }
-        // SAFETY: the mapping is read-only and private to this process's reading; what is
-        // not excluded is another process changing or truncating the file meanwhile (see
-        // the module documentation): the bytes may then change under the slice, or a touch
-        // past a new end raises SIGBUS. The length was checked against the file just above.
-        let map = match unsafe { memmap2::MmapOptions::new().len(len).map(file) } {
+        // The length was checked against the file just above; what a map cannot exclude
+        // (another process rewriting the file meanwhile) is in the module documentation.
+        let map = match crate::kernels::memory::map_read(file, len) {
             Ok(m) => m,
             // Some file systems cannot map (FUSE, /proc): read those.
             Err(_) => return Ok(None),

@@ -109,6 +109,7 @@ fn run_span(
 mod linux {
     use super::*;
     use crate::error::Error;
+    use crate::kernels::memory;
     use rayon::prelude::*;
     use std::fs;
     use std::path::{Path, PathBuf};
@@ -197,24 +198,17 @@ mod linux {
         fill: &mut Fill<'_>,
     ) -> Result<Option<(Vec<Warning>, Duration)>> {
         let io = |e: std::io::Error| Error::io(dest, &e);
-        // SAFETY: sysconf has no preconditions.
-        let page = usize::try_from(unsafe { libc::sysconf(libc::_SC_PAGESIZE) }).unwrap_or(0);
-        if page == 0 {
+        let Some(page) = memory::page_size() else {
             return Ok(None);
-        }
+        };
         let mut w: &fs::File = file;
         write_pieces(&mut w, layout.iter().filter(|(off, _)| *off < lo)).map_err(io)?;
         w.set_len(len as u64).map_err(io)?;
         let start = lo / page * page;
-        // SAFETY: the file is this process's own new temporary, not yet visible under any
-        // name another program reads; the mapping covers [start, hi), within the length
-        // just set. Only this function writes through it, before it is dropped.
-        let map = unsafe {
-            memmap2::MmapOptions::new()
-                .offset(start as u64)
-                .len(hi - start)
-                .map_mut(file)
-        };
+        // The file is this process's own new temporary, not yet visible under any name
+        // another program reads; the mapping covers [start, hi), within the length just set.
+        // Only this function writes through it, before it is dropped.
+        let map = memory::map_own_temporary(file, start as u64, hi - start);
         let Ok(mut map) = map else {
             return Ok(None);
         };

@@ -1,0 +1,146 @@
+//! Memory the operating system hands out, used for speed: read-only maps of input files,
+//! a writable map of the output file's own temporary, "map these pages now" advice, the page
+//! size, and the glibc allocator's thresholds.
+//!
+//! Every call here is a system interface whose contract the compiler cannot check, so the
+//! `unsafe` of them is kept in this one file, each with the reason it holds; the modules that
+//! use them (`io::bytes`, `io::write::fill`, `samples`, the binary's start) see safe functions.
+//! Each is an optimization with a plain fallback: a map that fails means reading or writing
+//! the bytes instead, advice that is refused means the pages fault in when first touched.
+
+use std::fs::File;
+
+/// The system's page size, or `None` where it is unknown (not Linux with glibc, or `sysconf`
+/// failed).
+pub fn page_size() -> Option<usize> {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        // SAFETY: sysconf has no preconditions.
+        let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) };
+        usize::try_from(page).ok().filter(|&p| p > 0)
+    }
+    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+    None
+}
+
+/// Ask the kernel to map every whole page inside `piece` for writing now
+/// (`MADV_POPULATE_WRITE`), so the writes that follow take no page faults. Pages that `piece`
+/// covers only in part are left alone, so no memory outside it is touched. Only advice: a
+/// kernel without it (before Linux 5.14) refuses, and the pages fault in when first written,
+/// as they would anyway. A no-op off Linux with glibc.
+pub fn populate_write<T>(piece: &mut [T], page: usize) {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        if page == 0 {
+            return;
+        }
+        let range = piece.as_mut_ptr_range();
+        let (start, end) = (range.start as usize, range.end as usize);
+        let first = start.div_ceil(page) * page;
+        let last = end / page * page;
+        if last <= first {
+            return;
+        }
+        // SAFETY: [first, last) lies within `piece`, which this call borrows mutably, and is
+        // page-aligned as madvise requires. MADV_POPULATE_WRITE maps the pages as a write
+        // would, without changing a byte. An error only means the pages fault in later.
+        let _ = unsafe {
+            libc::madvise(
+                first as *mut libc::c_void,
+                last - first,
+                libc::MADV_POPULATE_WRITE,
+            )
+        };
+    }
+    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+    let _ = (piece, page);
+}
+
+/// The first `len` bytes of `file`, mapped read-only; `Err` where the file system cannot map
+/// (FUSE, /proc): read those instead.
+///
+/// The caller has checked that the file holds `len` bytes. What a map cannot exclude is
+/// another process changing or truncating the file while it is mapped: the bytes may then
+/// change under the slice, or a touch past the new end raises SIGBUS. The tool documents it
+/// (inputs must not be rewritten during a bake) rather than copy every input.
+#[cfg(unix)]
+pub fn map_read(file: &File, len: usize) -> std::io::Result<memmap2::Mmap> {
+    // SAFETY: read-only and private to this process; the outside change the map cannot
+    // exclude is documented above and in the README.
+    unsafe { memmap2::MmapOptions::new().len(len).map(file) }
+}
+
+/// `len` bytes of `file` from `offset`, mapped for writing, for a file that is this process's
+/// own new temporary: not yet visible under any name another program reads, its length
+/// already set to cover the range, and written only through this map until it is dropped.
+#[cfg(unix)]
+pub fn map_own_temporary(
+    file: &File,
+    offset: u64,
+    len: usize,
+) -> std::io::Result<memmap2::MmapMut> {
+    // SAFETY: by the contract above, no other process or handle writes or truncates the file
+    // while the map lives, so the slice it gives is exclusively ours.
+    unsafe {
+        memmap2::MmapOptions::new()
+            .offset(offset)
+            .len(len)
+            .map_mut(file)
+    }
+}
+
+/// Keep freed memory for reuse instead of handing it back to the kernel (glibc only; a no-op
+/// elsewhere). Call it once, at the start of the process, before other threads exist.
+///
+/// A bake frees and reallocates per-track buffers of a few hundred KB thousands of times.
+/// glibc's defaults give such blocks back (a heap top over 128 KB is trimmed; the mmap
+/// threshold moves with each free), so the next track's buffer is fresh memory and every
+/// 4 KB page of it costs a page fault. Blocks up to 32 MB now come from the heaps and up to
+/// 256 MB of free heap is kept; larger buffers (a whole input file) are still mapped and
+/// unmapped on their own. The output does not depend on it, and peak RSS does not grow,
+/// since a kept block is reused before new memory is asked for.
+pub fn tune_allocator() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets allocator parameters; both values are within glibc's
+    // documented ranges. The caller calls it before any other thread exists.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 256 << 20);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn populating_a_buffer_keeps_its_bytes() {
+        let page = page_size().unwrap_or(4096);
+        let mut v: Vec<u32> = (0..(page as u32)).collect();
+        populate_write(&mut v[3..], page);
+        assert!(v.iter().enumerate().all(|(i, &x)| x as usize == i));
+        populate_write::<u8>(&mut [], page);
+        populate_write(&mut v, 0);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_mapped_temporary_reads_back_what_was_written_through_it() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("t");
+        let file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create_new(true)
+            .open(&path)
+            .expect("new file");
+        file.set_len(8192).expect("set_len");
+        {
+            let mut map = map_own_temporary(&file, 4096, 4096).expect("map");
+            map[..5].copy_from_slice(b"hello");
+        }
+        let read = map_read(&file, 8192).expect("map read");
+        assert_eq!(&read[4096..4101], b"hello");
+        assert!(read[..4096].iter().all(|&b| b == 0));
+    }
+}

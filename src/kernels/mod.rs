@@ -1,0 +1,3 @@
+//! What exists for speed, behind one door.
+
+pub(crate) mod memory;
