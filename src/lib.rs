@@ -117,6 +117,8 @@ pub mod plot;
 pub mod process;
 pub mod samples;
 mod scan;
+// Until the curve kernels move into `kernels` (the rotation branch), spline keeps its own.
+#[allow(unsafe_code)]
 pub mod spline;
 pub mod track;
 
