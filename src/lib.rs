@@ -93,6 +93,7 @@ pub mod error;
 pub mod grid;
 pub mod inspect;
 pub mod io;
+mod kernels;
 pub mod options;
 pub mod plot;
 pub mod process;

@@ -6,11 +6,11 @@
 //! [`VectorSpline`] is the smoothed LINEAR track: key tangents from `tangents.rs`, end
 //! conditions, overshoot clamp, and the tangents kept for closed-form metrics.
 
-use super::lanes;
 use super::locate::{locate, At, Walk};
 use super::tangents::{key_tangents, scalar_tangent};
 use super::{check_keys, Curve};
 use crate::error::Result;
+use crate::kernels as lanes;
 use crate::options::{Ends, Overshoot};
 
 /// Piecewise cubic Hermite curve with precomputed power-basis coefficients.

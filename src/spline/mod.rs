@@ -7,22 +7,24 @@
 //! closed-form metrics can read their key tangents, rates and control points.
 //!
 //! Files: `tangents.rs` (tangent rules), `hermite.rs` (Hermite segments, vector spline),
-//! `quat.rs` (quaternion math), `rotation.rs` (rotation curves), `cubic.rs` (CUBICSPLINE),
-//! `linear.rs` (lerp, hold), `locate.rs` (segment search), `fastmath.rs` (inline trigonometry
-//! for the rotation inner loop), `lanes.rs` (structure-of-arrays quaternion blocks for the
-//! same loop), `log_grid.rs` (bulk sampling of the log rotation spline).
+//! `quat.rs` (quaternion math), `log_segment.rs` (the log rotation spline's rules, one
+//! segment), `rotation.rs` (rotation curves), `log_grid.rs` (bulk sampling of the log
+//! rotation spline), `cubic.rs` (CUBICSPLINE), `linear.rs` (lerp, hold), `locate.rs`
+//! (segment search). What exists only for speed (blocks of lanes, polynomial
+//! trigonometry, the choice of vector instructions) is `crate::kernels`'s, and no code here
+//! is `unsafe`.
+
+#![deny(unsafe_code)]
 
 pub mod cubic;
-mod fastmath;
 pub mod hermite;
-mod lanes;
 pub mod linear;
 mod locate;
 mod log_grid;
+mod log_segment;
 pub mod quat;
 pub mod rotation;
 pub mod tangents;
-mod transpose;
 
 use std::borrow::Cow;
 

@@ -1,9 +1,12 @@
-//! f64 quaternion arithmetic on `[x, y, z, w]` arrays: products, `log`/`exp` of the
-//! half-angle rotation vector, normalization, hemisphere alignment, and great-circle arcs
-//! (slerp with precomputed bases).
+//! Quaternion arithmetic on `[x, y, z, w]` arrays: products, `log`/`exp` of the half-angle
+//! rotation vector, normalization, hemisphere alignment, slerp and great-circle arcs with
+//! precomputed bases.
+//!
+//! Each rule is written once over `kernels::Real`, so the same code computes one quaternion
+//! (`[f64; 4]`) or a block of them (`[Block; 4]`, a component per block); a test that a
+//! scalar code would branch on is a select, the same bits on the side kept.
 
-use super::fastmath;
-use super::lanes;
+use crate::kernels::{self, Real};
 
 /// A quaternion `[x, y, z, w]`.
 pub type Quat = [f64; 4];
@@ -11,15 +14,23 @@ pub type Quat = [f64; 4];
 /// The identity rotation.
 pub const IDENTITY: Quat = [0.0, 0.0, 0.0, 1.0];
 
+/// Key `i` of `4 n` quaternion numbers (the identity when missing).
+pub(crate) fn quat_at(keys: &[f64], i: usize) -> Quat {
+    match keys.get(i * 4..i * 4 + 4) {
+        Some(k) => [k[0], k[1], k[2], k[3]],
+        None => IDENTITY,
+    }
+}
+
 /// Four-dimensional dot product.
 #[inline(always)]
-pub fn dot(a: &Quat, b: &Quat) -> f64 {
+pub(crate) fn dot<T: Real>(a: &[T; 4], b: &[T; 4]) -> T {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
 }
 
 /// The Hamilton product `a b` (apply `b`, then `a`).
-#[inline]
-pub fn mul(a: &Quat, b: &Quat) -> Quat {
+#[inline(always)]
+pub(crate) fn mul<T: Real>(a: &[T; 4], b: &[T; 4]) -> [T; 4] {
     let [ax, ay, az, aw] = *a;
     let [bx, by, bz, bw] = *b;
     [
@@ -31,67 +42,123 @@ pub fn mul(a: &Quat, b: &Quat) -> Quat {
 }
 
 /// The conjugate (the inverse of a unit quaternion).
-#[inline]
-pub fn conj(q: &Quat) -> Quat {
+#[inline(always)]
+pub(crate) fn conj<T: Real>(q: &[T; 4]) -> [T; 4] {
     [-q[0], -q[1], -q[2], q[3]]
+}
+
+/// `q / |q|`, and whether `|q|` is usable (non-zero and finite; else the quotient means
+/// nothing).
+#[inline(always)]
+pub(crate) fn normalize<T: Real>(q: &[T; 4]) -> ([T; 4], T::Mask) {
+    let n = dot(q, q).sqrt();
+    let ok = n.gt(1e-150) & n.is_finite();
+    ([q[0] / n, q[1] / n, q[2] / n, q[3] / n], ok)
 }
 
 /// `q / |q|`, or `None` when `|q|` is zero or not finite.
 #[inline]
 pub fn normalized(q: &Quat) -> Option<Quat> {
-    let n = dot(q, q).sqrt();
-    if n > 1e-150 && n.is_finite() {
-        Some([q[0] / n, q[1] / n, q[2] / n, q[3] / n])
-    } else {
-        None
+    let (u, ok) = normalize(q);
+    ok.then_some(u)
+}
+
+/// The trigonometry a rule takes: the polynomials of `kernels` ([`Fast`]) or the standard
+/// library's ([`Std`], `f64` only). A type rather than a function argument, so that it is
+/// inlined into the vector copies of its callers.
+trait Angles<T: Real> {
+    /// `(sin x, cos x)`.
+    fn sin_cos(x: T) -> (T, T);
+    /// `atan2(y, x)` for `y >= 0`, and where it held.
+    fn atan2(y: T, x: T) -> (T, T::Mask);
+}
+
+/// [`Real`]'s own trigonometry.
+struct Fast;
+
+impl<T: Real> Angles<T> for Fast {
+    #[inline(always)]
+    fn sin_cos(x: T) -> (T, T) {
+        x.sin_cos()
+    }
+    #[inline(always)]
+    fn atan2(y: T, x: T) -> (T, T::Mask) {
+        y.atan2_pos(x)
     }
 }
 
-/// `log(v sinθ, cosθ) = v θ`: the half-angle rotation vector, for `w >= 0` (or any unit
-/// quaternion, taking the angle as given).
+/// The standard library's trigonometry.
+struct Std;
+
+impl Angles<f64> for Std {
+    #[inline(always)]
+    fn sin_cos(x: f64) -> (f64, f64) {
+        x.sin_cos()
+    }
+    #[inline(always)]
+    fn atan2(y: f64, x: f64) -> (f64, bool) {
+        (y.atan2(x), true)
+    }
+}
+
+/// `log(v sinθ, cosθ) = v θ` with `θ` from `atan2(sinθ, cosθ)`: the half-angle rotation
+/// vector, for `w >= 0` (or any unit quaternion, taking the angle as given), and where
+/// `atan2` held.
+#[inline(always)]
+fn log_by<T: Real, A: Angles<T>>(q: &[T; 4]) -> ([T; 3], T::Mask) {
+    let sn = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
+    let (angle, ok) = A::atan2(sn, q[3]);
+    let k = angle / sn;
+    let (zero, none) = (sn.eq(0.0), T::splat(0.0));
+    let v = [
+        T::select(zero, none, q[0] * k),
+        T::select(zero, none, q[1] * k),
+        T::select(zero, none, q[2] * k),
+    ];
+    (v, ok)
+}
+
+/// The half-angle rotation vector `v θ` of a unit `(v sinθ, cosθ)` (`θ` by the standard
+/// library's `atan2`), for `w >= 0` or taking the angle as given.
 #[inline]
 pub fn log(q: &Quat) -> [f64; 3] {
-    let sn = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
-    if sn == 0.0 {
-        return [0.0; 3];
-    }
-    let k = sn.atan2(q[3]) / sn;
-    [q[0] * k, q[1] * k, q[2] * k]
+    log_by::<f64, Std>(q).0
 }
 
-/// The inverse of [`log`]: `exp(v θ) = (v sinθ, cosθ)` for a unit axis `v`.
+/// [`log`] with the polynomial `atan2` of `kernels` (within 5e-16 of the library's); on a
+/// block, the lanes where it held.
+#[inline(always)]
+pub(crate) fn log_fast<T: Real>(q: &[T; 4]) -> ([T; 3], T::Mask) {
+    log_by::<T, Fast>(q)
+}
+
+/// The inverse of [`log_by`]: `exp(v θ) = (v sinθ, cosθ)` for a unit axis `v`.
+#[inline(always)]
+fn exp_by<T: Real, A: Angles<T>>(v: &[T; 3]) -> [T; 4] {
+    let th = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let (s, c) = A::sin_cos(th);
+    let k = s / th;
+    let zero = th.eq(0.0);
+    let (none, one) = (T::splat(0.0), T::splat(1.0));
+    [
+        T::select(zero, none, v[0] * k),
+        T::select(zero, none, v[1] * k),
+        T::select(zero, none, v[2] * k),
+        T::select(zero, one, c),
+    ]
+}
+
+/// The inverse of [`log`]: `exp(v θ) = (v sinθ, cosθ)` for a unit axis `v` (by the
+/// standard library's `sin_cos`).
 #[inline]
 pub fn exp(v: &[f64; 3]) -> Quat {
-    let th = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    if th == 0.0 {
-        return IDENTITY;
-    }
-    let (s, c) = th.sin_cos();
-    let k = s / th;
-    [v[0] * k, v[1] * k, v[2] * k, c]
+    exp_by::<f64, Std>(v)
 }
 
-/// [`log`] with the inline `atan2` of `fastmath.rs` (within 5e-16 of the library's).
-#[inline]
-pub(crate) fn log_fast(q: &Quat) -> [f64; 3] {
-    let sn = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
-    if sn == 0.0 {
-        return [0.0; 3];
-    }
-    let k = fastmath::atan2_pos(sn, q[3]) / sn;
-    [q[0] * k, q[1] * k, q[2] * k]
-}
-
-/// [`exp`] with the inline `sin_cos` of `fastmath.rs` (within 5e-16 of the library's).
-#[inline]
-pub(crate) fn exp_fast(v: &[f64; 3]) -> Quat {
-    let th = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    if th == 0.0 {
-        return IDENTITY;
-    }
-    let (s, c) = fastmath::sin_cos(th);
-    let k = s / th;
-    [v[0] * k, v[1] * k, v[2] * k, c]
+/// [`exp`] with the polynomial `sin_cos` of `kernels` (within 5e-16 of the library's).
+#[inline(always)]
+pub(crate) fn exp_fast<T: Real>(v: &[T; 3]) -> [T; 4] {
+    exp_by::<T, Fast>(v)
 }
 
 /// Normalize `n` quaternion keys (`4 n` numbers) and align their hemispheres in order
@@ -128,18 +195,15 @@ pub fn align(values: &[f64]) -> Result<Vec<f64>, usize> {
     Ok(out)
 }
 
-lanes::wide_vectors! {
+kernels::wide_vectors! {
     /// [`normalized`] of every key of `keys` into `out` (as long); `ok` becomes false if
     /// any key has no usable length.
     fn normalize_keys(keys: &[f64], out: &mut [f64], ok: &mut bool) {
         let mut all = true;
         for (k, o) in keys.chunks_exact(4).zip(out.chunks_exact_mut(4)) {
-            let q = [k[0], k[1], k[2], k[3]];
-            let n = dot(&q, &q).sqrt();
-            all &= n > 1e-150 && n.is_finite();
-            for (o, x) in o.iter_mut().zip(q) {
-                *o = x / n;
-            }
+            let (u, usable) = normalize(&[k[0], k[1], k[2], k[3]]);
+            all &= usable;
+            o.copy_from_slice(&u);
         }
         *ok = all;
     }
@@ -165,38 +229,19 @@ pub fn angle_between(a: &Quat, b: &Quat) -> f64 {
 /// A (nearly) degenerate arc is its chord, `p + s (q - p)`; both forms are evaluated by the
 /// same branch-free expression `p cos(sφ) + r sin(sφ) + s chord`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Arc {
-    p: Quat,
-    r: Quat,
-    phi: f64,
+pub(crate) struct Arc<T> {
+    p: [T; 4],
+    r: [T; 4],
+    phi: T,
     /// `q - p` for the degenerate arc (then `r = 0`, `φ = 0`), else zero.
-    chord: Quat,
+    chord: [T; 4],
 }
 
-impl Arc {
-    /// All zero: the chord of nothing, for placeholders.
-    pub(crate) const ZERO: Arc = Arc {
-        p: [0.0; 4],
-        r: [0.0; 4],
-        phi: 0.0,
-        chord: [0.0; 4],
-    };
-
-    /// The arc from `p` to `q` (both unit length).
-    pub fn new(p: &Quat, q: &Quat) -> Self {
-        Arc::new_with(p, q, f64::atan2)
-    }
-
-    /// [`Arc::new`] with the inline `atan2` of `fastmath.rs` (within 5e-16 of the
-    /// library's).
-    #[inline]
-    pub(crate) fn new_fast(p: &Quat, q: &Quat) -> Self {
-        Arc::new_with(p, q, fastmath::atan2_pos)
-    }
-
-    /// [`Arc::new`] with `φ = atan2(|perp|, d)` computed by `atan2`.
+impl<T: Real> Arc<T> {
+    /// The arc from `p` to `q` (both unit length) with `φ = atan2(|perp|, d)` computed by
+    /// `A`, and where its `atan2` held (a degenerate arc needs no angle).
     #[inline(always)]
-    fn new_with(p: &Quat, q: &Quat, atan2: fn(f64, f64) -> f64) -> Self {
+    fn new_by<A: Angles<T>>(p: &[T; 4], q: &[T; 4]) -> (Self, T::Mask) {
         let d = dot(p, q);
         let perp = [
             q[0] - p[0] * d,
@@ -207,71 +252,58 @@ impl Arc {
         let len = dot(&perp, &perp).sqrt();
         // Coinciding ends (the chord is the arc), or antipodal ends without a defined
         // plane (no meaningful arc; the chord, normalized later, is the fallback).
-        if (len < 1e-12 && d > 0.0) || len < 1e-300 {
-            return Arc {
-                p: *p,
-                r: [0.0; 4],
-                phi: 0.0,
-                chord: [q[0] - p[0], q[1] - p[1], q[2] - p[2], q[3] - p[3]],
-            };
-        }
-        Arc {
+        let chord = (len.lt(1e-12) & d.gt(0.0)) | len.lt(1e-300);
+        let (phi, ok) = A::atan2(len, d);
+        let none = T::splat(0.0);
+        let arc = Arc {
             p: *p,
-            r: perp.map(|x| x / len),
-            phi: atan2(len, d),
-            chord: [0.0; 4],
-        }
+            r: [
+                T::select(chord, none, perp[0] / len),
+                T::select(chord, none, perp[1] / len),
+                T::select(chord, none, perp[2] / len),
+                T::select(chord, none, perp[3] / len),
+            ],
+            phi: T::select(chord, none, phi),
+            chord: [
+                T::select(chord, q[0] - p[0], none),
+                T::select(chord, q[1] - p[1], none),
+                T::select(chord, q[2] - p[2], none),
+                T::select(chord, q[3] - p[3], none),
+            ],
+        };
+        (arc, ok | chord)
     }
 
-    /// The arc from unit `p` to `q = exp(v) p` (`v` a half-angle rotation vector), from `v`
-    /// rather than the two ends: `φ = |v|` and `r = v̂ p`, so no `atan2`. Outside
-    /// `1e-12 < |v| <= 1.5` (tiny arcs, which are chords, and long ones) it is
-    /// [`Arc::new`]`(p, q)`.
-    #[inline]
-    pub(crate) fn about(p: &Quat, v: &[f64; 3], q: &Quat) -> Self {
+    /// [`Arc::new`] with the polynomial `atan2` of `kernels` (within 5e-16 of the
+    /// library's); on a block, the lanes where it held.
+    #[inline(always)]
+    pub(crate) fn new_fast(p: &[T; 4], q: &[T; 4]) -> (Self, T::Mask) {
+        Arc::new_by::<Fast>(p, q)
+    }
+
+    /// The arc from unit `p` to `exp(v) p` (`v` a half-angle rotation vector), from `v`
+    /// rather than the two ends: `φ = |v|` and `r = v̂ p`, so no `atan2`; and whether
+    /// `1e-12 < |v| <= 1.5`, where it applies (outside it, tiny arcs are chords and long ones
+    /// are [`Arc::new`]'s).
+    #[inline(always)]
+    pub(crate) fn about(p: &[T; 4], v: &[T; 3]) -> (Self, T::Mask) {
         let th = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        if !(th > 1e-12 && th <= 1.5) {
-            return Arc::new(p, q);
-        }
-        let axis = [v[0] / th, v[1] / th, v[2] / th, 0.0];
-        Arc {
+        let ok = th.gt(1e-12) & th.le(1.5);
+        let axis = [v[0] / th, v[1] / th, v[2] / th, T::splat(0.0)];
+        let none = T::splat(0.0);
+        let arc = Arc {
             p: *p,
             r: mul(&axis, p),
             phi: th,
-            chord: [0.0; 4],
-        }
-    }
-
-    /// The angle φ of the arc (0 for the degenerate chord).
-    #[inline(always)]
-    pub(crate) fn phi(&self) -> f64 {
-        self.phi
-    }
-
-    /// The start `p`, the direction `r` and the chord, in the order [`Arc::point`] uses
-    /// them.
-    #[inline(always)]
-    pub(crate) fn parts(&self) -> [&Quat; 3] {
-        [&self.p, &self.r, &self.chord]
-    }
-
-    /// The point at fraction `s`, given `(sin sφ, cos sφ)`: [`Arc::at`] with the
-    /// trigonometry done by the caller.
-    #[inline(always)]
-    pub(crate) fn point(&self, s: f64, sn: f64, cs: f64) -> Quat {
-        let (p, r, c) = (&self.p, &self.r, &self.chord);
-        [
-            p[0] * cs + r[0] * sn + s * c[0],
-            p[1] * cs + r[1] * sn + s * c[1],
-            p[2] * cs + r[2] * sn + s * c[2],
-            p[3] * cs + r[3] * sn + s * c[3],
-        ]
+            chord: [none; 4],
+        };
+        (arc, ok)
     }
 
     /// The point at fraction `s` of the arc.
     #[inline(always)]
-    pub fn at(&self, s: f64) -> Quat {
-        let (sn, cs) = fastmath::sin_cos(s * self.phi);
+    pub(crate) fn at(&self, s: T) -> [T; 4] {
+        let (sn, cs) = (s * self.phi).sin_cos();
         let (p, r, c) = (&self.p, &self.r, &self.chord);
         [
             p[0] * cs + r[0] * sn + s * c[0],
@@ -282,21 +314,56 @@ impl Arc {
     }
 }
 
+impl Arc<f64> {
+    /// All zero: the chord of nothing, for placeholders.
+    pub(crate) const ZERO: Arc<f64> = Arc {
+        p: [0.0; 4],
+        r: [0.0; 4],
+        phi: 0.0,
+        chord: [0.0; 4],
+    };
+
+    /// The arc from `p` to `q` (both unit length).
+    pub(crate) fn new(p: &Quat, q: &Quat) -> Self {
+        Arc::new_by::<Std>(p, q).0
+    }
+
+    /// Lane `l` of each part of a block's arc set to this arc's.
+    #[inline(always)]
+    pub(crate) fn put_lane(&self, arc: &mut Arc<kernels::Block>, l: usize) {
+        for c in 0..4 {
+            arc.p[c].0[l] = self.p[c];
+            arc.r[c].0[l] = self.r[c];
+            arc.chord[c].0[l] = self.chord[c];
+        }
+        arc.phi.0[l] = self.phi;
+    }
+}
+
+impl Arc<kernels::Block> {
+    /// All lanes zero.
+    pub(crate) const ZERO: Arc<kernels::Block> = Arc {
+        p: [kernels::Block::ZERO; 4],
+        r: [kernels::Block::ZERO; 4],
+        phi: kernels::Block::ZERO,
+        chord: [kernels::Block::ZERO; 4],
+    };
+}
+
 /// `slerp(p, q, s)` for unit `p`, `q` with no sign flip (the arc may be the long way).
 #[inline(always)]
-pub fn slerp(p: &Quat, q: &Quat, s: f64) -> Quat {
+pub(crate) fn slerp<T: Real>(p: &[T; 4], q: &[T; 4], s: T) -> [T; 4] {
     let d = dot(p, q).clamp(-1.0, 1.0);
     // sin φ from the same d as φ = acos d: 1 - d is exact for d >= 1/2, so this is accurate
     // to a few ulps and consistent with φ.
-    let sin = ((1.0 - d) * (1.0 + d)).sqrt();
-    let (a, b) = if sin < 1e-9 {
-        (1.0 - s, s)
-    } else {
-        // sin((1 - s)φ) / sin φ = cos(sφ) - cos φ sin(sφ) / sin φ
-        let (ss, cs) = fastmath::sin_cos(s * fastmath::acos(d));
-        let b = ss / sin;
-        (cs - d * b, b)
-    };
+    let one = T::splat(1.0);
+    let sin = ((one - d) * (one + d)).sqrt();
+    let small = sin.lt(1e-9);
+    // sin((1 - s)φ) / sin φ = cos(sφ) - cos φ sin(sφ) / sin φ
+    let (ss, cs) = (s * d.acos()).sin_cos();
+    let b = ss / sin;
+    let a = T::select(small, one - s, cs - d * b);
+    let b = T::select(small, s, b);
     [
         a * p[0] + b * q[0],
         a * p[1] + b * q[1],
@@ -332,7 +399,9 @@ mod tests {
             [0.02, 0.01, -0.03],
         ] {
             let q = mul(&exp(&v), &p);
-            let (a, b) = (Arc::about(&p, &v, &q), Arc::new(&p, &q));
+            let ((a, ok), b) = (Arc::about(&p, &v), Arc::new(&p, &q));
+            // A tiny rotation is left to `Arc::new`.
+            assert_eq!(ok, v[0] != 1e-13);
             for k in 0..=10 {
                 let s = k as f64 / 10.0;
                 let (x, y) = (a.at(s), b.at(s));
@@ -389,8 +458,8 @@ mod tests {
         v[20..24].copy_from_slice(&[0.0, 1.0, 0.0, 0.0]);
         v.extend([0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
         let bits = |r: Vec<f64>| r.into_iter().map(f64::to_bits).collect::<Vec<_>>();
-        for isa in lanes::ISAS {
-            lanes::forcing(isa, || {
+        for isa in kernels::ISAS {
+            kernels::forcing(isa, || {
                 let mut v = v.clone();
                 assert_eq!(bits(align(&v).unwrap()), bits(align_reference(&v).unwrap()));
                 v[4 * 17 + 2] = f64::NAN;

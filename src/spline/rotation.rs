@@ -2,159 +2,20 @@
 //! (`--rotation log`), the componentwise spline, slerp for `--linear keep`, and the
 //! normalizing wrapper that CUBICSPLINE rotations share.
 //!
-//! Keys are normalized and hemisphere-aligned first ([`quat::align`]). A log spline's
-//! segment `i` is the spherical Bézier `c0 = q_i`, `c1 = exp(Δ_i ω_i / 3) q_i`,
-//! `c2 = exp(-Δ_i ω_{i+1} / 3) q_{i+1}`, `c3 = q_{i+1}`, evaluated by De Casteljau with
-//! slerp and normalized. The first De Casteljau level runs along three fixed arcs, whose
-//! bases are precomputed per segment ([`quat::Arc`]), so a sample costs three `sin_cos`
-//! plus three general slerps. The rates that need the whole track are `LogRates`; a
-//! segment follows from them on its own (`LogRates::segment`). Bulk sampling (blocks of
-//! lanes, and the one-pass bake that builds each segment when the grid reaches it) is
-//! `log_grid.rs`; it gives the same bits as `sample_clamped`.
+//! The rules of the log spline (keys, rates, one segment) are `log_segment.rs`'s; a built
+//! [`RotationSpline`] stores its segments' precomputed arcs and evaluates one sample by
+//! them, and samples in bulk by `log_grid.rs`'s blocks of lanes, which give the same bits.
+
+pub use super::log_segment::{aligned_keys, is_cyclic_rotation};
 
 use super::hermite::{catmull_rom_grid, is_cyclic, put_f32, Hermite, VectorSpline};
 use super::locate::{locate, At, Walk};
 use super::log_grid;
-use super::quat::{self, Arc, Quat};
-use super::tangents::key_tangents;
+use super::log_segment::{LogRates, LogSegment};
+use super::quat::{self, quat_at, Arc, Quat};
 use super::{check_keys, Curve};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::options::{Ends, Overshoot};
-
-/// Normalize and hemisphere-align `4 n` quaternion numbers; a zero-length key is an input
-/// error at `output` naming the key.
-pub fn aligned_keys(values: &[f64]) -> Result<Vec<f64>> {
-    quat::align(values).map_err(|i| {
-        Error::input(
-            "output",
-            format!("rotation key {i} has zero (or non-finite) length and cannot be normalized"),
-        )
-    })
-}
-
-/// Whether aligned rotation keys are cyclic for the log spline: n >= 3 and the last key
-/// within 1e-5 (every component) of the first, up to sign.
-pub fn is_cyclic_rotation(keys: &[f64], n: usize) -> bool {
-    if n < 3 {
-        return false;
-    }
-    let (Some(a), Some(b)) = (keys.get(..4), keys.get((n - 1) * 4..n * 4)) else {
-        return false;
-    };
-    let same = a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-5);
-    let flipped = a.iter().zip(b).all(|(x, y)| (x + y).abs() <= 1e-5);
-    same || flipped
-}
-
-/// Key `i` of `4 n` quaternion numbers (the identity when missing).
-pub(super) fn quat_at(keys: &[f64], i: usize) -> Quat {
-    match keys.get(i * 4..i * 4 + 4) {
-        Some(k) => [k[0], k[1], k[2], k[3]],
-        None => quat::IDENTITY,
-    }
-}
-
-/// One precomputed spherical Bézier segment.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct LogSegment {
-    /// The segment's first key time.
-    pub(super) t0: f64,
-    /// `1 / Δ`.
-    pub(super) inv_dt: f64,
-    /// `c0→c1`, `c1→c2`, `c2→c3`: the first De Casteljau level.
-    pub(super) arcs: [Arc; 3],
-}
-
-impl LogSegment {
-    /// A placeholder for lanes whose result is replaced (all zero: a chord of nothing).
-    pub(super) const ZERO: LogSegment = LogSegment {
-        t0: 0.0,
-        inv_dt: 0.0,
-        arcs: [Arc::ZERO; 3],
-    };
-}
-
-/// The part of a log spline that needs the whole track: aligned keys, segment rates and
-/// key rates. Segments follow from it one at a time (`LogRates::segment`), so the bake
-/// builds each one when the grid reaches it instead of storing them all.
-pub(super) struct LogRates {
-    keys: Vec<f64>,
-    rates: Vec<f64>,
-    key_rates: Vec<f64>,
-    ends: Ends,
-}
-
-impl LogRates {
-    /// Check and align the keys, resolve `ends`, and compute the rates (the errors of
-    /// [`RotationSpline::new`]).
-    pub(super) fn new(
-        times: &[f64],
-        values: &[f64],
-        ends: Ends,
-        overshoot: Overshoot,
-    ) -> Result<Self> {
-        check_keys(times, values, 4, 1)?;
-        let keys = aligned_keys(values)?;
-        let n = times.len();
-        let ends = match ends {
-            Ends::Loop if !is_cyclic_rotation(&keys, n) => Ends::Reflect,
-            e => e,
-        };
-        let mut rates = vec![0.0; n.saturating_sub(1) * 3];
-        log_grid::segment_rates(times, &keys, &mut rates);
-        let key_rates = key_tangents(times, &rates, 3, 3, ends, overshoot);
-        Ok(LogRates {
-            keys,
-            rates,
-            key_rates,
-            ends,
-        })
-    }
-
-    /// The aligned keys.
-    pub(super) fn keys(&self) -> &[f64] {
-        &self.keys
-    }
-
-    /// The key rates `ω_i`, `3 n` numbers.
-    pub(super) fn key_rates(&self) -> &[f64] {
-        &self.key_rates
-    }
-
-    /// The end condition in effect.
-    pub(super) fn ends(&self) -> Ends {
-        self.ends
-    }
-
-    /// Segment `i`'s control points `[c0, c1, c2, c3]` and its precomputed form (`None`
-    /// past the last segment).
-    #[inline(always)]
-    pub(super) fn segment(&self, times: &[f64], i: usize) -> Option<([Quat; 4], LogSegment)> {
-        let (&t0, &t1) = (times.get(i)?, times.get(i + 1)?);
-        let w0 = self.key_rates.get(i * 3..i * 3 + 3)?;
-        let w1 = self.key_rates.get(i * 3 + 3..i * 3 + 6)?;
-        let dt = t1 - t0;
-        let scaled = |w: &[f64], f: f64| [w[0] * f, w[1] * f, w[2] * f];
-        let c0 = quat_at(&self.keys, i);
-        let c3 = quat_at(&self.keys, i + 1);
-        let v0 = scaled(w0, dt / 3.0);
-        let v3 = scaled(w1, -dt / 3.0);
-        let c1 = quat::mul(&quat::exp_fast(&v0), &c0);
-        let c2 = quat::mul(&quat::exp_fast(&v3), &c3);
-        let seg = LogSegment {
-            t0,
-            inv_dt: 1.0 / dt,
-            // The outer arcs are the control points' own rotations: c1 = exp(v0) c0,
-            // c3 = exp(-v3) c2.
-            arcs: [
-                Arc::about(&c0, &v0, &c1),
-                Arc::new_fast(&c1, &c2),
-                Arc::about(&c2, &v3.map(|x| -x), &c3),
-            ],
-        };
-        Some(([c0, c1, c2, c3], seg))
-    }
-}
 
 /// A spherical Catmull-Rom rotation spline (`--rotation log`).
 ///
@@ -239,22 +100,14 @@ impl RotationSpline {
 
     #[inline(always)]
     fn eval(&self, at: At, t: f64) -> Quat {
-        let seg = match at {
-            At::Before => return quat_at(&self.keys, 0),
-            At::After => return quat_at(&self.keys, self.times.len().saturating_sub(1)),
+        match at {
+            At::Before => quat_at(&self.keys, 0),
+            At::After => quat_at(&self.keys, self.times.len().saturating_sub(1)),
             At::Segment(i) => match self.segments.get(i) {
-                Some(seg) => seg,
-                None => return quat_at(&self.keys, 0),
+                Some(seg) => seg.eval(t),
+                None => quat_at(&self.keys, 0),
             },
-        };
-        let s = (t - seg.t0) * seg.inv_dt;
-        let a = seg.arcs[0].at(s);
-        let b = seg.arcs[1].at(s);
-        let c = seg.arcs[2].at(s);
-        let d = quat::slerp(&a, &b, s);
-        let e = quat::slerp(&b, &c, s);
-        let f = quat::slerp(&d, &e, s);
-        quat::normalized(&f).unwrap_or(a)
+        }
     }
 }
 
@@ -372,7 +225,7 @@ pub(crate) fn componentwise_grid(
 pub(crate) struct Slerp {
     times: Vec<f64>,
     keys: Vec<f64>,
-    arcs: Vec<Arc>,
+    arcs: Vec<Arc<f64>>,
 }
 
 impl Slerp {

@@ -7,7 +7,7 @@
 //! a one-component group that is exactly the scalar rule (`Sl * Sr <= 0` gives 0, else
 //! `sign(Sr) * min(|m|, 3 min(|Sl|, |Sr|))`).
 
-use super::lanes;
+use crate::kernels as lanes;
 use crate::options::{Ends, Overshoot};
 
 /// The tangent `m_i` (value units per second) of every key.

@@ -1,17 +1,14 @@
-//! Inline `sin_cos`, `acos` and `atan2` for the rotation curves' inner loop and their
-//! construction, where library calls dominate the cost: short polynomials, no calls, almost no branches, so the work of
-//! neighbouring samples overlaps. Accurate to a few ulps; the tests hold them to the
-//! standard library within 5e-16. [`x86`] has AVX2 intrinsic forms of the lane functions,
-//! with the same operations (the Estrin scheme is one macro, [`estrin!`], for both).
+//! `sin_cos`, `acos` and `atan2` as short polynomials: no calls and no branches, so that a
+//! loop of them vectorizes and the work of neighbouring lanes overlaps. Accurate to a few
+//! ulps; the tests hold them to the standard library within 5e-16. Each is one form: the
+//! scalar functions guard the few arguments the polynomials do not cover, the lane forms
+//! leave those lanes to their callers.
 
 // The constants keep the digits they were derived with (fdlibm's split of π/2 and its atan,
 // a 40-digit Chebyshev fit); f64 rounds them.
 #![allow(clippy::excessive_precision)]
 
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4, PI};
-
-#[cfg(target_arch = "x86_64")]
-pub(crate) mod x86;
 
 /// π/2 in two parts: the high part has 33 significant bits, so `k * PIO2_HI` is exact for
 /// the small quotients `k` used here.
@@ -22,22 +19,36 @@ const SIGN: u64 = 1 << 63;
 /// 1.5 * 2^52: adding and subtracting it rounds to the nearest integer.
 const ROUND: f64 = 6_755_399_441_055_744.0;
 
-/// `(sin x, cos x)`; arguments beyond ±1e5 (never met here) go to the standard library.
+/// `(sin x, cos x)`; arguments beyond ±1e5 (never met here) and NaN go to the standard
+/// library.
 #[inline(always)]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     if x.abs() > 1.0e5 || x.is_nan() {
         return x.sin_cos();
     }
-    let k = (x * FRAC_2_PI + ROUND) - ROUND;
+    sin_cos_near(x)
+}
+
+/// [`sin_cos`] for |x| <= 1e5, branch-free (the quadrant comes from the rounding trick's
+/// low bits).
+#[inline(always)]
+pub(crate) fn sin_cos_near(x: f64) -> (f64, f64) {
+    let shifted = x * FRAC_2_PI + ROUND;
+    let k = shifted - ROUND;
+    // ROUND + k lies in [2^52, 2^53), whose ulp is 1: the low bits are k mod 4.
+    // Odd q swaps (s, c) to (c, -s), q & 2 negates both.
+    let q = shifted.to_bits();
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let (s, c) = kernel(r);
-    let q = k as i64;
-    let (s, c) = if q & 1 == 1 { (c, -s) } else { (s, c) };
-    if q & 2 == 2 {
-        (-s, -c)
-    } else {
-        (s, c)
-    }
+    // The quadrant's bits at the sign: `odd` is q's bit 0 there, `flip2` its bit 1. A
+    // select on a sign bit is one blend instruction per pair.
+    let odd = q << 63;
+    let flip2 = (q << 62) & SIGN;
+    let (a, b) = if (odd as i64) < 0 { (c, s) } else { (s, c) };
+    (
+        f64::from_bits(a.to_bits() ^ flip2),
+        f64::from_bits(b.to_bits() ^ flip2 ^ odd),
+    )
 }
 
 /// The polynomials of [`kernel`]: `S` for sin, `C` for cos.
@@ -70,39 +81,27 @@ fn kernel(r: f64) -> (f64, f64) {
 }
 
 /// `c[0] + c[1] u + c[2] u² + …` by Estrin's scheme: pairs first, so the dependency chain
-/// is logarithmic in the degree (the loops unroll; the length is a constant). `$buf` is
-/// the coefficients as an array of the number type, `$add` and `$mul` its operations: the
-/// one statement of the order of operations, shared by the scalar and the vector forms so
-/// that they round alike.
-macro_rules! estrin {
-    ($u:expr, $buf:expr, $add:expr, $mul:expr) => {{
-        let mut buf = $buf;
-        let mut len = buf.len();
-        let mut p = $u;
-        while len > 1 {
-            let half = len.div_ceil(2);
-            for i in 0..half {
-                // An odd length's last term has no partner: kept as is (`+ 0 p` would
-                // cost a multiply and an add, and IEEE rules do not let the compiler drop
-                // it).
-                buf[i] = if 2 * i + 1 < len {
-                    $add(buf[2 * i], $mul(buf[2 * i + 1], p))
-                } else {
-                    buf[2 * i]
-                };
-            }
-            len = half;
-            p = $mul(p, p);
-        }
-        buf[0]
-    }};
-}
-use estrin;
-
-/// [`estrin!`] on one number.
+/// is logarithmic in the degree (the loops unroll; the length is a constant).
 #[inline(always)]
 fn poly<const N: usize>(u: f64, c: &[f64; N]) -> f64 {
-    estrin!(u, *c, |a: f64, b: f64| a + b, |a: f64, b: f64| a * b)
+    let mut buf = *c;
+    let mut len = N;
+    let mut p = u;
+    while len > 1 {
+        let half = len.div_ceil(2);
+        for i in 0..half {
+            // An odd length's last term has no partner: kept as is (`+ 0 p` would cost a
+            // multiply and an add, and IEEE rules do not let the compiler drop it).
+            buf[i] = if 2 * i + 1 < len {
+                buf[2 * i] + buf[2 * i + 1] * p
+            } else {
+                buf[2 * i]
+            };
+        }
+        len = half;
+        p = p * p;
+    }
+    buf[0]
 }
 
 /// `(asin(x) / x - 1) / x²` as a polynomial in `u = x²` on [0, 1/4]: a Chebyshev fit of
@@ -130,62 +129,10 @@ fn asin_small(x: f64) -> f64 {
     x + x * u * poly(u, &ASIN)
 }
 
-/// `acos d` for `d` in [-1, 1] (clamped).
+/// `acos d` for `d` in [-1, 1] (clamped), branch-free: one polynomial on the argument that
+/// applies (`acos a = 2 asin(sqrt((1 - a) / 2))` for |a| >= 1/2, where 1 - a is exact).
 #[inline(always)]
 pub(crate) fn acos(d: f64) -> f64 {
-    let d = d.clamp(-1.0, 1.0);
-    let a = d.abs();
-    if a < 0.5 {
-        FRAC_PI_2 - asin_small(d)
-    } else {
-        // acos a = 2 asin(sqrt((1 - a) / 2)); 1 - a is exact here.
-        let t = 2.0 * asin_small(((1.0 - a) * 0.5).sqrt());
-        if d < 0.0 {
-            PI - t
-        } else {
-            t
-        }
-    }
-}
-
-/// [`sin_cos`] for |x| <= 1e5, branch-free so that a loop of them vectorizes (the
-/// quadrant comes from the rounding trick's low bits). The same bits as [`sin_cos`].
-#[inline(always)]
-pub(crate) fn sin_cos_lane(x: f64) -> (f64, f64) {
-    let shifted = x * FRAC_2_PI + ROUND;
-    let k = shifted - ROUND;
-    // ROUND + k lies in [2^52, 2^53), whose ulp is 1: the low bits are k mod 4.
-    // Odd q swaps (s, c) to (c, -s), q & 2 negates both.
-    let q = shifted.to_bits();
-    let r = (x - k * PIO2_HI) - k * PIO2_LO;
-    let (s, c) = kernel(r);
-    // The quadrant's bits at the sign: `odd` is q's bit 0 there, `flip2` its bit 1. A
-    // select on a sign bit is one blend instruction per pair (AVX), where the same
-    // selection by masks took 17 instructions for the four lanes of a vector.
-    let odd = q << 63;
-    let flip2 = (q << 62) & SIGN;
-    let (a, b) = if (odd as i64) < 0 { (c, s) } else { (s, c) };
-    (
-        f64::from_bits(a.to_bits() ^ flip2),
-        f64::from_bits(b.to_bits() ^ flip2 ^ odd),
-    )
-}
-
-/// [`sin_cos_lane`] of `N` arguments at once.
-#[cfg(test)]
-fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-    let mut sin = [0.0; N];
-    let mut cos = [0.0; N];
-    for l in 0..N {
-        (sin[l], cos[l]) = sin_cos_lane(x[l]);
-    }
-    (sin, cos)
-}
-
-/// [`acos`], branch-free (one polynomial on the argument that applies), so that a loop of
-/// them vectorizes. The same bits as [`acos`].
-#[inline(always)]
-pub(crate) fn acos_lane(d: f64) -> f64 {
     let d = d.clamp(-1.0, 1.0);
     let a = d.abs();
     let big = a >= 0.5;
@@ -232,55 +179,30 @@ const AT: [f64; 11] = [
 /// The low part of π (π = `PI + PI_LO` to about 2^-106).
 const PI_LO: f64 = 1.224_646_799_147_353_177_2e-16;
 
-/// `atan x` for `x >= 0` (fdlibm's reduction and polynomial; below 1 ulp).
-#[inline(always)]
-fn atan_pos(x: f64) -> f64 {
-    // The reduction: x itself, or x' = (x - c) / (1 + c x) about c = 1/2, 1, 3/2, ∞.
-    let (id, x) = if x < 0.4375 {
-        (None, x)
-    } else if x < 0.6875 {
-        (Some(0), (2.0 * x - 1.0) / (2.0 + x))
-    } else if x < 1.1875 {
-        (Some(1), (x - 1.0) / (x + 1.0))
-    } else if x < 2.4375 {
-        (Some(2), (x - 1.5) / (1.0 + 1.5 * x))
-    } else {
-        (Some(3), -1.0 / x)
-    };
-    let z = x * x;
-    let w = z * z;
-    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
-    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
-    match id {
-        None => x - x * (s1 + s2),
-        Some(i) => ATAN_HI[i] - ((x * (s1 + s2) - ATAN_LO[i]) - x),
-    }
-}
-
 /// `atan2(y, x)` for finite `y >= 0` (the angles of the rotation curves: a length over a
-/// cosine), as fdlibm computes it; a non-finite or negative `y` goes to the standard
-/// library.
+/// cosine), as fdlibm computes it; what [`atan2_pos_covers`] does not cover goes to the
+/// standard library.
 #[inline(always)]
 pub(crate) fn atan2_pos(y: f64, x: f64) -> f64 {
-    if !(y >= 0.0 && y.is_finite() && x.is_finite()) || y == 0.0 || x == 0.0 {
+    if !atan2_pos_covers(y, x) {
         return y.atan2(x);
     }
-    let z = atan_pos(y / x.abs());
-    if x > 0.0 {
-        z
-    } else {
-        PI - (z - PI_LO)
-    }
+    atan2_pos_near(y, x)
 }
 
-/// [`atan2_pos`] where it does not go to the standard library (`y > 0` finite, `x`
-/// finite and non-zero: the caller checks), branch-free so that a loop of them vectorizes:
-/// each lane's reduction is chosen by selects, then one division and one polynomial. The
-/// same operations as [`atan_pos`] on the chosen branch, so the same bits.
+/// Whether [`atan2_pos_near`] computes `atan2(y, x)`: `y > 0` finite, `x` finite and
+/// non-zero.
 #[inline(always)]
-pub(crate) fn atan2_pos_lane(y: f64, x: f64) -> f64 {
+pub(crate) fn atan2_pos_covers(y: f64, x: f64) -> bool {
+    y > 0.0 && y.is_finite() && x.is_finite() && x != 0.0
+}
+
+/// [`atan2_pos`] where [`atan2_pos_covers`] holds, branch-free: fdlibm's reduction (x
+/// itself, or `(x - c) / (1 + c x)` about c = 1/2, 1, 3/2, ∞) chosen by selects, then one
+/// division and its odd polynomial.
+#[inline(always)]
+pub(crate) fn atan2_pos_near(y: f64, x: f64) -> f64 {
     let a = y / x.abs();
-    // The reduction of `atan_pos`: x itself, or (num / den) about c = 1/2, 1, 3/2, ∞.
     let (num, den, id) = if a < 0.6875 {
         (2.0 * a - 1.0, 2.0 + a, 0)
     } else if a < 1.1875 {
@@ -309,19 +231,6 @@ pub(crate) fn atan2_pos_lane(y: f64, x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn lanes_equal_scalar() {
-        for i in -1000..=1000 {
-            let x = i as f64 * 0.0037;
-            let (s, c) = sin_cos_lanes([x, -x, x * 0.5, 3.0 * x]);
-            for (l, v) in [x, -x, x * 0.5, 3.0 * x].into_iter().enumerate() {
-                assert_eq!((s[l], c[l]), sin_cos(v), "{v}");
-            }
-            let d = i as f64 / 1000.0;
-            assert_eq!([acos_lane(d), acos_lane(-d)], [acos(d), acos(-d)]);
-        }
-    }
 
     #[test]
     fn sin_cos_matches_std() {
@@ -362,34 +271,6 @@ mod tests {
         assert_eq!(acos(1.0), 0.0);
         assert_eq!(acos(-1.0), PI);
         assert_eq!(acos(2.0), 0.0);
-    }
-    #[test]
-    fn atan2_pos_lane_gives_the_bits_of_atan2_pos() {
-        for i in 1..=100_000 {
-            let a = i as f64 * (PI / 100_000.0) * 0.999_999;
-            for r in [1.0, 0.37, 3.1e-7, 2.9e5] {
-                let (y, x) = (r * a.sin(), r * a.cos());
-                if y > 0.0 && x != 0.0 {
-                    assert_eq!(
-                        atan2_pos_lane(y, x).to_bits(),
-                        atan2_pos(y, x).to_bits(),
-                        "{y} {x}"
-                    );
-                }
-            }
-        }
-        // The reduction boundaries, from both sides.
-        for b in [0.4375f64, 0.6875, 1.1875, 2.4375] {
-            for v in [b, b.next_down(), b.next_up()] {
-                for x in [1.0, -1.0] {
-                    assert_eq!(
-                        atan2_pos_lane(v, x).to_bits(),
-                        atan2_pos(v, x).to_bits(),
-                        "{v}"
-                    );
-                }
-            }
-        }
     }
 
     #[test]
