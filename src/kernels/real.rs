@@ -122,9 +122,10 @@ impl Real for f64 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Block(pub(crate) [f64; BLOCK]);
 
-/// A truth value per lane of a [`Block`].
+/// A truth value per lane of a [`Block`], as the vector compares give it: every bit set
+/// (true) or none (false), so that a select is three bitwise operations.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Lanes(pub(crate) [bool; BLOCK]);
+pub(crate) struct Lanes([u64; BLOCK]);
 
 impl Block {
     /// Every lane zero.
@@ -148,7 +149,26 @@ impl Lanes {
     /// Whether every lane holds.
     #[inline(always)]
     pub(crate) fn all(self) -> bool {
-        self.0.iter().all(|&x| x)
+        self.0.iter().all(|&x| x == TRUE)
+    }
+
+    /// Whether lane `l` holds (false past the last lane).
+    #[inline(always)]
+    pub(crate) fn lane(self, l: usize) -> bool {
+        self.0.get(l) == Some(&TRUE)
+    }
+}
+
+/// A lane's truth: every bit set.
+const TRUE: u64 = u64::MAX;
+
+/// `b` as a lane's truth.
+#[inline(always)]
+fn truth(b: bool) -> u64 {
+    if b {
+        TRUE
+    } else {
+        0
     }
 }
 
@@ -185,7 +205,7 @@ macro_rules! maskwise {
             type Output = Lanes;
             #[inline(always)]
             fn $f(self, b: Lanes) -> Lanes {
-                let mut out = [false; BLOCK];
+                let mut out = [0; BLOCK];
                 for l in 0..BLOCK {
                     out[l] = self.0[l].$f(b.0[l]);
                 }
@@ -200,7 +220,7 @@ impl Not for Lanes {
     type Output = Lanes;
     #[inline(always)]
     fn not(self) -> Lanes {
-        let mut out = [false; BLOCK];
+        let mut out = [0; BLOCK];
         for l in 0..BLOCK {
             out[l] = !self.0[l];
         }
@@ -224,29 +244,30 @@ impl Real for Block {
     }
     #[inline(always)]
     fn lt(self, x: f64) -> Lanes {
-        Lanes(each!(self, false, |v| v < x))
+        Lanes(each!(self, 0, |v| truth(v < x)))
     }
     #[inline(always)]
     fn gt(self, x: f64) -> Lanes {
-        Lanes(each!(self, false, |v| v > x))
+        Lanes(each!(self, 0, |v| truth(v > x)))
     }
     #[inline(always)]
     fn le(self, x: f64) -> Lanes {
-        Lanes(each!(self, false, |v| v <= x))
+        Lanes(each!(self, 0, |v| truth(v <= x)))
     }
     #[inline(always)]
     fn eq(self, x: f64) -> Lanes {
-        Lanes(each!(self, false, |v| v == x))
+        Lanes(each!(self, 0, |v| truth(v == x)))
     }
     #[inline(always)]
     fn is_finite(self) -> Lanes {
-        Lanes(each!(self, false, |v| v.is_finite()))
+        Lanes(each!(self, 0, |v| truth(v.is_finite())))
     }
     #[inline(always)]
     fn select(m: Lanes, a: Self, b: Self) -> Self {
         let mut out = [0.0; BLOCK];
         for l in 0..BLOCK {
-            out[l] = if m.0[l] { a.0[l] } else { b.0[l] };
+            let (a, b, m) = (a.0[l].to_bits(), b.0[l].to_bits(), m.0[l]);
+            out[l] = f64::from_bits((a & m) | (b & !m));
         }
         Block(out)
     }
@@ -265,10 +286,10 @@ impl Real for Block {
     #[inline(always)]
     fn atan2_pos(self, x: Self) -> (Self, Lanes) {
         let mut out = [0.0; BLOCK];
-        let mut ok = [false; BLOCK];
+        let mut ok = [0; BLOCK];
         for l in 0..BLOCK {
             out[l] = trig::atan2_pos_near(self.0[l], x.0[l]);
-            ok[l] = trig::atan2_pos_covers(self.0[l], x.0[l]);
+            ok[l] = truth(trig::atan2_pos_covers(self.0[l], x.0[l]));
         }
         (Block(out), Lanes(ok))
     }
@@ -311,8 +332,8 @@ mod tests {
                 );
                 assert_eq!(bits(ac.0[l]), bits(Real::acos(x.0[l])), "{}", x.0[l]);
                 let a0 = Real::atan2_pos(y.0[l], x.0[l]).0;
-                assert_eq!(ok.0[l], trig::atan2_pos_covers(y.0[l], x.0[l]));
-                if ok.0[l] {
+                assert_eq!(ok.lane(l), trig::atan2_pos_covers(y.0[l], x.0[l]));
+                if ok.lane(l) {
                     assert_eq!(bits(at.0[l]), bits(a0), "{} {}", y.0[l], x.0[l]);
                 }
                 let (xl, yl) = (x.0[l], y.0[l]);
@@ -329,11 +350,12 @@ mod tests {
         for l in 0..BLOCK {
             let v = x.0[l];
             let want = (v < 0.0 && v != -0.5) || v > 6.0;
-            assert_eq!(m.0[l], want);
+            assert_eq!(m.lane(l), want);
             assert_eq!(picked.0[l], if want { v } else { -v });
         }
         assert!(Block::splat(1.0).le(1.0).all());
         assert!(x.is_finite().all());
-        assert!(!Block::splat(f64::NAN).is_finite().0[0]);
+        assert!(!Block::splat(f64::NAN).is_finite().lane(0));
+        assert!(!m.lane(BLOCK));
     }
 }

@@ -133,7 +133,7 @@ fn finish_block<T: Stored>(
     // the same).
     for (l, (o, &t)) in out.chunks_exact_mut(4).zip(block).enumerate() {
         let q = match locate(times, t) {
-            At::Segment(_) if ok.0.get(l) == Some(&true) => lane(&unit, l),
+            At::Segment(_) if ok.lane(l) => lane(&unit, l),
             At::Segment(_) => lane(&level[0], l),
             other => end_value(keys, times.len(), other),
         };
@@ -185,7 +185,7 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
         let [ok0, ok1, ok2] = seg.ok;
         let ok = ok0 & ok1 & ok2;
         for (l, &i) in idx.iter().enumerate() {
-            if i == usize::MAX || ok.0.get(l) == Some(&true) {
+            if i == usize::MAX || ok.lane(l) {
                 continue;
             }
             if let Some((_, seg)) = rates.segment(times, i) {

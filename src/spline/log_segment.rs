@@ -237,7 +237,7 @@ fn rate_blocks(times: &[f64], keys: &[f64], rates: &mut [f64]) {
         }
         let (v, ok) = segment_rate(&q0, &q1, dt);
         for (l, r) in rc.chunks_exact_mut(3).enumerate().take(count) {
-            let v = if ok.0[l] {
+            let v = if ok.lane(l) {
                 [v[0].0[l], v[1].0[l], v[2].0[l]]
             } else {
                 let lane = |q: &[Block; 4]| [q[0].0[l], q[1].0[l], q[2].0[l], q[3].0[l]];
