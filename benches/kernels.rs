@@ -1,4 +1,4 @@
-//! Kernel throughput (issue 6): samples per second per core of each curve kind, measured on
+//! Kernel throughput: samples per second per core of each curve kind, measured on
 //! one track of K keys at jittered ~30 fps times sampled on the 30 fps grid, as the bake does.
 //!
 //! `cargo bench --bench kernels` (criterion; `-- --quick` for a short run). Each kernel is
