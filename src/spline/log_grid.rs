@@ -4,29 +4,34 @@
 //! builds its own segment from the keys and key rates when the grid reaches it, so a
 //! track's segments are never written or read back.
 //!
-//! Drivers only: each lane's segment is found by a forward walk, then the block runs
-//! `log_segment.rs`'s functions on [`Block`]s, in an AVX-512 or AVX2 copy where the CPU has
-//! it. Those are the functions [`RotationSpline`]'s scalar evaluation runs on `f64`, so the
-//! results are the same bits as `sample_clamped`.
+//! Drivers only: each lane's segment is found by a forward walk, then loops over the lanes
+//! run `log_segment.rs`'s functions on [`Lane`]s, in an AVX-512 or AVX2 copy where the CPU
+//! has it. Those are the functions [`RotationSpline`]'s scalar evaluation runs on `f64`, so
+//! the results are the same bits as `sample_clamped`.
+
+// Lanes are indexed explicitly: every loop reads several arrays at the same lane, the form
+// the vectorizer handles best.
+#![allow(clippy::needless_range_loop)]
 
 use super::locate::{locate, At, Walk};
 use super::log_segment::{controls, de_casteljau, first_level, LogRates, LogSegment};
-use super::quat::{quat_at, Arc, Quat};
+use super::quat::{quat_at, Quat};
 use crate::error::Result;
-use crate::kernels::{self, Block, BLOCK};
+use crate::kernels::{self, Lane, BLOCK};
 use crate::options::{Ends, Overshoot};
 
 #[cfg(doc)]
 use super::rotation::RotationSpline;
 
-/// A block of quaternions, a [`Block`] per component.
-type Quats = [Block; 4];
+/// Numbers of a block, one per lane.
+type Scalars = [f64; BLOCK];
 
-/// Lane `l` of a block of quaternions.
-#[inline(always)]
-fn lane(q: &Quats, l: usize) -> Quat {
-    [q[0].0[l], q[1].0[l], q[2].0[l], q[3].0[l]]
-}
+/// Quaternions of a block, component-major (`q[c][l]`: component `c` of lane `l`), the
+/// form the vectorizer reads and writes whole vectors of.
+type Quats = [Scalars; 4];
+
+/// The first De Casteljau level of a block: three points per lane.
+type Level = [Quats; 3];
 
 /// The value at a time outside the segments: the first key before, the last after.
 #[inline(always)]
@@ -37,9 +42,33 @@ fn end_value(keys: &[f64], n: usize, at: At) -> Quat {
     }
 }
 
+/// Lane `l` of `N` component arrays.
+#[inline(always)]
+fn lane<const N: usize>(q: &[Scalars; N], l: usize) -> [Lane; N] {
+    let mut v = [Lane(0.0); N];
+    for c in 0..N {
+        v[c] = Lane(q[c][l]);
+    }
+    v
+}
+
+/// Set lane `l` of `N` component arrays.
+#[inline(always)]
+fn put<const N: usize>(q: &mut [Scalars; N], l: usize, v: &[Lane; N]) {
+    for c in 0..N {
+        q[c][l] = v[c].0;
+    }
+}
+
+/// Lane `l` of a block of quaternions, as numbers.
+#[inline(always)]
+fn quat(q: &Quats, l: usize) -> Quat {
+    [q[0][l], q[1][l], q[2][l], q[3][l]]
+}
+
 /// Sample the spline with key `times`, aligned `keys` and its `segments` at `grid` (any
-/// order; ascending fastest) into `out`, four numbers per time: each lane's segment's arcs
-/// gathered into the block's.
+/// order; ascending fastest) into `out`, four numbers per time: each lane on its own
+/// segment's arcs.
 #[inline(always)]
 fn sample_blocks<T: Stored>(
     times: &[f64],
@@ -49,39 +78,40 @@ fn sample_blocks<T: Stored>(
     out: &mut [T],
 ) {
     let mut walk = Walk::new(times);
+    let mut level = [[[0.0; BLOCK]; 4]; 3];
     for (tc, oc) in grid.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
         // A lane outside the segments (or past the end of a short last block) takes the
         // zero segment at t = 0, so s = 0, and is replaced in `finish_block`.
         let mut segs = [&LogSegment::ZERO; BLOCK];
-        let mut t = Block::ZERO;
+        let mut t = [0.0; BLOCK];
         let mut inside = 0;
         if walk.all_inside(tc) {
             // The usual block: the checks of `Walk::at` once for all its times.
-            for ((seg, tl), &time) in segs.iter_mut().zip(&mut t.0).zip(tc) {
+            for ((seg, tl), &time) in segs.iter_mut().zip(&mut t).zip(tc) {
                 if let Some(found) = segments.get(walk.inside(time)) {
                     (*seg, *tl) = (found, time);
                     inside += 1;
                 }
             }
         } else {
-            for ((seg, tl), &time) in segs.iter_mut().zip(&mut t.0).zip(tc) {
+            for ((seg, tl), &time) in segs.iter_mut().zip(&mut t).zip(tc) {
                 if let Some(found) = walk.at(time).segment().and_then(|i| segments.get(i)) {
                     (*seg, *tl) = (found, time);
                     inside += 1;
                 }
             }
         }
-        let (mut t0, mut inv_dt) = (Block::ZERO, Block::ZERO);
-        let mut arcs = [Arc::<Block>::ZERO; 3];
-        for (l, seg) in segs.iter().enumerate() {
-            (t0.0[l], inv_dt.0[l]) = (seg.t0, seg.inv_dt);
-            for (arc, from) in arcs.iter_mut().zip(&seg.arcs) {
-                from.put_lane(arc, l);
+        let mut s = [0.0; BLOCK];
+        for l in 0..BLOCK {
+            let seg = segs[l];
+            s[l] = (t[l] - seg.t0) * seg.inv_dt;
+            let arcs = [seg.arcs[0].lane(), seg.arcs[1].lane(), seg.arcs[2].lane()];
+            let points = first_level(&arcs, Lane(s[l]));
+            for (lv, p) in level.iter_mut().zip(&points) {
+                put(lv, l, p);
             }
         }
-        let s = (t - t0) * inv_dt;
-        let level = first_level(&arcs, s);
-        finish_block(&level, s, times, keys, tc, inside, oc);
+        finish_block(&level, &s, times, keys, tc, inside, oc);
     }
 }
 
@@ -111,20 +141,27 @@ impl Stored for f64 {
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn finish_block<T: Stored>(
-    level: &[Quats; 3],
-    s: Block,
+    level: &Level,
+    s: &[f64; BLOCK],
     times: &[f64],
     keys: &[f64],
     block: &[f64],
     inside: usize,
     out: &mut [T],
 ) {
-    let (unit, ok) = de_casteljau(level, s);
+    let mut unit = [[0.0; BLOCK]; 4];
+    let mut ok = [false; BLOCK];
+    for l in 0..BLOCK {
+        let [a, b, c] = level;
+        let (u, usable) = de_casteljau(&[lane(a, l), lane(b, l), lane(c, l)], Lane(s[l]));
+        put(&mut unit, l, &u);
+        ok[l] = usable;
+    }
     // The usual block: every lane inside a segment with a usable length.
-    if inside == BLOCK && ok.all() {
+    if inside == BLOCK && ok.iter().all(|&ok| ok) {
         for (l, o) in out.chunks_exact_mut(4).enumerate() {
-            for (o, c) in o.iter_mut().zip(&unit) {
-                *o = T::from_f64(c.0[l]);
+            for (o, u) in o.iter_mut().zip(&unit) {
+                *o = T::from_f64(u[l]);
             }
         }
         return;
@@ -133,26 +170,27 @@ fn finish_block<T: Stored>(
     // the same).
     for (l, (o, &t)) in out.chunks_exact_mut(4).zip(block).enumerate() {
         let q = match locate(times, t) {
-            At::Segment(_) if ok.lane(l) => lane(&unit, l),
-            At::Segment(_) => lane(&level[0], l),
+            At::Segment(_) if ok[l] => quat(&unit, l),
+            At::Segment(_) => quat(&level[0], l),
             other => end_value(keys, times.len(), other),
         };
         o.iter_mut().zip(q).for_each(|(o, v)| *o = T::from_f64(v));
     }
 }
 
-/// The one-pass bake's blocks: each lane gathers its own segment's keys and key rates, the
-/// block builds the segments' arcs ([`controls`]) and samples them. A lane whose segment
-/// takes a branch the lanes do not compute is computed by [`LogRates::segment`] instead.
+/// The one-pass bake's blocks: each lane gathers its own segment's keys and key rates, then
+/// builds its segment's arcs ([`controls`]) and samples them. A lane whose segment takes a
+/// branch the lanes do not compute is computed by [`LogRates::segment`] instead.
 #[inline(always)]
 fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) {
     let (keys, kr) = (&rates.keys, &rates.key_rates);
     let mut walk = Walk::new(times);
+    let mut level = [[[0.0; BLOCK]; 4]; 3];
     for (tc, oc) in grid.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
         let mut idx = [usize::MAX; BLOCK];
-        let (mut s, mut dt) = (Block::ZERO, Block::ZERO);
-        let (mut c0, mut c3) = ([Block::ZERO; 4], [Block::ZERO; 4]);
-        let (mut w0, mut w1) = ([Block::ZERO; 3], [Block::ZERO; 3]);
+        let (mut s, mut dt) = ([0.0; BLOCK], [0.0; BLOCK]);
+        let (mut c0, mut c3) = ([[0.0; BLOCK]; 4], [[0.0; BLOCK]; 4]);
+        let (mut w0, mut w1) = ([[0.0; BLOCK]; 3], [[0.0; BLOCK]; 3]);
         let mut inside = 0;
         for (l, &t) in tc.iter().enumerate().take(BLOCK) {
             let At::Segment(i) = walk.at(t) else { continue };
@@ -169,34 +207,42 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
                 continue;
             };
             idx[l] = i;
-            dt.0[l] = t1 - t0;
-            s.0[l] = (t - t0) * (1.0 / dt.0[l]);
+            dt[l] = t1 - t0;
+            s[l] = (t - t0) * (1.0 / dt[l]);
             for c in 0..4 {
-                c0[c].0[l] = q0[c];
-                c3[c].0[l] = q1[c];
+                c0[c][l] = q0[c];
+                c3[c][l] = q1[c];
             }
             for c in 0..3 {
-                w0[c].0[l] = r0[c];
-                w1[c].0[l] = r1[c];
+                w0[c][l] = r0[c];
+                w1[c][l] = r1[c];
             }
         }
-        let seg = controls(&c0, &c3, &w0, &w1, dt);
-        let mut level = first_level(&seg.arcs, s);
-        let [ok0, ok1, ok2] = seg.ok;
-        let ok = ok0 & ok1 & ok2;
-        for (l, &i) in idx.iter().enumerate() {
-            if i == usize::MAX || ok.lane(l) {
+        let mut ok = [false; BLOCK];
+        for l in 0..BLOCK {
+            let (a, b) = (lane(&w0, l), lane(&w1, l));
+            let seg = controls(&lane(&c0, l), &lane(&c3, l), &a, &b, Lane(dt[l]));
+            let points = first_level(&seg.arcs, Lane(s[l]));
+            for (lv, p) in level.iter_mut().zip(&points) {
+                put(lv, l, p);
+            }
+            let [ok0, ok1, ok2] = seg.ok;
+            ok[l] = ok0 & ok1 & ok2;
+        }
+        for l in 0..BLOCK {
+            if idx[l] == usize::MAX || ok[l] {
                 continue;
             }
-            if let Some((_, seg)) = rates.segment(times, i) {
+            if let Some((_, seg)) = rates.segment(times, idx[l]) {
                 for (lv, arc) in level.iter_mut().zip(&seg.arcs) {
-                    for (lc, v) in lv.iter_mut().zip(arc.at(s.0[l])) {
-                        lc.0[l] = v;
+                    let q = arc.at(s[l]);
+                    for c in 0..4 {
+                        lv[c][l] = q[c];
                     }
                 }
             }
         }
-        finish_block(&level, s, times, keys, tc, inside, oc);
+        finish_block(&level, &s, times, keys, tc, inside, oc);
     }
 }
 

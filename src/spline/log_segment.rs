@@ -1,5 +1,6 @@
 //! The log rotation spline's rules (SPLINES.md "Rotation tracks"), each written once over
-//! [`Real`] so that one segment (`f64`) or a block of lanes ([`Block`]) runs the same code.
+//! [`Real`] so that one segment (`f64`) and each lane of a loop over many ([`Lane`]) run the
+//! same code.
 //!
 //! Keys are normalized and hemisphere-aligned first ([`aligned_keys`]); the segment rates
 //! `ρ_i = log(q_{i+1} q_i⁻¹) / Δ_i` and the key rates that follow from them by the tangent
@@ -9,7 +10,7 @@
 //! fixed arcs ([`first_level`]), then two levels of slerp and a normalization
 //! ([`de_casteljau`]).
 //!
-//! On a block, a lane whose segment takes a branch the lane form does not compute (an outer
+//! In a loop over lanes, a lane whose segment takes a branch the lane form does not compute (an outer
 //! arc outside `Arc::about`'s range, an angle outside the polynomial `atan2`'s) is told by a
 //! mask; its driver computes that lane with the `f64` form, which takes the branch.
 
@@ -17,7 +18,7 @@ use super::check_keys;
 use super::quat::{self, quat_at, Arc, Quat};
 use super::tangents::key_tangents;
 use crate::error::{Error, Result};
-use crate::kernels::{self, Block, Real, BLOCK};
+use crate::kernels::{self, Lane, Real, BLOCK};
 use crate::options::{Ends, Overshoot};
 
 /// Normalize and hemisphere-align `4 n` quaternion numbers; a zero-length key is an input
@@ -210,42 +211,51 @@ impl LogRates {
 }
 
 /// The segment rates of aligned `keys` at `times` into `rates` (`3 (n - 1)` numbers),
-/// [`BLOCK`] segments at a time across the lanes ([`segment_rate`]); a lane the polynomial
-/// `atan2` does not cover (a zero rotation, a right angle, a non-finite number) by the
-/// `f64` form.
+/// [`BLOCK`] segments at a time, one per lane ([`segment_rate`] on [`Lane`]s); a lane the
+/// polynomial `atan2` does not cover (a zero rotation, a right angle, a non-finite number)
+/// by the `f64` form.
 #[inline(always)]
 fn rate_blocks(times: &[f64], keys: &[f64], rates: &mut [f64]) {
     let segs = times.len().saturating_sub(1);
     for (b, rc) in (0..segs).step_by(BLOCK).zip(rates.chunks_mut(3 * BLOCK)) {
-        let (mut q0, mut q1) = ([Block::ZERO; 4], [Block::ZERO; 4]);
-        let mut dt = Block::splat(1.0);
         let count = BLOCK.min(segs - b);
         let ts = times.get(b..b + count + 1).unwrap_or_default();
-        for (l, t) in ts.windows(2).enumerate() {
-            dt.0[l] = t[1] - t[0];
-        }
         let ks = keys.get(4 * b..4 * (b + count + 1)).unwrap_or_default();
-        for (l, (k0, k1)) in ks
-            .chunks_exact(4)
-            .zip(ks.chunks_exact(4).skip(1))
-            .enumerate()
-        {
-            for c in 0..4 {
-                q0[c].0[l] = k0[c];
-                q1[c].0[l] = k1[c];
-            }
+        let mut dt = [1.0; BLOCK];
+        for (d, t) in dt.iter_mut().zip(ts.windows(2)) {
+            *d = t[1] - t[0];
         }
-        let (v, ok) = segment_rate(&q0, &q1, dt);
+        let (mut q0, mut q1) = ([[0.0; 4]; BLOCK], [[0.0; 4]; BLOCK]);
+        for ((a, b), (k0, k1)) in q0
+            .iter_mut()
+            .zip(&mut q1)
+            .zip(ks.chunks_exact(4).zip(ks.chunks_exact(4).skip(1)))
+        {
+            a.copy_from_slice(k0);
+            b.copy_from_slice(k1);
+        }
+        let mut v = [[0.0; 3]; BLOCK];
+        let mut ok = [false; BLOCK];
+        for l in 0..BLOCK {
+            let (r, covered) = segment_rate(&lanes(&q0[l]), &lanes(&q1[l]), Lane(dt[l]));
+            v[l] = [r[0].0, r[1].0, r[2].0];
+            ok[l] = covered;
+        }
         for (l, r) in rc.chunks_exact_mut(3).enumerate().take(count) {
-            let v = if ok.lane(l) {
-                [v[0].0[l], v[1].0[l], v[2].0[l]]
+            let v = if ok[l] {
+                v[l]
             } else {
-                let lane = |q: &[Block; 4]| [q[0].0[l], q[1].0[l], q[2].0[l], q[3].0[l]];
-                segment_rate(&lane(&q0), &lane(&q1), dt.0[l]).0
+                segment_rate(&q0[l], &q1[l], dt[l]).0
             };
             r.copy_from_slice(&v);
         }
     }
+}
+
+/// A quaternion as one lane of a loop over lanes.
+#[inline(always)]
+fn lanes(q: &Quat) -> [Lane; 4] {
+    [Lane(q[0]), Lane(q[1]), Lane(q[2]), Lane(q[3])]
 }
 
 kernels::wide_vectors! {

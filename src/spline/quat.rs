@@ -3,7 +3,7 @@
 //! precomputed bases.
 //!
 //! Each rule is written once over `kernels::Real`, so the same code computes one quaternion
-//! (`[f64; 4]`) or a block of them (`[Block; 4]`, a component per block); a test that a
+//! (`[f64; 4]`) or one lane of a loop over many (`[Lane; 4]`); a test that a
 //! scalar code would branch on is a select, the same bits on the side kept.
 
 use crate::kernels::{self, Real};
@@ -328,26 +328,17 @@ impl Arc<f64> {
         Arc::new_by::<Std>(p, q).0
     }
 
-    /// Lane `l` of each part of a block's arc set to this arc's.
+    /// This arc as one lane of a loop over lanes.
     #[inline(always)]
-    pub(crate) fn put_lane(&self, arc: &mut Arc<kernels::Block>, l: usize) {
-        for c in 0..4 {
-            arc.p[c].0[l] = self.p[c];
-            arc.r[c].0[l] = self.r[c];
-            arc.chord[c].0[l] = self.chord[c];
+    pub(crate) fn lane(&self) -> Arc<kernels::Lane> {
+        let q = |v: &Quat| v.map(kernels::Lane);
+        Arc {
+            p: q(&self.p),
+            r: q(&self.r),
+            phi: kernels::Lane(self.phi),
+            chord: q(&self.chord),
         }
-        arc.phi.0[l] = self.phi;
     }
-}
-
-impl Arc<kernels::Block> {
-    /// All lanes zero.
-    pub(crate) const ZERO: Arc<kernels::Block> = Arc {
-        p: [kernels::Block::ZERO; 4],
-        r: [kernels::Block::ZERO; 4],
-        phi: kernels::Block::ZERO,
-        chord: [kernels::Block::ZERO; 4],
-    };
 }
 
 /// `slerp(p, q, s)` for unit `p`, `q` with no sign flip (the arc may be the long way).
