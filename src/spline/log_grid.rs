@@ -6,7 +6,7 @@
 //!
 //! Drivers only: each lane's segment is found by a forward walk, then loops over the lanes
 //! run `log_segment.rs`'s functions on [`Lane`]s, in an AVX-512 or AVX2 copy where the CPU
-//! has it. Those are the functions [`RotationSpline`]'s scalar evaluation runs on `f64`, so
+//! has it. Those are the functions `RotationSpline`'s scalar evaluation runs on `f64`, so
 //! the results are the same bits as `sample_clamped`.
 
 // Lanes are indexed explicitly: every loop reads several arrays at the same lane, the form
@@ -19,9 +19,6 @@ use super::quat::{quat_at, Quat};
 use crate::error::Result;
 use crate::kernels::{self, Lane, BLOCK};
 use crate::options::{Ends, Overshoot};
-
-#[cfg(doc)]
-use super::rotation::RotationSpline;
 
 /// Numbers of a block, one per lane.
 type Scalars = [f64; BLOCK];
@@ -248,14 +245,14 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
 
 kernels::wide_vectors! {
     /// A built spline (key `times`, aligned `keys`, its `segments`) sampled at `grid` (any
-    /// order) into `out` as f32: [`RotationSpline`]'s `sample_grid`.
+    /// order) into `out` as f32: `RotationSpline`'s `sample_grid`.
     pub(super) fn built_f32(times: &[f64], keys: &[f64], segments: &[LogSegment], grid: &[f64], out: &mut [f32]) {
         sample_blocks(times, keys, segments, grid, out)
     }
 }
 
 kernels::wide_vectors! {
-    /// [`built_f32`] in f64: [`RotationSpline`]'s `sample_many`.
+    /// [`built_f32`] in f64: `RotationSpline`'s `sample_many`.
     pub(super) fn built_f64(times: &[f64], keys: &[f64], segments: &[LogSegment], grid: &[f64], out: &mut [f64]) {
         sample_blocks(times, keys, segments, grid, out)
     }
@@ -268,7 +265,7 @@ kernels::wide_vectors! {
     }
 }
 
-/// [`RotationSpline::new`] then its `sample_grid` at `grid` into `out`, in one
+/// `RotationSpline::new` then its `sample_grid` at `grid` into `out`, in one
 /// pass: each sample's segment is built in its lane and not kept. The same
 /// operations, so the same bits; the same errors. Returns the end condition in effect.
 pub(crate) fn log_grid(
