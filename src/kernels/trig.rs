@@ -1,8 +1,13 @@
 //! `sin_cos`, `acos` and `atan2` as short polynomials: no calls and no branches, so that a
 //! loop of them vectorizes and the work of neighbouring lanes overlaps. Accurate to a few
 //! ulps; the tests hold them to the standard library within 5e-16. Each is one form: the
-//! scalar functions guard the few arguments the polynomials do not cover, the lane forms
-//! leave those lanes to their callers.
+//! scalar functions guard the few arguments the polynomials do not cover with a call of
+//! the standard library, which would keep a loop from vectorizing, so a loop over lanes
+//! takes the polynomials alone and leaves those lanes to its caller.
+//!
+//! [`Trig`] names the choice, so that a rule of the curve math is written once and takes
+//! its trigonometry as a type: [`Scalar`] for one value, [`Lane`] for one lane of a loop
+//! over [`BLOCK`](super::BLOCK) lanes (the standard library's is the rule's own to add).
 
 // The constants keep the digits they were derived with (fdlibm's split of π/2 and its atan,
 // a 40-digit Chebyshev fit); f64 rounds them.
@@ -228,9 +233,68 @@ pub(crate) fn atan2_pos_near(y: f64, x: f64) -> f64 {
     }
 }
 
+/// The trigonometry a rule of the curve math takes. A type rather than a function
+/// argument, so that it is inlined into the vector copies of its callers.
+pub(crate) trait Trig {
+    /// `(sin x, cos x)`.
+    fn sin_cos(x: f64) -> (f64, f64);
+    /// `atan2(y, x)` for `y >= 0`, and whether this form computed it.
+    fn atan2_pos(y: f64, x: f64) -> (f64, bool);
+}
+
+/// The polynomials for one value: [`sin_cos`] and [`atan2_pos`], any argument.
+pub(crate) struct Scalar;
+
+impl Trig for Scalar {
+    #[inline(always)]
+    fn sin_cos(x: f64) -> (f64, f64) {
+        sin_cos(x)
+    }
+    #[inline(always)]
+    fn atan2_pos(y: f64, x: f64) -> (f64, bool) {
+        (atan2_pos(y, x), true)
+    }
+}
+
+/// The polynomials alone, for one lane of a loop over lanes: [`sin_cos_near`] (|x| <= 1e5:
+/// a lane whose argument is not bounded so is the caller's to replace) and
+/// [`atan2_pos_near`], which computes `atan2` where [`atan2_pos_covers`].
+pub(crate) struct Lane;
+
+impl Trig for Lane {
+    #[inline(always)]
+    fn sin_cos(x: f64) -> (f64, f64) {
+        sin_cos_near(x)
+    }
+    #[inline(always)]
+    fn atan2_pos(y: f64, x: f64) -> (f64, bool) {
+        (atan2_pos_near(y, x), atan2_pos_covers(y, x))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_lane_gives_the_bits_of_a_scalar_where_it_holds() {
+        let mut xs: Vec<f64> = (-4000..=4000).map(|i| i as f64 * 0.000_9).collect();
+        xs.extend([
+            0.0, -0.0, 0.4375, 0.6875, 1.1875, 2.4375, 1e-300, 99_999.0, -99_999.0,
+        ]);
+        let bits = |(a, b): (f64, f64)| (a.to_bits(), b.to_bits());
+        for (i, &x) in xs.iter().enumerate() {
+            assert_eq!(bits(Lane::sin_cos(x)), bits(Scalar::sin_cos(x)), "{x}");
+            let y = 0.3 + (i as f64 * 0.7).sin().abs();
+            for (y, x) in [(y, x), (x, y)] {
+                let ((a, ok), (a0, _)) = (Lane::atan2_pos(y, x), Scalar::atan2_pos(y, x));
+                assert_eq!(ok, atan2_pos_covers(y, x));
+                if ok {
+                    assert_eq!(a.to_bits(), a0.to_bits(), "{y} {x}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn sin_cos_matches_std() {

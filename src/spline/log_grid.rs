@@ -5,8 +5,8 @@
 //! track's segments are never written or read back.
 //!
 //! Drivers only: each lane's segment is found by a forward walk, then loops over the lanes
-//! run `log_segment.rs`'s functions on [`Lane`]s, in an AVX-512 or AVX2 copy where the CPU
-//! has it. Those are the functions `RotationSpline`'s scalar evaluation runs on `f64`, so
+//! run `log_segment.rs`'s functions with [`Lane`]'s trigonometry, in an AVX-512 or AVX2 copy
+//! where the CPU has it. Those are the functions `RotationSpline`'s scalar evaluation runs on `f64`, so
 //! the results are the same bits as `sample_clamped`.
 
 // Lanes are indexed explicitly: every loop reads several arrays at the same lane, the form
@@ -41,19 +41,19 @@ fn end_value(keys: &[f64], n: usize, at: At) -> Quat {
 
 /// Lane `l` of `N` component arrays.
 #[inline(always)]
-fn lane<const N: usize>(q: &[Scalars; N], l: usize) -> [Lane; N] {
-    let mut v = [Lane(0.0); N];
+fn lane<const N: usize>(q: &[Scalars; N], l: usize) -> [f64; N] {
+    let mut v = [0.0; N];
     for c in 0..N {
-        v[c] = Lane(q[c][l]);
+        v[c] = q[c][l];
     }
     v
 }
 
 /// Set lane `l` of `N` component arrays.
 #[inline(always)]
-fn put<const N: usize>(q: &mut [Scalars; N], l: usize, v: &[Lane; N]) {
+fn put<const N: usize>(q: &mut [Scalars; N], l: usize, v: &[f64; N]) {
     for c in 0..N {
-        q[c][l] = v[c].0;
+        q[c][l] = v[c];
     }
 }
 
@@ -102,8 +102,7 @@ fn sample_blocks<T: Stored>(
         for l in 0..BLOCK {
             let seg = segs[l];
             s[l] = (t[l] - seg.t0) * seg.inv_dt;
-            let arcs = [seg.arcs[0].lane(), seg.arcs[1].lane(), seg.arcs[2].lane()];
-            let points = first_level(&arcs, Lane(s[l]));
+            let points = first_level::<Lane>(&seg.arcs, s[l]);
             for (lv, p) in level.iter_mut().zip(&points) {
                 put(lv, l, p);
             }
@@ -150,7 +149,7 @@ fn finish_block<T: Stored>(
     let mut ok = [false; BLOCK];
     for l in 0..BLOCK {
         let [a, b, c] = level;
-        let (u, usable) = de_casteljau(&[lane(a, l), lane(b, l), lane(c, l)], Lane(s[l]));
+        let (u, usable) = de_casteljau::<Lane>(&[lane(a, l), lane(b, l), lane(c, l)], s[l]);
         put(&mut unit, l, &u);
         ok[l] = usable;
     }
@@ -218,8 +217,8 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
         let mut ok = [false; BLOCK];
         for l in 0..BLOCK {
             let (a, b) = (lane(&w0, l), lane(&w1, l));
-            let seg = controls(&lane(&c0, l), &lane(&c3, l), &a, &b, Lane(dt[l]));
-            let points = first_level(&seg.arcs, Lane(s[l]));
+            let seg = controls::<Lane>(&lane(&c0, l), &lane(&c3, l), &a, &b, dt[l]);
+            let points = first_level::<Lane>(&seg.arcs, s[l]);
             for (lv, p) in level.iter_mut().zip(&points) {
                 put(lv, l, p);
             }

@@ -1,6 +1,6 @@
-//! The log rotation spline's rules (SPLINES.md "Rotation tracks"), each written once over
-//! [`Real`] so that one segment (`f64`) and each lane of a loop over many ([`Lane`]) run the
-//! same code.
+//! The log rotation spline's rules (SPLINES.md "Rotation tracks"), each written once: one
+//! segment and each lane of a loop over many run the same code, with the trigonometry of
+//! [`Scalar`] or [`Lane`].
 //!
 //! Keys are normalized and hemisphere-aligned first ([`aligned_keys`]); the segment rates
 //! `ρ_i = log(q_{i+1} q_i⁻¹) / Δ_i` and the key rates that follow from them by the tangent
@@ -18,7 +18,7 @@ use super::check_keys;
 use super::quat::{self, quat_at, Arc, Quat};
 use super::tangents::key_tangents;
 use crate::error::{Error, Result};
-use crate::kernels::{self, Lane, Real, BLOCK};
+use crate::kernels::{self, Lane, Scalar, Trig, BLOCK};
 use crate::options::{Ends, Overshoot};
 
 /// Normalize and hemisphere-align `4 n` quaternion numbers; a zero-length key is an input
@@ -46,44 +46,45 @@ pub fn is_cyclic_rotation(keys: &[f64], n: usize) -> bool {
     same || flipped
 }
 
-/// The segment rate `log(b a⁻¹) / Δ` from key `a` to key `b`, and where the polynomial
-/// `atan2` held (always for `f64`).
+/// The segment rate `log(b a⁻¹) / Δ` from key `a` to key `b`, and whether `A`'s `atan2`
+/// held.
 #[inline(always)]
-fn segment_rate<T: Real>(a: &[T; 4], b: &[T; 4], dt: T) -> ([T; 3], T::Mask) {
+fn segment_rate<A: Trig>(a: &Quat, b: &Quat, dt: f64) -> ([f64; 3], bool) {
     let rel = quat::mul(b, &quat::conj(a));
-    let (v, ok) = quat::log_fast(&rel);
+    let (v, ok) = quat::log_by::<A>(&rel);
     ([v[0] / dt, v[1] / dt, v[2] / dt], ok)
 }
 
 /// A segment's spherical Bézier, as [`controls`] builds it.
-pub(super) struct Controls<T: Real> {
+pub(super) struct Controls {
     /// The control points `[c0, c1, c2, c3]`.
-    pub(super) points: [[T; 4]; 4],
+    pub(super) points: [Quat; 4],
     /// The first-level arcs `c0→c1`, `c1→c2`, `c2→c3`.
-    pub(super) arcs: [Arc<T>; 3],
-    /// Where each arc's lane form held (always for the middle arc in `f64`).
-    pub(super) ok: [T::Mask; 3],
+    pub(super) arcs: [Arc; 3],
+    /// Whether each arc is right: the outer ones within [`Arc::about`]'s range, the middle
+    /// one where `A`'s `atan2` held (always with [`Scalar`]).
+    pub(super) ok: [bool; 3],
 }
 
 /// A segment's [`Controls`] from its keys `c0`, `c3`, their key rates `w0`, `w1` and its
-/// length `dt`.
+/// length `dt`, with `A`'s trigonometry.
 #[inline(always)]
-pub(super) fn controls<T: Real>(
-    c0: &[T; 4],
-    c3: &[T; 4],
-    w0: &[T; 3],
-    w1: &[T; 3],
-    dt: T,
-) -> Controls<T> {
-    let (f0, f3) = (dt / T::splat(3.0), -dt / T::splat(3.0));
+pub(super) fn controls<A: Trig>(
+    c0: &Quat,
+    c3: &Quat,
+    w0: &[f64; 3],
+    w1: &[f64; 3],
+    dt: f64,
+) -> Controls {
+    let (f0, f3) = (dt / 3.0, -dt / 3.0);
     let v0 = [w0[0] * f0, w0[1] * f0, w0[2] * f0];
     let v3 = [w1[0] * f3, w1[1] * f3, w1[2] * f3];
-    let c1 = quat::mul(&quat::exp_fast(&v0), c0);
-    let c2 = quat::mul(&quat::exp_fast(&v3), c3);
+    let c1 = quat::mul(&quat::exp_by::<A>(&v0), c0);
+    let c2 = quat::mul(&quat::exp_by::<A>(&v3), c3);
     // The outer arcs are the control points' own rotations: c1 = exp(v0) c0,
     // c3 = exp(-v3) c2.
     let (a0, ok0) = Arc::about(c0, &v0);
-    let (a1, ok1) = Arc::new_fast(&c1, &c2);
+    let (a1, ok1) = Arc::new_by::<A>(&c1, &c2);
     let (a2, ok2) = Arc::about(&c2, &[-v3[0], -v3[1], -v3[2]]);
     Controls {
         points: [*c0, c1, c2, *c3],
@@ -94,18 +95,22 @@ pub(super) fn controls<T: Real>(
 
 /// The first De Casteljau level: the point at fraction `s` on each arc.
 #[inline(always)]
-pub(super) fn first_level<T: Real>(arcs: &[Arc<T>; 3], s: T) -> [[T; 4]; 3] {
-    [arcs[0].at(s), arcs[1].at(s), arcs[2].at(s)]
+pub(super) fn first_level<A: Trig>(arcs: &[Arc; 3], s: f64) -> [Quat; 3] {
+    [
+        arcs[0].at_by::<A>(s),
+        arcs[1].at_by::<A>(s),
+        arcs[2].at_by::<A>(s),
+    ]
 }
 
 /// Levels 2 and 3 by slerp from the first level's points, normalized, and whether the
 /// result had a usable length (where not, the value is the first point, `level[0]`).
 #[inline(always)]
-pub(super) fn de_casteljau<T: Real>(level: &[[T; 4]; 3], s: T) -> ([T; 4], T::Mask) {
+pub(super) fn de_casteljau<A: Trig>(level: &[Quat; 3], s: f64) -> (Quat, bool) {
     let [a, b, c] = level;
-    let d = quat::slerp(a, b, s);
-    let e = quat::slerp(b, c, s);
-    let f = quat::slerp(&d, &e, s);
+    let d = quat::slerp_by::<A>(a, b, s);
+    let e = quat::slerp_by::<A>(b, c, s);
+    let f = quat::slerp_by::<A>(&d, &e, s);
     quat::normalize(&f)
 }
 
@@ -117,7 +122,7 @@ pub(super) struct LogSegment {
     /// `1 / Δ`.
     pub(super) inv_dt: f64,
     /// `c0→c1`, `c1→c2`, `c2→c3`: the first De Casteljau level.
-    pub(super) arcs: [Arc<f64>; 3],
+    pub(super) arcs: [Arc; 3],
 }
 
 impl LogSegment {
@@ -125,15 +130,15 @@ impl LogSegment {
     pub(super) const ZERO: LogSegment = LogSegment {
         t0: 0.0,
         inv_dt: 0.0,
-        arcs: [Arc::<f64>::ZERO; 3],
+        arcs: [Arc::ZERO; 3],
     };
 
     /// The value at `t` (inside the segment).
     #[inline(always)]
     pub(super) fn eval(&self, t: f64) -> Quat {
         let s = (t - self.t0) * self.inv_dt;
-        let level = first_level(&self.arcs, s);
-        let (unit, ok) = de_casteljau(&level, s);
+        let level = first_level::<Scalar>(&self.arcs, s);
+        let (unit, ok) = de_casteljau::<Scalar>(&level, s);
         if ok {
             unit
         } else {
@@ -197,7 +202,7 @@ impl LogRates {
             points: c,
             arcs: [a0, a1, a2],
             ok: [ok0, _, ok2],
-        } = controls(&c0, &c3, &w0, &w1, dt);
+        } = controls::<Scalar>(&c0, &c3, &w0, &w1, dt);
         // Outer arcs outside `Arc::about`'s range go by their ends.
         let a0 = if ok0 { a0 } else { Arc::new(&c[0], &c[1]) };
         let a2 = if ok2 { a2 } else { Arc::new(&c[2], &c[3]) };
@@ -211,9 +216,9 @@ impl LogRates {
 }
 
 /// The segment rates of aligned `keys` at `times` into `rates` (`3 (n - 1)` numbers),
-/// [`BLOCK`] segments at a time, one per lane ([`segment_rate`] on [`Lane`]s); a lane the
-/// polynomial `atan2` does not cover (a zero rotation, a right angle, a non-finite number)
-/// by the `f64` form.
+/// [`BLOCK`] segments at a time, one per lane ([`segment_rate`] with [`Lane`]'s
+/// trigonometry); a lane the polynomial `atan2` does not cover (a zero rotation, a right
+/// angle, a non-finite number) with [`Scalar`]'s.
 #[inline(always)]
 fn rate_blocks(times: &[f64], keys: &[f64], rates: &mut [f64]) {
     let segs = times.len().saturating_sub(1);
@@ -237,25 +242,17 @@ fn rate_blocks(times: &[f64], keys: &[f64], rates: &mut [f64]) {
         let mut v = [[0.0; 3]; BLOCK];
         let mut ok = [false; BLOCK];
         for l in 0..BLOCK {
-            let (r, covered) = segment_rate(&lanes(&q0[l]), &lanes(&q1[l]), Lane(dt[l]));
-            v[l] = [r[0].0, r[1].0, r[2].0];
-            ok[l] = covered;
+            (v[l], ok[l]) = segment_rate::<Lane>(&q0[l], &q1[l], dt[l]);
         }
         for (l, r) in rc.chunks_exact_mut(3).enumerate().take(count) {
             let v = if ok[l] {
                 v[l]
             } else {
-                segment_rate(&q0[l], &q1[l], dt[l]).0
+                segment_rate::<Scalar>(&q0[l], &q1[l], dt[l]).0
             };
             r.copy_from_slice(&v);
         }
     }
-}
-
-/// A quaternion as one lane of a loop over lanes.
-#[inline(always)]
-fn lanes(q: &Quat) -> [Lane; 4] {
-    [Lane(q[0]), Lane(q[1]), Lane(q[2]), Lane(q[3])]
 }
 
 kernels::wide_vectors! {
@@ -290,7 +287,7 @@ mod tests {
         let mut want = Vec::new();
         for (i, t) in times.windows(2).enumerate() {
             let (a, b) = (quat_at(&keys, i), quat_at(&keys, i + 1));
-            want.extend(segment_rate(&a, &b, t[1] - t[0]).0);
+            want.extend(segment_rate::<Scalar>(&a, &b, t[1] - t[0]).0);
         }
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         for isa in kernels::ISAS {

@@ -2,11 +2,12 @@
 //! rotation vector, normalization, hemisphere alignment, slerp and great-circle arcs with
 //! precomputed bases.
 //!
-//! Each rule is written once over `kernels::Real`, so the same code computes one quaternion
-//! (`[f64; 4]`) or one lane of a loop over many (`[Lane; 4]`); a test that a
-//! scalar code would branch on is a select, the same bits on the side kept.
+//! Each rule is written once. The ones with trigonometry take it as a type
+//! (`kernels::Trig`): the polynomials for one value (`Scalar`) or for one lane of a loop
+//! over many (`Lane`), or the standard library's. A test scalar code would branch on is a select between two
+//! computed sides, the same bits as the branch, so that a loop of a rule vectorizes.
 
-use crate::kernels::{self, Real};
+use crate::kernels::{self, Scalar, Trig};
 
 /// A quaternion `[x, y, z, w]`.
 pub type Quat = [f64; 4];
@@ -24,13 +25,13 @@ pub(crate) fn quat_at(keys: &[f64], i: usize) -> Quat {
 
 /// Four-dimensional dot product.
 #[inline(always)]
-pub(crate) fn dot<T: Real>(a: &[T; 4], b: &[T; 4]) -> T {
+pub fn dot(a: &Quat, b: &Quat) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
 }
 
 /// The Hamilton product `a b` (apply `b`, then `a`).
 #[inline(always)]
-pub(crate) fn mul<T: Real>(a: &[T; 4], b: &[T; 4]) -> [T; 4] {
+pub fn mul(a: &Quat, b: &Quat) -> Quat {
     let [ax, ay, az, aw] = *a;
     let [bx, by, bz, bw] = *b;
     [
@@ -43,16 +44,16 @@ pub(crate) fn mul<T: Real>(a: &[T; 4], b: &[T; 4]) -> [T; 4] {
 
 /// The conjugate (the inverse of a unit quaternion).
 #[inline(always)]
-pub(crate) fn conj<T: Real>(q: &[T; 4]) -> [T; 4] {
+pub fn conj(q: &Quat) -> Quat {
     [-q[0], -q[1], -q[2], q[3]]
 }
 
 /// `q / |q|`, and whether `|q|` is usable (non-zero and finite; else the quotient means
 /// nothing).
 #[inline(always)]
-pub(crate) fn normalize<T: Real>(q: &[T; 4]) -> ([T; 4], T::Mask) {
+pub(crate) fn normalize(q: &Quat) -> (Quat, bool) {
     let n = dot(q, q).sqrt();
-    let ok = n.gt(1e-150) & n.is_finite();
+    let ok = (n > 1e-150) & n.is_finite();
     ([q[0] / n, q[1] / n, q[2] / n, q[3] / n], ok)
 }
 
@@ -63,102 +64,55 @@ pub fn normalized(q: &Quat) -> Option<Quat> {
     ok.then_some(u)
 }
 
-/// The trigonometry a rule takes: the polynomials of `kernels` ([`Fast`]) or the standard
-/// library's ([`Std`], `f64` only). A type rather than a function argument, so that it is
-/// inlined into the vector copies of its callers.
-trait Angles<T: Real> {
-    /// `(sin x, cos x)`.
-    fn sin_cos(x: T) -> (T, T);
-    /// `atan2(y, x)` for `y >= 0`, and where it held.
-    fn atan2(y: T, x: T) -> (T, T::Mask);
-}
-
-/// [`Real`]'s own trigonometry.
-struct Fast;
-
-impl<T: Real> Angles<T> for Fast {
-    #[inline(always)]
-    fn sin_cos(x: T) -> (T, T) {
-        x.sin_cos()
-    }
-    #[inline(always)]
-    fn atan2(y: T, x: T) -> (T, T::Mask) {
-        y.atan2_pos(x)
-    }
-}
-
 /// The standard library's trigonometry.
 struct Std;
 
-impl Angles<f64> for Std {
+impl Trig for Std {
     #[inline(always)]
     fn sin_cos(x: f64) -> (f64, f64) {
         x.sin_cos()
     }
     #[inline(always)]
-    fn atan2(y: f64, x: f64) -> (f64, bool) {
+    fn atan2_pos(y: f64, x: f64) -> (f64, bool) {
         (y.atan2(x), true)
     }
 }
 
-/// `log(v sinθ, cosθ) = v θ` with `θ` from `atan2(sinθ, cosθ)`: the half-angle rotation
-/// vector, for `w >= 0` (or any unit quaternion, taking the angle as given), and where
-/// `atan2` held.
+/// `log(v sinθ, cosθ) = v θ` with `θ = atan2(sinθ, cosθ)` by `A`: the half-angle rotation
+/// vector, for `w >= 0` (or any unit quaternion, taking the angle as given), and whether
+/// `A`'s `atan2` held.
 #[inline(always)]
-fn log_by<T: Real, A: Angles<T>>(q: &[T; 4]) -> ([T; 3], T::Mask) {
+pub(crate) fn log_by<A: Trig>(q: &Quat) -> ([f64; 3], bool) {
     let sn = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
-    let (angle, ok) = A::atan2(sn, q[3]);
+    let (angle, ok) = A::atan2_pos(sn, q[3]);
     let k = angle / sn;
-    let (zero, none) = (sn.eq(0.0), T::splat(0.0));
-    let v = [
-        T::select(zero, none, q[0] * k),
-        T::select(zero, none, q[1] * k),
-        T::select(zero, none, q[2] * k),
-    ];
-    (v, ok)
+    let v = [q[0] * k, q[1] * k, q[2] * k];
+    (kernels::select(sn == 0.0, [0.0; 3], v), ok)
 }
 
-/// The half-angle rotation vector `v θ` of a unit `(v sinθ, cosθ)` (`θ` by the standard
-/// library's `atan2`), for `w >= 0` or taking the angle as given.
+/// The half-angle rotation vector `v θ` of a unit `(v sinθ, cosθ)`, `θ` by the standard
+/// library's `atan2`, for `w >= 0` (or any unit quaternion, taking the angle as given).
 #[inline]
 pub fn log(q: &Quat) -> [f64; 3] {
-    log_by::<f64, Std>(q).0
+    log_by::<Std>(q).0
 }
 
-/// [`log`] with the polynomial `atan2` of `kernels` (within 5e-16 of the library's); on a
-/// block, the lanes where it held.
+/// The inverse of [`log_by`]: `exp(v θ) = (v sinθ, cosθ)` for a unit axis `v`, with `A`'s
+/// `sin_cos`.
 #[inline(always)]
-pub(crate) fn log_fast<T: Real>(q: &[T; 4]) -> ([T; 3], T::Mask) {
-    log_by::<T, Fast>(q)
-}
-
-/// The inverse of [`log_by`]: `exp(v θ) = (v sinθ, cosθ)` for a unit axis `v`.
-#[inline(always)]
-fn exp_by<T: Real, A: Angles<T>>(v: &[T; 3]) -> [T; 4] {
+pub(crate) fn exp_by<A: Trig>(v: &[f64; 3]) -> Quat {
     let th = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     let (s, c) = A::sin_cos(th);
     let k = s / th;
-    let zero = th.eq(0.0);
-    let (none, one) = (T::splat(0.0), T::splat(1.0));
-    [
-        T::select(zero, none, v[0] * k),
-        T::select(zero, none, v[1] * k),
-        T::select(zero, none, v[2] * k),
-        T::select(zero, one, c),
-    ]
+    let e = [v[0] * k, v[1] * k, v[2] * k, c];
+    kernels::select(th == 0.0, IDENTITY, e)
 }
 
-/// The inverse of [`log`]: `exp(v θ) = (v sinθ, cosθ)` for a unit axis `v` (by the
-/// standard library's `sin_cos`).
+/// The inverse of [`log`]: `exp(v θ) = (v sinθ, cosθ)` for a unit axis `v`, by the
+/// standard library's `sin_cos`.
 #[inline]
 pub fn exp(v: &[f64; 3]) -> Quat {
-    exp_by::<f64, Std>(v)
-}
-
-/// [`exp`] with the polynomial `sin_cos` of `kernels` (within 5e-16 of the library's).
-#[inline(always)]
-pub(crate) fn exp_fast<T: Real>(v: &[T; 3]) -> [T; 4] {
-    exp_by::<T, Fast>(v)
+    exp_by::<Std>(v)
 }
 
 /// Normalize `n` quaternion keys (`4 n` numbers) and align their hemispheres in order
@@ -229,19 +183,27 @@ pub fn angle_between(a: &Quat, b: &Quat) -> f64 {
 /// A (nearly) degenerate arc is its chord, `p + s (q - p)`; both forms are evaluated by the
 /// same branch-free expression `p cos(sφ) + r sin(sφ) + s chord`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Arc<T> {
-    p: [T; 4],
-    r: [T; 4],
-    phi: T,
+pub(crate) struct Arc {
+    p: Quat,
+    r: Quat,
+    phi: f64,
     /// `q - p` for the degenerate arc (then `r = 0`, `φ = 0`), else zero.
-    chord: [T; 4],
+    chord: Quat,
 }
 
-impl<T: Real> Arc<T> {
-    /// The arc from `p` to `q` (both unit length) with `φ = atan2(|perp|, d)` computed by
-    /// `A`, and where its `atan2` held (a degenerate arc needs no angle).
+impl Arc {
+    /// All zero: the chord of nothing, for placeholders.
+    pub(crate) const ZERO: Arc = Arc {
+        p: [0.0; 4],
+        r: [0.0; 4],
+        phi: 0.0,
+        chord: [0.0; 4],
+    };
+
+    /// The arc from `p` to `q` (both unit length) with `φ = atan2(|perp|, d)` by `A`, and
+    /// whether `A`'s `atan2` held (a degenerate arc needs no angle).
     #[inline(always)]
-    fn new_by<A: Angles<T>>(p: &[T; 4], q: &[T; 4]) -> (Self, T::Mask) {
+    pub(crate) fn new_by<A: Trig>(p: &Quat, q: &Quat) -> (Self, bool) {
         let d = dot(p, q);
         let perp = [
             q[0] - p[0] * d,
@@ -252,33 +214,22 @@ impl<T: Real> Arc<T> {
         let len = dot(&perp, &perp).sqrt();
         // Coinciding ends (the chord is the arc), or antipodal ends without a defined
         // plane (no meaningful arc; the chord, normalized later, is the fallback).
-        let chord = (len.lt(1e-12) & d.gt(0.0)) | len.lt(1e-300);
-        let (phi, ok) = A::atan2(len, d);
-        let none = T::splat(0.0);
+        let chord = ((len < 1e-12) & (d > 0.0)) | (len < 1e-300);
+        let (phi, ok) = A::atan2_pos(len, d);
+        let r = [perp[0] / len, perp[1] / len, perp[2] / len, perp[3] / len];
+        let diff = [q[0] - p[0], q[1] - p[1], q[2] - p[2], q[3] - p[3]];
         let arc = Arc {
             p: *p,
-            r: [
-                T::select(chord, none, perp[0] / len),
-                T::select(chord, none, perp[1] / len),
-                T::select(chord, none, perp[2] / len),
-                T::select(chord, none, perp[3] / len),
-            ],
-            phi: T::select(chord, none, phi),
-            chord: [
-                T::select(chord, q[0] - p[0], none),
-                T::select(chord, q[1] - p[1], none),
-                T::select(chord, q[2] - p[2], none),
-                T::select(chord, q[3] - p[3], none),
-            ],
+            r: kernels::select(chord, [0.0; 4], r),
+            phi: kernels::select(chord, [0.0], [phi])[0],
+            chord: kernels::select(chord, diff, [0.0; 4]),
         };
         (arc, ok | chord)
     }
 
-    /// [`Arc::new`] with the polynomial `atan2` of `kernels` (within 5e-16 of the
-    /// library's); on a block, the lanes where it held.
-    #[inline(always)]
-    pub(crate) fn new_fast(p: &[T; 4], q: &[T; 4]) -> (Self, T::Mask) {
-        Arc::new_by::<Fast>(p, q)
+    /// The arc from `p` to `q` (both unit length).
+    pub(crate) fn new(p: &Quat, q: &Quat) -> Self {
+        Arc::new_by::<Std>(p, q).0
     }
 
     /// The arc from unit `p` to `exp(v) p` (`v` a half-angle rotation vector), from `v`
@@ -286,24 +237,23 @@ impl<T: Real> Arc<T> {
     /// `1e-12 < |v| <= 1.5`, where it applies (outside it, tiny arcs are chords and long ones
     /// are [`Arc::new`]'s).
     #[inline(always)]
-    pub(crate) fn about(p: &[T; 4], v: &[T; 3]) -> (Self, T::Mask) {
+    pub(crate) fn about(p: &Quat, v: &[f64; 3]) -> (Self, bool) {
         let th = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        let ok = th.gt(1e-12) & th.le(1.5);
-        let axis = [v[0] / th, v[1] / th, v[2] / th, T::splat(0.0)];
-        let none = T::splat(0.0);
+        let ok = (th > 1e-12) & (th <= 1.5);
+        let axis = [v[0] / th, v[1] / th, v[2] / th, 0.0];
         let arc = Arc {
             p: *p,
             r: mul(&axis, p),
             phi: th,
-            chord: [none; 4],
+            chord: [0.0; 4],
         };
         (arc, ok)
     }
 
-    /// The point at fraction `s` of the arc.
+    /// The point at fraction `s` of the arc, by `A`'s `sin_cos`.
     #[inline(always)]
-    pub(crate) fn at(&self, s: T) -> [T; 4] {
-        let (sn, cs) = (s * self.phi).sin_cos();
+    pub(crate) fn at_by<A: Trig>(&self, s: f64) -> Quat {
+        let (sn, cs) = A::sin_cos(s * self.phi);
         let (p, r, c) = (&self.p, &self.r, &self.chord);
         [
             p[0] * cs + r[0] * sn + s * c[0],
@@ -312,55 +262,39 @@ impl<T: Real> Arc<T> {
             p[3] * cs + r[3] * sn + s * c[3],
         ]
     }
-}
 
-impl Arc<f64> {
-    /// All zero: the chord of nothing, for placeholders.
-    pub(crate) const ZERO: Arc<f64> = Arc {
-        p: [0.0; 4],
-        r: [0.0; 4],
-        phi: 0.0,
-        chord: [0.0; 4],
-    };
-
-    /// The arc from `p` to `q` (both unit length).
-    pub(crate) fn new(p: &Quat, q: &Quat) -> Self {
-        Arc::new_by::<Std>(p, q).0
-    }
-
-    /// This arc as one lane of a loop over lanes.
+    /// The point at fraction `s` of the arc.
     #[inline(always)]
-    pub(crate) fn lane(&self) -> Arc<kernels::Lane> {
-        let q = |v: &Quat| v.map(kernels::Lane);
-        Arc {
-            p: q(&self.p),
-            r: q(&self.r),
-            phi: kernels::Lane(self.phi),
-            chord: q(&self.chord),
-        }
+    pub(crate) fn at(&self, s: f64) -> Quat {
+        self.at_by::<Scalar>(s)
     }
 }
 
-/// `slerp(p, q, s)` for unit `p`, `q` with no sign flip (the arc may be the long way).
+/// `slerp(p, q, s)` for unit `p`, `q` with no sign flip (the arc may be the long way), by
+/// `A`'s trigonometry.
 #[inline(always)]
-pub(crate) fn slerp<T: Real>(p: &[T; 4], q: &[T; 4], s: T) -> [T; 4] {
+pub(crate) fn slerp_by<A: Trig>(p: &Quat, q: &Quat, s: f64) -> Quat {
     let d = dot(p, q).clamp(-1.0, 1.0);
     // sin φ from the same d as φ = acos d: 1 - d is exact for d >= 1/2, so this is accurate
     // to a few ulps and consistent with φ.
-    let one = T::splat(1.0);
-    let sin = ((one - d) * (one + d)).sqrt();
-    let small = sin.lt(1e-9);
+    let sin = ((1.0 - d) * (1.0 + d)).sqrt();
     // sin((1 - s)φ) / sin φ = cos(sφ) - cos φ sin(sφ) / sin φ
-    let (ss, cs) = (s * d.acos()).sin_cos();
+    let (ss, cs) = A::sin_cos(s * kernels::acos(d));
     let b = ss / sin;
-    let a = T::select(small, one - s, cs - d * b);
-    let b = T::select(small, s, b);
+    let [a, b] = kernels::select(sin < 1e-9, [1.0 - s, s], [cs - d * b, b]);
     [
         a * p[0] + b * q[0],
         a * p[1] + b * q[1],
         a * p[2] + b * q[2],
         a * p[3] + b * q[3],
     ]
+}
+
+/// `slerp(p, q, s)` for unit `p`, `q` with no sign flip (the arc may be the long way), by
+/// the polynomial trigonometry of `kernels` (within 5e-16 of the standard library's).
+#[inline(always)]
+pub fn slerp(p: &Quat, q: &Quat, s: f64) -> Quat {
+    slerp_by::<Scalar>(p, q, s)
 }
 
 #[cfg(test)]

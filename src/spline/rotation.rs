@@ -225,7 +225,7 @@ pub(crate) fn componentwise_grid(
 pub(crate) struct Slerp {
     times: Vec<f64>,
     keys: Vec<f64>,
-    arcs: Vec<Arc<f64>>,
+    arcs: Vec<Arc>,
 }
 
 impl Slerp {
