@@ -8,22 +8,22 @@
 //!
 //! Files: `tangents.rs` (tangent rules), `hermite.rs` (Hermite segments), `vector.rs` (the
 //! vector spline), `vector_grid.rs` (its one-pass bake), `walk.rs` (the one-pass grid walk),
-//! `quat.rs` (quaternion math), `rotation.rs` (rotation curves), `cubic.rs` (CUBICSPLINE),
-//! `linear.rs` (lerp, hold), `locate.rs` (segment search), `fastmath.rs` (inline trigonometry
-//! for the rotation inner loop), `lanes.rs` (structure-of-arrays quaternion blocks for the
-//! same loop), `log_grid.rs` (bulk sampling of the log rotation spline).
+//! `quat.rs` (quaternion math), `log_segment.rs` (the log rotation spline's rules, one
+//! segment), `rotation.rs` (rotation curves), `log_grid.rs` (bulk sampling of the log
+//! rotation spline), `cubic.rs` (CUBICSPLINE), `linear.rs` (lerp, hold), `locate.rs`
+//! (segment search). What exists only for speed (blocks of lanes, polynomial
+//! trigonometry, the choice of vector instructions) is `crate::kernels`'s, and no code here
+//! is `unsafe`.
 
 pub mod cubic;
-mod fastmath;
 pub mod hermite;
-mod lanes;
 pub mod linear;
 mod locate;
 mod log_grid;
+mod log_segment;
 pub mod quat;
 pub mod rotation;
 pub mod tangents;
-mod transpose;
 pub mod vector;
 mod vector_grid;
 mod walk;
