@@ -108,16 +108,40 @@ fn with_format_extension(p: &Path, format: Option<OutputFormat>) -> PathBuf {
     }
 }
 
+/// How [`plan`] chooses each output's format: the command line's `--format` and `--embed`.
+///
+/// `#[non_exhaustive]`: start from [`PlanOptions::default`] (each input keeps its format)
+/// and set what differs, e.g. `PlanOptions::default().with_format(Some(OutputFormat::Glb))`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct PlanOptions {
+    /// `--format`: every output in this format (`None`: keep each input's; with
+    /// [`Destination::File`] the output name decides, and this must agree with it).
+    pub format: Option<OutputFormat>,
+    /// `--embed`: a `.gltf` output carries its buffers as `data:` URIs.
+    pub embed: bool,
+}
+
+impl PlanOptions {
+    /// These options with [`PlanOptions::format`] set.
+    pub fn with_format(mut self, format: Option<OutputFormat>) -> Self {
+        self.format = format;
+        self
+    }
+
+    /// These options with [`PlanOptions::embed`] set.
+    pub fn with_embed(mut self, embed: bool) -> Self {
+        self.embed = embed;
+        self
+    }
+}
+
 /// Turn PATHs and a destination into jobs, sorted by input path and free of collisions.
 ///
-/// `format` is `--format` (`None`: keep each input's); with `Destination::File` the output
+/// `options` gives the output format ([`PlanOptions`]); with `Destination::File` the output
 /// name decides the format (`embed` selects embedded for `.gltf`).
-pub fn plan(
-    paths: &[PathBuf],
-    dest: &Destination,
-    format: Option<OutputFormat>,
-    embed: bool,
-) -> Result<Vec<Job>> {
+pub fn plan(paths: &[PathBuf], dest: &Destination, options: &PlanOptions) -> Result<Vec<Job>> {
+    let PlanOptions { format, embed } = *options;
     if paths.is_empty() {
         return Err(Error::usage("no input given"));
     }
@@ -319,9 +343,10 @@ fn refuse_shared_bins(jobs: &[Job]) -> Result<()> {
 }
 
 /// What to do with each job.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum Mode {
     /// Bake and write.
+    #[default]
     Write,
     /// Bake in memory and compare with the files on disk; write nothing.
     Check,
@@ -385,21 +410,62 @@ pub fn run_one(
     }
 }
 
-/// Run every job on the current rayon pool: `slots` files at most in memory at once,
-/// per-channel work shared on the same pool. `on_start` sees each job as it starts;
+/// How [`run`] processes a batch: the command line's `--check`, `-j` and `--fail-fast`.
+///
+/// `#[non_exhaustive]`: start from [`RunOptions::default`] (write, one file in memory per
+/// thread of the current rayon pool, keep going after an error) and set what differs, e.g.
+/// `RunOptions::default().with_mode(Mode::Check)`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct RunOptions {
+    /// Write the outputs, or check them ([`Mode`]).
+    pub mode: Mode,
+    /// At most this many files in memory at once (at least 1, at most one per job);
+    /// `None`: one per thread of the current rayon pool.
+    pub slots: Option<usize>,
+    /// Start no new file after the first error.
+    pub fail_fast: bool,
+}
+
+impl RunOptions {
+    /// These options with [`RunOptions::mode`] set.
+    pub fn with_mode(mut self, mode: Mode) -> Self {
+        self.mode = mode;
+        self
+    }
+
+    /// These options with [`RunOptions::slots`] set.
+    pub fn with_slots(mut self, slots: Option<usize>) -> Self {
+        self.slots = slots;
+        self
+    }
+
+    /// These options with [`RunOptions::fail_fast`] set.
+    pub fn with_fail_fast(mut self, fail_fast: bool) -> Self {
+        self.fail_fast = fail_fast;
+        self
+    }
+}
+
+/// Run every job on the current rayon pool: [`RunOptions::slots`] files at most in memory
+/// at once, per-channel work shared on the same pool. `on_start` sees each job as it starts;
 /// `on_done` sees each outcome in plan order, as soon as it and all before it are done
 /// (both may be called from any worker thread, never two `on_done` at once). With
-/// `fail_fast`, no new file is started after the first error. Returns the outcomes in plan
-/// order (jobs never started are left out).
+/// [`RunOptions::fail_fast`], no new file is started after the first error. Returns the
+/// outcomes in plan order (jobs never started are left out).
 pub fn run(
     jobs: &[Job],
-    mode: Mode,
     opts: &BakeOptions,
-    slots: usize,
-    fail_fast: bool,
+    options: &RunOptions,
     on_start: &(dyn Fn(&Job) + Sync),
     on_done: &(dyn Fn(&Outcome) + Sync),
 ) -> Vec<Outcome> {
+    let RunOptions {
+        mode,
+        slots,
+        fail_fast,
+    } = *options;
+    let slots = slots.unwrap_or_else(rayon::current_num_threads);
     let state = RunState {
         jobs,
         mode,

@@ -50,7 +50,7 @@
 //! # Example: what the CLI does
 //!
 //! ```
-//! use gltf_resample::batch::{plan, run, Destination, Mode};
+//! use gltf_resample::batch::{plan, run, Destination, Mode, PlanOptions, RunOptions};
 //! use gltf_resample::process::{bake_file, bake_job, Job};
 //! use gltf_resample::{BakeOptions, Sink};
 //! use std::path::Path;
@@ -77,13 +77,11 @@
 //! }
 //!
 //! // A batch: PATHs (files or folders) and a destination become jobs, run on rayon's pool.
-//! let jobs = plan(
-//!     &[input.to_path_buf()],
-//!     &Destination::OutDir(out_dir.join("baked")),
-//!     None,  // --format: keep each input's
-//!     false, // --embed
-//! )?;
-//! let outcomes = run(&jobs, Mode::Write, &opts, 2, false, &|_job| {}, &|outcome| {
+//! // PlanOptions::default() keeps each input's format (`--format`, `--embed` otherwise).
+//! let dest = Destination::OutDir(out_dir.join("baked"));
+//! let jobs = plan(&[input.to_path_buf()], &dest, &PlanOptions::default())?;
+//! // RunOptions::default() writes, one file in memory per thread of the rayon pool.
+//! let outcomes = run(&jobs, &opts, &RunOptions::default(), &|_job| {}, &|outcome| {
 //!     if let Err(e) = &outcome.result {
 //!         eprintln!("error: {e}");
 //!     }
@@ -92,7 +90,8 @@
 //! assert!(out_dir.join("baked/walk.gltf").is_file());
 //!
 //! // Mode::Check bakes in memory and compares: the output just written is up to date.
-//! let checked = run(&jobs, Mode::Check, &opts, 1, false, &|_| {}, &|_| {});
+//! let check = RunOptions::default().with_mode(Mode::Check).with_slots(Some(1));
+//! let checked = run(&jobs, &opts, &check, &|_| {}, &|_| {});
 //! assert_eq!(
 //!     checked[0].freshness,
 //!     Some(gltf_resample::batch::Freshness::UpToDate)
@@ -102,33 +101,49 @@
 //! # }
 //! ```
 
-pub mod bake;
-pub mod baked;
+#![warn(missing_docs)]
+
+// The public modules: what a library user reaches for by name. The crate root re-exports the
+// one-file pipeline (read, bake, encode, write, or `bake_file` for all four) and its types.
 pub mod batch;
 pub mod error;
-pub mod grid;
 pub mod inspect;
+pub mod options;
+pub mod plot;
+pub mod process;
+pub mod track;
+
+// The machinery behind them: public only so the binary, the tests, the benches and the fuzz
+// target can reach it, hidden from the documentation, and free to change in any release.
+// What a library user needs from them is re-exported below.
+#[doc(hidden)]
+pub mod bake;
+#[doc(hidden)]
+pub mod baked;
+#[doc(hidden)]
+pub mod grid;
+#[doc(hidden)]
 pub mod io;
 // What exists for speed; the only module allowed `unsafe`.
 #[allow(unsafe_code)]
 mod kernels;
-pub mod options;
-pub mod plot;
-pub mod process;
+#[doc(hidden)]
 pub mod samples;
 mod scan;
 // Until the curve kernels move into `kernels` (the rotation branch), spline keeps its own.
 #[allow(unsafe_code)]
+#[doc(hidden)]
 pub mod spline;
-pub mod track;
 
-pub use bake::{bake, BakeStats, Baked};
+pub use bake::{bake, AnimationStats, BakeStats, Baked};
 pub use baked::{BakedAnimation, BakedSampler};
 pub use error::{Error, ErrorKind, Result, Warning};
 pub use io::animation::read_animations;
-pub use io::source::{read_asset, Asset};
-pub use io::write::{encode, write_atomic, OutputFormat, Sink};
+pub use io::source::{parse_asset, read_asset, Asset};
+pub use io::write::{encode, write_atomic, Content, Encoded, OutputFormat, Sink};
 pub use kernels::memory::tune_allocator;
 pub use options::{BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions};
-pub use process::{bake_file, bake_job, BakedFile, FileReport};
+pub use process::{bake_file, bake_job, BakedFile, FileReport, Job};
+pub use samples::Samples;
+pub use spline::{curve, Curve};
 pub use track::{Animation, AnimationSet, Interpolation, TargetPath, Track};

@@ -5,7 +5,7 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-use gltf_resample::batch::{plan, run, Destination, Mode, Summary};
+use gltf_resample::batch::{plan, run, Destination, Mode, PlanOptions, RunOptions, Summary};
 use gltf_resample::Error;
 
 use super::args::BakeArgs;
@@ -30,7 +30,10 @@ pub fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
             ))
         }
     };
-    let jobs = plan(&args.inputs, &dest, args.format, args.embed)?;
+    let plan_options = PlanOptions::default()
+        .with_format(args.format)
+        .with_embed(args.embed);
+    let jobs = plan(&args.inputs, &dest, &plan_options)?;
     if args.dry_run {
         dry_run::list(&jobs, args.json);
         return Ok(ExitCode::SUCCESS);
@@ -41,12 +44,14 @@ pub fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
     let started = Instant::now();
     let reporter = Reporter { args, bar: &bar };
     let outcomes = pool.install(|| {
+        let run_options = RunOptions::default()
+            .with_mode(mode)
+            .with_slots(Some(pool.current_num_threads()))
+            .with_fail_fast(args.fail_fast);
         run(
             &jobs,
-            mode,
             &opts,
-            pool.current_num_threads(),
-            args.fail_fast,
+            &run_options,
             &|job| bar.set_message(job.input.display().to_string()),
             &|o| reporter.file(o),
         )

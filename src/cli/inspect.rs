@@ -6,7 +6,7 @@
 use std::io::Write;
 use std::process::ExitCode;
 
-use gltf_resample::inspect::{inspect_file, report, Gates, InspectOptions, PerKind};
+use gltf_resample::inspect::{inspect_file, report, InspectOptions, PerKind};
 use gltf_resample::Error;
 
 use super::args::{CurveArgs, InspectArgs};
@@ -24,23 +24,20 @@ fn per_kind(base: PerKind, specs: &[String], flag: &str) -> Result<PerKind, Erro
 /// The options of `inspect` and `plot`: the curve flags and `--tolerance`, no gates.
 pub fn inspect_options(curve: &CurveArgs, tolerance: &str) -> Result<InspectOptions, Error> {
     let bake = curve.options()?;
-    Ok(InspectOptions {
-        spline: bake.spline,
-        fps: bake.fps,
-        tolerance: per_kind(PerKind::default(), &[tolerance.to_string()], "--tolerance")?,
-        gates: Gates::default(),
-    })
+    let mut opts = InspectOptions::default();
+    opts.spline = bake.spline;
+    opts.fps = bake.fps;
+    opts.tolerance = per_kind(PerKind::default(), &[tolerance.to_string()], "--tolerance")?;
+    Ok(opts)
 }
 
 /// `inspect`: every file reported (an unreadable one as an error line), exit 2 if any could
 /// not be read, else 1 if any channel exceeds a threshold, else 0.
 pub fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
     let mut opts = inspect_options(&args.curve, &args.tolerance)?;
-    opts.gates = Gates {
-        bake_error: per_kind(PerKind::default(), &args.max_bake_error, "--max-bake-error")?,
-        overshoot: per_kind(PerKind::default(), &args.max_overshoot, "--max-overshoot")?,
-        kink: per_kind(PerKind::default(), &args.max_kink, "--max-kink")?,
-    };
+    opts.gates.bake_error = per_kind(PerKind::default(), &args.max_bake_error, "--max-bake-error")?;
+    opts.gates.overshoot = per_kind(PerKind::default(), &args.max_overshoot, "--max-overshoot")?;
+    opts.gates.kink = per_kind(PerKind::default(), &args.max_kink, "--max-kink")?;
     let filter = args.filter.filter();
     let pool = pool(args.jobs)?;
     let (mut failed, mut exceeded) = (0usize, 0usize);

@@ -4,7 +4,7 @@
 use std::process::ExitCode;
 
 use gltf_resample::io::write::{write_atomic, Content, Encoded};
-use gltf_resample::plot::{plot_file, PlotKind};
+use gltf_resample::plot::{plot_file, PlotKind, PlotOptions};
 use gltf_resample::Error;
 
 use super::args::PlotArgs;
@@ -43,7 +43,11 @@ pub fn plot_command(args: &PlotArgs) -> Result<ExitCode, Error> {
         (None, Some(h)) => (PlotKind::Html, h),
         (None, None) => return Err(Error::usage("give -o OUT.svg or --html OUT.html")),
     };
-    let text = plot_file(&args.file, &opts, &filter, kind)?;
+    let options = PlotOptions::default()
+        .with_inspect(opts)
+        .with_filter(filter)
+        .with_kind(kind);
+    let text = plot_file(&args.file, &options)?;
     let encoded = Encoded {
         files: vec![(out.clone(), Content::from(text.into_bytes()))],
         warnings: Vec::new(),

@@ -119,7 +119,10 @@ impl PerKind {
 }
 
 /// The CI gates: a channel exceeding any of them makes `inspect` exit 1.
+///
+/// `#[non_exhaustive]`: start from [`Gates::default`] (no gate) and set the ones wanted.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[non_exhaustive]
 pub struct Gates {
     /// `--max-bake-error`.
     pub bake_error: PerKind,
@@ -129,8 +132,12 @@ pub struct Gates {
     pub kink: PerKind,
 }
 
-/// Options of `inspect`.
+/// Options of `inspect` (and of `plot`, which measures the same way).
+///
+/// `#[non_exhaustive]`: start from [`InspectOptions::default`] (the bake's default curve at
+/// 30 fps, the default tolerances, no gates) and set what differs.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct InspectOptions {
     /// The curve the bake would build.
     pub spline: SplineOptions,

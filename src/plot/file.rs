@@ -15,12 +15,48 @@ use crate::spline::{curve, Curve};
 use crate::track::{AnimationSet, Track};
 
 /// What to draw.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum PlotKind {
     /// One channel as a standalone SVG of this size (the filter must match exactly one).
     Svg(u32, u32),
     /// Every channel that passes the filter on one HTML page, worst first.
+    #[default]
     Html,
+}
+
+/// What [`plot_file`] draws and how it measures it.
+///
+/// `#[non_exhaustive]`: start from [`PlotOptions::default`] (every channel on the HTML
+/// review page, measured with [`InspectOptions::default`]) and set what differs.
+#[derive(Debug, Clone, Default, PartialEq)]
+#[non_exhaustive]
+pub struct PlotOptions {
+    /// The curve and the metric rows, as `inspect` measures them.
+    pub inspect: InspectOptions,
+    /// Which channels are drawn.
+    pub filter: Filter,
+    /// One SVG or the HTML page.
+    pub kind: PlotKind,
+}
+
+impl PlotOptions {
+    /// These options with [`PlotOptions::inspect`] set.
+    pub fn with_inspect(mut self, inspect: InspectOptions) -> Self {
+        self.inspect = inspect;
+        self
+    }
+
+    /// These options with [`PlotOptions::filter`] set.
+    pub fn with_filter(mut self, filter: Filter) -> Self {
+        self.filter = filter;
+        self
+    }
+
+    /// These options with [`PlotOptions::kind`] set.
+    pub fn with_kind(mut self, kind: PlotKind) -> Self {
+        self.kind = kind;
+        self
+    }
 }
 
 /// Everything drawn for one channel, owned.
@@ -86,13 +122,9 @@ fn draw(
     })
 }
 
-/// Render `path`'s channels that pass `filter` as `kind`.
-pub fn plot_file(
-    path: &Path,
-    opts: &InspectOptions,
-    filter: &Filter,
-    kind: PlotKind,
-) -> Result<String> {
+/// Render `path`'s channels that pass `options.filter` as `options.kind`.
+pub fn plot_file(path: &Path, options: &PlotOptions) -> Result<String> {
+    let (opts, filter, kind) = (&options.inspect, &options.filter, options.kind);
     let run = || -> Result<String> {
         let asset = read_asset(path)?;
         let (set, warnings) = read_animations(&asset)?;

@@ -13,8 +13,8 @@
 //! ```no_run
 //! use gltf_resample::plot::{channel_svg, ChannelChart};
 //! # fn demo(track: &gltf_resample::Track,
-//! #         smooth: &dyn gltf_resample::spline::Curve,
-//! #         source: &dyn gltf_resample::spline::Curve,
+//! #         smooth: &dyn gltf_resample::Curve,
+//! #         source: &dyn gltf_resample::Curve,
 //! #         times: &[f64], values: &[f32]) {
 //! let chart = ChannelChart {
 //!     title: "walk / Hips / rotation",
@@ -29,11 +29,11 @@
 //! ```
 
 pub mod euler;
-pub mod file;
+mod file;
 mod html;
 mod svg;
 
-pub use file::{plot_file, PlotKind};
+pub use file::{plot_file, PlotKind, PlotOptions};
 pub use html::{review_html, HTML_CHART_SIZE};
 pub use svg::channel_svg;
 
