@@ -1,6 +1,9 @@
-//! Images of the output: in a `.glb`, base64 `data:` images move into the BIN chunk; relative
+//! Images of the output: in a `.glb`, base64 `data:` images move into the BIN chunk, with a
+//! `mimeType` the validator accepts, read from the bytes' signature when it can be; relative
 //! image files are never copied, only re-pointed (a relative path from the output's folder
-//! to the original file) when the output goes to another folder.
+//! to the original file) when the output goes to another folder. Any other URI (a scheme
+//! such as `http:` or `file:`, an absolute or drive path, backslashes, a query, a path
+//! climbing above the root) is left verbatim, never turned into a path of this machine.
 
 use std::path::Path;
 
@@ -52,6 +55,13 @@ pub(super) fn rewrite_images(
             ));
             continue;
         };
+        if let Some(why) = uri::not_relative_reason(&image_uri, &decoded, &in_dir) {
+            warnings.push(Warning::new(
+                place,
+                format!("not a relative file reference ({why}); kept as it is"),
+            ));
+            continue;
+        }
         let file = uri::absolute_lexical(&in_dir.join(&decoded));
         if !file.is_file() {
             warnings.push(Warning::new(
@@ -99,12 +109,16 @@ fn embed_data_image(
         .and_then(|im| im.get("mimeType"))
         .and_then(Value::as_str)
         .map(str::to_owned);
-    let mime = declared.clone().or_else(|| {
-        if data.mime.starts_with("image/") {
-            Some(data.mime.clone())
-        } else {
-            uri::sniff_image_mime(&data.bytes).map(str::to_owned)
-        }
+    let accepted = |m: &str| uri::IMAGE_MIME_TYPES.contains(&m);
+    // The bytes' signature first; without one, what the image or its URI declares, if the
+    // validator accepts it.
+    let sniffed = uri::sniff_image_mime(&data.bytes);
+    let mime = sniffed.map(str::to_owned).or_else(|| {
+        [declared.as_deref(), Some(data.mime.as_str())]
+            .into_iter()
+            .flatten()
+            .find(|m| accepted(m))
+            .map(str::to_owned)
     });
     let Some(mime) = mime else {
         warnings.push(Warning::new(
@@ -113,6 +127,12 @@ fn embed_data_image(
         ));
         return Ok(());
     };
+    if let Some(d) = declared.as_deref().filter(|d| *d != mime) {
+        warnings.push(Warning::new(
+            format!("images[{i}].mimeType"),
+            format!("{d} does not match the image's bytes; written as {mime}"),
+        ));
+    }
     bin.pad_to(0);
     let offset = bin.len();
     bin.push_bytes(&data.bytes);
@@ -130,9 +150,8 @@ fn embed_data_image(
     {
         obj.shift_remove("uri");
         obj.insert("bufferView".into(), Value::from(view));
-        if declared.is_none() {
-            obj.insert("mimeType".into(), Value::from(mime));
-        }
+        // A declared mimeType keeps its place among the keys; a missing one is appended.
+        obj.insert("mimeType".into(), Value::from(mime));
     }
     Ok(())
 }

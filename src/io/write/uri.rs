@@ -76,6 +76,51 @@ pub(crate) fn has_scheme(uri: &str) -> bool {
         && chars.all(|c| c.is_ascii_alphanumeric() || matches!(c, '+' | '-' | '.'))
 }
 
+/// Why an image URI is not a relative file reference the writer may re-point, or `None`
+/// when it is one. `uri` is the URI as written, `decoded` its percent-decoded form, `from`
+/// the absolute folder it resolves against. Such a URI is left verbatim: re-pointing it
+/// would bake a path of this machine (or a different file) into the output.
+pub(crate) fn not_relative_reason(uri: &str, decoded: &str, from: &Path) -> Option<&'static str> {
+    if uri.is_empty() {
+        return Some("an empty URI");
+    }
+    let drive = |s: &str| {
+        let b = s.as_bytes();
+        b.len() >= 2 && b[0].is_ascii_alphabetic() && b[1] == b':'
+    };
+    if has_scheme(uri) || drive(decoded) {
+        // `http:`, `file:`, and a Windows drive (`C:/a.png` reads as scheme `C`; `C%3A/a.png`
+        // decodes to one).
+        return Some("an absolute URI or a drive path");
+    }
+    if uri.starts_with('/') || decoded.starts_with('/') {
+        return Some("an absolute path");
+    }
+    if uri.contains('\\') || decoded.contains('\\') {
+        return Some("a Windows path (backslashes)");
+    }
+    if uri.contains(['?', '#']) {
+        return Some("a URI with a query or fragment");
+    }
+    if decoded.contains('\0') {
+        return Some("a path with a NUL byte");
+    }
+    // More `..` than folders above: lexically clamped at the root, it would name another file.
+    let mut depth = from
+        .components()
+        .filter(|c| matches!(c, Component::Normal(_)))
+        .count();
+    for segment in decoded.split('/') {
+        match segment {
+            ".." if depth == 0 => return Some("a path climbing above the root"),
+            ".." => depth -= 1,
+            "" | "." => {}
+            _ => depth += 1,
+        }
+    }
+    None
+}
+
 /// A decoded `data:` URI.
 pub(crate) struct DataUri {
     /// The media type (`image/png`), possibly empty.
@@ -109,8 +154,13 @@ pub(crate) fn data_uri(mime: &str, bytes: &[u8]) -> String {
     )
 }
 
+/// The image media types the Khronos validator accepts in `images[].mimeType`: glTF's own
+/// and those of `EXT_texture_webp` and `KHR_texture_basisu`.
+pub(crate) const IMAGE_MIME_TYPES: [&str; 4] =
+    ["image/png", "image/jpeg", "image/webp", "image/ktx2"];
+
 /// The image media type of `bytes` from its magic number, for the types glTF and its
-/// common extensions allow.
+/// common extensions allow ([`IMAGE_MIME_TYPES`]).
 pub(crate) fn sniff_image_mime(bytes: &[u8]) -> Option<&'static str> {
     if bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
         Some("image/png")
@@ -226,6 +276,38 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
 mod tests {
     use super::*;
     use std::fs;
+
+    #[test]
+    fn only_plain_relative_paths_are_relative_references() {
+        let from = Path::new("/work/assets");
+        let why = |u: &str| not_relative_reason(u, &percent_decode(u).unwrap(), from);
+        for ok in [
+            "a.png",
+            "tex/a%20b.png",
+            "../shared/a.png",
+            "../../a.png",
+            "./a.png",
+        ] {
+            assert_eq!(why(ok), None, "{ok}");
+        }
+        for bad in [
+            "",
+            "http://example.com/a.png",
+            "file:///tmp/a.png",
+            "C:/tex/a.png",
+            "c%3A/tex/a.png",
+            "%2Fetc/a.png",
+            "/abs/a.png",
+            "..\\tex\\a.png",
+            "tex%5Ca.png",
+            "a.png?v=2",
+            "a.png#x",
+            "../../../a.png",
+            "tex/../../../../a.png",
+        ] {
+            assert!(why(bad).is_some(), "{bad}");
+        }
+    }
 
     #[test]
     fn percent_round_trip() {
