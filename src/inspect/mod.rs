@@ -4,6 +4,8 @@
 //! applies the `--animation` / `--channel` filters; [`report`] renders the table and JSON
 //! and checks the CI thresholds.
 
+// The closed forms behind the metrics: internal.
+#[doc(hidden)]
 pub mod cubic;
 pub mod metrics;
 pub mod report;
