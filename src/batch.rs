@@ -12,6 +12,7 @@
 //! found under*: `bake assets --out-dir out` writes `out/chars/walk.gltf`, while `bake
 //! assets/chars --out-dir out` writes `out/walk.gltf`. Jobs are sorted by input path, so the
 //! order of the PATHs changes nothing; two inputs that would write one output are refused.
+//! [`plan_shard`] keeps one [`Shard`] of the inputs, by that relative path (see [`shard`]).
 
 #![warn(missing_docs)]
 
@@ -24,6 +25,9 @@ use crate::error::{Error, Result};
 use crate::io::write::{Content, OutputFormat, Sink};
 use crate::options::BakeOptions;
 use crate::process::{bake_job, FileReport};
+
+pub mod shard;
+pub use shard::Shard;
 
 /// Where outputs go.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -118,6 +122,19 @@ pub fn plan(
     format: Option<OutputFormat>,
     embed: bool,
 ) -> Result<Vec<Job>> {
+    plan_shard(paths, dest, format, embed, Shard::ALL)
+}
+
+/// [`plan`], keeping only the inputs in `shard` (each decided by its path relative to the
+/// PATH it was found under). Everything [`plan`] refuses is still checked over the whole
+/// batch, so every shard of one batch refuses the same things.
+pub fn plan_shard(
+    paths: &[PathBuf],
+    dest: &Destination,
+    format: Option<OutputFormat>,
+    embed: bool,
+    shard: Shard,
+) -> Result<Vec<Job>> {
     if paths.is_empty() {
         return Err(Error::usage("no input given"));
     }
@@ -137,6 +154,13 @@ pub fn plan(
     }
     // Inputs as the user named them (for messages), in a stable order.
     let by_input: BTreeMap<PathBuf, PathBuf> = by_key.into_values().collect();
+    // The shard is taken last, so every check below sees the whole batch: two inputs that
+    // would write one output, or share one .bin, are refused on every machine alike.
+    let kept: BTreeSet<PathBuf> = by_input
+        .iter()
+        .filter(|(_, rel)| shard.contains(rel))
+        .map(|(input, _)| input.clone())
+        .collect();
     let mut jobs = Vec::with_capacity(by_input.len());
     match dest {
         Destination::File(out) => {
@@ -213,6 +237,7 @@ pub fn plan(
             )));
         }
     }
+    jobs.retain(|j| kept.contains(&j.input));
     Ok(jobs)
 }
 

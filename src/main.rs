@@ -19,5 +19,7 @@ fn main() -> ExitCode {
         Command::Bake(args) => cli::bake::bake_command(&args),
         Command::Inspect(args) => cli::inspect::inspect_command(&args),
         Command::Plot(args) => cli::plot::plot_command(&args),
+        Command::Completions(args) => cli::generate::completions_command(&args),
+        Command::Man(args) => cli::generate::man_command(&args),
     })
 }

@@ -4,8 +4,8 @@
 //! With the `cli` feature the enums are also clap's `ValueEnum`s, so the command line parses
 //! straight into them: the `--ends`, `--overshoot`, `--rotation` and `--linear` values are the
 //! variant names in kebab case, the `--format` values [`crate::OutputFormat::name`]. A
-//! variant's doc comment would become its help in `--help`; `value(help = None)` keeps that
-//! help a plain list of names.
+//! variant's doc comment is also its help in `--help`, so it is written for the user of the
+//! command line first (its first line is what the value list shows).
 
 use crate::error::{Error, Result};
 
@@ -23,18 +23,15 @@ pub fn check_fps(fps: f64) -> Result<()> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Ends {
-    /// A phantom key mirrored through the end key: `m_0 = S_0`.
+    /// An end key takes the slope of its segment (a phantom key mirrored through it).
     #[default]
-    #[cfg_attr(feature = "cli", value(help = None::<&str>))]
     Reflect,
-    /// Zero second derivative at the ends.
-    #[cfg_attr(feature = "cli", value(help = None::<&str>))]
+    /// Zero second derivative at the ends: the curve runs straight into its end keys.
     Natural,
-    /// Zero tangent: ease in and out.
-    #[cfg_attr(feature = "cli", value(help = None::<&str>))]
+    /// Zero tangent at the ends: the curve eases in and out.
     Zero,
-    /// Cyclic track: the ends use the interior formula across the seam.
-    #[cfg_attr(feature = "cli", value(help = None::<&str>))]
+    /// For cycles: both ends take the interior rule, with the keys across the seam as
+    /// neighbours (a track whose ends differ falls back to reflect, with a warning).
     Loop,
 }
 
@@ -42,12 +39,10 @@ pub enum Ends {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Overshoot {
-    /// Monotone segments (auto-clamped handles).
+    /// No segment leaves its two keys' range, as auto-clamped handles: holds stay flat.
     #[default]
-    #[cfg_attr(feature = "cli", value(help = None::<&str>))]
     Clamp,
-    /// Plain Catmull-Rom tangents.
-    #[cfg_attr(feature = "cli", value(help = None::<&str>))]
+    /// Plain Catmull-Rom tangents, which may swing past a peak or a hold.
     Allow,
 }
 
@@ -55,12 +50,10 @@ pub enum Overshoot {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum RotationMode {
-    /// Spherical Catmull-Rom (log/exp rates, spherical Bézier segments).
+    /// Spherical Catmull-Rom on angular rates: a constant-rate spin stays one.
     #[default]
-    #[cfg_attr(feature = "cli", value(help = None::<&str>))]
     Log,
-    /// The vector rules on x y z w, then normalize.
-    #[cfg_attr(feature = "cli", value(help = None::<&str>))]
+    /// The vector rules on x y z w, then normalize: cheaper, as several engines play.
     Componentwise,
 }
 
@@ -68,12 +61,10 @@ pub enum RotationMode {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum LinearMode {
-    /// Smooth the sparse keys with Catmull-Rom.
+    /// Smooth the keys with the curve, as CUBICSPLINE sources are.
     #[default]
-    #[cfg_attr(feature = "cli", value(help = None::<&str>))]
     Smooth,
-    /// Resample the straight segments (lerp; slerp for rotations).
-    #[cfg_attr(feature = "cli", value(help = None::<&str>))]
+    /// Resample the straight segments as they play (lerp; slerp for rotations).
     Keep,
 }
 
@@ -119,7 +110,13 @@ impl clap::ValueEnum for crate::OutputFormat {
     }
 
     fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
-        Some(clap::builder::PossibleValue::new(self.name()))
+        use crate::OutputFormat::{Embedded, Glb, Gltf};
+        let help = match self {
+            Glb => "One binary file: the JSON and one BIN chunk (.glb)",
+            Gltf => "The JSON (.gltf) with its buffer in a .bin beside it",
+            Embedded => "The JSON (.gltf) with its buffer inside, as a data: URI",
+        };
+        Some(clap::builder::PossibleValue::new(self.name()).help(help))
     }
 }
 

@@ -5,7 +5,7 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-use gltf_resample::batch::{plan, run, Destination, Mode, Summary};
+use gltf_resample::batch::{plan_shard, run, Destination, Mode, Shard, Summary};
 use gltf_resample::Error;
 
 use super::args::BakeArgs;
@@ -30,7 +30,13 @@ pub fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
             ))
         }
     };
-    let jobs = plan(&args.inputs, &dest, args.format, args.embed)?;
+    if args.shard.is_some() && matches!(dest, Destination::File(_)) {
+        return Err(Error::usage(
+            "--shard splits a batch among machines: use it with --out-dir DIR or --in-place, not -o",
+        ));
+    }
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    let jobs = plan_shard(&args.inputs, &dest, args.format, args.embed, shard)?;
     if args.dry_run {
         dry_run::list(&jobs, args.json);
         return Ok(ExitCode::SUCCESS);

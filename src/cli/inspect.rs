@@ -4,8 +4,10 @@
 //! `plot` shares.
 
 use std::io::Write;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use gltf_resample::batch::Shard;
 use gltf_resample::inspect::{inspect_file, report, Gates, InspectOptions, PerKind};
 use gltf_resample::Error;
 
@@ -19,6 +21,19 @@ fn per_kind(base: PerKind, specs: &[String], flag: &str) -> Result<PerKind, Erro
         acc.parse_over(s)
             .map_err(|m| Error::usage(format!("{flag} {s}: {m}")))
     })
+}
+
+/// The FILEs in `shard` (all without one), in the order given; a file named directly is
+/// keyed by its file name, as `bake` keys a file PATH.
+fn shard_files(files: &[PathBuf], shard: Option<Shard>) -> Vec<PathBuf> {
+    let Some(shard) = shard else {
+        return files.to_vec();
+    };
+    files
+        .iter()
+        .filter(|f| shard.contains(f.file_name().map_or(f.as_path(), Path::new)))
+        .cloned()
+        .collect()
 }
 
 /// The options of `inspect` and `plot`: the curve flags and `--tolerance`, no gates.
@@ -46,7 +61,8 @@ pub fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
     let (mut failed, mut exceeded) = (0usize, 0usize);
     let mut docs = Vec::new();
     let mut out = std::io::stdout().lock();
-    for file in &args.files {
+    let files = shard_files(&args.files, args.shard);
+    for file in &files {
         match pool.install(|| inspect_file(file, &opts, &filter)) {
             Ok(f) => {
                 for w in &f.warnings {
@@ -72,11 +88,11 @@ pub fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
         let doc = report::document_json(docs, &opts);
         let text = serde_json::to_string_pretty(&doc).map_err(|e| Error::usage(e.to_string()))?;
         let _ = writeln!(out, "{text}");
-    } else if args.files.len() > 1 {
+    } else if files.len() > 1 {
         let _ = writeln!(
             out,
             "{} files ({} unreadable), {} channels exceed thresholds",
-            args.files.len(),
+            files.len(),
             failed,
             exceeded
         );

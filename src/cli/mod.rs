@@ -1,11 +1,12 @@
 //! The command line's side of every command: its grammar ([`args`]), what each subcommand does
-//! with its arguments ([`bake`], [`inspect`], [`plot`]), how a bake is reported ([`report`],
-//! [`dry_run`]), and what the commands share: the exit codes (0 ok, 1 findings, 2 error), how an error is printed, the
+//! with its arguments ([`bake`], [`inspect`], [`plot`], [`generate`] for the completion
+//! scripts and the manual page), how a bake is reported ([`report`], [`dry_run`]), and what the commands share: the exit codes (0 ok, 1 findings, 2 error), how an error is printed, the
 //! worker pool. The library does the work; nothing here computes an output.
 
 pub mod args;
 pub mod bake;
 mod dry_run;
+pub mod generate;
 pub mod inspect;
 pub mod plot;
 mod report;
@@ -31,22 +32,17 @@ pub fn exit_code(outcome: Result<ExitCode, Error>) -> ExitCode {
     }
 }
 
-/// Help and version as clap prints them (exit 0); any parse error as one line (exit 2).
+/// A parse that did not give a command, as clap reports it: help and version on stdout with
+/// exit 0; any other refusal whole on stderr (clap's own words: the tip naming a similar
+/// argument, the possible values, the usage line) with exit 2, [`EXIT_ERROR`] as for every
+/// usage error.
 pub fn clap_error(e: &clap::Error) -> ExitCode {
-    use clap::error::ErrorKind;
-    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
-        let _ = e.print();
-        return ExitCode::SUCCESS;
+    let _ = e.print();
+    if e.use_stderr() {
+        ExitCode::from(EXIT_ERROR)
+    } else {
+        ExitCode::SUCCESS
     }
-    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-        let _ = e.print();
-        return ExitCode::from(EXIT_ERROR);
-    }
-    let text = e.render().to_string();
-    let first = text.lines().next().unwrap_or("invalid arguments");
-    let first = first.strip_prefix("error: ").unwrap_or(first);
-    let _ = writeln!(std::io::stderr(), "error: {first} (see --help)");
-    ExitCode::from(EXIT_ERROR)
 }
 
 /// An error as one `error: ...` line on stderr.
