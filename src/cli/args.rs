@@ -343,3 +343,32 @@ Examples:
   gltf-resample man > ~/.local/share/man/man1/gltf-resample.1
   gltf-resample man bake > ~/.local/share/man/man1/gltf-resample-bake.1
   man gltf-resample";
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    use super::*;
+
+    #[test]
+    fn the_grammar_passes_clap_s_own_checks() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn man_offers_exactly_the_subcommands() {
+        let cmd = Cli::command();
+        let subcommands: Vec<&str> = cmd.get_subcommands().map(|c| c.get_name()).collect();
+        let man = cmd.find_subcommand("man").expect("man");
+        let arg = man
+            .get_arguments()
+            .find(|a| a.get_id() == "command")
+            .expect("COMMAND");
+        let offered: Vec<String> = arg
+            .get_possible_values()
+            .iter()
+            .map(|v| v.get_name().to_string())
+            .collect();
+        assert_eq!(offered, subcommands);
+    }
+}
