@@ -269,7 +269,9 @@ fn the_manual_pages_are_roff_with_every_subcommand_and_option() {
             "{sub_page}"
         );
         assert!(sub_page.contains(".SH SYNOPSIS"), "{sub}");
+        groff_accepts(&sub_page, sub);
     }
+    groff_accepts(&page, "gltf-resample");
     let bake = stdout(&run(&["man", "bake"]));
     for part in [
         ".SH OUTPUT",
@@ -283,7 +285,35 @@ fn the_manual_pages_are_roff_with_every_subcommand_and_option() {
     }
 }
 
-/// A folder of `count` empty `.glb` files in nested folders (a dry run reads none of them).
+/// groff formats `page` as a manual page without a warning (skipped where groff is absent).
+fn groff_accepts(page: &str, name: &str) {
+    use std::io::Write;
+    let child = Command::new("groff")
+        .args(["-man", "-Tutf8", "-z", "-ww"])
+        .stdin(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn();
+    let mut child = match child {
+        Ok(c) => c,
+        Err(e) => {
+            return common::skip_note(&format!("groff not found ({e}): {name} not formatted"))
+        }
+    };
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(page.as_bytes())
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert!(
+        o.status.success() && o.stderr.is_empty(),
+        "groff on {name}: {}",
+        stderr(&o)
+    );
+}
+
+/// Empty `.glb` files at `names` under `dir` (a dry run reads none of them).
 fn many_assets(dir: &Path, names: impl IntoIterator<Item = String>) {
     for name in names {
         let p = dir.join(name);
