@@ -1,7 +1,8 @@
 //! The command line's side of every command: its grammar ([`args`]), what each subcommand does
 //! with its arguments ([`bake`], [`inspect`], [`plot`], [`generate`] for the completion
-//! scripts and the manual page), how a bake is reported ([`report`], [`dry_run`]), and what the commands share: the exit codes (0 ok, 1 findings, 2 error), how an error is printed, the
-//! worker pool. The library does the work; nothing here computes an output.
+//! scripts and the manual pages), how a bake is reported ([`report`], [`dry_run`]), and what
+//! the commands share: the exit codes (0 ok, 1 findings, 2 error), how an error is printed,
+//! the worker pool. The library does the work; nothing here computes an output.
 
 pub mod args;
 pub mod bake;
