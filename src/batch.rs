@@ -12,6 +12,7 @@
 //! found under*: `bake assets --out-dir out` writes `out/chars/walk.gltf`, while `bake
 //! assets/chars --out-dir out` writes `out/walk.gltf`. Jobs are sorted by input path, so the
 //! order of the PATHs changes nothing; two inputs that would write one output are refused.
+//! [`PlanOptions::shard`] keeps one [`Shard`] of the inputs, by that relative path (see [`shard`]).
 
 #![warn(missing_docs)]
 
@@ -24,6 +25,9 @@ use crate::error::{Error, Result};
 use crate::io::write::{Content, OutputFormat, Sink};
 use crate::options::BakeOptions;
 use crate::process::{bake_job, FileReport};
+
+pub mod shard;
+pub use shard::Shard;
 
 /// Where outputs go.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -120,6 +124,10 @@ pub struct PlanOptions {
     pub format: Option<OutputFormat>,
     /// `--embed`: a `.gltf` output carries its buffers as `data:` URIs.
     pub embed: bool,
+    /// `--shard K/N`: keep only the inputs in this share (each decided by its path relative
+    /// to the PATH it was found under); everything [`plan`] refuses is still checked over the
+    /// whole batch, so every shard of one batch refuses the same things.
+    pub shard: Shard,
 }
 
 impl PlanOptions {
@@ -134,6 +142,12 @@ impl PlanOptions {
         self.embed = embed;
         self
     }
+
+    /// These options with [`PlanOptions::shard`] set.
+    pub fn with_shard(mut self, shard: Shard) -> Self {
+        self.shard = shard;
+        self
+    }
 }
 
 /// Turn PATHs and a destination into jobs, sorted by input path and free of collisions.
@@ -141,7 +155,11 @@ impl PlanOptions {
 /// `options` gives the output format ([`PlanOptions`]); with `Destination::File` the output
 /// name decides the format (`embed` selects embedded for `.gltf`).
 pub fn plan(paths: &[PathBuf], dest: &Destination, options: &PlanOptions) -> Result<Vec<Job>> {
-    let PlanOptions { format, embed } = *options;
+    let PlanOptions {
+        format,
+        embed,
+        shard,
+    } = *options;
     if paths.is_empty() {
         return Err(Error::usage("no input given"));
     }
@@ -161,6 +179,13 @@ pub fn plan(paths: &[PathBuf], dest: &Destination, options: &PlanOptions) -> Res
     }
     // Inputs as the user named them (for messages), in a stable order.
     let by_input: BTreeMap<PathBuf, PathBuf> = by_key.into_values().collect();
+    // The shard is taken last, so every check below sees the whole batch: two inputs that
+    // would write one output, or share one .bin, are refused on every machine alike.
+    let kept: BTreeSet<PathBuf> = by_input
+        .iter()
+        .filter(|(_, rel)| shard.contains(rel))
+        .map(|(input, _)| input.clone())
+        .collect();
     let mut jobs = Vec::with_capacity(by_input.len());
     match dest {
         Destination::File(out) => {
@@ -237,6 +262,7 @@ pub fn plan(paths: &[PathBuf], dest: &Destination, options: &PlanOptions) -> Res
             )));
         }
     }
+    jobs.retain(|j| kept.contains(&j.input));
     Ok(jobs)
 }
 

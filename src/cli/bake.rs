@@ -5,7 +5,7 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-use gltf_resample::batch::{plan, run, Destination, Mode, PlanOptions, RunOptions, Summary};
+use gltf_resample::batch::{plan, run, Destination, Mode, PlanOptions, RunOptions, Shard, Summary};
 use gltf_resample::Error;
 
 use super::args::BakeArgs;
@@ -30,9 +30,15 @@ pub fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
             ))
         }
     };
+    if args.shard.is_some() && matches!(dest, Destination::File(_)) {
+        return Err(Error::usage(
+            "--shard splits a batch among machines: use it with --out-dir DIR or --in-place, not -o",
+        ));
+    }
     let plan_options = PlanOptions::default()
         .with_format(args.format)
-        .with_embed(args.embed);
+        .with_embed(args.embed)
+        .with_shard(args.shard.unwrap_or(Shard::ALL));
     let jobs = plan(&args.inputs, &dest, &plan_options)?;
     if args.dry_run {
         dry_run::list(&jobs, args.json);
