@@ -3,7 +3,7 @@
 use rayon::prelude::*;
 
 use crate::baked::{BakedAnimation, BakedSampler};
-use crate::error::{Result, Warning};
+use crate::error::{Code, Result, Warning};
 use crate::grid::{grid, grid_len, Grid};
 use crate::io::animation::{check_track_times, decode_track, plan_animations, PlanItem, TrackPlan};
 use crate::io::bytes::Bytes;
@@ -125,7 +125,9 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
             .animations
             .get(ai)
             .and_then(|a| a.tracks.get(ti))
-            .ok_or_else(|| crate::error::Error::input("", "internal: no such track"))?;
+            .ok_or_else(|| {
+                crate::error::Error::new(Code::Internal, "", "internal: no such track")
+            })?;
         sample_track(track, g, opts, out)
     })
 }
@@ -189,7 +191,13 @@ pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {
             PlanItem::Track(p) => {
                 let (meta, mut w) = match checked.next() {
                     Some(r) => r.map_err(|e| e.in_file(&asset.path))?,
-                    None => return Err(crate::error::Error::input("", "internal: track missing")),
+                    None => {
+                        return Err(crate::error::Error::new(
+                            Code::Internal,
+                            "",
+                            "internal: track missing",
+                        ))
+                    }
                 };
                 warnings.append(&mut w);
                 if let (Some(m), Some(pl)) = (metas.last_mut(), plans.last_mut()) {
@@ -230,7 +238,7 @@ fn sample_decoded(
         .plans
         .get(ai)
         .and_then(|p| p.get(ti))
-        .ok_or_else(|| crate::error::Error::input("", "internal: no such track"))?;
+        .ok_or_else(|| crate::error::Error::new(Code::Internal, "", "internal: no such track"))?;
     // Only baked tracks come here: their values were not checked by decode_asset, so
     // their warnings are this decode's.
     let (track, mut warnings) = decode_track(decoded.doc, decoded.buffers, plan)?;
@@ -313,7 +321,8 @@ fn sample_track(
     };
     if let Some(bad) = bad {
         let t = g.times.get(bad / width.max(1)).copied().unwrap_or(f32::NAN);
-        return Err(crate::error::Error::input(
+        return Err(crate::error::Error::new(
+            Code::CurveNotFinite,
             track.place(),
             format!(
                 "the curve is not finite in f32 at t = {t} s (keys too close together \
@@ -386,7 +395,7 @@ fn plan_core<'m>(anims: &'m [AnimMeta], opts: &BakeOptions) -> Result<Plan<'m>> 
         out_bytes = out_bytes.saturating_add((n as u64).saturating_mul(width.saturating_mul(4)));
     }
     if out_bytes > MAX_BAKED_BYTES {
-        return Err(crate::error::Error::limit(
+        return Err(crate::error::Error::new(Code::TooManySamples,
             "animations",
             format!(
                 "the bake at {} fps would write {out_bytes} bytes of samples, over the limit of {MAX_BAKED_BYTES} (4 GiB); lower --fps",
@@ -405,10 +414,7 @@ fn plan_core<'m>(anims: &'m [AnimMeta], opts: &BakeOptions) -> Result<Plan<'m>> 
         };
         let g = grid(t0, t1, opts.fps).map_err(|e| e.at(&format!("animations[{}]", anim.index)))?;
         for w in &g.warnings {
-            warnings.push(Warning::new(
-                format!("animations[{}]", anim.index),
-                w.to_string(),
-            ));
+            warnings.push(w.clone().at(&format!("animations[{}]", anim.index)));
         }
         grids.push(Some(g));
     }
@@ -450,7 +456,8 @@ fn plan_core<'m>(anims: &'m [AnimMeta], opts: &BakeOptions) -> Result<Plan<'m>> 
 /// the first job's error in document order.
 fn run_jobs(plan: &Plan<'_>, sample: &SampleFn<'_>, runs: Vec<&mut [f32]>) -> Result<Vec<Warning>> {
     if runs.len() != plan.jobs.len() {
-        return Err(crate::error::Error::input(
+        return Err(crate::error::Error::new(
+            Code::Internal,
             "animations",
             "internal: a run per baked track is missing",
         ));
@@ -461,7 +468,8 @@ fn run_jobs(plan: &Plan<'_>, sample: &SampleFn<'_>, runs: Vec<&mut [f32]>) -> Re
         .zip(runs)
         .map(|(&(ai, ti, track), run)| {
             let g = plan.grids.get(ai).and_then(Option::as_ref).ok_or_else(|| {
-                crate::error::Error::input(
+                crate::error::Error::new(
+                    Code::Internal,
                     format!(
                         "animations[{}].samplers[{}]",
                         track.animation, track.sampler

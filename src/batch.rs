@@ -20,10 +20,14 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 use crate::io::write::{Content, OutputFormat, Sink};
 use crate::options::BakeOptions;
 use crate::process::{bake_job, FileReport};
+
+/// The version of the layout of `bake --json`'s lines (file lines and the summary line);
+/// bumped on any incompatible change.
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// Where outputs go.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -119,7 +123,7 @@ pub fn plan(
     embed: bool,
 ) -> Result<Vec<Job>> {
     if paths.is_empty() {
-        return Err(Error::usage("no input given"));
+        return Err(Error::usage(Code::NoInput, "no input given"));
     }
     let skip = match dest {
         Destination::OutDir(d) => Some(d.as_path()),
@@ -143,6 +147,7 @@ pub fn plan(
             let mut inputs = by_input.into_keys();
             let (Some(input), None) = (inputs.next(), inputs.next()) else {
                 return Err(Error::usage(
+                    Code::OptionConflict,
                     "-o takes exactly one input file; use --out-dir DIR or --in-place for several",
                 ));
             };
@@ -150,11 +155,14 @@ pub fn plan(
                 Some(f) => {
                     let named = OutputFormat::from_path(out, f == OutputFormat::Embedded)?;
                     if named != f {
-                        return Err(Error::usage(format!(
-                            "--format {} does not match the output name {}",
-                            f.name(),
-                            out.display()
-                        )));
+                        return Err(Error::usage(
+                            Code::OptionConflict,
+                            format!(
+                                "--format {} does not match the output name {}",
+                                f.name(),
+                                out.display()
+                            ),
+                        ));
                     }
                     f
                 }
@@ -185,10 +193,13 @@ pub fn plan(
         }
         Destination::InPlace => {
             if let Some(f) = format {
-                return Err(Error::usage(format!(
-                    "--in-place keeps each file's format; --format {} would write a new file",
-                    f.name()
-                )));
+                return Err(Error::usage(
+                    Code::OptionConflict,
+                    format!(
+                        "--in-place keeps each file's format; --format {} would write a new file",
+                        f.name()
+                    ),
+                ));
             }
             for input in by_input.into_keys() {
                 jobs.push(Job {
@@ -205,12 +216,15 @@ pub fn plan(
     let mut seen: BTreeMap<&Path, &Path> = BTreeMap::new();
     for j in &jobs {
         if let Some(other) = seen.insert(&j.output, &j.input) {
-            return Err(Error::usage(format!(
-                "{} and {} would both be written to {}",
-                other.display(),
-                j.input.display(),
-                j.output.display()
-            )));
+            return Err(Error::usage(
+                Code::OutputCollision,
+                format!(
+                    "{} and {} would both be written to {}",
+                    other.display(),
+                    j.input.display(),
+                    j.output.display()
+                ),
+            ));
         }
     }
     Ok(jobs)
@@ -306,13 +320,16 @@ fn refuse_shared_bins(jobs: &[Job]) -> Result<()> {
             continue;
         };
         if let Some(other) = users.iter().find(|u| **u != j.input.as_path()) {
-            return Err(Error::usage(format!(
-                "--in-place would rewrite {} for {}, but {} reads it too; bake shared buffers \
+            return Err(Error::usage(
+                Code::OutputOverwritesInput,
+                format!(
+                    "--in-place would rewrite {} for {}, but {} reads it too; bake shared buffers \
                  with --out-dir",
-                bin.display(),
-                j.input.display(),
-                other.display()
-            )));
+                    bin.display(),
+                    j.input.display(),
+                    other.display()
+                ),
+            ));
         }
     }
     Ok(())
@@ -559,9 +576,12 @@ impl Summary {
 }
 
 impl Outcome {
-    /// The JSON Lines object of this file (stable key order): `input`, `output`, `status`
-    /// (`ok`, `up-to-date`, `missing`, `stale`, `error`), then `error`, or the per-animation
-    /// counts, sizes, timings and warnings, and `differs` for a stale or missing check.
+    /// The JSON Lines object of this file (stable key order, described by
+    /// `docs/bake-line.schema.json`): `schema_version` ([`SCHEMA_VERSION`]), `input`,
+    /// `output`, `status` (`ok`, `up-to-date`, `missing`, `stale`, `error`), then for an
+    /// error `errors` (one diagnostic object) and empty `warnings`, or the per-animation
+    /// counts, sizes, timings, empty `errors` and the `warnings` (diagnostic objects, see
+    /// [`crate::error::Diagnostic::to_json`]), and `differs` for a stale or missing check.
     pub fn to_json(&self) -> serde_json::Value {
         let o = self;
         use serde_json::{json, Value};
@@ -572,11 +592,13 @@ impl Outcome {
             (Ok(_), Some(Freshness::Stale(_))) => "stale",
             (Ok(_), None) => "ok",
         };
-        let mut v = json!({"input": o.job.input, "output": o.job.output, "status": status});
+        let mut v = json!({"schema_version": SCHEMA_VERSION, "input": o.job.input,
+                           "output": o.job.output, "status": status});
         let Value::Object(m) = &mut v else { return v };
         match &o.result {
             Err(e) => {
-                m.insert("error".into(), json!(e.to_string()));
+                m.insert("errors".into(), json!([e.to_json(&o.job.input)]));
+                m.insert("warnings".into(), json!([]));
             }
             Ok(r) => {
                 let anims: Vec<Value> = r
@@ -601,7 +623,12 @@ impl Outcome {
                        "bake": t.bake.as_secs_f64() * 1e3, "encode": t.encode.as_secs_f64() * 1e3,
                        "write": t.write.as_secs_f64() * 1e3}),
             );
-                let w: Vec<String> = r.warnings.iter().map(ToString::to_string).collect();
+                m.insert("errors".into(), json!([]));
+                let w: Vec<Value> = r
+                    .warnings
+                    .iter()
+                    .map(|w| w.diagnostic().to_json())
+                    .collect();
                 m.insert("warnings".into(), json!(w));
             }
         }

@@ -6,7 +6,7 @@
 //! warning. The sample count is worked out, and refused over [`MAX_GRID_SAMPLES`], before
 //! anything is allocated.
 
-use crate::error::{Error, Result, Warning};
+use crate::error::{Code, Error, Result, Warning};
 
 /// Sample times of one animation.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,14 +26,16 @@ pub struct Grid {
 pub fn grid_len(t0: f64, t1: f64, fps: f64) -> Result<usize> {
     crate::options::check_fps(fps)?;
     if !(t0.is_finite() && t1.is_finite()) || t1 < t0 {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::TimeRangeInvalid,
             "",
             format!("the animation's time range {t0}..{t1} is not a finite, ordered range"),
         ));
     }
     let total = regular_count(t0, t1, fps).saturating_add(1);
     if total > MAX_GRID_SAMPLES as u64 {
-        return Err(Error::limit(
+        return Err(Error::new(
+            Code::TooManySamples,
             "",
             format!(
                 "{total} samples ({t0} s to {t1} s at {fps} fps) are more than the limit of \
@@ -67,6 +69,7 @@ pub fn grid(t0: f64, t1: f64, fps: f64) -> Result<Grid> {
     let mut warnings = Vec::new();
     if dropped > 0 {
         warnings.push(Warning::new(
+            Code::SampleTimesCollide,
             "",
             format!("{dropped} sample times collide after f32 rounding at {fps} fps; dropped"),
         ));

@@ -7,7 +7,7 @@
 //! variant's doc comment would become its help in `--help`; `value(help = None)` keeps that
 //! help a plain list of names.
 
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 
 /// Refuses a grid rate outside (0, 1000] samples per second (NaN and infinities included),
 /// as a usage error naming `--fps`.
@@ -15,7 +15,10 @@ pub fn check_fps(fps: f64) -> Result<()> {
     if fps.is_finite() && fps > 0.0 && fps <= 1000.0 {
         Ok(())
     } else {
-        Err(Error::usage(format!("--fps {fps} is outside (0, 1000]")))
+        Err(Error::usage(
+            Code::InvalidOption,
+            format!("--fps {fps} is outside (0, 1000]"),
+        ))
     }
 }
 
@@ -132,7 +135,10 @@ mod tests {
         for fps in [0.0, -1.0, 1000.5, f64::NAN, f64::INFINITY] {
             let e = check_fps(fps).unwrap_err();
             assert_eq!(e.kind, crate::ErrorKind::Usage);
-            assert_eq!(e.to_string(), format!("--fps {fps} is outside (0, 1000]"));
+            assert_eq!(
+                e.to_string(),
+                format!("--fps {fps} is outside (0, 1000] [INVALID_OPTION]")
+            );
         }
         for fps in [1e-9, 30.0, 1000.0] {
             assert!(check_fps(fps).is_ok(), "{fps}");

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use serde_json::Value;
 
 use crate::bake::{decode_asset, plan_decoded, AnimationStats, BakeStats, PlannedBake};
-use crate::error::{Error, Result, Warning};
+use crate::error::{Code, Error, Result, Warning};
 use crate::io::source::{read_asset, Asset};
 use crate::io::write::{
     create_output_dir, deliver, encode_with, same_file, write_filling, Content, Encoded, Filled,
@@ -90,6 +90,7 @@ pub fn bake_job(job: &Job, opts: &BakeOptions, sink: Sink) -> Result<BakedFile> 
     let run = || -> Result<BakedFile> {
         if !job.in_place && same_file(&job.input, &job.output) {
             return Err(Error::usage(
+                Code::OutputOverwritesInput,
                 "the output is the input; choose another output path",
             ));
         }
@@ -308,11 +309,14 @@ fn refuse_clobbering_beside(asset: &Asset, encoded: &Encoded) -> Result<()> {
         .collect();
     for (path, _) in encoded.files.iter().skip(1) {
         if path.exists() && !own.iter().any(|o| same_file(o, path)) {
-            return Err(Error::usage(format!(
-                "--in-place would replace {}, which this asset does not read (another asset's \
+            return Err(Error::usage(
+                Code::InPlaceForeignFile,
+                format!(
+                    "--in-place would replace {}, which this asset does not read (another asset's \
                  buffer?); bake it with --out-dir instead",
-                path.display()
-            )));
+                    path.display()
+                ),
+            ));
         }
     }
     Ok(())

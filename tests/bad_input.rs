@@ -1,16 +1,17 @@
 //! The bad-input contract of the `gltf-resample` binary: every malformed or hostile input in
 //! `fixtures/bad/` (made by `examples/make_bad_fixtures.rs`), and every usage error, ends in
-//! exit code 2 and ONE line `error: FILE: where: what` on stderr (`warning:` lines may come
+//! exit code 2 and ONE line `error: FILE: where: what [CODE]` on stderr (`warning:` lines may come
 //! first), never a panic, a hang, a huge allocation or a read outside the asset's folder, and
 //! leaves nothing in the output folder (no output, no temporary file).
 //!
 //! Each input runs the real binary under a 10 s timeout and, on Unix, a 1 GiB address-space
 //! limit (`ulimit -v`), so an unbounded allocation or loop fails the test instead of the machine.
 //!
-//! The expected place and message keyword of every fixture live in ONE table, [`CASES`]
-//! (the `cases!` invocation below): adjust it there when the loader's wording settles. A
-//! keyword is a `|`-separated list of alternatives matched case-insensitively; a place is
-//! matched exactly (an empty place checks the file name only).
+//! The expected place (a JSON Pointer, or the container position), diagnostic code and
+//! message keyword of every fixture live in ONE table, [`CASES`] (the `cases!` invocation
+//! below): adjust it there when the loader's wording settles. A keyword is a `|`-separated
+//! list of alternatives matched case-insensitively; a place is matched exactly (an empty
+//! place checks the file name only); the code must close the line as `[CODE]`.
 
 use std::collections::BTreeMap;
 use std::ffi::OsString;
@@ -45,6 +46,8 @@ struct Case {
     file: &'static str,
     /// Substring of the error line naming where the fault is (after the file name).
     place: &'static str,
+    /// The diagnostic code that closes the line.
+    code: &'static str,
     /// Alternatives (`a|b`), one of which the line must contain, case-insensitively.
     keyword: &'static str,
     /// Output file name inside the (empty) output folder.
@@ -54,14 +57,15 @@ struct Case {
     setup: Setup,
 }
 
-/// The table: `test_name: "file", "place", "keyword" [, out = "x.gltf"] [, args = [..]] [, setup = X];`
+/// The table: `test_name: "file", "place", "CODE", "keyword" [, out = "x.gltf"] [, args = [..]] [, setup = X];`
 /// becomes one row of [`CASES`] and one `#[test]`.
 macro_rules! cases {
-    ($($test:ident: $file:literal, $place:literal, $keyword:literal
+    ($($test:ident: $file:literal, $place:literal, $code:literal, $keyword:literal
        $(, out = $out:literal)? $(, args = [$($arg:literal),*])? $(, setup = $setup:ident)?;)*) => {
         const CASES: &[Case] = &[$(Case {
             file: $file,
             place: $place,
+            code: $code,
             keyword: $keyword,
             out: cases!(@out $($out)?),
             args: &[$($($arg),*)?],
@@ -80,65 +84,65 @@ macro_rules! cases {
 
 cases! {
     // ---- Container ----
-    empty_file: "empty.gltf", "", "empty|JSON|EOF", out = "out.gltf";
-    not_json: "not_json.gltf", "", "JSON|UTF-8|utf8";
-    truncated_json: "truncated.gltf", "", "JSON|EOF|line";
-    glb_bad_magic: "glb_bad_magic.glb", "GLB", "magic", out = "out.gltf";
-    glb_version1: "glb_version1.glb", "GLB", "version";
-    glb_length_too_long: "glb_length_too_long.glb", "GLB", "length";
-    glb_length_too_short: "glb_length_too_short.glb", "GLB", "length";
-    glb_chunk_past_end: "glb_chunk_past_end.glb", "GLB", "past|beyond|exceed|end|length";
-    glb_no_json_chunk: "glb_no_json_chunk.glb", "GLB", "JSON";
-    glb_bin_short: "glb_bin_short.glb", "buffers[0]", "BIN|byteLength|short";
+    empty_file: "empty.gltf", "", "EMPTY_FILE", "empty|JSON|EOF", out = "out.gltf";
+    not_json: "not_json.gltf", "", "JSON_SYNTAX", "JSON|UTF-8|utf8";
+    truncated_json: "truncated.gltf", "", "JSON_SYNTAX", "JSON|EOF|line";
+    glb_bad_magic: "glb_bad_magic.glb", "GLB", "GLB_BAD_MAGIC", "magic", out = "out.gltf";
+    glb_version1: "glb_version1.glb", "GLB", "GLB_BAD_VERSION", "version";
+    glb_length_too_long: "glb_length_too_long.glb", "GLB", "GLB_LENGTH_MISMATCH", "length";
+    glb_length_too_short: "glb_length_too_short.glb", "GLB", "GLB_LENGTH_MISMATCH", "length";
+    glb_chunk_past_end: "glb_chunk_past_end.glb", "GLB", "GLB_CHUNK_TRUNCATED", "past|beyond|exceed|end|length";
+    glb_no_json_chunk: "glb_no_json_chunk.glb", "GLB", "GLB_FIRST_CHUNK_NOT_JSON", "JSON";
+    glb_bin_short: "glb_bin_short.glb", "/buffers/0", "GLB_BIN_TOO_SHORT", "BIN|byteLength|short";
     // ---- Buffers ----
-    buffer_bytelength_too_big: "buffer_bytelength_too_big.gltf", "buffers[0]", "byteLength|short|bytes";
-    buffer_bytelength_too_big_file: "buffer_bytelength_too_big_file.gltf", "buffers[0]", "byteLength|short|bytes";
-    buffer_bad_base64: "buffer_bad_base64.gltf", "buffers[0].uri", "base64";
-    buffer_uri_http: "buffer_uri_http.gltf", "buffers[0].uri", "http|scheme";
-    buffer_uri_file_scheme: "buffer_uri_file_scheme.gltf", "buffers[0].uri", "file:|scheme";
-    buffer_uri_absolute: "buffer_uri_absolute.gltf", "buffers[0].uri", "absolute|outside", out = "out.gltf";
-    buffer_dotdot: "escape/buffer_dotdot.gltf", "buffers[0].uri", "outside|leave|escape|folder";
-    buffer_dotdot_encoded: "escape/buffer_dotdot_encoded.gltf", "buffers[0].uri", "outside|leave|escape|folder";
-    buffer_dotdot_nested: "escape/buffer_dotdot_nested.gltf", "buffers[0].uri", "outside|leave|escape|folder";
-    buffer_symlink_outside: "buffer_symlink.gltf", "buffers[0].uri", "outside|leave|escape|folder|symlink", setup = SymlinkOutside;
-    buffer_missing_bin: "buffer_missing_bin.gltf", "buffers[0].uri", "no such|not found|does not exist|cannot";
+    buffer_bytelength_too_big: "buffer_bytelength_too_big.gltf", "/buffers/0", "BUFFER_TOO_SHORT", "byteLength|short|bytes";
+    buffer_bytelength_too_big_file: "buffer_bytelength_too_big_file.gltf", "/buffers/0", "BUFFER_FILE_UNREADABLE", "byteLength|short|bytes";
+    buffer_bad_base64: "buffer_bad_base64.gltf", "/buffers/0/uri", "BUFFER_URI_INVALID", "base64";
+    buffer_uri_http: "buffer_uri_http.gltf", "/buffers/0/uri", "BUFFER_URI_INVALID", "http|scheme";
+    buffer_uri_file_scheme: "buffer_uri_file_scheme.gltf", "/buffers/0/uri", "BUFFER_URI_INVALID", "file:|scheme";
+    buffer_uri_absolute: "buffer_uri_absolute.gltf", "/buffers/0/uri", "BUFFER_URI_INVALID", "absolute|outside", out = "out.gltf";
+    buffer_dotdot: "escape/buffer_dotdot.gltf", "/buffers/0/uri", "BUFFER_URI_INVALID", "outside|leave|escape|folder";
+    buffer_dotdot_encoded: "escape/buffer_dotdot_encoded.gltf", "/buffers/0/uri", "BUFFER_URI_INVALID", "outside|leave|escape|folder";
+    buffer_dotdot_nested: "escape/buffer_dotdot_nested.gltf", "/buffers/0/uri", "BUFFER_URI_INVALID", "outside|leave|escape|folder";
+    buffer_symlink_outside: "buffer_symlink.gltf", "/buffers/0/uri", "BUFFER_URI_INVALID", "outside|leave|escape|folder|symlink", setup = SymlinkOutside;
+    buffer_missing_bin: "buffer_missing_bin.gltf", "/buffers/0/uri", "BUFFER_FILE_MISSING", "no such|not found|does not exist|cannot";
     // ---- Buffer views and accessors ----
-    view_offset_past_buffer: "view_offset_past_buffer.gltf", "bufferViews[4]", "past|beyond|exceed|outside|end|fit";
-    view_length_past_buffer: "view_length_past_buffer.gltf", "bufferViews[4]", "past|beyond|exceed|outside|end|fit";
-    view_offset_overflow: "view_offset_overflow.gltf", "bufferViews[4]", "past|beyond|exceed|outside|end|fit|overflow";
-    accessor_misaligned: "accessor_misaligned.gltf", "accessors[4]", "align|multiple";
-    accessor_bytestride_animation: "accessor_bytestride_animation.gltf", "bufferViews[4]", "stride";
-    accessor_count_huge: "accessor_count_huge.gltf", "accessors[3]", "count|fit|large|limit|exceed", out = "out.gltf";
-    accessor_count_huge_sparse: "accessor_count_huge_sparse.gltf", "accessors[3]", "count|large|limit|too many|exceed";
-    sparse_indices_out_of_range: "sparse_indices_out_of_range.gltf", "accessors[10]", "sparse|indices|index|range";
-    sparse_indices_not_increasing: "sparse_indices_not_increasing.gltf", "accessors[10]", "increasing|order";
-    translation_vec4: "translation_vec4.gltf", "animations[0].samplers[0].output", "VEC3|VEC4";
-    rotation_unsigned_int: "rotation_unsigned_int.gltf", "animations[0].samplers[1].output", "componentType|UNSIGNED_INT|5125";
-    times_not_float: "times_not_float.gltf", "animations[0].samplers[0].input", "FLOAT|componentType";
-    sampler_input_missing: "sampler_input_missing.gltf", "animations[0].samplers[0].input", "99|accessor";
+    view_offset_past_buffer: "view_offset_past_buffer.gltf", "/bufferViews/4", "BUFFER_VIEW_OUT_OF_BOUNDS", "past|beyond|exceed|outside|end|fit";
+    view_length_past_buffer: "view_length_past_buffer.gltf", "/bufferViews/4", "BUFFER_VIEW_OUT_OF_BOUNDS", "past|beyond|exceed|outside|end|fit";
+    view_offset_overflow: "view_offset_overflow.gltf", "/bufferViews/4", "BUFFER_VIEW_OUT_OF_BOUNDS", "past|beyond|exceed|outside|end|fit|overflow";
+    accessor_misaligned: "accessor_misaligned.gltf", "/accessors/4", "ACCESSOR_MISALIGNED", "align|multiple";
+    accessor_bytestride_animation: "accessor_bytestride_animation.gltf", "/bufferViews/4", "ANIMATION_DATA_STRIDED", "stride";
+    accessor_count_huge: "accessor_count_huge.gltf", "/accessors/3", "ACCESSOR_OUT_OF_BOUNDS", "count|fit|large|limit|exceed", out = "out.gltf";
+    accessor_count_huge_sparse: "accessor_count_huge_sparse.gltf", "/accessors/3", "ACCESSOR_TOO_LARGE", "count|large|limit|too many|exceed";
+    sparse_indices_out_of_range: "sparse_indices_out_of_range.gltf", "/accessors/10", "SPARSE_INDEX_OUT_OF_RANGE", "sparse|indices|index|range";
+    sparse_indices_not_increasing: "sparse_indices_not_increasing.gltf", "/accessors/10", "SPARSE_INDICES_NOT_INCREASING", "increasing|order";
+    translation_vec4: "translation_vec4.gltf", "/animations/0/samplers/0/output", "OUTPUT_TYPE_MISMATCH", "VEC3|VEC4";
+    rotation_unsigned_int: "rotation_unsigned_int.gltf", "/animations/0/samplers/1/output", "OUTPUT_TYPE_MISMATCH", "componentType|UNSIGNED_INT|5125";
+    times_not_float: "times_not_float.gltf", "/animations/0/samplers/0/input", "INPUT_NOT_SCALAR_FLOAT", "FLOAT|componentType";
+    sampler_input_missing: "sampler_input_missing.gltf", "/animations/0/samplers/0/input", "INDEX_OUT_OF_RANGE", "99|accessor";
     // ---- Animation ----
-    times_decreasing: "times_decreasing.gltf", "animations[0].samplers[1].input", "increasing";
-    times_repeated: "times_repeated.gltf", "animations[0].samplers[1].input", "increasing";
-    times_negative: "times_negative.gltf", "animations[0].samplers[2].input", "negative|< 0|before 0";
-    times_nan: "times_nan.gltf", "animations[0].samplers[3].input", "NaN|finite";
-    value_infinite: "value_infinite.gltf", "animations[0].samplers[0].output", "finite|inf";
-    output_count_mismatch: "output_count_mismatch.gltf", "animations[0].samplers[0]", "count";
-    output_count_cubic: "output_count_cubic.gltf", "animations[0].samplers[1]", "count";
-    output_count_weights: "output_count_weights.gltf", "animations[0].samplers[3]", "count|morph|targets|weights";
-    cubic_one_key: "cubic_one_key.gltf", "animations[0].samplers[0]", "two|2 keys|at least|one key";
-    rotation_zero_quaternion: "rotation_zero_quaternion.gltf", "animations[0].samplers[1].output", "zero|quaternion|normaliz|length";
-    channel_node_missing: "channel_node_missing.gltf", "animations[0].channels[0].target.node", "node|exist|range";
-    channel_sampler_missing: "channel_sampler_missing.gltf", "animations[0].channels[1].sampler", "sampler|exist|range";
-    weights_no_morph_targets: "weights_no_morph_targets.gltf", "animations[0].channels[3]", "morph|targets|mesh";
-    channel_duplicate_target: "channel_duplicate_target.gltf", "animations[0].channels[4]", "same|twice|duplicate|more than once|already";
-    interpolation_unknown: "interpolation_unknown.gltf", "animations[0].samplers[2].interpolation", "QUADRATIC|interpolation|unknown";
-    keys_denormal_apart: "keys_denormal_apart.gltf", "animations[0].samplers[0]", "not finite", args = ["--overshoot", "allow"];
+    times_decreasing: "times_decreasing.gltf", "/animations/0/samplers/1/input", "TIMES_NOT_INCREASING", "increasing";
+    times_repeated: "times_repeated.gltf", "/animations/0/samplers/1/input", "TIMES_NOT_INCREASING", "increasing";
+    times_negative: "times_negative.gltf", "/animations/0/samplers/2/input", "TIME_NEGATIVE", "negative|< 0|before 0";
+    times_nan: "times_nan.gltf", "/animations/0/samplers/3/input", "TIME_NOT_FINITE", "NaN|finite";
+    value_infinite: "value_infinite.gltf", "/animations/0/samplers/0/output", "VALUE_NOT_FINITE", "finite|inf";
+    output_count_mismatch: "output_count_mismatch.gltf", "/animations/0/samplers/0", "OUTPUT_COUNT_MISMATCH", "count";
+    output_count_cubic: "output_count_cubic.gltf", "/animations/0/samplers/1", "OUTPUT_COUNT_MISMATCH", "count";
+    output_count_weights: "output_count_weights.gltf", "/animations/0/samplers/3", "OUTPUT_COUNT_MISMATCH", "count|morph|targets|weights";
+    cubic_one_key: "cubic_one_key.gltf", "/animations/0/samplers/0", "CUBIC_TOO_FEW_KEYS", "two|2 keys|at least|one key";
+    rotation_zero_quaternion: "rotation_zero_quaternion.gltf", "/animations/0/samplers/1/output", "ROTATION_KEY_ZERO", "zero|quaternion|normaliz|length";
+    channel_node_missing: "channel_node_missing.gltf", "/animations/0/channels/0/target/node", "INDEX_OUT_OF_RANGE", "node|exist|range";
+    channel_sampler_missing: "channel_sampler_missing.gltf", "/animations/0/channels/1/sampler", "INDEX_OUT_OF_RANGE", "sampler|exist|range";
+    weights_no_morph_targets: "weights_no_morph_targets.gltf", "/animations/0/channels/3", "WEIGHTS_WITHOUT_TARGETS", "morph|targets|mesh";
+    channel_duplicate_target: "channel_duplicate_target.gltf", "/animations/0/channels/4", "DUPLICATE_TARGET", "same|twice|duplicate|more than once|already";
+    interpolation_unknown: "interpolation_unknown.gltf", "/animations/0/samplers/2/interpolation", "UNKNOWN_INTERPOLATION", "QUADRATIC|interpolation|unknown";
+    keys_denormal_apart: "keys_denormal_apart.gltf", "/animations/0/samplers/0", "CURVE_NOT_FINITE", "not finite", args = ["--overshoot", "allow"];
     // ---- Required extensions ----
-    ext_meshopt_required: "ext_meshopt_required.gltf", "extensionsRequired", "EXT_meshopt_compression";
-    ext_unknown_required: "ext_unknown_required.gltf", "extensionsRequired", "EXT_totally_unknown";
+    ext_meshopt_required: "ext_meshopt_required.gltf", "/extensionsRequired", "EXTENSION_UNSUPPORTED", "EXT_meshopt_compression";
+    ext_unknown_required: "ext_unknown_required.gltf", "/extensionsRequired", "EXTENSION_REQUIRED_UNKNOWN", "EXT_totally_unknown";
     // ---- Limits ----
-    huge_time_range: "huge_time_range.gltf", "animations[0]", "samples|limit|grid", out = "out.gltf", args = ["--fps", "1000"];
-    huge_baked_bytes: "huge_baked_bytes.gltf", "animations", "bytes|4 GiB|limit", out = "out.gltf", args = ["--fps", "1000"];
+    huge_time_range: "huge_time_range.gltf", "/animations/0", "TOO_MANY_SAMPLES", "samples|limit|grid", out = "out.gltf", args = ["--fps", "1000"];
+    huge_baked_bytes: "huge_baked_bytes.gltf", "/animations", "TOO_MANY_SAMPLES", "bytes|4 GiB|limit", out = "out.gltf", args = ["--fps", "1000"];
 }
 
 /// The valid controls: each must bake (they prove every bad file has one thing wrong).
@@ -384,6 +388,11 @@ fn check_case(file: &str) {
         case.place
     );
     assert!(
+        line.ends_with(&format!(" [{}]", case.code)),
+        "the line must end with the code [{}]\n{ctx}",
+        case.code
+    );
+    assert!(
         has_keyword(rest, case.keyword),
         "the message must say one of `{}`\n{ctx}",
         case.keyword
@@ -604,7 +613,7 @@ fn expand(arg: &str, tmp: &Path) -> OsString {
     OsString::from(s)
 }
 
-fn check_usage(args: &[&str], pre: Pre, keyword: &str) {
+fn check_usage(args: &[&str], pre: Pre, code: &str, keyword: &str) {
     let tmp = tempfile::tempdir().expect("tempdir");
     match pre {
         Pre::Nothing => {}
@@ -623,35 +632,39 @@ fn check_usage(args: &[&str], pre: Pre, keyword: &str) {
         "the message must say one of `{keyword}`\n{ctx}"
     );
     assert!(
+        line.ends_with(&format!(" [{code}]")),
+        "the line must end with the code [{code}]\n{ctx}"
+    );
+    assert!(
         snapshot(tmp.path()) == before,
         "the scratch folder changed (something was written or removed)\n{ctx}"
     );
 }
 
 macro_rules! usage {
-    ($($test:ident: [$($arg:literal),*], $pre:expr, $keyword:literal;)*) => {
+    ($($test:ident: [$($arg:literal),*], $pre:expr, $code:literal, $keyword:literal;)*) => {
         $(#[test]
         fn $test() {
-            check_usage(&[$($arg),*], $pre, $keyword);
+            check_usage(&[$($arg),*], $pre, $code, $keyword);
         })*
     };
 }
 
 usage! {
-    usage_fps_zero: ["bake", "{in}", "-o", "{tmp}/out.glb", "--fps", "0"], Pre::Nothing, "fps";
-    usage_fps_over_1000: ["bake", "{in}", "-o", "{tmp}/out.glb", "--fps", "1001"], Pre::Nothing, "fps";
-    usage_fps_nan: ["bake", "{in}", "-o", "{tmp}/out.glb", "--fps", "nan"], Pre::Nothing, "fps";
-    usage_fps_infinite: ["bake", "{in}", "-o", "{tmp}/out.glb", "--fps", "inf"], Pre::Nothing, "fps";
+    usage_fps_zero: ["bake", "{in}", "-o", "{tmp}/out.glb", "--fps", "0"], Pre::Nothing, "INVALID_OPTION", "fps";
+    usage_fps_over_1000: ["bake", "{in}", "-o", "{tmp}/out.glb", "--fps", "1001"], Pre::Nothing, "INVALID_OPTION", "fps";
+    usage_fps_nan: ["bake", "{in}", "-o", "{tmp}/out.glb", "--fps", "nan"], Pre::Nothing, "INVALID_OPTION", "fps";
+    usage_fps_infinite: ["bake", "{in}", "-o", "{tmp}/out.glb", "--fps", "inf"], Pre::Nothing, "INVALID_OPTION", "fps";
     // --out-dir, not -o: the check must not depend on how an output name is parsed.
-    usage_jobs_zero: ["bake", "{in}", "--out-dir", "{tmp}/baked", "-j", "0"], Pre::Nothing, "jobs";
-    usage_embed_with_glb_output: ["bake", "{in}", "-o", "{tmp}/out.glb", "--embed"], Pre::Nothing, "embed";
-    usage_two_inputs_with_o: ["bake", "{in}", "{in2}", "-o", "{tmp}/out.glb"], Pre::Nothing, "-o";
-    usage_no_destination: ["bake", "{in}"], Pre::Nothing, "destination";
-    usage_output_is_a_directory: ["bake", "{in}", "-o", "{tmp}/outdir"], Pre::Dir("outdir"), "director|.glb|.gltf";
-    usage_output_is_a_directory_named_glb: ["bake", "{in}", "-o", "{tmp}/out.glb"], Pre::Dir("out.glb"), "director";
-    usage_output_is_the_input: ["bake", "{tmp}/in.gltf", "-o", "{tmp}/in.gltf"], Pre::Copy("ok_base.gltf", "in.gltf"), "input";
-    usage_output_is_the_input_spelled_differently: ["bake", "{tmp}/in.gltf", "-o", "{tmp}/./in.gltf"], Pre::Copy("ok_base.gltf", "in.gltf"), "input";
-    usage_output_is_the_input_glb: ["bake", "{tmp}/in.glb", "-o", "{tmp}/in.glb"], Pre::Copy("ok_base.glb", "in.glb"), "input";
+    usage_jobs_zero: ["bake", "{in}", "--out-dir", "{tmp}/baked", "-j", "0"], Pre::Nothing, "INVALID_OPTION", "jobs";
+    usage_embed_with_glb_output: ["bake", "{in}", "-o", "{tmp}/out.glb", "--embed"], Pre::Nothing, "OPTION_CONFLICT", "embed";
+    usage_two_inputs_with_o: ["bake", "{in}", "{in2}", "-o", "{tmp}/out.glb"], Pre::Nothing, "OPTION_CONFLICT", "-o";
+    usage_no_destination: ["bake", "{in}"], Pre::Nothing, "MISSING_OPTION", "destination";
+    usage_output_is_a_directory: ["bake", "{in}", "-o", "{tmp}/outdir"], Pre::Dir("outdir"), "INVALID_OUTPUT_NAME", "director|.glb|.gltf";
+    usage_output_is_a_directory_named_glb: ["bake", "{in}", "-o", "{tmp}/out.glb"], Pre::Dir("out.glb"), "IO_ERROR", "director";
+    usage_output_is_the_input: ["bake", "{tmp}/in.gltf", "-o", "{tmp}/in.gltf"], Pre::Copy("ok_base.gltf", "in.gltf"), "OUTPUT_OVERWRITES_INPUT", "input";
+    usage_output_is_the_input_spelled_differently: ["bake", "{tmp}/in.gltf", "-o", "{tmp}/./in.gltf"], Pre::Copy("ok_base.gltf", "in.gltf"), "OUTPUT_OVERWRITES_INPUT", "input";
+    usage_output_is_the_input_glb: ["bake", "{tmp}/in.glb", "-o", "{tmp}/in.glb"], Pre::Copy("ok_base.glb", "in.glb"), "OUTPUT_OVERWRITES_INPUT", "input";
 }
 
 #[cfg(unix)]
@@ -712,8 +725,9 @@ fn fifo_buffer_is_refused_not_waited_on() {
     let line = assert_refused(&run);
     let ctx = run.describe();
     assert!(
-        line.contains("fifo_buffer.gltf: buffers[0].uri"),
-        "the line must name the file and buffers[0].uri\n{ctx}"
+        line.contains("fifo_buffer.gltf: /buffers/0/uri: ")
+            && line.ends_with(" [BUFFER_FILE_UNREADABLE]"),
+        "the line must name the file, /buffers/0/uri and the code\n{ctx}"
     );
     assert!(
         has_keyword(&line, NOT_REGULAR),

@@ -106,7 +106,8 @@ fn an_unreadable_file_is_an_error_line_and_exit_2_but_others_are_reported() {
     let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error: ")).collect();
     assert_eq!(errors.len(), 1, "{err}");
     assert!(
-        errors[0].contains("times_decreasing.gltf: animations[0].samplers[1].input"),
+        errors[0].contains("times_decreasing.gltf: /animations/0/samplers/1/input: ")
+            && errors[0].ends_with(" [TIMES_NOT_INCREASING]"),
         "{err}"
     );
     let text = String::from_utf8(o.stdout).unwrap();
@@ -148,7 +149,7 @@ fn json_carries_every_field_and_nothing_else_is_on_stdout() {
     ]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let v = json_of(&o);
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], 2);
     assert_eq!(v["tool"], "gltf-resample");
     assert_eq!(v["version"], env!("CARGO_PKG_VERSION"));
     assert_eq!(v["options"]["fps"], 30.0);
@@ -179,7 +180,7 @@ fn json_carries_every_field_and_nothing_else_is_on_stdout() {
     ];
     let mut baked = 0;
     for f in files {
-        assert!(f["error"].is_null());
+        assert_eq!(f["errors"], serde_json::json!([]));
         for ch in f["channels"].as_array().unwrap() {
             let obj = ch.as_object().unwrap();
             let got: Vec<&str> = obj.keys().map(String::as_str).collect();

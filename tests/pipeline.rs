@@ -314,12 +314,13 @@ fn broken_file_is_reported_and_the_rest_written() {
         .filter(|l| l.starts_with("error: "))
         .collect();
     assert_eq!(errors.len(), 1, "{}", r.describe());
-    // error: FILE: where: what
+    // error: FILE: where: what [CODE]
     let rest = errors[0]
         .strip_prefix("error: assets/broken/times_decreasing.gltf: ")
         .unwrap_or_else(|| panic!("names the file: {}", errors[0]));
     let (place, what) = rest.split_once(": ").expect("where: what");
-    assert_eq!(place, "animations[0].samplers[1].input");
+    assert_eq!(place, "/animations/0/samplers/1/input");
+    assert!(what.ends_with(" [TIMES_NOT_INCREASING]"), "{what}");
     assert!(what.contains("not strictly increasing"), "{what}");
     assert_eq!(
         names(&snapshot(&t.path().join("out"))),
@@ -400,9 +401,15 @@ fn json_lines_parse_and_carry_the_fields() {
     );
     let broken = &files[0];
     assert_eq!(broken["status"], "error");
-    assert!(broken["error"]
+    let errors = broken["errors"].as_array().expect("errors");
+    assert_eq!(errors.len(), 1, "{broken}");
+    assert_eq!(errors[0]["code"], "TIMES_NOT_INCREASING");
+    assert_eq!(errors[0]["severity"], "error");
+    assert_eq!(errors[0]["pointer"], "/animations/0/samplers/1/input");
+    assert!(errors[0]["message"]
         .as_str()
-        .is_some_and(|e| e.contains("strictly increasing")));
+        .is_some_and(|e| e.contains("strictly increasing") && !e.contains('[')));
+    assert_eq!(broken["warnings"], serde_json::json!([]));
     assert_eq!(broken["output"], "out/broken/times_decreasing.gltf");
     for f in &files[1..] {
         assert_eq!(f["status"], "ok", "{f}");
@@ -422,6 +429,7 @@ fn json_lines_parse_and_carry_the_fields() {
         }
     }
     let s = &summary[0];
+    assert_eq!(s["schema_version"], 2);
     assert_eq!(s["summary"], true);
     assert_eq!(s["files"], 4);
     assert_eq!(s["failed"], 1);

@@ -64,17 +64,18 @@ fn bake(dir: &Path, doc: &Value, bin: &[u8], args: &[&str]) -> (PathBuf, Vec<Str
     (input, stderr.lines().map(str::to_string).collect())
 }
 
-/// Exactly one line must be `warning: IN: place: ...keyword...`.
-fn assert_warning(input: &Path, lines: &[String], place: &str, keyword: &str) {
-    let prefix = format!("warning: {}: {place}: ", input.display());
+/// Exactly one line must be `warning: IN: pointer: ...keyword... [CODE]`.
+fn assert_warning(input: &Path, lines: &[String], pointer: &str, code: &str, keyword: &str) {
+    let prefix = format!("warning: {}: {pointer}: ", input.display());
+    let suffix = format!(" [{code}]");
     let hits: Vec<&String> = lines
         .iter()
-        .filter(|l| l.starts_with(&prefix) && l.contains(keyword))
+        .filter(|l| l.starts_with(&prefix) && l.contains(keyword) && l.ends_with(&suffix))
         .collect();
     assert_eq!(
         hits.len(),
         1,
-        "expected one `{prefix}…{keyword}…` line, got:\n{}",
+        "expected one `{prefix}…{keyword}…{suffix}` line, got:\n{}",
         lines.join("\n")
     );
 }
@@ -89,7 +90,8 @@ fn non_unit_rotation_keys_are_normalized_with_a_warning() {
     assert_warning(
         &input,
         &lines,
-        "animations[0].samplers[1].output",
+        "/animations/0/samplers/1/output",
+        "ROTATION_NOT_UNIT",
         "not unit length",
     );
 }
@@ -100,7 +102,13 @@ fn loop_on_tracks_whose_ends_differ_falls_back_to_reflect() {
     let (doc, bin) = control();
     let (input, lines) = bake(tmp.path(), &doc, &bin, &["--ends", "loop"]);
     // The translation track's first and last keys differ.
-    assert_warning(&input, &lines, "animations[0].samplers[0]", "not cyclic");
+    assert_warning(
+        &input,
+        &lines,
+        "/animations/0/samplers/0",
+        "LOOP_ENDS_DIFFER",
+        "not cyclic",
+    );
     assert!(lines.iter().any(|l| l.contains("reflect")));
 }
 
@@ -118,7 +126,8 @@ fn sample_times_colliding_after_f32_rounding_warn() {
     assert_warning(
         &input,
         &lines,
-        "animations[0]",
+        "/animations/0",
+        "SAMPLE_TIMES_COLLIDE",
         "collide after f32 rounding",
     );
 }
@@ -130,7 +139,13 @@ fn unknown_extensions_pass_through_with_a_warning() {
     doc["extensionsUsed"] = json!(["EXT_made_up_here"]);
     doc["nodes"][0]["extensions"] = json!({"EXT_made_up_here": {"kept": true}});
     let (input, lines) = bake(tmp.path(), &doc, &bin, &[]);
-    assert_warning(&input, &lines, "extensionsUsed[0]", "EXT_made_up_here");
+    assert_warning(
+        &input,
+        &lines,
+        "/extensionsUsed/0",
+        "EXTENSION_UNKNOWN",
+        "EXT_made_up_here",
+    );
     // Passed through: the output still carries it.
     let out = std::fs::read(tmp.path().join("out.glb")).expect("read output");
     let text = String::from_utf8_lossy(&out);
@@ -152,7 +167,8 @@ fn an_unknown_extension_that_may_hold_an_index_keeps_every_accessor_in_place() {
     assert_warning(
         &input,
         &lines,
-        "nodes[0].extensions.VENDOR_outline",
+        "/nodes/0/extensions/VENDOR_outline",
+        "EXTENSION_MAY_HOLD_INDICES",
         "so that no index changes",
     );
     let out = tmp.path().join("out.glb");

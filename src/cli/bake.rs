@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use gltf_resample::batch::{plan, run, Destination, Mode, Summary};
-use gltf_resample::Error;
+use gltf_resample::error::{Code, Error};
 
 use super::args::BakeArgs;
 use super::report::{self, Reporter};
@@ -21,11 +21,13 @@ pub fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
         (_, _, true) => Destination::InPlace,
         _ if args.check || args.dry_run => {
             return Err(Error::usage(
+                Code::MissingOption,
                 "--check and --dry-run need -o OUT, --out-dir DIR or --in-place",
             ))
         }
         _ => {
             return Err(Error::usage(
+                Code::MissingOption,
                 "no destination: give -o OUT (one input), --out-dir DIR or --in-place",
             ))
         }

@@ -6,8 +6,8 @@
 use std::io::Write;
 use std::process::ExitCode;
 
+use gltf_resample::error::{Code, Error};
 use gltf_resample::inspect::{inspect_file, report, Gates, InspectOptions, PerKind};
-use gltf_resample::Error;
 
 use super::args::{CurveArgs, InspectArgs};
 use super::{pool, print_error, EXIT_ERROR, EXIT_FINDINGS};
@@ -17,7 +17,7 @@ use super::{pool, print_error, EXIT_ERROR, EXIT_FINDINGS};
 fn per_kind(base: PerKind, specs: &[String], flag: &str) -> Result<PerKind, Error> {
     specs.iter().try_fold(base, |acc, s| {
         acc.parse_over(s)
-            .map_err(|m| Error::usage(format!("{flag} {s}: {m}")))
+            .map_err(|m| Error::usage(Code::InvalidOption, format!("{flag} {s}: {m}")))
     })
 }
 
@@ -70,7 +70,8 @@ pub fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
     }
     if args.json {
         let doc = report::document_json(docs, &opts);
-        let text = serde_json::to_string_pretty(&doc).map_err(|e| Error::usage(e.to_string()))?;
+        let text = serde_json::to_string_pretty(&doc)
+            .map_err(|e| Error::usage(Code::Internal, e.to_string()))?;
         let _ = writeln!(out, "{text}");
     } else if args.files.len() > 1 {
         let _ = writeln!(

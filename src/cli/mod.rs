@@ -13,7 +13,7 @@ mod report;
 use std::io::Write;
 use std::process::ExitCode;
 
-use gltf_resample::Error;
+use gltf_resample::error::{Code, Error};
 
 /// Exit code of a run whose check found something (a stale output, a threshold exceeded).
 pub const EXIT_FINDINGS: u8 = 1;
@@ -59,10 +59,17 @@ pub fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, Error> {
     let mut b = rayon::ThreadPoolBuilder::new();
     if let Some(n) = jobs {
         if n == 0 {
-            return Err(Error::usage("-j/--jobs must be at least 1"));
+            return Err(Error::usage(
+                Code::InvalidOption,
+                "-j/--jobs must be at least 1",
+            ));
         }
         b = b.num_threads(n);
     }
-    b.build()
-        .map_err(|e| Error::usage(format!("cannot start {jobs:?} threads: {e}")))
+    b.build().map_err(|e| {
+        Error::usage(
+            Code::ThreadPoolFailed,
+            format!("cannot start {jobs:?} threads: {e}"),
+        )
+    })
 }

@@ -3,25 +3,31 @@
 
 use std::process::ExitCode;
 
+use gltf_resample::error::{Code, Error};
 use gltf_resample::io::write::{write_atomic, Content, Encoded};
 use gltf_resample::plot::{plot_file, PlotKind};
-use gltf_resample::Error;
 
 use super::args::PlotArgs;
 use super::inspect::inspect_options;
 
 /// `--size WIDTHxHEIGHT` (`x` or `X`), each side 64 to 10000 pixels.
 fn parse_size(s: &str) -> Result<(u32, u32), Error> {
-    let bad = || Error::usage(format!("--size {s}: expected WIDTHxHEIGHT, e.g. 900x360"));
+    let bad = || {
+        Error::usage(
+            Code::InvalidOption,
+            format!("--size {s}: expected WIDTHxHEIGHT, e.g. 900x360"),
+        )
+    };
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
     let (w, h): (u32, u32) = (
         w.trim().parse().map_err(|_| bad())?,
         h.trim().parse().map_err(|_| bad())?,
     );
     if !(64..=10_000).contains(&w) || !(64..=10_000).contains(&h) {
-        return Err(Error::usage(format!(
-            "--size {s}: each side must be 64..10000 pixels"
-        )));
+        return Err(Error::usage(
+            Code::InvalidOption,
+            format!("--size {s}: each side must be 64..10000 pixels"),
+        ));
     }
     Ok((w, h))
 }
@@ -34,6 +40,7 @@ pub fn plot_command(args: &PlotArgs) -> Result<ExitCode, Error> {
         (Some(o), _) => {
             if args.filter.channel.is_none() {
                 return Err(Error::usage(
+                    Code::MissingOption,
                     "an SVG shows one channel: give --channel SELECTOR (or use --html)",
                 ));
             }
@@ -41,7 +48,12 @@ pub fn plot_command(args: &PlotArgs) -> Result<ExitCode, Error> {
             (PlotKind::Svg(width, height), o)
         }
         (None, Some(h)) => (PlotKind::Html, h),
-        (None, None) => return Err(Error::usage("give -o OUT.svg or --html OUT.html")),
+        (None, None) => {
+            return Err(Error::usage(
+                Code::MissingOption,
+                "give -o OUT.svg or --html OUT.html",
+            ))
+        }
     };
     let text = plot_file(&args.file, &opts, &filter, kind)?;
     let encoded = Encoded {
@@ -63,14 +75,14 @@ mod tests {
         for bad in ["900", "x360", "900x", "ax360", "-900x360"] {
             let e = parse_size(bad).unwrap_err().to_string();
             assert!(
-                e.ends_with("expected WIDTHxHEIGHT, e.g. 900x360"),
+                e.ends_with("expected WIDTHxHEIGHT, e.g. 900x360 [INVALID_OPTION]"),
                 "{bad}: {e}"
             );
         }
         for small in ["63x360", "900x10001"] {
             let e = parse_size(small).unwrap_err().to_string();
             assert!(
-                e.ends_with("each side must be 64..10000 pixels"),
+                e.ends_with("each side must be 64..10000 pixels [INVALID_OPTION]"),
                 "{small}: {e}"
             );
         }

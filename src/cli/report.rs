@@ -95,6 +95,7 @@ impl Reporter<'_> {
     pub fn summary(&self, s: &Summary, planned: usize) {
         if self.args.json {
             let v = serde_json::json!({
+                "schema_version": gltf_resample::batch::SCHEMA_VERSION,
                 "summary": true,
                 "files": s.files,
                 "planned": planned,

@@ -7,8 +7,9 @@ use super::metrics::{Kind, MetricOptions};
 use super::{ChannelReport, FileInspection, InspectOptions, PerKind};
 use crate::options::{Ends, LinearMode, Overshoot, RotationMode};
 
-/// The version of the JSON layout; bumped on any incompatible change.
-pub const SCHEMA_VERSION: u32 = 1;
+/// The version of the JSON layout (described by `docs/inspect.schema.json`); bumped on any
+/// incompatible change.
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// A number in at most 4 significant digits, plain or in exponent form.
 pub fn num(v: f64) -> String {
@@ -419,9 +420,9 @@ pub fn channel_json(r: &ChannelReport) -> Value {
 pub fn file_json(f: &FileInspection) -> Value {
     json!({
         "file": f.file,
-        "error": Value::Null,
+        "errors": [],
         "animations": f.animations,
-        "warnings": f.warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),
+        "warnings": f.warnings.iter().map(|w| w.diagnostic().to_json()).collect::<Vec<_>>(),
         "channels": f.channels.iter().map(channel_json).collect::<Vec<_>>(),
         "exceeded": f.channels.iter().filter(|r| !r.exceeded.is_empty()).count(),
     })
@@ -429,7 +430,7 @@ pub fn file_json(f: &FileInspection) -> Value {
 
 /// A file that could not be inspected, as JSON.
 pub fn error_json(file: &std::path::Path, error: &crate::error::Error) -> Value {
-    json!({"file": file, "error": error.to_string(), "animations": Value::Null,
+    json!({"file": file, "errors": [error.to_json(file)], "animations": Value::Null,
            "warnings": [], "channels": [], "exceeded": 0})
 }
 

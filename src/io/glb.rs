@@ -6,7 +6,7 @@
 
 use std::ops::Range;
 
-use crate::error::{Error, Result, Warning};
+use crate::error::{Code, Error, Result, Warning};
 
 /// `glTF` as a little-endian u32.
 pub const MAGIC: &[u8; 4] = b"glTF";
@@ -33,27 +33,31 @@ fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
 pub fn split(bytes: &[u8], warnings: &mut Vec<Warning>) -> Result<GlbChunks> {
     const HEADER: &str = "GLB header";
     if bytes.len() < 12 {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::GlbTooShort,
             HEADER,
             format!("file has {} bytes, a GLB header needs 12", bytes.len()),
         ));
     }
     if bytes.get(..4) != Some(&MAGIC[..]) {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::GlbBadMagic,
             HEADER,
             "magic is not 'glTF': this is not a binary glTF file",
         ));
     }
     let version = u32_at(bytes, 4).unwrap_or(0);
     if version != 2 {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::GlbBadVersion,
             HEADER,
             format!("container version {version}; only glTF 2.0 (version 2) is supported"),
         ));
     }
     let length = u32_at(bytes, 8).unwrap_or(0) as usize;
     if length != bytes.len() {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::GlbLengthMismatch,
             HEADER,
             format!(
                 "header gives a total length of {length} bytes but the file has {}",
@@ -69,7 +73,8 @@ pub fn split(bytes: &[u8], warnings: &mut Vec<Warning>) -> Result<GlbChunks> {
         let place = format!("GLB chunk {index}");
         let left = bytes.len() - at;
         if left < 8 {
-            return Err(Error::input(
+            return Err(Error::new(
+                Code::GlbChunkTruncated,
                 place,
                 format!("chunk header needs 8 bytes at offset {at}, only {left} remain"),
             ));
@@ -80,7 +85,7 @@ pub fn split(bytes: &[u8], warnings: &mut Vec<Warning>) -> Result<GlbChunks> {
         let end = match start.checked_add(chunk_len) {
             Some(end) if end <= bytes.len() => end,
             _ => {
-                return Err(Error::input(
+                return Err(Error::new(Code::GlbChunkTruncated,
                     place,
                     format!(
                         "chunk length {chunk_len} at offset {start} runs past the end of the file ({} bytes remain)",
@@ -92,26 +97,36 @@ pub fn split(bytes: &[u8], warnings: &mut Vec<Warning>) -> Result<GlbChunks> {
         match (index, chunk_type) {
             (0, CHUNK_JSON) => json = Some(start..end),
             (0, other) => {
-                return Err(Error::input(
+                return Err(Error::new(
+                    Code::GlbFirstChunkNotJson,
                     place,
                     format!("the first chunk must be JSON, found chunk type 0x{other:08X}"),
                 ))
             }
             (1, CHUNK_BIN) => bin = Some(start..end),
-            (_, CHUNK_JSON) => return Err(Error::input(place, "a second JSON chunk")),
+            (_, CHUNK_JSON) => {
+                return Err(Error::new(
+                    Code::GlbChunkOrder,
+                    place,
+                    "a second JSON chunk",
+                ))
+            }
             (_, CHUNK_BIN) => {
-                return Err(Error::input(
+                return Err(Error::new(
+                    Code::GlbChunkOrder,
                     place,
                     "a BIN chunk must be the second chunk, and there may be only one",
                 ))
             }
             (_, other) => warnings.push(Warning::new(
+                Code::GlbUnknownChunk,
                 place.clone(),
                 format!("unknown chunk type 0x{other:08X} ignored"),
             )),
         }
         if !chunk_len.is_multiple_of(4) {
             warnings.push(Warning::new(
+                Code::GlbChunkUnaligned,
                 place,
                 format!("chunk length {chunk_len} is not a multiple of 4"),
             ));
@@ -121,7 +136,11 @@ pub fn split(bytes: &[u8], warnings: &mut Vec<Warning>) -> Result<GlbChunks> {
     }
     match json {
         Some(json) => Ok(GlbChunks { json, bin }),
-        None => Err(Error::input("GLB chunk 0", "the file has no JSON chunk")),
+        None => Err(Error::new(
+            Code::GlbNoJsonChunk,
+            "GLB chunk 0",
+            "the file has no JSON chunk",
+        )),
     }
 }
 

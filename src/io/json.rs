@@ -6,7 +6,7 @@
 
 use serde_json::Value;
 
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 
 /// `parent.key` as a place string (`parent` may be empty).
 pub fn join(parent: &str, key: &str) -> String {
@@ -35,7 +35,8 @@ pub fn opt_usize(obj: &Value, key: &str, place: &str) -> Result<Option<usize>> {
         None => Ok(None),
         Some(v) => match v.as_u64().and_then(|n| usize::try_from(n).ok()) {
             Some(n) => Ok(Some(n)),
-            None => Err(Error::input(
+            None => Err(Error::new(
+                Code::WrongType,
                 join(place, key),
                 format!("must be a non-negative integer, found {v}"),
             )),
@@ -45,8 +46,13 @@ pub fn opt_usize(obj: &Value, key: &str, place: &str) -> Result<Option<usize>> {
 
 /// `obj[key]` as a non-negative integer; missing is an error.
 pub fn req_usize(obj: &Value, key: &str, place: &str) -> Result<usize> {
-    opt_usize(obj, key, place)?
-        .ok_or_else(|| Error::input(join(place, key), "is required but missing"))
+    opt_usize(obj, key, place)?.ok_or_else(|| {
+        Error::new(
+            Code::RequiredMissing,
+            join(place, key),
+            "is required but missing",
+        )
+    })
 }
 
 /// `obj[key]` as a non-negative integer that fits in `u64`, if present.
@@ -55,7 +61,8 @@ pub fn opt_u64(obj: &Value, key: &str, place: &str) -> Result<Option<u64>> {
         None => Ok(None),
         Some(v) => match v.as_u64() {
             Some(n) => Ok(Some(n)),
-            None => Err(Error::input(
+            None => Err(Error::new(
+                Code::WrongType,
                 join(place, key),
                 format!("must be a non-negative integer, found {v}"),
             )),
@@ -68,7 +75,8 @@ pub fn opt_str<'a>(obj: &'a Value, key: &str, place: &str) -> Result<Option<&'a 
     match obj.get(key) {
         None => Ok(None),
         Some(Value::String(s)) => Ok(Some(s)),
-        Some(v) => Err(Error::input(
+        Some(v) => Err(Error::new(
+            Code::WrongType,
             join(place, key),
             format!("must be a string, found {}", type_name(v)),
         )),
@@ -80,7 +88,8 @@ pub fn opt_bool(obj: &Value, key: &str, place: &str) -> Result<bool> {
     match obj.get(key) {
         None => Ok(false),
         Some(Value::Bool(b)) => Ok(*b),
-        Some(v) => Err(Error::input(
+        Some(v) => Err(Error::new(
+            Code::WrongType,
             join(place, key),
             format!("must be a boolean, found {}", type_name(v)),
         )),
@@ -92,7 +101,8 @@ pub fn opt_array<'a>(obj: &'a Value, key: &str, place: &str) -> Result<&'a [Valu
     match obj.get(key) {
         None => Ok(&[]),
         Some(Value::Array(a)) => Ok(a),
-        Some(v) => Err(Error::input(
+        Some(v) => Err(Error::new(
+            Code::WrongType,
             join(place, key),
             format!("must be an array, found {}", type_name(v)),
         )),
@@ -104,7 +114,8 @@ pub fn object<'a>(v: &'a Value, place: &str) -> Result<&'a Value> {
     if v.is_object() {
         Ok(v)
     } else {
-        Err(Error::input(
+        Err(Error::new(
+            Code::WrongType,
             place,
             format!("must be an object, found {}", type_name(v)),
         ))
@@ -117,7 +128,8 @@ pub fn item<'a>(doc: &'a Value, key: &str, index: usize, user: &str) -> Result<&
     let items = opt_array(doc, key, "")?;
     match items.get(index) {
         Some(v) => object(v, &format!("{key}[{index}]")),
-        None => Err(Error::input(
+        None => Err(Error::new(
+            Code::IndexOutOfRange,
             user,
             format!(
                 "refers to {key}[{index}], but the document has {} {key}",
@@ -132,9 +144,13 @@ pub fn index_of(v: &Value, place: &str, what: &str, len: usize) -> Result<usize>
     let i = v
         .as_u64()
         .and_then(|i| usize::try_from(i).ok())
-        .ok_or_else(|| Error::input(place, format!("not a {what} index: {v}")))?;
+        .ok_or_else(|| Error::new(Code::WrongType, place, format!("not a {what} index: {v}")))?;
     if i >= len {
-        return Err(Error::input(place, format!("{what} {i} does not exist")));
+        return Err(Error::new(
+            Code::IndexOutOfRange,
+            place,
+            format!("{what} {i} does not exist"),
+        ));
     }
     Ok(i)
 }

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use crate::error::{Error, Result, Warning};
+use crate::error::{Code, Error, Result, Warning};
 use crate::io::bytes::Bytes;
 use crate::io::{glb, json, uri};
 
@@ -61,20 +61,29 @@ pub fn read_asset(path: &Path) -> Result<Asset> {
     let meta = std::fs::metadata(path).map_err(|e| Error::io(path, &e))?;
     if !meta.is_file() {
         // A FIFO or device would block or never end; a folder is a usage slip.
-        return Err(
-            Error::input("", "not a regular file (a folder, FIFO or device)").in_file(path),
-        );
+        return Err(Error::new(
+            Code::NotAFile,
+            "",
+            "not a regular file (a folder, FIFO or device)",
+        )
+        .in_file(path));
     }
     let size = meta.len();
     if size > MAX_FILE_BYTES {
-        return Err(Error::limit(
+        return Err(Error::new(
+            Code::FileTooLarge,
             "",
             format!("the file has {size} bytes, over the limit of {MAX_FILE_BYTES}"),
         )
         .in_file(path));
     }
     let len = usize::try_from(size).map_err(|_| {
-        Error::limit("", format!("the file has {size} bytes, too many to hold")).in_file(path)
+        Error::new(
+            Code::FileTooLarge,
+            "",
+            format!("the file has {size} bytes, too many to hold"),
+        )
+        .in_file(path)
     })?;
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, &e))?;
     let bytes = super::read::read_len(&file, len).map_err(|e| Error::io(path, &e))?;
@@ -149,6 +158,7 @@ fn parse_json(text: &[u8], place: &str, warnings: &mut Vec<Warning>) -> Result<V
     let text = match text.strip_prefix(b"\xEF\xBB\xBF") {
         Some(rest) => {
             warnings.push(Warning::new(
+                Code::JsonBom,
                 place,
                 "JSON starts with a byte-order mark (glTF forbids it); ignored",
             ));
@@ -157,7 +167,8 @@ fn parse_json(text: &[u8], place: &str, warnings: &mut Vec<Warning>) -> Result<V
         None => text,
     };
     if text.iter().all(|b| b.is_ascii_whitespace()) {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::EmptyFile,
             place,
             if place.is_empty() {
                 "the file is empty"
@@ -172,10 +183,11 @@ fn parse_json(text: &[u8], place: &str, warnings: &mut Vec<Warning>) -> Result<V
             serde_json::error::Category::Io | serde_json::error::Category::Syntax => "invalid JSON",
             serde_json::error::Category::Data => "unexpected JSON",
         };
-        Error::input(place, format!("{what}: {e}"))
+        Error::new(Code::JsonSyntax, place, format!("{what}: {e}"))
     })?;
     if !doc.is_object() {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::JsonNotObject,
             place,
             format!(
                 "the document must be a JSON object, found {}",
@@ -190,6 +202,7 @@ fn parse_json(text: &[u8], place: &str, warnings: &mut Vec<Warning>) -> Result<V
 fn check_version(doc: &Value, warnings: &mut Vec<Warning>) -> Result<()> {
     let Some(asset) = doc.get("asset") else {
         warnings.push(Warning::new(
+            Code::AssetVersionMissing,
             "asset",
             "missing; assuming glTF 2.0 (the property is required)",
         ));
@@ -200,13 +213,15 @@ fn check_version(doc: &Value, warnings: &mut Vec<Warning>) -> Result<()> {
         if let Some(v) = json::opt_str(asset, key, "asset")? {
             let major = v.split('.').next().unwrap_or("");
             if major != "2" {
-                return Err(Error::input(
+                return Err(Error::new(
+                    Code::UnsupportedVersion,
                     format!("asset.{key}"),
                     format!("is \"{v}\"; only glTF 2.x is supported"),
                 ));
             }
         } else if key == "version" {
             warnings.push(Warning::new(
+                Code::AssetVersionMissing,
                 "asset.version",
                 "missing; assuming glTF 2.0 (the property is required)",
             ));
@@ -253,22 +268,23 @@ pub fn check_required_extensions(doc: &Value) -> Result<Vec<Warning>> {
     for (i, ext) in required.iter().enumerate() {
         let place = format!("extensionsRequired[{i}]");
         let Some(name) = ext.as_str() else {
-            return Err(Error::input(place, "must be a string"));
+            return Err(Error::new(Code::WrongType, place, "must be a string"));
         };
         if UNREADABLE.contains(&name) {
-            return Err(Error::input(
+            return Err(Error::new(Code::ExtensionUnsupported,
                 place,
                 format!("the asset requires {name} (compressed buffer views), which this tool cannot decode"),
             ));
         }
         if !known_pass_through(name) {
-            return Err(Error::input(
+            return Err(Error::new(Code::ExtensionRequiredUnknown,
                 place,
                 format!("the asset requires {name}, an extension this tool does not know, so it cannot tell what the extension changes"),
             ));
         }
         if !used.iter().any(|u| u.as_str() == Some(name)) {
             warnings.push(Warning::new(
+                Code::ExtensionRequiredNotUsed,
                 place,
                 format!("{name} is required but not listed in extensionsUsed"),
             ));
@@ -277,10 +293,11 @@ pub fn check_required_extensions(doc: &Value) -> Result<Vec<Warning>> {
     for (i, ext) in used.iter().enumerate() {
         let place = format!("extensionsUsed[{i}]");
         let Some(name) = ext.as_str() else {
-            return Err(Error::input(place, "must be a string"));
+            return Err(Error::new(Code::WrongType, place, "must be a string"));
         };
         if !known_pass_through(name) && !UNREADABLE.contains(&name) {
             warnings.push(Warning::new(
+                Code::ExtensionUnknown,
                 place,
                 format!("unknown extension {name} passed through"),
             ));
@@ -305,17 +322,23 @@ fn load_buffers(
         let place = format!("buffers[{i}]");
         let b = json::object(b, &place)?;
         let len = json::opt_u64(b, "byteLength", &place)?.ok_or_else(|| {
-            Error::input(json::join(&place, "byteLength"), "is required but missing")
+            Error::new(
+                Code::RequiredMissing,
+                json::join(&place, "byteLength"),
+                "is required but missing",
+            )
         })?;
         if len > MAX_BUFFER_BYTES {
-            return Err(Error::limit(
+            return Err(Error::new(
+                Code::BufferTooLarge,
                 json::join(&place, "byteLength"),
                 format!("{len} bytes is over the limit of {MAX_BUFFER_BYTES} bytes per buffer"),
             ));
         }
         total = total.saturating_add(len);
         if total > MAX_BUFFER_BYTES {
-            return Err(Error::limit(
+            return Err(Error::new(
+                Code::BufferTooLarge,
                 json::join(&place, "byteLength"),
                 format!("the buffers add up to more than the limit of {MAX_BUFFER_BYTES} bytes"),
             ));
@@ -326,6 +349,7 @@ fn load_buffers(
         let first_takes_bin = list.first().is_some_and(|b| b.get("uri").is_none());
         if !first_takes_bin {
             warnings.push(Warning::new(
+                Code::GlbBinUnused,
                 "GLB chunk 1",
                 "the BIN chunk is not used by buffers[0] and is ignored",
             ));
@@ -336,13 +360,19 @@ fn load_buffers(
         let place = format!("buffers[{i}]");
         let uri_place = json::join(&place, "uri");
         // `len` <= MAX_BUFFER_BYTES, which fits in usize on 64-bit targets.
-        let want = usize::try_from(len)
-            .map_err(|_| Error::limit(&place, format!("{len} bytes do not fit in memory")))?;
+        let want = usize::try_from(len).map_err(|_| {
+            Error::new(
+                Code::BufferTooLarge,
+                &place,
+                format!("{len} bytes do not fit in memory"),
+            )
+        })?;
         let mut data = match json::opt_str(b, "uri", &place)? {
             Some(u) if uri::is_data_uri(u) => {
-                let d = uri::decode_data_uri(u).map_err(|m| Error::input(&uri_place, m))?;
+                let d = uri::decode_data_uri(u)
+                    .map_err(|m| Error::new(Code::BufferUriInvalid, &uri_place, m))?;
                 if !d.is_buffer_media_type() {
-                    warnings.push(Warning::new(
+                    warnings.push(Warning::new(Code::DataUriMediaType,
                         &uri_place,
                         format!(
                             "data: URI media type '{}' is not application/octet-stream or application/gltf-buffer",
@@ -353,14 +383,16 @@ fn load_buffers(
                 Bytes::from(d.bytes)
             }
             Some(u) => {
-                let file =
-                    uri::resolve_relative(dir, u).map_err(|m| Error::input(&uri_place, m))?;
-                uri::read_prefix(&file, len).map_err(|m| Error::input(&uri_place, m))?
+                let file = uri::resolve_relative(dir, u)
+                    .map_err(|(code, m)| Error::new(code, &uri_place, m))?;
+                uri::read_prefix(&file, len)
+                    .map_err(|m| Error::new(Code::BufferFileUnreadable, &uri_place, m))?
             }
             None if i == 0 && container == Container::Glb => match bin.take() {
                 Some(bin) => {
                     if bin.len() < want {
-                        return Err(Error::input(
+                        return Err(Error::new(
+                            Code::GlbBinTooShort,
                             json::join(&place, "byteLength"),
                             format!(
                                 "is {len} but the GLB BIN chunk has only {} bytes",
@@ -369,7 +401,7 @@ fn load_buffers(
                         ));
                     }
                     if bin.len() - want > 3 {
-                        warnings.push(Warning::new(
+                        warnings.push(Warning::new(Code::GlbBinTooLong,
                             "GLB chunk 1",
                             format!(
                                 "the BIN chunk has {} bytes, more than buffers[0].byteLength {len} plus padding",
@@ -380,7 +412,8 @@ fn load_buffers(
                     bin
                 }
                 None => {
-                    return Err(Error::input(
+                    return Err(Error::new(
+                        Code::BufferUriMissing,
                         &uri_place,
                         "missing, and the GLB file has no BIN chunk to stand for it",
                     ))
@@ -391,14 +424,16 @@ fn load_buffers(
                 continue;
             }
             None => {
-                return Err(Error::input(
+                return Err(Error::new(
+                    Code::BufferUriMissing,
                     &uri_place,
                     "missing (only the first buffer of a GLB file may omit it)",
                 ))
             }
         };
         if data.len() < want {
-            return Err(Error::input(
+            return Err(Error::new(
+                Code::BufferTooShort,
                 json::join(&place, "byteLength"),
                 format!("is {len} but the data has only {} bytes", data.len()),
             ));

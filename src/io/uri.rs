@@ -1,7 +1,8 @@
 //! Buffer URIs: `data:` URIs (base64) and relative file references confined to the asset's
 //! folder (no absolute paths, no other schemes, no `..` or symlink escapes).
 //!
-//! Functions here return a plain message on failure; the caller places it (`buffers[i].uri`).
+//! Functions here return a plain message on failure (with its [`Code`] where one function
+//! finds several conditions); the caller places it (`buffers[i].uri`).
 
 use std::path::{Component, Path, PathBuf};
 
@@ -10,6 +11,7 @@ use base64::engine::DecodePaddingMode;
 use base64::Engine;
 
 use super::bytes::Bytes;
+use crate::error::Code;
 
 /// Base64 as exporters write it: standard alphabet, padding optional.
 const BASE64: GeneralPurpose = GeneralPurpose::new(
@@ -97,22 +99,23 @@ fn scheme(uri: &str) -> Option<&str> {
 
 /// Resolve a relative file URI against `dir` (the asset's canonical folder) and return the
 /// canonical path of an existing regular file inside `dir`.
-pub fn resolve_relative(dir: &Path, uri: &str) -> Result<PathBuf, String> {
+pub fn resolve_relative(dir: &Path, uri: &str) -> Result<PathBuf, (Code, String)> {
+    let invalid = |m: String| (Code::BufferUriInvalid, m);
     if let Some(s) = scheme(uri) {
-        return Err(if s.len() == 1 {
+        return Err(invalid(if s.len() == 1 {
             format!("'{uri}' is an absolute path; only paths relative to the asset are allowed")
         } else {
             format!("URI scheme '{s}:' is not allowed; only data: URIs and relative paths are")
-        });
+        }));
     }
-    let decoded = percent_decode(uri)?;
+    let decoded = percent_decode(uri).map_err(invalid)?;
     if decoded.contains('\0') {
-        return Err(format!("'{uri}' contains a NUL character"));
+        return Err(invalid(format!("'{uri}' contains a NUL character")));
     }
     if decoded.starts_with('/') || decoded.starts_with('\\') {
-        return Err(format!(
+        return Err(invalid(format!(
             "'{uri}' is an absolute path; only paths relative to the asset are allowed"
-        ));
+        )));
     }
     let mut parts: Vec<&str> = Vec::new();
     for part in decoded.split(['/', '\\']) {
@@ -120,14 +123,14 @@ pub fn resolve_relative(dir: &Path, uri: &str) -> Result<PathBuf, String> {
             "" | "." => {}
             ".." => {
                 if parts.pop().is_none() {
-                    return Err(format!("'{uri}' leaves the asset's folder"));
+                    return Err(invalid(format!("'{uri}' leaves the asset's folder")));
                 }
             }
             p => parts.push(p),
         }
     }
     if parts.is_empty() {
-        return Err(format!("'{uri}' does not name a file"));
+        return Err(invalid(format!("'{uri}' does not name a file")));
     }
     let mut full = dir.to_path_buf();
     for p in &parts {
@@ -137,26 +140,37 @@ pub fn resolve_relative(dir: &Path, uri: &str) -> Result<PathBuf, String> {
         match (comps.next(), comps.next()) {
             (Some(Component::Normal(_)), None) => full.push(p),
             _ => {
-                return Err(format!(
+                return Err(invalid(format!(
                     "'{uri}' has a path part '{p}' that is not a plain name"
-                ))
+                )))
             }
         }
     }
     let canonical = match full.canonicalize() {
         Ok(c) => c,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return Err(format!("file '{decoded}' not found next to the asset"))
+            return Err((
+                Code::BufferFileMissing,
+                format!("file '{decoded}' not found next to the asset"),
+            ))
         }
-        Err(e) => return Err(format!("cannot resolve '{decoded}': {e}")),
+        Err(e) => {
+            return Err((
+                Code::BufferFileUnreadable,
+                format!("cannot resolve '{decoded}': {e}"),
+            ))
+        }
     };
     if !canonical.starts_with(dir) {
-        return Err(format!(
+        return Err(invalid(format!(
             "'{decoded}' resolves outside the asset's folder (through a symlink)"
-        ));
+        )));
     }
     if !canonical.is_file() {
-        return Err(format!("'{decoded}' is not a regular file"));
+        return Err((
+            Code::BufferFileUnreadable,
+            format!("'{decoded}' is not a regular file"),
+        ));
     }
     Ok(canonical)
 }
@@ -232,8 +246,10 @@ mod tests {
             ("", "does not name a file"),
             ("no-such-file-gltf-resample.bin", "not found"),
         ] {
-            let e = resolve_relative(&dir, uri).unwrap_err();
+            let (code, e) = resolve_relative(&dir, uri).unwrap_err();
             assert!(e.contains(want), "{uri}: {e}");
+            let missing = want == "not found";
+            assert_eq!(code == Code::BufferFileMissing, missing, "{uri}: {code:?}");
         }
     }
 }

@@ -87,7 +87,7 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 use crate::baked::BakedAnimation;
-use crate::error::{Error, Result, Warning};
+use crate::error::{Code, Error, Result, Warning};
 use crate::io::source::Asset;
 
 use compact::SamplerId;
@@ -178,7 +178,11 @@ pub(crate) fn encode_with(
         None => rayon::join(|| asset.json.clone(), finite),
     };
     if !doc.is_object() {
-        return Err(Error::input("", "the document is not a JSON object"));
+        return Err(Error::new(
+            Code::JsonNotObject,
+            "",
+            "the document is not a JSON object",
+        ));
     }
     let replaced = replaced_samplers(&doc, &baked)?;
 
@@ -186,6 +190,7 @@ pub(crate) fn encode_with(
     let mut warnings = Vec::new();
     if let Some(held) = &plan.held {
         warnings.push(Warning::new(
+            Code::ExtensionMayHoldIndices,
             held.by.place.as_str(),
             format!(
                 "{} is an extension this tool does not know, and it holds integers that may be \
@@ -274,12 +279,15 @@ fn refuse_overwriting_inputs(asset: &Asset, files: &[(PathBuf, Content)]) -> Res
         }
         for (place, file) in &resources {
             if same_file(path, file) {
-                return Err(Error::usage(format!(
+                return Err(Error::usage(
+                    Code::OutputOverwritesInput,
+                    format!(
                     "{} would overwrite {} ({}), which the input uses; choose another output name",
                     path.display(),
                     file.display(),
                     place
-                )));
+                ),
+                ));
             }
         }
         if n > 0 {
@@ -302,10 +310,18 @@ fn replaced_samplers(doc: &Value, baked: &[BakedAnimation]) -> Result<BTreeSet<S
                 .and_then(|a| a.get(s.sampler))
                 .is_some_and(Value::is_object);
             if !exists {
-                return Err(Error::input(place, "baked sampler does not exist"));
+                return Err(Error::new(
+                    Code::BakedDataInvalid,
+                    place,
+                    "baked sampler does not exist",
+                ));
             }
             if !set.insert((anim.index, s.sampler)) {
-                return Err(Error::input(place, "sampler baked twice"));
+                return Err(Error::new(
+                    Code::BakedDataInvalid,
+                    place,
+                    "sampler baked twice",
+                ));
             }
         }
     }
@@ -317,7 +333,7 @@ fn set_generator(doc: &mut Value) -> Result<()> {
     let asset = doc
         .get_mut("asset")
         .and_then(Value::as_object_mut)
-        .ok_or_else(|| Error::input("asset", "missing or not an object"))?;
+        .ok_or_else(|| Error::new(Code::WrongType, "asset", "missing or not an object"))?;
     asset.insert("generator".into(), Value::from(GENERATOR));
     Ok(())
 }

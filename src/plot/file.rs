@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::{channel_svg, review_html, ChannelChart};
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 use crate::grid::grid;
 use crate::inspect::report::labelled_row;
 use crate::inspect::{animation_range, inspect_set, ChannelReport, Filter, InspectOptions};
@@ -99,15 +99,19 @@ pub fn plot_file(
         let inspection = inspect_set(path, &asset.json, &set, warnings, opts, filter);
         let rows = &inspection.channels;
         if rows.is_empty() {
-            return Err(Error::usage(match &filter.channel {
-                Some(sel) => format!("no channel matches --channel {sel}"),
-                None => "the file has no animation channel to draw".to_string(),
-            }));
+            return Err(Error::usage(
+                Code::NoChannelMatches,
+                match &filter.channel {
+                    Some(sel) => format!("no channel matches --channel {sel}"),
+                    None => "the file has no animation channel to draw".to_string(),
+                },
+            ));
         }
         let mut drawn = Vec::with_capacity(rows.len());
         for r in rows {
             let (track, range) = find_track(&set, r).ok_or_else(|| {
-                Error::input(
+                Error::new(
+                    Code::Internal,
                     format!("animations[{}].samplers[{}]", r.animation, r.sampler),
                     "channel not found",
                 )
@@ -131,7 +135,7 @@ pub fn plot_file(
                 } else {
                     let names: Vec<String> =
                         drawn.iter().take(8).map(|d| d.0.title.clone()).collect();
-                    Err(Error::usage(format!(
+                    Err(Error::usage(Code::ChannelAmbiguous, format!(
                         "--channel matches {} channels ({}{}); an SVG shows one: narrow it (NODE/PATH), or use --html",
                         drawn.len(),
                         names.join(", "),

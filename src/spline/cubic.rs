@@ -8,7 +8,7 @@ use super::hermite::{power_basis, power_rows, Hermite};
 use super::rotation::{unit, UnitHermite};
 use super::walk::{by_columns, put_f32, row, walk, Columns, Piece, Segments};
 use super::{check_keys, Curve};
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 
 /// The CUBICSPLINE curve of `times` and `values` (`3 n width` numbers, per key `a_k v_k b_k`).
 /// With `rotation` (width 4) the value is normalized after evaluation, and a value key of
@@ -81,7 +81,8 @@ fn check(times: &[f64], values: &[f64], width: usize, rotation: bool) -> Result<
             let v = cubic_part(values, width, k, Part::Value).unwrap_or_default();
             let len2: f64 = v.iter().map(|x| x * x).sum();
             if len2.is_nan() || len2 <= 0.0 {
-                return Err(Error::input(
+                return Err(Error::new(
+                    Code::RotationKeyZero,
                     "output",
                     format!("rotation key {k} has zero length and cannot be normalized"),
                 ));

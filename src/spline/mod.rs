@@ -33,7 +33,7 @@ use std::borrow::Cow;
 pub use rotation::{componentwise_spline, is_cyclic_rotation, RotationSpline};
 pub use vector::{is_cyclic, VectorSpline};
 
-use crate::error::{Error, Result, Warning};
+use crate::error::{Code, Error, Result, Warning};
 use crate::options::{Ends, LinearMode, RotationMode, SplineOptions};
 use crate::track::{Interpolation, Track};
 
@@ -209,6 +209,7 @@ fn loop_warning(
             kind
         };
         vec![Warning::new(
+            Code::LoopEndsDiffer,
             place,
             format!("--ends loop: the track is not cyclic ({why}); its ends use reflect"),
         )]
@@ -252,7 +253,8 @@ pub fn sample_grid_into(
 ) -> Result<Vec<Warning>> {
     let width = grid_width(track);
     if Some(out.len()) != times.len().checked_mul(width) {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::Internal,
             track.place(),
             format!(
                 "internal: {} floats of room for {} times of width {width}",
@@ -300,7 +302,8 @@ pub fn sample_grid_into(
     // `--linear keep` (lerp / slerp) and STEP: the curve itself.
     let (c, w) = curve(track, opts)?;
     if c.width() != width {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::Internal,
             track.place(),
             format!("internal: a curve of width {} for width {width}", c.width()),
         ));
@@ -313,14 +316,14 @@ pub fn sample_grid_into(
 /// closed-form metrics. A rotation track is refused (use [`rotation_spline`]).
 pub fn vector_spline(track: &Track, opts: &SplineOptions) -> Result<(VectorSpline, Vec<Warning>)> {
     if track.is_rotation() {
-        return Err(Error::usage(format!(
-            "{}: a rotation track has no vector spline",
-            track.place()
-        )));
+        return Err(Error::usage(
+            Code::WrongTrackKind,
+            format!("{}: a rotation track has no vector spline", track.place()),
+        ));
     }
     match smooth(track, opts)? {
         (Spline::Vector(s), w) => Ok((s, w)),
-        _ => Err(Error::usage("not a vector track")),
+        _ => Err(Error::usage(Code::WrongTrackKind, "not a vector track")),
     }
 }
 
@@ -331,10 +334,10 @@ pub fn rotation_spline(
     opts: &SplineOptions,
 ) -> Result<(RotationSpline, Vec<Warning>)> {
     if !track.is_rotation() {
-        return Err(Error::usage(format!(
-            "{}: not a rotation track",
-            track.place()
-        )));
+        return Err(Error::usage(
+            Code::WrongTrackKind,
+            format!("{}: not a rotation track", track.place()),
+        ));
     }
     let log = SplineOptions {
         rotation: RotationMode::Log,
@@ -342,7 +345,7 @@ pub fn rotation_spline(
     };
     match smooth(track, &log)? {
         (Spline::Rotation(s), w) => Ok((s, w)),
-        _ => Err(Error::usage("not a rotation track")),
+        _ => Err(Error::usage(Code::WrongTrackKind, "not a rotation track")),
     }
 }
 
@@ -384,19 +387,28 @@ pub(crate) fn check_keys(
 ) -> Result<()> {
     let n = times.len();
     if n == 0 {
-        return Err(Error::input("input", "the sampler has no keys"));
+        return Err(Error::new(Code::NoKeys, "input", "the sampler has no keys"));
     }
     if width == 0 {
-        return Err(Error::input("output", "the values have no components"));
+        return Err(Error::new(
+            Code::NoKeys,
+            "output",
+            "the values have no components",
+        ));
     }
     // The fast scans answer for good keys; the loops below name the first bad one.
     if !crate::scan::increasing_finite(times) {
         for (i, &t) in times.iter().enumerate() {
             if !t.is_finite() {
-                return Err(Error::input("input", format!("key time {i} is not finite")));
+                return Err(Error::new(
+                    Code::TimeNotFinite,
+                    "input",
+                    format!("key time {i} is not finite"),
+                ));
             }
             if i > 0 && t <= times[i - 1] {
-                return Err(Error::input(
+                return Err(Error::new(
+                    Code::TimesNotIncreasing,
                     "input",
                     format!("times are not strictly increasing (key {i})"),
                 ));
@@ -411,7 +423,8 @@ pub(crate) fn check_keys(
             ""
         };
         let want = want.map_or_else(|| "too many".to_string(), |w| w.to_string());
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::OutputCountMismatch,
             "output",
             format!(
                 "expected {want} values ({n} keys × {width} components{each}), found {}",
@@ -423,7 +436,8 @@ pub(crate) fn check_keys(
         return Ok(());
     }
     if let Some(j) = values.iter().position(|v| !v.is_finite()) {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::ValueNotFinite,
             "output",
             format!(
                 "value {} of key {} is not finite",

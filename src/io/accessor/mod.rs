@@ -10,7 +10,7 @@
 
 use serde_json::Value;
 
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 use crate::io::bytes::Bytes;
 use crate::io::json;
 use crate::io::source::Asset;
@@ -266,35 +266,45 @@ pub fn accessor_info(doc: &Value, index: usize, user: &str) -> Result<AccessorIn
     let acc = json::item(doc, "accessors", index, user)?;
     let place = place_of(index);
     let code = json::opt_u64(acc, "componentType", &place)?.ok_or_else(|| {
-        Error::input(
+        Error::new(
+            Code::RequiredMissing,
             json::join(&place, "componentType"),
             "is required but missing",
         )
     })?;
     let component_type = ComponentType::from_gltf(code).ok_or_else(|| {
-        Error::input(
+        Error::new(
+            Code::ComponentTypeInvalid,
             json::join(&place, "componentType"),
             format!("{code} is not a glTF component type"),
         )
     })?;
-    let ty_name = json::opt_str(acc, "type", &place)?
-        .ok_or_else(|| Error::input(json::join(&place, "type"), "is required but missing"))?;
+    let ty_name = json::opt_str(acc, "type", &place)?.ok_or_else(|| {
+        Error::new(
+            Code::RequiredMissing,
+            json::join(&place, "type"),
+            "is required but missing",
+        )
+    })?;
     let ty = AccessorType::from_gltf(ty_name).ok_or_else(|| {
-        Error::input(
+        Error::new(
+            Code::AccessorTypeInvalid,
             json::join(&place, "type"),
             format!("\"{ty_name}\" is not a glTF accessor type"),
         )
     })?;
     let count = json::req_usize(acc, "count", &place)?;
     if count == 0 {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::AccessorCountZero,
             json::join(&place, "count"),
             "is 0; an accessor has at least one element",
         ));
     }
     let normalized = json::opt_bool(acc, "normalized", &place)?;
     if normalized && !component_type.can_normalize() {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::NormalizedInvalid,
             json::join(&place, "normalized"),
             format!(
                 "is true, but {} cannot be normalized",
@@ -326,7 +336,8 @@ fn view<'a>(doc: &Value, buffers: &'a [Bytes], index: usize, user: &str) -> Resu
     let place = format!("bufferViews[{index}]");
     let buffer = json::req_usize(bv, "buffer", &place)?;
     let data = buffers.get(buffer).ok_or_else(|| {
-        Error::input(
+        Error::new(
+            Code::IndexOutOfRange,
             json::join(&place, "buffer"),
             format!(
                 "refers to buffers[{buffer}], but the document has {} buffers",
@@ -339,7 +350,8 @@ fn view<'a>(doc: &Value, buffers: &'a [Bytes], index: usize, user: &str) -> Resu
     let stride = json::opt_usize(bv, "byteStride", &place)?;
     if let Some(s) = stride {
         if !(4..=252).contains(&s) || s % 4 != 0 {
-            return Err(Error::input(
+            return Err(Error::new(
+                Code::ByteStrideInvalid,
                 json::join(&place, "byteStride"),
                 format!("is {s}; it must be a multiple of 4 between 4 and 252"),
             ));
@@ -350,7 +362,8 @@ fn view<'a>(doc: &Value, buffers: &'a [Bytes], index: usize, user: &str) -> Resu
             .into_iter()
             .find(|e| bv.get("extensions").and_then(|x| x.get(e)).is_some())
         {
-            return Err(Error::input(
+            return Err(Error::new(
+                Code::ExtensionUnsupported,
                 place,
                 format!("is compressed with {ext}, which this tool cannot decode"),
             ));
@@ -360,7 +373,7 @@ fn view<'a>(doc: &Value, buffers: &'a [Bytes], index: usize, user: &str) -> Resu
         .checked_add(length)
         .and_then(|end| data.get(offset..end))
         .ok_or_else(|| {
-            Error::input(
+            Error::new(Code::BufferViewOutOfBounds,
                 &place,
                 format!(
                     "byteOffset {offset} + byteLength {length} exceeds buffers[{buffer}], which has {} bytes",
@@ -389,7 +402,8 @@ pub fn read_accessor(doc: &Value, buffers: &[Bytes], index: usize, user: &str) -
     let place = place_of(index);
     let ncomp = info.components();
     let total = info.count.checked_mul(ncomp).ok_or_else(|| {
-        Error::input(
+        Error::new(
+            Code::AccessorTooLarge,
             json::join(&place, "count"),
             format!("{} elements of {} overflow", info.count, info.ty.name()),
         )
@@ -402,7 +416,7 @@ pub fn read_accessor(doc: &Value, buffers: &[Bytes], index: usize, user: &str) -
         Some(vi) => {
             let v = view(doc, buffers, vi, &json::join(&place, "bufferView"))?;
             if offset % csize != 0 || v.offset.checked_add(offset).is_none_or(|o| o % csize != 0) {
-                return Err(Error::input(
+                return Err(Error::new(Code::AccessorMisaligned,
                     json::join(&place, "byteOffset"),
                     format!(
                         "{offset} (at byte {} of the buffer) is not a multiple of the {csize}-byte {} component size",
@@ -413,7 +427,7 @@ pub fn read_accessor(doc: &Value, buffers: &[Bytes], index: usize, user: &str) -
             }
             let stride = match v.stride {
                 Some(s) if s < elem => {
-                    return Err(Error::input(
+                    return Err(Error::new(Code::ByteStrideInvalid,
                         &place,
                         format!(
                             "bufferViews[{vi}].byteStride {s} is smaller than one {} element ({elem} bytes)",
@@ -422,7 +436,7 @@ pub fn read_accessor(doc: &Value, buffers: &[Bytes], index: usize, user: &str) -
                     ))
                 }
                 Some(s) if s % csize != 0 => {
-                    return Err(Error::input(
+                    return Err(Error::new(Code::ByteStrideInvalid,
                         &place,
                         format!(
                             "bufferViews[{vi}].byteStride {s} is not a multiple of the {csize}-byte component size"
@@ -441,7 +455,8 @@ pub fn read_accessor(doc: &Value, buffers: &[Bytes], index: usize, user: &str) -
                 .and_then(|n| n.checked_add(offset))
                 .is_some_and(|end| end <= v.bytes.len());
             if !fits {
-                return Err(Error::input(
+                return Err(Error::new(
+                    Code::AccessorOutOfBounds,
                     &place,
                     format!(
                         "count {} needs {} bytes at offset {offset} but bufferViews[{vi}] has {}",
@@ -454,11 +469,11 @@ pub fn read_accessor(doc: &Value, buffers: &[Bytes], index: usize, user: &str) -
             v.bytes
                 .get(offset..)
                 .and_then(|b| decode_strided(b, &info, stride, total))
-                .ok_or_else(|| Error::input(&place, "data out of range"))?
+                .ok_or_else(|| Error::new(Code::AccessorOutOfBounds, &place, "data out of range"))?
         }
         None => {
             if total > MAX_ZERO_FILLED_VALUES {
-                return Err(Error::limit(
+                return Err(Error::new(Code::AccessorTooLarge,
                     json::join(&place, "count"),
                     format!(
                         "{} elements without a bufferView would be {total} zeros, over the limit of {MAX_ZERO_FILLED_VALUES}",

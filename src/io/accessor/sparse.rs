@@ -9,7 +9,7 @@
 use serde_json::Value;
 
 use super::{decode_strided, place_of, view, AccessorInfo, ComponentType};
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 use crate::io::bytes::Bytes;
 use crate::io::json;
 
@@ -25,7 +25,8 @@ pub(super) fn apply_sparse(
     let sparse = json::object(sparse, &place)?;
     let n = json::req_usize(sparse, "count", &place)?;
     if n == 0 || n > info.count {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::SparseCountInvalid,
             json::join(&place, "count"),
             format!(
                 "is {n}; it must be between 1 and the accessor's count {}",
@@ -40,15 +41,21 @@ pub(super) fn apply_sparse(
     let indices = json::object(
         sparse
             .get("indices")
-            .ok_or_else(|| Error::input(&ip, "is required but missing"))?,
+            .ok_or_else(|| Error::new(Code::RequiredMissing, &ip, "is required but missing"))?,
         &ip,
     )?;
-    let code = json::opt_u64(indices, "componentType", &ip)?
-        .ok_or_else(|| Error::input(json::join(&ip, "componentType"), "is required but missing"))?;
+    let code = json::opt_u64(indices, "componentType", &ip)?.ok_or_else(|| {
+        Error::new(
+            Code::RequiredMissing,
+            json::join(&ip, "componentType"),
+            "is required but missing",
+        )
+    })?;
     let ict = match ComponentType::from_gltf(code) {
         Some(t @ (ComponentType::U8 | ComponentType::U16 | ComponentType::U32)) => t,
         _ => {
-            return Err(Error::input(
+            return Err(Error::new(
+                Code::ComponentTypeInvalid,
                 json::join(&ip, "componentType"),
                 format!("{code} is not UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT"),
             ))
@@ -61,14 +68,14 @@ pub(super) fn apply_sparse(
     let vals = json::object(
         sparse
             .get("values")
-            .ok_or_else(|| Error::input(&vp, "is required but missing"))?,
+            .ok_or_else(|| Error::new(Code::RequiredMissing, &vp, "is required but missing"))?,
         &vp,
     )?;
     let elem = info.element_size();
     let val_bytes = packed(doc, buffers, vals, &vp, n, elem, info.component_type.size())?;
     let sub_info = AccessorInfo { count: n, ..*info };
     let sub = decode_strided(val_bytes, &sub_info, elem, n * ncomp)
-        .ok_or_else(|| Error::input(&vp, "data out of range"))?;
+        .ok_or_else(|| Error::new(Code::AccessorOutOfBounds, &vp, "data out of range"))?;
 
     let mut prev: Option<usize> = None;
     for k in 0..n {
@@ -76,11 +83,12 @@ pub(super) fn apply_sparse(
         let raw = idx_bytes
             .get(at..at + ict.size())
             .and_then(|b| ict.decode(b, false))
-            .ok_or_else(|| Error::input(&ip, "data out of range"))?;
+            .ok_or_else(|| Error::new(Code::AccessorOutOfBounds, &ip, "data out of range"))?;
         // Indices are unsigned integers below 2^32: exact in f64.
         let i = raw as usize;
         if i >= info.count {
-            return Err(Error::input(
+            return Err(Error::new(
+                Code::SparseIndexOutOfRange,
                 &ip,
                 format!(
                     "index {i} (entry {k}) is not below the accessor's count {}",
@@ -89,7 +97,8 @@ pub(super) fn apply_sparse(
             ));
         }
         if prev.is_some_and(|p| i <= p) {
-            return Err(Error::input(
+            return Err(Error::new(
+                Code::SparseIndicesNotIncreasing,
                 &ip,
                 format!(
                     "indices must be strictly increasing: entry {k} is {i} after {}",
@@ -100,10 +109,10 @@ pub(super) fn apply_sparse(
         prev = Some(i);
         let dst = values
             .get_mut(i * ncomp..(i + 1) * ncomp)
-            .ok_or_else(|| Error::input(&ip, "index out of range"))?;
+            .ok_or_else(|| Error::new(Code::AccessorOutOfBounds, &ip, "index out of range"))?;
         let src = sub
             .get(k * ncomp..(k + 1) * ncomp)
-            .ok_or_else(|| Error::input(&vp, "data out of range"))?;
+            .ok_or_else(|| Error::new(Code::AccessorOutOfBounds, &vp, "data out of range"))?;
         dst.copy_from_slice(src);
     }
     Ok(())
@@ -122,14 +131,16 @@ fn packed<'a>(
     let vi = json::req_usize(obj, "bufferView", place)?;
     let v = view(doc, buffers, vi, &json::join(place, "bufferView"))?;
     if v.stride.is_some() {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::SparseStrided,
             json::join(place, "bufferView"),
             format!("bufferViews[{vi}] has a byteStride; sparse data must be tightly packed"),
         ));
     }
     let offset = json::opt_usize(obj, "byteOffset", place)?.unwrap_or(0);
     if v.offset.checked_add(offset).is_none_or(|o| o % align != 0) {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::AccessorMisaligned,
             json::join(place, "byteOffset"),
             format!("{offset} is not a multiple of the {align}-byte component size"),
         ));
@@ -139,7 +150,8 @@ fn packed<'a>(
         .and_then(|len| offset.checked_add(len))
         .and_then(|end| v.bytes.get(offset..end))
         .ok_or_else(|| {
-            Error::input(
+            Error::new(
+                Code::AccessorOutOfBounds,
                 place,
                 format!(
                     "needs {} bytes at offset {offset} but bufferViews[{vi}] has {}",

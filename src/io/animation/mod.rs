@@ -193,7 +193,7 @@ mod tests {
         let asset =
             parse_asset(Path::new("walk.gltf"), serde_json::to_vec(&d.json).unwrap()).unwrap();
         let e = read_animations(&asset).unwrap_err();
-        assert_eq!(e.to_string(), "walk.gltf: animations[0].samplers[0].interpolation: unknown interpolation \"HERMITE\" (LINEAR, STEP or CUBICSPLINE)");
+        assert_eq!(e.to_string(), "walk.gltf: /animations/0/samplers/0/interpolation: unknown interpolation \"HERMITE\" (LINEAR, STEP or CUBICSPLINE) [UNKNOWN_INTERPOLATION]");
     }
 
     /// A document using every feature: node paths, normalized rotation, weights, CUBICSPLINE,

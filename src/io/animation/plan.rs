@@ -14,7 +14,7 @@
 use serde_json::Value;
 
 use super::targets::{self, Target};
-use crate::error::{Error, Result, Warning};
+use crate::error::{Code, Error, Result, Warning};
 use crate::io::json;
 
 /// One step of [`plan_animations`], in the order the eager reader
@@ -106,7 +106,11 @@ fn plan_animation_inner<'a>(
     let samplers = json::opt_array(anim, "samplers", &ap)?;
     items.push(PlanItem::Animation { index: a, name });
     if channels.is_empty() {
-        warnings.push(Warning::new(&ap, "the animation has no channels"));
+        warnings.push(Warning::new(
+            Code::AnimationNoChannels,
+            &ap,
+            "the animation has no channels",
+        ));
     }
     // Channels: resolve targets, refuse duplicates, group by sampler.
     let users = targets::resolve_channels(doc, &ap, channels, samplers.len(), warnings)?;
@@ -114,6 +118,7 @@ fn plan_animation_inner<'a>(
     for (s, (sampler, users)) in samplers.iter().zip(users).enumerate() {
         if users.is_empty() {
             items.push(PlanItem::Warning(Warning::new(
+                Code::SamplerUnused,
                 format!("{ap}.samplers[{s}]"),
                 "the sampler is not used by any channel",
             )));

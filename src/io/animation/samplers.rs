@@ -14,7 +14,7 @@ use serde_json::Value;
 
 use super::plan::TrackPlan;
 use super::targets::Target;
-use crate::error::{Error, Result, Warning};
+use crate::error::{Code, Error, Result, Warning};
 use crate::io::accessor::{self, AccessorInfo, AccessorType, ComponentType};
 use crate::io::bytes::Bytes;
 use crate::io::json;
@@ -69,7 +69,8 @@ fn output_shape(
     per_key: usize,
 ) -> Result<(usize, usize)> {
     let bad = |want: &str| {
-        Err(Error::input(
+        Err(Error::new(
+            Code::OutputTypeMismatch,
             op,
             format!(
                 "is {} but {} ({}) needs {want}",
@@ -138,7 +139,8 @@ pub(super) fn read_track(
     let interpolation = match json::opt_str(sampler, "interpolation", &sp)? {
         None => Interpolation::Linear,
         Some(name) => Interpolation::from_gltf(name).ok_or_else(|| {
-            Error::input(
+            Error::new(
+                Code::UnknownInterpolation,
                 json::join(&sp, "interpolation"),
                 format!("unknown interpolation \"{name}\" (LINEAR, STEP or CUBICSPLINE)"),
             )
@@ -151,7 +153,8 @@ pub(super) fn read_track(
         || input.component_type != ComponentType::F32
         || input.normalized
     {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::InputNotScalarFloat,
             &ip,
             format!(
                 "key times must be SCALAR FLOAT, found {} (accessors[{}])",
@@ -172,7 +175,8 @@ pub(super) fn read_track(
         1
     };
     if interpolation == Interpolation::CubicSpline && keys < 2 {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::CubicTooFewKeys,
             &sp,
             format!("CUBICSPLINE needs at least 2 keys, the input has {keys}"),
         ));
@@ -183,14 +187,20 @@ pub(super) fn read_track(
     // Every channel using the sampler must agree on what the values are.
     let (first_c, first) = match users.first() {
         Some(u) => u,
-        None => return Err(Error::input(&sp, "the sampler is not used by any channel")),
+        None => {
+            return Err(Error::new(
+                Code::Internal,
+                &sp,
+                "the sampler is not used by any channel",
+            ))
+        }
     };
     let per_key = keys.saturating_mul(mult);
     let (width, elems_per_value) = output_shape(first, &output, &op, per_key)?;
     for (c, t) in users.iter().skip(1) {
         let shape = output_shape(t, &output, &op, per_key)?;
         if shape.0 != width || t.path.is_rotation() != first.path.is_rotation() {
-            return Err(Error::input(
+            return Err(Error::new(Code::SamplerSharedMismatch,
                 format!("animations[{a}].channels[{c}].sampler"),
                 format!(
                     "samplers[{s}] is shared with channels[{first_c}], which animates {} values of width {width}; this channel needs {} of width {}",
@@ -212,7 +222,8 @@ pub(super) fn read_track(
             String::new()
         };
         let cubic = if mult == 3 { " × 3 (CUBICSPLINE)" } else { "" };
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::OutputCountMismatch,
             &op,
             format!(
                 "output count {} does not match the input: {keys} keys{cubic}{morph} need {}",
@@ -244,7 +255,8 @@ pub(super) fn read_track(
         values.iter().position(|v| !v.is_finite())
     };
     if let Some(j) = bad {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::ValueNotFinite,
             &op,
             format!(
                 "value {j} (key {}) is {}, not a finite number",
@@ -286,7 +298,7 @@ fn check_packed(doc: &Value, info: &AccessorInfo, user: &str) -> Result<()> {
         .and_then(|b| b.get("byteStride"))
         .and_then(Value::as_u64);
     match stride {
-        Some(s) if s as usize != info.element_size() => Err(Error::input(
+        Some(s) if s as usize != info.element_size() => Err(Error::new(Code::AnimationDataStrided,
             format!("bufferViews[{v}].byteStride"),
             format!(
                 "byteStride {s} on animation data ({user} reads accessors[{}]): keyframe data must be tightly packed ({} bytes per element)",
@@ -313,17 +325,22 @@ fn check_times(times: &[f64], ip: &str) -> Result<()> {
     let mut prev: Option<f64> = None;
     for (k, &t) in times.iter().enumerate() {
         if !t.is_finite() {
-            return Err(Error::input(
+            return Err(Error::new(
+                Code::TimeNotFinite,
                 ip,
                 format!("key {k} time is {t}, not a finite number"),
             ));
         }
         if t < 0.0 {
-            return Err(Error::input(ip, format!("key {k} time {t} is negative")));
+            return Err(Error::new(
+                Code::TimeNegative,
+                ip,
+                format!("key {k} time {t} is negative"),
+            ));
         }
         if let Some(p) = prev {
             if t <= p {
-                return Err(Error::input(
+                return Err(Error::new(Code::TimesNotIncreasing,
                     ip,
                     format!(
                         "times are not strictly increasing: key {k} at {t} s does not come after key {} at {p} s",
@@ -357,12 +374,13 @@ fn check_quaternions(
     let mut worst = 0.0f64;
     for k in 0..keys {
         let at = (k * mult + value_slot) * 4;
-        let q = values
-            .get(at..at + 4)
-            .ok_or_else(|| Error::input(op, format!("key {k} is missing")))?;
+        let q = values.get(at..at + 4).ok_or_else(|| {
+            Error::new(Code::OutputCountMismatch, op, format!("key {k} is missing"))
+        })?;
         let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
         if norm < 1e-12 {
-            return Err(Error::input(
+            return Err(Error::new(
+                Code::RotationKeyZero,
                 op,
                 format!("key {k} is a zero quaternion, which is no rotation"),
             ));
@@ -374,7 +392,7 @@ fn check_quaternions(
         }
     }
     if off > 0 {
-        warnings.push(Warning::new(
+        warnings.push(Warning::new(Code::RotationNotUnit,
             op,
             format!("{off} of {keys} rotation keys are not unit length (off by up to {worst:.3}); they are normalized"),
         ));

@@ -13,7 +13,7 @@ use std::collections::HashMap;
 
 use serde_json::Value;
 
-use crate::error::{Error, Result, Warning};
+use crate::error::{Code, Error, Result, Warning};
 use crate::io::json;
 use crate::track::TargetPath;
 
@@ -51,14 +51,15 @@ pub(super) fn resolve_channels(
         let tp = json::join(&cp, "target");
         let target = json::object(
             ch.get("target")
-                .ok_or_else(|| Error::input(&tp, "is required but missing"))?,
+                .ok_or_else(|| Error::new(Code::RequiredMissing, &tp, "is required but missing"))?,
             &tp,
         )?;
         let Some((t, key)) = channel_target(doc, target, &tp, warnings)? else {
             continue;
         };
         let slot = users.get_mut(s).ok_or_else(|| {
-            Error::input(
+            Error::new(
+                Code::IndexOutOfRange,
                 json::join(&cp, "sampler"),
                 format!("refers to samplers[{s}], but the animation has {sampler_count} samplers"),
             )
@@ -70,9 +71,9 @@ pub(super) fn resolve_channels(
             // glTF forbids a (node, path) target twice. Pointer duplicates are refused by the
             // extension too, but real exporters (UnityGLTF) write them: warn, keep both.
             if t.node.is_some() && !prev_is_pointer {
-                return Err(Error::input(&tp, message));
+                return Err(Error::new(Code::DuplicateTarget, &tp, message));
             }
-            warnings.push(Warning::new(&tp, message));
+            warnings.push(Warning::new(Code::DuplicatePointerTarget, &tp, message));
         }
         slot.push((c, t));
     }
@@ -87,8 +88,13 @@ fn channel_target(
     tp: &str,
     warnings: &mut Vec<Warning>,
 ) -> Result<Option<(Target, String)>> {
-    let path = json::opt_str(target, "path", tp)?
-        .ok_or_else(|| Error::input(json::join(tp, "path"), "is required but missing"))?;
+    let path = json::opt_str(target, "path", tp)?.ok_or_else(|| {
+        Error::new(
+            Code::RequiredMissing,
+            json::join(tp, "path"),
+            "is required but missing",
+        )
+    })?;
     let node = json::opt_usize(target, "node", tp)?;
     let node_path = match path {
         "translation" => Some(TargetPath::Translation),
@@ -97,7 +103,7 @@ fn channel_target(
         "weights" => Some(TargetPath::Weights),
         "pointer" => None,
         other => {
-            return Err(Error::input(
+            return Err(Error::new(Code::UnknownTargetPath,
                 json::join(tp, "path"),
                 format!("unknown target path \"{other}\" (translation, rotation, scale, weights or pointer)"),
             ))
@@ -107,6 +113,7 @@ fn channel_target(
         let np = json::join(tp, "node");
         let Some(n) = node else {
             warnings.push(Warning::new(
+                Code::ChannelNoNode,
                 tp,
                 "the channel has no target node and is ignored",
             ));
@@ -135,24 +142,33 @@ fn channel_target(
         .get("extensions")
         .and_then(|e| e.get("KHR_animation_pointer"))
         .and_then(|e| e.get("pointer"))
-        .ok_or_else(|| Error::input(&pp, "is required for path \"pointer\" but missing"))?;
+        .ok_or_else(|| {
+            Error::new(
+                Code::RequiredMissing,
+                &pp,
+                "is required for path \"pointer\" but missing",
+            )
+        })?;
     let pointer = pointer
         .as_str()
-        .ok_or_else(|| Error::input(&pp, "must be a string"))?;
+        .ok_or_else(|| Error::new(Code::WrongType, &pp, "must be a string"))?;
     if !pointer.starts_with('/') {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::PointerInvalid,
             &pp,
             format!("\"{pointer}\" is not a JSON pointer (it must start with '/')"),
         ));
     }
     if node.is_some() {
         warnings.push(Warning::new(
+            Code::PointerWithNode,
             json::join(tp, "node"),
             "a pointer channel must not have a node; the node is ignored",
         ));
     }
     if let Some(missing) = missing_array_item(doc, pointer) {
         warnings.push(Warning::new(
+            Code::PointerTargetMissing,
             &pp,
             format!("\"{pointer}\" refers to {missing}, which is not in the document"),
         ));
@@ -208,7 +224,8 @@ fn pointer_morph_count(doc: &Value, pointer: &str, pp: &str) -> Result<Option<us
     };
     let exists = json::opt_array(doc, kind, "")?.get(index).is_some();
     if !exists {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::PointerIndexOutOfRange,
             pp,
             format!("\"{pointer}\" refers to {kind}[{index}], which does not exist"),
         ));
@@ -226,7 +243,8 @@ fn node_morph_count(doc: &Value, n: usize, place: &str) -> Result<usize> {
     let np = format!("nodes[{n}]");
     let node = json::item(doc, "nodes", n, place)?;
     let Some(m) = json::opt_usize(node, "mesh", &np)? else {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::WeightsWithoutTargets,
             place,
             format!("nodes[{n}] has no mesh, so it has no morph weights to animate"),
         ));
@@ -249,7 +267,8 @@ fn mesh_morph_count(doc: &Value, m: usize, place: &str) -> Result<usize> {
         match count {
             None => count = Some(n),
             Some(c) if c != n => {
-                return Err(Error::input(
+                return Err(Error::new(
+                    Code::MorphTargetCountMismatch,
                     json::join(&pp, "targets"),
                     format!("has {n} morph targets but primitives[0] has {c}"),
                 ))
@@ -259,7 +278,8 @@ fn mesh_morph_count(doc: &Value, m: usize, place: &str) -> Result<usize> {
     }
     let count = count.unwrap_or(0);
     if count == 0 {
-        return Err(Error::input(
+        return Err(Error::new(
+            Code::WeightsWithoutTargets,
             place,
             format!("meshes[{m}] has no morph targets, so it has no weights to animate"),
         ));
@@ -272,7 +292,8 @@ fn mesh_morph_count(doc: &Value, m: usize, place: &str) -> Result<usize> {
 /// (`owner` names the mesh in the message).
 fn check_default_weights(obj: &Value, place: &str, count: usize, owner: &str) -> Result<()> {
     match obj.get("weights") {
-        Some(w) if w.as_array().map_or(0, Vec::len) != count => Err(Error::input(
+        Some(w) if w.as_array().map_or(0, Vec::len) != count => Err(Error::new(
+            Code::MorphTargetCountMismatch,
             json::join(place, "weights"),
             format!(
                 "has {} weights but {owner} has {count} morph targets",

@@ -25,7 +25,7 @@ use std::collections::BTreeSet;
 
 use serde_json::Value;
 
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 use crate::io::json::index_of;
 use crate::io::source;
 
@@ -419,7 +419,8 @@ pub(crate) fn apply(doc: &mut Value, replaced: &BTreeSet<SamplerId>, plan: &Plan
         if !is_replaced {
             let i = index_of(v, place, "accessor", plan.accessors.len())?;
             let new = plan.accessors.get(i).copied().flatten().ok_or_else(|| {
-                Error::input(
+                Error::new(
+                    Code::Internal,
                     place,
                     format!("accessor {i} was removed while still in use"),
                 )
@@ -433,7 +434,8 @@ pub(crate) fn apply(doc: &mut Value, replaced: &BTreeSet<SamplerId>, plan: &Plan
         if !freed {
             let i = index_of(v, place, "bufferView", plan.views.len())?;
             let new = plan.views.get(i).copied().flatten().ok_or_else(|| {
-                Error::input(
+                Error::new(
+                    Code::Internal,
                     place,
                     format!("bufferView {i} was removed while still in use"),
                 )

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 use super::uri;
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 use crate::io::source::Asset;
 
 /// The output encoding.
@@ -58,16 +58,19 @@ impl OutputFormat {
             .map(str::to_ascii_lowercase);
         match (ext.as_deref(), embed) {
             (Some("glb"), false) => Ok(OutputFormat::Glb),
-            (Some("glb"), true) => Err(Error::usage(format!(
-                "--embed applies to .gltf output only (a .glb always holds its buffers): {}",
-                out.display()
-            ))),
+            (Some("glb"), true) => Err(Error::usage(
+                Code::OptionConflict,
+                format!(
+                    "--embed applies to .gltf output only (a .glb always holds its buffers): {}",
+                    out.display()
+                ),
+            )),
             (Some("gltf"), false) => Ok(OutputFormat::Gltf),
             (Some("gltf"), true) => Ok(OutputFormat::Embedded),
-            _ => Err(Error::usage(format!(
-                "the output must end in .glb or .gltf: {}",
-                out.display()
-            ))),
+            _ => Err(Error::usage(
+                Code::InvalidOutputName,
+                format!("the output must end in .glb or .gltf: {}", out.display()),
+            )),
         }
     }
 }
@@ -75,10 +78,13 @@ impl OutputFormat {
 /// The `.bin` beside a `.gltf` output, and its URI.
 pub(super) fn bin_path(out: &Path) -> Result<(PathBuf, String)> {
     let stem = out.file_stem().and_then(|s| s.to_str()).ok_or_else(|| {
-        Error::usage(format!(
-            "the output name must be valid UTF-8 text: {}",
-            out.display()
-        ))
+        Error::usage(
+            Code::InvalidOutputName,
+            format!(
+                "the output name must be valid UTF-8 text: {}",
+                out.display()
+            ),
+        )
     })?;
     let name = format!("{stem}.bin");
     let uri = uri::percent_encode(&name);
@@ -87,7 +93,8 @@ pub(super) fn bin_path(out: &Path) -> Result<(PathBuf, String)> {
 
 /// Pretty JSON with a final newline.
 pub(super) fn pretty(doc: &Value) -> Result<Vec<u8>> {
-    let mut bytes = serde_json::to_vec_pretty(doc).map_err(|e| Error::input("", e.to_string()))?;
+    let mut bytes = serde_json::to_vec_pretty(doc)
+        .map_err(|e| Error::new(Code::Internal, "", e.to_string()))?;
     bytes.push(b'\n');
     Ok(bytes)
 }

@@ -4,20 +4,27 @@
 use serde_json::Value;
 
 use super::Content;
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 
 /// A binary glTF: header, JSON chunk (space-padded), BIN chunk (zero-padded) when there is data.
 ///
 /// The header, JSON chunk and BIN chunk header are one small piece in front of `bin`'s own
 /// pieces: the samples are neither copied nor moved to make room.
 pub(super) fn glb(doc: &Value, bin: Content) -> Result<Content> {
-    let mut json = serde_json::to_vec(doc).map_err(|e| Error::input("", e.to_string()))?;
+    let mut json =
+        serde_json::to_vec(doc).map_err(|e| Error::new(Code::Internal, "", e.to_string()))?;
     while json.len() % 4 != 0 {
         json.push(b' ');
     }
     let bin_padded = bin.len().div_ceil(4) * 4;
     let total = 12 + 8 + json.len() + if bin.is_empty() { 0 } else { 8 + bin_padded };
-    let too_big = || Error::limit("", "the output exceeds the 4 GiB a .glb can hold");
+    let too_big = || {
+        Error::new(
+            Code::GlbOutputTooLarge,
+            "",
+            "the output exceeds the 4 GiB a .glb can hold",
+        )
+    };
     let total32 = u32::try_from(total).map_err(|_| too_big())?;
     let json32 = u32::try_from(json.len()).map_err(|_| too_big())?;
     let bin32 = u32::try_from(bin_padded).map_err(|_| too_big())?;

@@ -9,7 +9,7 @@ use serde_json::{Map, Value};
 use super::storage::array_mut;
 use super::uri::folder_of;
 use super::{compact, uri, Content, OutputFormat};
-use crate::error::{Result, Warning};
+use crate::error::{Code, Result, Warning};
 use crate::io::source::Asset;
 
 /// Move `data:` images into the BIN chunk (GLB) and keep relative image files reachable
@@ -47,6 +47,7 @@ pub(super) fn rewrite_images(
         }
         let Some(decoded) = uri::percent_decode(&image_uri) else {
             warnings.push(Warning::new(
+                Code::ImageUriInvalid,
                 place,
                 "not a valid percent-encoded URI; kept as it is",
             ));
@@ -55,6 +56,7 @@ pub(super) fn rewrite_images(
         let file = uri::absolute_lexical(&in_dir.join(&decoded));
         if !file.is_file() {
             warnings.push(Warning::new(
+                Code::ImageNotFound,
                 place.as_str(),
                 format!("file not found: {}", file.display()),
             ));
@@ -64,6 +66,7 @@ pub(super) fn rewrite_images(
         }
         let Some(rel) = uri::relative_path(&out_dir, &file) else {
             warnings.push(Warning::new(
+                Code::ImageNoRelativePath,
                 place,
                 "no relative path from the output's folder to the image; kept as it is",
             ));
@@ -90,7 +93,11 @@ fn embed_data_image(
 ) -> Result<()> {
     let place = format!("images[{i}].uri");
     let Some(data) = uri::parse_data_uri(image_uri) else {
-        warnings.push(Warning::new(place, "not a base64 data: URI; kept as it is"));
+        warnings.push(Warning::new(
+            Code::ImageDataUriNotBase64,
+            place,
+            "not a base64 data: URI; kept as it is",
+        ));
         return Ok(());
     };
     let declared = doc
@@ -108,6 +115,7 @@ fn embed_data_image(
     });
     let Some(mime) = mime else {
         warnings.push(Warning::new(
+            Code::ImageTypeUnknown,
             place,
             "unknown image type; kept as a data: URI",
         ));

@@ -8,7 +8,7 @@ use serde_json::{Map, Value};
 
 use super::{uri, Content, OutputFormat};
 use crate::baked::BakedAnimation;
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 use crate::io::bytes::Bytes;
 use crate::io::json::index_of;
 use crate::samples::Samples;
@@ -19,12 +19,17 @@ const FLOAT: u32 = 5126;
 /// The `usize` at `obj[key]`, or `default` when absent.
 fn usize_field(obj: &Value, key: &str, default: Option<usize>, place: &str) -> Result<usize> {
     match obj.get(key) {
-        None => default.ok_or_else(|| Error::input(place, format!("{key} is missing"))),
+        None => default
+            .ok_or_else(|| Error::new(Code::RequiredMissing, place, format!("{key} is missing"))),
         Some(v) => v
             .as_u64()
             .and_then(|n| usize::try_from(n).ok())
             .ok_or_else(|| {
-                Error::input(format!("{place}.{key}"), format!("not a byte count: {v}"))
+                Error::new(
+                    Code::WrongType,
+                    format!("{place}.{key}"),
+                    format!("not a byte count: {v}"),
+                )
             }),
     }
 }
@@ -49,7 +54,8 @@ fn copy_range(obj: &mut Value, place: &str, buffers: &[Bytes], bin: &mut Content
         .checked_add(length)
         .and_then(|end| src.get(offset..end))
         .ok_or_else(|| {
-            Error::input(
+            Error::new(
+                Code::BufferViewOutOfBounds,
                 place,
                 format!(
                     "bytes {offset}..{} are outside buffer {b} ({} bytes)",
@@ -62,7 +68,7 @@ fn copy_range(obj: &mut Value, place: &str, buffers: &[Bytes], bin: &mut Content
     let new_offset = bin.len();
     bin.push_bytes(bytes);
     let Some(map) = obj.as_object_mut() else {
-        return Err(Error::input(place, "not an object"));
+        return Err(Error::new(Code::WrongType, place, "not an object"));
     };
     map.insert("buffer".into(), Value::from(0));
     map.insert("byteOffset".into(), Value::from(new_offset));
@@ -100,11 +106,11 @@ pub(super) fn copy_kept_views(
 pub(super) fn array_mut<'a>(doc: &'a mut Value, key: &str) -> Result<&'a mut Vec<Value>> {
     let obj = doc
         .as_object_mut()
-        .ok_or_else(|| Error::input("", "the document is not a JSON object"))?;
+        .ok_or_else(|| Error::new(Code::JsonNotObject, "", "the document is not a JSON object"))?;
     obj.entry(key)
         .or_insert_with(|| Value::Array(Vec::new()))
         .as_array_mut()
-        .ok_or_else(|| Error::input(key, "not an array"))
+        .ok_or_else(|| Error::new(Code::WrongType, key, "not an array"))
 }
 
 /// Append `values` as a new bufferView (4-aligned, little-endian f32) and a FLOAT accessor
@@ -170,11 +176,16 @@ pub(super) fn append_baked(
         }
         let place = format!("animations[{}]", anim.index);
         let (Some(&first), Some(&last)) = (anim.times.first(), anim.times.last()) else {
-            return Err(Error::input(place, "baked animation has no sample times"));
+            return Err(Error::new(
+                Code::BakedDataInvalid,
+                place,
+                "baked animation has no sample times",
+            ));
         };
         let increasing = anim.times.windows(2).all(|w| matches!(w, [a, b] if a < b));
         if !first.is_finite() || !last.is_finite() || !increasing {
-            return Err(Error::input(
+            return Err(Error::new(
+                Code::BakedDataInvalid,
                 place,
                 "baked sample times are not finite and strictly increasing",
             ));
@@ -188,14 +199,16 @@ pub(super) fn append_baked(
                 "VEC4" => (n, s.width == 4),
                 "SCALAR" => (n.saturating_mul(s.width), s.width >= 1),
                 other => {
-                    return Err(Error::input(
+                    return Err(Error::new(
+                        Code::BakedDataInvalid,
                         place,
                         format!("unsupported baked accessor type {other}"),
                     ))
                 }
             };
             if !ok_width || n.checked_mul(s.width) != Some(s.values.len()) {
-                return Err(Error::input(
+                return Err(Error::new(
+                    Code::BakedDataInvalid,
                     place,
                     format!(
                         "baked output has {} values, expected {n} times × {} ({})",
@@ -206,7 +219,11 @@ pub(super) fn append_baked(
                 ));
             }
             if finite.next() != Some(&true) {
-                return Err(Error::input(place, "baked output values are not finite"));
+                return Err(Error::new(
+                    Code::BakedDataInvalid,
+                    place,
+                    "baked output values are not finite",
+                ));
             }
             let output = push_floats(doc, bin, s.values, count, s.accessor_type, None)?;
             let sampler = doc
@@ -215,7 +232,13 @@ pub(super) fn append_baked(
                 .and_then(|a| a.get_mut("samplers"))
                 .and_then(|a| a.get_mut(s.sampler))
                 .and_then(Value::as_object_mut)
-                .ok_or_else(|| Error::input(place.as_str(), "baked sampler does not exist"))?;
+                .ok_or_else(|| {
+                    Error::new(
+                        Code::BakedDataInvalid,
+                        place.as_str(),
+                        "baked sampler does not exist",
+                    )
+                })?;
             sampler.insert("input".into(), Value::from(input));
             sampler.insert("output".into(), Value::from(output));
             sampler.insert("interpolation".into(), Value::from("LINEAR"));
