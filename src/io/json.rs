@@ -1,5 +1,6 @@
 //! Small, placed readers for `serde_json::Value` documents: every wrong type, negative or
-//! missing index becomes an [`Error::input`] at the property's place instead of a panic.
+//! missing index becomes an input error (`WRONG_TYPE`, `REQUIRED_MISSING`, `INDEX_OUT_OF_RANGE`)
+//! at the property's place instead of a panic.
 //!
 //! The loader decodes the document itself (the `gltf` crate panics on some malformed input and
 //! does not know `KHR_animation_pointer`); these helpers keep that decoding short.

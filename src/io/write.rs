@@ -36,8 +36,8 @@
 //! data-less fallback buffer cannot be copied; the loader refuses such assets already.)
 //!
 //! Refusals: an index that points nowhere, a bufferView outside its buffer (placed
-//! [`Error::input`]s); and an output file (the `.bin`) that would replace a file the input
-//! still uses ([`Error::usage`]).
+//! input errors); and an output file (the `.bin`) that would replace a file the input
+//! still uses (a usage error, `OUTPUT_OVERWRITES_INPUT`).
 //!
 //! Extensions the writer does not know are carried verbatim. One that may hold accessor or
 //! bufferView indices (it holds integers) stops step 2: nothing is removed, so every index
@@ -126,10 +126,11 @@ impl std::fmt::Debug for Encoded {
 
 /// Build the output document for `asset` with the baked animations replacing their samplers.
 ///
-/// Errors are [`Error::input`]s placed in the input document (a reference to an object that
+/// Errors are input errors placed in the input document (a reference to an object that
 /// does not exist, a bufferView outside its buffer, a baked sampler that is not in the
-/// document, baked data that is not what [`BakedAnimation`] promises), an [`Error::limit`]
-/// when a `.glb` would exceed 4 GiB, or an [`Error::usage`] when an output file would
+/// document, baked data that is not what [`BakedAnimation`] promises), a limit
+/// (`GLB_OUTPUT_TOO_LARGE`) when a `.glb` would exceed 4 GiB, or a usage error
+/// (`OUTPUT_OVERWRITES_INPUT`) when an output file would
 /// replace a file the input still uses. Input errors carry no file; the caller attaches the
 /// input's. Nothing is written here: see [`write_atomic`].
 pub fn encode(
