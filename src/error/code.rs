@@ -112,9 +112,9 @@ codes! {
     GlbNoJsonChunk = "GLB_NO_JSON_CHUNK", INPUT, "The GLB file has no JSON chunk.";
     GlbUnknownChunk = "GLB_UNKNOWN_CHUNK", WARNING, "A GLB chunk of an unknown type, ignored.";
     GlbChunkUnaligned = "GLB_CHUNK_UNALIGNED", WARNING, "A GLB chunk length that is not a multiple of 4.";
-    GlbBinUnused = "GLB_BIN_UNUSED", WARNING, "The GLB BIN chunk is not used by buffers[0] and is ignored.";
-    GlbBinTooShort = "GLB_BIN_TOO_SHORT", INPUT, "buffers[0].byteLength is more than the GLB BIN chunk holds.";
-    GlbBinTooLong = "GLB_BIN_TOO_LONG", WARNING, "The GLB BIN chunk is longer than buffers[0].byteLength plus padding.";
+    GlbBinUnused = "GLB_BIN_UNUSED", WARNING, "The GLB BIN chunk is not used by the first buffer and is ignored.";
+    GlbBinTooShort = "GLB_BIN_TOO_SHORT", INPUT, "The first buffer's byteLength is more than the GLB BIN chunk holds.";
+    GlbBinTooLong = "GLB_BIN_TOO_LONG", WARNING, "The GLB BIN chunk is longer than the first buffer's byteLength plus padding.";
     GlbOutputTooLarge = "GLB_OUTPUT_TOO_LARGE", LIMIT, "The output would exceed the 4 GiB a .glb can hold.";
     // The JSON document.
     EmptyFile = "EMPTY_FILE", INPUT, "The file, or its GLB JSON chunk, is empty.";
