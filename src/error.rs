@@ -73,8 +73,9 @@ impl Error {
         }
     }
 
-    /// An input error at `place` with the generic code [`Code::InvalidInput`]: for code not
-    /// yet given its precise codes; prefer [`Error::new`].
+    /// An input error at `place` with the generic code [`Code::InvalidInput`], for code that
+    /// has not chosen its precise code yet (tests/diagnostic_codes.rs refuses it in `src/`);
+    /// use [`Error::new`].
     pub fn input(place: impl Into<String>, message: impl Into<String>) -> Self {
         Error::new(Code::InvalidInput, place, message)
     }

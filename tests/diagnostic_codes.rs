@@ -1,7 +1,7 @@
 //! The diagnostic codes cannot drift: the README's list is the code table of
 //! `src/error/code.rs` (every code, its severity and meaning, in table order), every code in
-//! the table is raised somewhere in `src/`, and no code outside the files still being
-//! rewritten falls back to the generic `INVALID_INPUT` (`Error::input`).
+//! the table is raised somewhere in `src/`, and no error in `src/` falls back to the generic
+//! `INVALID_INPUT` (`Error::input`, kept for code that has not chosen its code yet).
 
 use std::path::{Path, PathBuf};
 
@@ -94,9 +94,8 @@ fn every_code_is_raised_somewhere() {
     }
 }
 
-/// Files another change is rewriting: they keep `Error::input` (code `INVALID_INPUT`) until
-/// they are given their codes.
-const GENERIC_ALLOWED: &[&str] = &["src/spline/rotation.rs", "src/error.rs"];
+/// Where `Error::input` (code `INVALID_INPUT`) may appear: its definition and tests.
+const GENERIC_ALLOWED: &[&str] = &["src/error.rs"];
 
 #[test]
 fn no_error_falls_back_to_the_generic_code() {

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use gltf_resample::error::{Code, Error};
 use gltf_resample::io::write::{write_atomic, Content, Encoded};
-use gltf_resample::plot::{plot_file, PlotKind};
+use gltf_resample::plot::{plot_file, PlotKind, PlotOptions};
 
 use super::args::PlotArgs;
 use super::inspect::inspect_options;
@@ -55,7 +55,11 @@ pub fn plot_command(args: &PlotArgs) -> Result<ExitCode, Error> {
             ))
         }
     };
-    let text = plot_file(&args.file, &opts, &filter, kind)?;
+    let options = PlotOptions::default()
+        .with_inspect(opts)
+        .with_filter(filter)
+        .with_kind(kind);
+    let text = plot_file(&args.file, &options)?;
     let encoded = Encoded {
         files: vec![(out.clone(), Content::from(text.into_bytes()))],
         warnings: Vec::new(),

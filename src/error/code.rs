@@ -189,9 +189,11 @@ codes! {
     CurveNotFinite = "CURVE_NOT_FINITE", INPUT, "The curve overshoots beyond f32 (keys too close together with --overshoot allow).";
     // Images (warnings: the image is kept as it is).
     ImageUriInvalid = "IMAGE_URI_INVALID", WARNING, "An image uri that is not a valid percent-encoded URI; kept as it is.";
+    ImageUriNotRelative = "IMAGE_URI_NOT_RELATIVE", WARNING, "An image uri that is not a plain relative file reference (a drive path, a query, a climb above the root...); kept as it is.";
     ImageNotFound = "IMAGE_NOT_FOUND", WARNING, "An image file that does not exist; its uri is kept as it is.";
     ImageNoRelativePath = "IMAGE_NO_RELATIVE_PATH", WARNING, "No relative path from the output's folder to an image; its uri is kept.";
     ImageDataUriNotBase64 = "IMAGE_DATA_URI_NOT_BASE64", WARNING, "An image data: URI that is not base64; kept as it is.";
+    ImageMimeTypeMismatch = "IMAGE_MIME_TYPE_MISMATCH", WARNING, "An image moved into a .glb whose declared mimeType does not match its bytes; written with the bytes' type.";
     ImageTypeUnknown = "IMAGE_TYPE_UNKNOWN", WARNING, "An image whose type is not known; kept as a data: URI.";
     // Not the input's fault.
     BakedDataInvalid = "BAKED_DATA_INVALID", INPUT, "Baked animations handed to the writer are not what the writer accepts (library use).";
