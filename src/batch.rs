@@ -21,13 +21,16 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 use crate::io::write::{Content, OutputFormat, Sink};
 use crate::options::BakeOptions;
 use crate::process::{bake_job, FileReport};
 
 pub mod shard;
 pub use shard::Shard;
+/// The version of the layout of `bake --json`'s lines (file lines and the summary line);
+/// bumped on any incompatible change.
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// Where outputs go.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -161,7 +164,7 @@ pub fn plan(paths: &[PathBuf], dest: &Destination, options: &PlanOptions) -> Res
         shard,
     } = *options;
     if paths.is_empty() {
-        return Err(Error::usage("no input given"));
+        return Err(Error::usage(Code::NoInput, "no input given"));
     }
     let skip = match dest {
         Destination::OutDir(d) => Some(d.as_path()),
@@ -192,6 +195,7 @@ pub fn plan(paths: &[PathBuf], dest: &Destination, options: &PlanOptions) -> Res
             let mut inputs = by_input.into_keys();
             let (Some(input), None) = (inputs.next(), inputs.next()) else {
                 return Err(Error::usage(
+                    Code::OptionConflict,
                     "-o takes exactly one input file; use --out-dir DIR or --in-place for several",
                 ));
             };
@@ -199,11 +203,14 @@ pub fn plan(paths: &[PathBuf], dest: &Destination, options: &PlanOptions) -> Res
                 Some(f) => {
                     let named = OutputFormat::from_path(out, f == OutputFormat::Embedded)?;
                     if named != f {
-                        return Err(Error::usage(format!(
-                            "--format {} does not match the output name {}",
-                            f.name(),
-                            out.display()
-                        )));
+                        return Err(Error::usage(
+                            Code::OptionConflict,
+                            format!(
+                                "--format {} does not match the output name {}",
+                                f.name(),
+                                out.display()
+                            ),
+                        ));
                     }
                     f
                 }
@@ -234,10 +241,13 @@ pub fn plan(paths: &[PathBuf], dest: &Destination, options: &PlanOptions) -> Res
         }
         Destination::InPlace => {
             if let Some(f) = format {
-                return Err(Error::usage(format!(
-                    "--in-place keeps each file's format; --format {} would write a new file",
-                    f.name()
-                )));
+                return Err(Error::usage(
+                    Code::OptionConflict,
+                    format!(
+                        "--in-place keeps each file's format; --format {} would write a new file",
+                        f.name()
+                    ),
+                ));
             }
             for input in by_input.into_keys() {
                 jobs.push(Job {
@@ -254,12 +264,15 @@ pub fn plan(paths: &[PathBuf], dest: &Destination, options: &PlanOptions) -> Res
     let mut seen: BTreeMap<&Path, &Path> = BTreeMap::new();
     for j in &jobs {
         if let Some(other) = seen.insert(&j.output, &j.input) {
-            return Err(Error::usage(format!(
-                "{} and {} would both be written to {}",
-                other.display(),
-                j.input.display(),
-                j.output.display()
-            )));
+            return Err(Error::usage(
+                Code::OutputCollision,
+                format!(
+                    "{} and {} would both be written to {}",
+                    other.display(),
+                    j.input.display(),
+                    j.output.display()
+                ),
+            ));
         }
     }
     jobs.retain(|j| kept.contains(&j.input));
@@ -356,13 +369,16 @@ fn refuse_shared_bins(jobs: &[Job]) -> Result<()> {
             continue;
         };
         if let Some(other) = users.iter().find(|u| **u != j.input.as_path()) {
-            return Err(Error::usage(format!(
-                "--in-place would rewrite {} for {}, but {} reads it too; bake shared buffers \
+            return Err(Error::usage(
+                Code::OutputOverwritesInput,
+                format!(
+                    "--in-place would rewrite {} for {}, but {} reads it too; bake shared buffers \
                  with --out-dir",
-                bin.display(),
-                j.input.display(),
-                other.display()
-            )));
+                    bin.display(),
+                    j.input.display(),
+                    other.display()
+                ),
+            ));
         }
     }
     Ok(())
@@ -651,9 +667,12 @@ impl Summary {
 }
 
 impl Outcome {
-    /// The JSON Lines object of this file (stable key order): `input`, `output`, `status`
-    /// (`ok`, `up-to-date`, `missing`, `stale`, `error`), then `error`, or the per-animation
-    /// counts, sizes, timings and warnings, and `differs` for a stale or missing check.
+    /// The JSON Lines object of this file (stable key order, described by
+    /// `docs/bake-line.schema.json`): `schema_version` ([`SCHEMA_VERSION`]), `input`,
+    /// `output`, `status` (`ok`, `up-to-date`, `missing`, `stale`, `error`), then for an
+    /// error `errors` (one diagnostic object) and empty `warnings`, or the per-animation
+    /// counts, sizes, timings, empty `errors` and the `warnings` (diagnostic objects, see
+    /// [`crate::error::Diagnostic::to_json`]), and `differs` for a stale or missing check.
     pub fn to_json(&self) -> serde_json::Value {
         let o = self;
         use serde_json::{json, Value};
@@ -664,11 +683,13 @@ impl Outcome {
             (Ok(_), Some(Freshness::Stale(_))) => "stale",
             (Ok(_), None) => "ok",
         };
-        let mut v = json!({"input": o.job.input, "output": o.job.output, "status": status});
+        let mut v = json!({"schema_version": SCHEMA_VERSION, "input": o.job.input,
+                           "output": o.job.output, "status": status});
         let Value::Object(m) = &mut v else { return v };
         match &o.result {
             Err(e) => {
-                m.insert("error".into(), json!(e.to_string()));
+                m.insert("errors".into(), json!([e.to_json(&o.job.input)]));
+                m.insert("warnings".into(), json!([]));
             }
             Ok(r) => {
                 let anims: Vec<Value> = r
@@ -693,7 +714,12 @@ impl Outcome {
                        "bake": t.bake.as_secs_f64() * 1e3, "encode": t.encode.as_secs_f64() * 1e3,
                        "write": t.write.as_secs_f64() * 1e3}),
             );
-                let w: Vec<String> = r.warnings.iter().map(ToString::to_string).collect();
+                m.insert("errors".into(), json!([]));
+                let w: Vec<Value> = r
+                    .warnings
+                    .iter()
+                    .map(|w| w.diagnostic().to_json())
+                    .collect();
                 m.insert("warnings".into(), json!(w));
             }
         }

@@ -99,7 +99,7 @@ fn help_and_version_go_to_stdout_with_exit_0() {
 fn our_own_errors_keep_their_one_line_form() {
     let o = run(&["bake", "--fps", "0", "in.gltf"]);
     assert_eq!(code(&o), 2);
-    assert_eq!(stderr(&o), "error: --fps 0 is outside (0, 1000]\n");
+    assert_eq!(stderr(&o), "error: --fps 0 is outside (0, 1000] [INVALID_OPTION]\n");
     let missing = fixture("no-such-file.gltf");
     let o = run(&["bake", &missing, "-o", "x.glb"]);
     assert_eq!(code(&o), 2);

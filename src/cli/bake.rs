@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use gltf_resample::batch::{plan, run, Destination, Mode, PlanOptions, RunOptions, Shard, Summary};
-use gltf_resample::Error;
+use gltf_resample::error::{Code, Error};
 
 use super::args::BakeArgs;
 use super::report::{self, Reporter};
@@ -21,17 +21,20 @@ pub fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
         (_, _, true) => Destination::InPlace,
         _ if args.check || args.dry_run => {
             return Err(Error::usage(
+                Code::MissingOption,
                 "--check and --dry-run need -o OUT, --out-dir DIR or --in-place",
             ))
         }
         _ => {
             return Err(Error::usage(
+                Code::MissingOption,
                 "no destination: give -o OUT (one input), --out-dir DIR or --in-place",
             ))
         }
     };
     if args.shard.is_some() && matches!(dest, Destination::File(_)) {
         return Err(Error::usage(
+            Code::OptionConflict,
             "--shard splits a batch among machines: use it with --out-dir DIR or --in-place, not -o",
         ));
     }

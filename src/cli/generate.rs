@@ -6,7 +6,7 @@ use std::io::Write;
 use std::process::ExitCode;
 
 use clap::CommandFactory;
-use gltf_resample::Error;
+use gltf_resample::error::{Code, Error};
 
 use super::args::{Cli, CompletionsArgs, ManArgs};
 
@@ -31,13 +31,18 @@ pub fn man_command(args: &ManArgs) -> Result<ExitCode, Error> {
         Some(name) => root
             .find_subcommand(name)
             .cloned()
-            .ok_or_else(|| Error::usage(format!("no subcommand {name}")))?,
+            .ok_or_else(|| Error::usage(Code::InvalidOption, format!("no subcommand {name}")))?,
     };
     let mut text = Vec::new();
     clap_mangen::Man::new(page)
         .source(format!("{BIN} {}", env!("CARGO_PKG_VERSION")))
         .render(&mut text)
-        .map_err(|e| Error::usage(format!("cannot render the manual page: {e}")))?;
+        .map_err(|e| {
+            Error::usage(
+                Code::Internal,
+                format!("cannot render the manual page: {e}"),
+            )
+        })?;
     emit(&text)
 }
 

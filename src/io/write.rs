@@ -36,8 +36,8 @@
 //! data-less fallback buffer cannot be copied; the loader refuses such assets already.)
 //!
 //! Refusals: an index that points nowhere, a bufferView outside its buffer (placed
-//! [`Error::input`]s); and an output file (the `.bin`) that would replace a file the input
-//! still uses ([`Error::usage`]).
+//! input errors); and an output file (the `.bin`) that would replace a file the input
+//! still uses (a usage error, `OUTPUT_OVERWRITES_INPUT`).
 //!
 //! Extensions the writer does not know are carried verbatim. One that may hold accessor or
 //! bufferView indices (it holds integers) stops step 2: nothing is removed, so every index
@@ -87,7 +87,7 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 use crate::baked::BakedAnimation;
-use crate::error::{Error, Result, Warning};
+use crate::error::{Code, Error, Result, Warning};
 use crate::io::source::Asset;
 
 use compact::SamplerId;
@@ -126,10 +126,11 @@ impl std::fmt::Debug for Encoded {
 
 /// Build the output document for `asset` with the baked animations replacing their samplers.
 ///
-/// Errors are [`Error::input`]s placed in the input document (a reference to an object that
+/// Errors are input errors placed in the input document (a reference to an object that
 /// does not exist, a bufferView outside its buffer, a baked sampler that is not in the
-/// document, baked data that is not what [`BakedAnimation`] promises), an [`Error::limit`]
-/// when a `.glb` would exceed 4 GiB, or an [`Error::usage`] when an output file would
+/// document, baked data that is not what [`BakedAnimation`] promises), a limit
+/// (`GLB_OUTPUT_TOO_LARGE`) when a `.glb` would exceed 4 GiB, or a usage error
+/// (`OUTPUT_OVERWRITES_INPUT`) when an output file would
 /// replace a file the input still uses. Input errors carry no file; the caller attaches the
 /// input's. Nothing is written here: see [`write_atomic`].
 pub fn encode(
@@ -178,7 +179,11 @@ pub(crate) fn encode_with(
         None => rayon::join(|| asset.json.clone(), finite),
     };
     if !doc.is_object() {
-        return Err(Error::input("", "the document is not a JSON object"));
+        return Err(Error::new(
+            Code::JsonNotObject,
+            "",
+            "the document is not a JSON object",
+        ));
     }
     let replaced = replaced_samplers(&doc, &baked)?;
 
@@ -186,6 +191,7 @@ pub(crate) fn encode_with(
     let mut warnings = Vec::new();
     if let Some(held) = &plan.held {
         warnings.push(Warning::new(
+            Code::ExtensionMayHoldIndices,
             held.by.place.as_str(),
             format!(
                 "{} is an extension this tool does not know, and it holds integers that may be \
@@ -274,12 +280,15 @@ fn refuse_overwriting_inputs(asset: &Asset, files: &[(PathBuf, Content)]) -> Res
         }
         for (place, file) in &resources {
             if same_file(path, file) {
-                return Err(Error::usage(format!(
+                return Err(Error::usage(
+                    Code::OutputOverwritesInput,
+                    format!(
                     "{} would overwrite {} ({}), which the input uses; choose another output name",
                     path.display(),
                     file.display(),
                     place
-                )));
+                ),
+                ));
             }
         }
         if n > 0 {
@@ -302,10 +311,18 @@ fn replaced_samplers(doc: &Value, baked: &[BakedAnimation]) -> Result<BTreeSet<S
                 .and_then(|a| a.get(s.sampler))
                 .is_some_and(Value::is_object);
             if !exists {
-                return Err(Error::input(place, "baked sampler does not exist"));
+                return Err(Error::new(
+                    Code::BakedDataInvalid,
+                    place,
+                    "baked sampler does not exist",
+                ));
             }
             if !set.insert((anim.index, s.sampler)) {
-                return Err(Error::input(place, "sampler baked twice"));
+                return Err(Error::new(
+                    Code::BakedDataInvalid,
+                    place,
+                    "sampler baked twice",
+                ));
             }
         }
     }
@@ -317,7 +334,7 @@ fn set_generator(doc: &mut Value) -> Result<()> {
     let asset = doc
         .get_mut("asset")
         .and_then(Value::as_object_mut)
-        .ok_or_else(|| Error::input("asset", "missing or not an object"))?;
+        .ok_or_else(|| Error::new(Code::WrongType, "asset", "missing or not an object"))?;
     asset.insert("generator".into(), Value::from(GENERATOR));
     Ok(())
 }

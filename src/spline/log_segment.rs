@@ -17,7 +17,7 @@
 use super::check_keys;
 use super::quat::{self, quat_at, Arc, Quat};
 use super::tangents::key_tangents;
-use crate::error::{Error, Result};
+use crate::error::{Code, Error, Result};
 use crate::kernels::{self, Lane, Scalar, Trig, BLOCK};
 use crate::options::{Ends, Overshoot};
 
@@ -25,7 +25,8 @@ use crate::options::{Ends, Overshoot};
 /// error at `output` naming the key.
 pub fn aligned_keys(values: &[f64]) -> Result<Vec<f64>> {
     quat::align(values).map_err(|i| {
-        Error::input(
+        Error::new(
+            Code::RotationKeyZero,
             "output",
             format!("rotation key {i} has zero (or non-finite) length and cannot be normalized"),
         )

@@ -12,7 +12,7 @@ use serde_json::{Map, Value};
 use super::storage::array_mut;
 use super::uri::folder_of;
 use super::{compact, uri, Content, OutputFormat};
-use crate::error::{Result, Warning};
+use crate::error::{Code, Result, Warning};
 use crate::io::source::Asset;
 
 /// Move `data:` images into the BIN chunk (GLB) and keep relative image files reachable
@@ -50,6 +50,7 @@ pub(super) fn rewrite_images(
         }
         let Some(decoded) = uri::percent_decode(&image_uri) else {
             warnings.push(Warning::new(
+                Code::ImageUriInvalid,
                 place,
                 "not a valid percent-encoded URI; kept as it is",
             ));
@@ -57,6 +58,7 @@ pub(super) fn rewrite_images(
         };
         if let Some(why) = uri::not_relative_reason(&image_uri, &decoded, &in_dir) {
             warnings.push(Warning::new(
+                Code::ImageUriNotRelative,
                 place,
                 format!("not a relative file reference ({why}); kept as it is"),
             ));
@@ -65,6 +67,7 @@ pub(super) fn rewrite_images(
         let file = uri::absolute_lexical(&in_dir.join(&decoded));
         if !file.is_file() {
             warnings.push(Warning::new(
+                Code::ImageNotFound,
                 place.as_str(),
                 format!("file not found: {}", file.display()),
             ));
@@ -74,6 +77,7 @@ pub(super) fn rewrite_images(
         }
         let Some(rel) = uri::relative_path(&out_dir, &file) else {
             warnings.push(Warning::new(
+                Code::ImageNoRelativePath,
                 place,
                 "no relative path from the output's folder to the image; kept as it is",
             ));
@@ -100,7 +104,11 @@ fn embed_data_image(
 ) -> Result<()> {
     let place = format!("images[{i}].uri");
     let Some(data) = uri::parse_data_uri(image_uri) else {
-        warnings.push(Warning::new(place, "not a base64 data: URI; kept as it is"));
+        warnings.push(Warning::new(
+            Code::ImageDataUriNotBase64,
+            place,
+            "not a base64 data: URI; kept as it is",
+        ));
         return Ok(());
     };
     let declared = doc
@@ -122,6 +130,7 @@ fn embed_data_image(
     });
     let Some(mime) = mime else {
         warnings.push(Warning::new(
+            Code::ImageTypeUnknown,
             place,
             "unknown image type; kept as a data: URI",
         ));
@@ -129,6 +138,7 @@ fn embed_data_image(
     };
     if let Some(d) = declared.as_deref().filter(|d| *d != mime) {
         warnings.push(Warning::new(
+            Code::ImageMimeTypeMismatch,
             format!("images[{i}].mimeType"),
             format!("{d} does not match the image's bytes; written as {mime}"),
         ));
