@@ -8,10 +8,11 @@ use crate::grid::{grid, grid_len, Grid};
 use crate::io::animation::{check_track_times, decode_track, plan_animations, PlanItem, TrackPlan};
 use crate::io::bytes::Bytes;
 use crate::io::source::Asset;
-use crate::options::BakeOptions;
+use crate::options::{BakeOptions, PointerMode};
 use crate::samples::{Block, Samples};
 use crate::spline::sample_grid_into;
-use crate::track::{is_baked, AnimationSet, TargetPath, Track};
+use crate::track::pointer::{self, Lookup};
+use crate::track::{is_baked_with, AnimationSet, TargetPath, Track};
 
 /// Counts of one bake, for the summary line and JSON reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -59,11 +60,19 @@ pub struct Baked {
 /// The most sample bytes one document's bake may produce (4 GiB), checked before work starts.
 pub const MAX_BAKED_BYTES: u64 = 4 << 30;
 
-/// The output accessor type of a baked track.
+/// The output accessor type of a baked track: a pointer's by its width (SCALAR for
+/// morph weights, one element per weight, as for node weights).
 fn accessor_type(track: &Track) -> &'static str {
-    match track.path {
+    match &track.path {
         TargetPath::Rotation => "VEC4",
         TargetPath::Weights => "SCALAR",
+        TargetPath::Pointer(p) if p.ends_with("/weights") => "SCALAR",
+        TargetPath::Pointer(_) => match crate::spline::grid_width(track) {
+            1 => "SCALAR",
+            2 => "VEC2",
+            3 => "VEC3",
+            _ => "VEC4",
+        },
         _ => "VEC3",
     }
 }
@@ -84,7 +93,7 @@ struct TrackMeta {
 }
 
 impl TrackMeta {
-    fn of(track: &Track) -> Self {
+    fn of(track: &Track, pointers: PointerMode) -> Self {
         TrackMeta {
             animation: track.animation,
             sampler: track.sampler,
@@ -93,7 +102,7 @@ impl TrackMeta {
             len: track.len(),
             width: crate::spline::grid_width(track),
             accessor_type: accessor_type(track),
-            baked: is_baked(track),
+            baked: is_baked_with(track, pointers),
         }
     }
 }
@@ -116,7 +125,11 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
         .map(|a| AnimMeta {
             index: a.index,
             name: a.name.clone(),
-            tracks: a.tracks.iter().map(TrackMeta::of).collect(),
+            tracks: a
+                .tracks
+                .iter()
+                .map(|t| TrackMeta::of(t, opts.pointers))
+                .collect(),
         })
         .collect();
     let plan = plan_core(&metas, opts)?;
@@ -151,9 +164,18 @@ pub struct Decoded<'a> {
 /// Every check of [`read_animations`](crate::read_animations) is made before anything is
 /// written; a file with several faults may name a different one first.
 pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {
+    decode_asset_with(asset, PointerMode::Bake)
+}
+
+/// [`decode_asset`] for a bake that treats pointer channels as `pointers` says (the bake
+/// that follows must be given the same mode).
+pub fn decode_asset_with(
+    asset: &Asset,
+    pointers: PointerMode,
+) -> Result<(Decoded<'_>, Vec<Warning>)> {
     let doc = &asset.json;
     let buffers = asset.buffers.as_slice();
-    let items = plan_animations(doc);
+    let items = plan_animations(doc, buffers, pointers);
     let todo: Vec<&TrackPlan<'_>> = items
         .iter()
         .filter_map(|i| match i {
@@ -165,10 +187,10 @@ pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {
         .par_iter()
         .map(|p| {
             let light = check_track_times(doc, buffers, p)?;
-            if is_baked(&light) {
-                return Ok((TrackMeta::of(&light), Vec::new()));
+            if is_baked_with(&light, pointers) {
+                return Ok((TrackMeta::of(&light, pointers), Vec::new()));
             }
-            decode_track(doc, buffers, p).map(|(t, w)| (TrackMeta::of(&t), w))
+            decode_track(doc, buffers, p).map(|(t, w)| (TrackMeta::of(&t, pointers), w))
         })
         .collect::<Vec<_>>()
         .into_iter();
@@ -321,7 +343,44 @@ fn sample_track(
             ),
         ));
     }
+    let mut w = w;
+    w.extend(clamp_to_range(track, values, width));
     Ok(w)
+}
+
+/// A pointer property with a range in the Object Model (colors in [0, 1], `yfov` > 0, …)
+/// never leaves it: each sample outside is moved onto the bound, and a warning counts the
+/// samples so moved. With `--overshoot clamp` and keys within the range nothing moves.
+fn clamp_to_range(track: &Track, values: &mut [f32], width: usize) -> Option<Warning> {
+    let TargetPath::Pointer(p) = &track.path else {
+        return None;
+    };
+    let Lookup::Known(prop) = pointer::lookup(p) else {
+        return None;
+    };
+    let range = prop.range?;
+    let mut moved = 0usize;
+    for chunk in values.chunks_exact_mut(width.max(1)) {
+        let mut out = false;
+        for v in chunk.iter_mut() {
+            let c = range.clamp(*v);
+            if c.to_bits() != v.to_bits() {
+                out = true;
+                *v = c;
+            }
+        }
+        moved += usize::from(out);
+    }
+    let total = values.len() / width.max(1);
+    (moved > 0).then(|| {
+        Warning::new(
+            track.place(),
+            format!(
+                "{moved} of {total} samples of \"{p}\" left its range {} and were clamped to it",
+                range.describe()
+            ),
+        )
+    })
 }
 
 /// Samples track `ti` of animation `ai` on a grid into the given run of floats.

@@ -129,6 +129,8 @@ pub use io::animation::read_animations;
 pub use io::source::{read_asset, Asset};
 pub use io::write::{encode, write_atomic, OutputFormat, Sink};
 pub use kernels::memory::tune_allocator;
-pub use options::{BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions};
+pub use options::{
+    BakeOptions, Ends, LinearMode, Overshoot, PointerMode, RotationMode, SplineOptions,
+};
 pub use process::{bake_file, bake_job, BakedFile, FileReport};
 pub use track::{Animation, AnimationSet, Interpolation, TargetPath, Track};

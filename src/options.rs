@@ -77,6 +77,19 @@ pub enum LinearMode {
     Keep,
 }
 
+/// What `bake` does with `KHR_animation_pointer` channels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+pub enum PointerMode {
+    /// Bake them like node channels, typed by the glTF Asset Object Model.
+    #[default]
+    #[cfg_attr(feature = "cli", value(help = None::<&str>))]
+    Bake,
+    /// Carry them through unchanged, unread beyond what the reader checks of every channel.
+    #[cfg_attr(feature = "cli", value(help = None::<&str>))]
+    Keep,
+}
+
 /// The curve a track becomes: everything the spline module needs to know.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct SplineOptions {
@@ -97,6 +110,8 @@ pub struct BakeOptions {
     pub spline: SplineOptions,
     /// Samples per second of the grid, in (0, 1000].
     pub fps: f64,
+    /// Whether `KHR_animation_pointer` channels are baked or kept.
+    pub pointers: PointerMode,
 }
 
 impl Default for BakeOptions {
@@ -104,6 +119,7 @@ impl Default for BakeOptions {
         BakeOptions {
             spline: SplineOptions::default(),
             fps: 30.0,
+            pointers: PointerMode::Bake,
         }
     }
 }

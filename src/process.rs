@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-use crate::bake::{decode_asset, plan_decoded, AnimationStats, BakeStats, PlannedBake};
+use crate::bake::{decode_asset_with, plan_decoded, AnimationStats, BakeStats, PlannedBake};
 use crate::error::{Error, Result, Warning};
 use crate::io::source::{read_asset, Asset};
 use crate::io::write::{
@@ -103,7 +103,10 @@ pub fn bake_job(job: &Job, opts: &BakeOptions, sink: Sink) -> Result<BakedFile> 
         // so the decoded tracks never all sit in memory at once. The copy of the document
         // the encoder edits is made meanwhile, on the same pool: the encode is one thread,
         // the decode many.
-        let (decoded, doc) = rayon::join(|| decode_asset(&asset), || asset.json.clone());
+        let (decoded, doc) = rayon::join(
+            || decode_asset_with(&asset, opts.pointers),
+            || asset.json.clone(),
+        );
         let (decoded, mut decode_warnings) = decoded?;
         let mut warnings = asset.warnings.clone();
         warnings.append(&mut decode_warnings);
@@ -446,7 +449,7 @@ mod tests {
     /// the file.
     fn fill_in_place(job: &Job, opts: &BakeOptions) -> Result<Option<FileReport>> {
         let asset = read_asset(&job.input).unwrap();
-        let (decoded, w) = decode_asset(&asset).unwrap();
+        let (decoded, w) = decode_asset_with(&asset, opts.pointers).unwrap();
         let planned = plan_decoded(&decoded, opts).unwrap();
         let stage = Stage {
             job,

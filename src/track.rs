@@ -3,7 +3,13 @@
 //! A [`Track`] is one sampler as a channel uses it: its key times (f64 seconds), its values
 //! in one flat `Vec<f64>` (no per-key allocation), and what it animates. Values keep the
 //! stored layout: `width` components per key, and for CUBICSPLINE three elements per key
-//! (in-tangent `a_k`, value `v_k`, out-tangent `b_k`), each `width` wide.
+//! (in-tangent `a_k`, value `v_k`, out-tangent `b_k`), each `width` wide. What a
+//! `KHR_animation_pointer` target is (its type and range) is in [`pointer`].
+
+pub mod pointer;
+
+use crate::options::PointerMode;
+use pointer::{Lookup, ValueType};
 
 /// The sampler's interpolation, as stored in the document.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -64,11 +70,15 @@ impl TargetPath {
         }
     }
 
-    /// Whether the values are unit quaternions (node rotation, or a pointer ending in `/rotation`).
+    /// Whether the values are unit quaternions (node rotation, or a pointer the Object
+    /// Model types as a quaternion: `/nodes/N/rotation`).
     pub fn is_rotation(&self) -> bool {
         match self {
             TargetPath::Rotation => true,
-            TargetPath::Pointer(p) => p.ends_with("/rotation"),
+            TargetPath::Pointer(p) => matches!(
+                pointer::lookup(p),
+                Lookup::Known(prop) if prop.ty == ValueType::Quaternion
+            ),
             _ => false,
         }
     }
@@ -132,9 +142,31 @@ impl Track {
     }
 }
 
-/// Whether the bake replaces this track's sampler (STEP and pointer targets are carried through).
+/// Whether the default bake replaces this track's sampler ([`is_baked_with`] of
+/// [`PointerMode::Bake`]).
 pub fn is_baked(track: &Track) -> bool {
-    !matches!(track.path, TargetPath::Pointer(_)) && track.interpolation != Interpolation::Step
+    is_baked_with(track, PointerMode::Bake)
+}
+
+/// Whether the bake replaces this track's sampler: LINEAR and CUBICSPLINE samplers of node
+/// paths, and with [`PointerMode::Bake`] of pointers to float properties (typed by the
+/// Object Model, or of an extension it does not list). STEP samplers, `int` and `bool`
+/// pointers, and pointers the Object Model has no property for are carried through.
+pub fn is_baked_with(track: &Track, pointers: PointerMode) -> bool {
+    if track.interpolation == Interpolation::Step {
+        return false;
+    }
+    match &track.path {
+        TargetPath::Pointer(p) => {
+            pointers == PointerMode::Bake
+                && match pointer::lookup(p) {
+                    Lookup::Known(prop) => prop.ty.is_float(),
+                    Lookup::Unknown(_) => true,
+                    Lookup::NotInModel => false,
+                }
+        }
+        _ => true,
+    }
 }
 
 /// The decoded animations of one document.

@@ -152,7 +152,11 @@ fn baked_values_follow_the_curve_under_other_options() {
             "--rotation",
             "componentwise",
         ],
-        &BakeOptions { spline, fps: 24.0 },
+        &BakeOptions {
+            spline,
+            fps: 24.0,
+            ..BakeOptions::default()
+        },
     );
 }
 

@@ -204,6 +204,7 @@ fn options() -> impl Strategy<Value = BakeOptions> {
                 linear,
             },
             fps,
+            ..BakeOptions::default()
         })
 }
 

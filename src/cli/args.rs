@@ -8,7 +8,7 @@ use clap::{Args, Parser, Subcommand};
 
 use gltf_resample::inspect::Filter;
 use gltf_resample::options::{
-    check_fps, BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions,
+    check_fps, BakeOptions, Ends, LinearMode, Overshoot, PointerMode, RotationMode, SplineOptions,
 };
 use gltf_resample::{Error, OutputFormat};
 
@@ -170,6 +170,9 @@ pub struct BakeArgs {
     /// Print nothing on success (errors and warnings still go to stderr).
     #[arg(short, long)]
     pub quiet: bool,
+    /// KHR_animation_pointer channels: baked like node channels, or kept unchanged.
+    #[arg(long, value_enum, default_value_t = PointerMode::Bake)]
+    pub pointers: PointerMode,
     #[command(flatten)]
     pub curve: CurveArgs,
 }
@@ -186,6 +189,7 @@ impl CurveArgs {
                 linear: self.linear,
             },
             fps: self.fps,
+            ..BakeOptions::default()
         })
     }
 }

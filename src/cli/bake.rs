@@ -14,7 +14,8 @@ use super::{dry_run, pool, EXIT_ERROR, EXIT_FINDINGS};
 
 /// Plan, run, report. Errors here are usage errors (nothing was processed).
 pub fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
-    let opts = args.curve.options()?;
+    let mut opts = args.curve.options()?;
+    opts.pointers = args.pointers;
     let dest = match (&args.output, &args.out_dir, args.in_place) {
         (Some(o), _, _) => Destination::File(o.clone()),
         (_, Some(d), _) => Destination::OutDir(d.clone()),

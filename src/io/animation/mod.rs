@@ -11,6 +11,7 @@
 //! (`animations[0].samplers[2].input`, `animations[1].channels[0].target.node`, …).
 
 mod plan;
+mod pointers;
 mod samplers;
 mod targets;
 
@@ -23,22 +24,44 @@ use crate::error::{Result, Warning};
 use crate::io::bytes::Bytes;
 use crate::io::json;
 use crate::io::source::Asset;
+use crate::options::PointerMode;
 use crate::track::{Animation, AnimationSet};
 use plan::plan_animation;
 use samplers::{read_track, Values};
 
-/// Decode every animation of `asset`: one track per sampler that a channel uses.
+/// Decode every animation of `asset`: one track per sampler that a channel uses, pointers
+/// resolved as the default bake interprets them ([`PointerMode::Bake`]).
 pub fn read_animations(asset: &Asset) -> Result<(AnimationSet, Vec<Warning>)> {
-    read_animations_in(&asset.json, &asset.buffers).map_err(|e| e.in_file(&asset.path))
+    read_animations_with(asset, PointerMode::Bake)
 }
 
-/// [`read_animations`] on a document and its buffers (`buffers[i]` = `buffers[i]`'s bytes).
-pub fn read_animations_in(doc: &Value, buffers: &[Bytes]) -> Result<(AnimationSet, Vec<Warning>)> {
+/// [`read_animations`], with `KHR_animation_pointer` channels checked as `mode` needs:
+/// resolved against the Object Model for [`PointerMode::Bake`], only as far as every
+/// channel is for [`PointerMode::Keep`].
+pub fn read_animations_with(
+    asset: &Asset,
+    mode: PointerMode,
+) -> Result<(AnimationSet, Vec<Warning>)> {
+    read_animations_in(&asset.json, &asset.buffers, mode).map_err(|e| e.in_file(&asset.path))
+}
+
+/// [`read_animations_with`] on a document and its buffers (`buffers[i]` = `buffers[i]`'s
+/// bytes).
+pub fn read_animations_in(
+    doc: &Value,
+    buffers: &[Bytes],
+    mode: PointerMode,
+) -> Result<(AnimationSet, Vec<Warning>)> {
     let mut warnings = Vec::new();
     let mut set = AnimationSet::default();
     for (a, anim) in json::opt_array(doc, "animations", "")?.iter().enumerate() {
-        set.animations
-            .push(read_animation(doc, buffers, a, anim, &mut warnings)?);
+        set.animations.push(read_animation(
+            doc,
+            buffers,
+            (a, anim),
+            mode,
+            &mut warnings,
+        )?);
     }
     Ok((set, warnings))
 }
@@ -47,12 +70,12 @@ pub fn read_animations_in(doc: &Value, buffers: &[Bytes]) -> Result<(AnimationSe
 fn read_animation(
     doc: &Value,
     buffers: &[Bytes],
-    a: usize,
-    anim: &Value,
+    (a, anim): (usize, &Value),
+    mode: PointerMode,
     warnings: &mut Vec<Warning>,
 ) -> Result<Animation> {
     let mut items = Vec::new();
-    plan_animation(doc, a, anim, &mut items)?;
+    plan_animation(doc, buffers, a, anim, mode, &mut items)?;
     let mut name = None;
     let mut tracks = Vec::new();
     for item in items {

@@ -15,7 +15,9 @@ use serde_json::Value;
 
 use super::targets::{self, Target};
 use crate::error::{Error, Result, Warning};
+use crate::io::bytes::Bytes;
 use crate::io::json;
+use crate::options::PointerMode;
 
 /// One step of [`plan_animations`], in the order the eager reader
 /// ([`read_animations_in`](super::read_animations_in)) would take it.
@@ -55,7 +57,12 @@ pub(crate) struct TrackPlan<'a> {
 /// [`decode_track`](super::decode_track). Walking the items in order and decoding each
 /// track gives exactly the eager reader's tracks, warnings and first error; the bake uses
 /// this to hold only the tracks its workers are baking.
-pub(crate) fn plan_animations(doc: &Value) -> Vec<PlanItem<'_>> {
+/// `mode` says whether pointers are resolved for the bake (see `targets.rs`).
+pub(crate) fn plan_animations<'a>(
+    doc: &'a Value,
+    buffers: &[Bytes],
+    mode: PointerMode,
+) -> Vec<PlanItem<'a>> {
     let mut items = Vec::new();
     let list = match json::opt_array(doc, "animations", "") {
         Ok(l) => l,
@@ -65,7 +72,7 @@ pub(crate) fn plan_animations(doc: &Value) -> Vec<PlanItem<'_>> {
         }
     };
     for (a, anim) in list.iter().enumerate() {
-        if let Err(e) = plan_animation(doc, a, anim, &mut items) {
+        if let Err(e) = plan_animation(doc, buffers, a, anim, mode, &mut items) {
             items.push(PlanItem::Error(e));
             break;
         }
@@ -77,12 +84,14 @@ pub(crate) fn plan_animations(doc: &Value) -> Vec<PlanItem<'_>> {
 /// pushed so far stay, as the eager reader would have taken them).
 pub(super) fn plan_animation<'a>(
     doc: &'a Value,
+    buffers: &[Bytes],
     a: usize,
     anim: &'a Value,
+    mode: PointerMode,
     items: &mut Vec<PlanItem<'a>>,
 ) -> Result<()> {
     let mut warnings = Vec::new();
-    let r = plan_animation_inner(doc, a, anim, items, &mut warnings);
+    let r = plan_animation_inner(doc, buffers, (a, anim), mode, items, &mut warnings);
     // Channel warnings come before the samplers' items.
     let at = items
         .iter()
@@ -94,8 +103,9 @@ pub(super) fn plan_animation<'a>(
 
 fn plan_animation_inner<'a>(
     doc: &'a Value,
-    a: usize,
-    anim: &'a Value,
+    buffers: &[Bytes],
+    (a, anim): (usize, &'a Value),
+    mode: PointerMode,
     items: &mut Vec<PlanItem<'a>>,
     warnings: &mut Vec<Warning>,
 ) -> Result<()> {
@@ -109,7 +119,7 @@ fn plan_animation_inner<'a>(
         warnings.push(Warning::new(&ap, "the animation has no channels"));
     }
     // Channels: resolve targets, refuse duplicates, group by sampler.
-    let users = targets::resolve_channels(doc, &ap, channels, samplers.len(), warnings)?;
+    let users = targets::resolve_channels(doc, buffers, &ap, (channels, samplers), mode, warnings)?;
 
     for (s, (sampler, users)) in samplers.iter().zip(users).enumerate() {
         if users.is_empty() {

@@ -18,6 +18,7 @@ use crate::error::{Error, Result, Warning};
 use crate::io::accessor::{self, AccessorInfo, AccessorType, ComponentType};
 use crate::io::bytes::Bytes;
 use crate::io::json;
+use crate::track::pointer::ValueType;
 use crate::track::{Interpolation, TargetPath, Track};
 
 /// Decode one planned track: the accessors read and checked as
@@ -100,6 +101,7 @@ fn output_shape(
             let n = t.morph_count.unwrap_or(1);
             Ok((n, n))
         }
+        TargetPath::Pointer(_) if t.pointer_type.is_some() => typed_shape(t, out, op, per_key),
         TargetPath::Pointer(p) => {
             if out.ty.is_matrix() || !float_or_normalized(out) {
                 return bad("FLOAT (or normalized integer) SCALAR, VEC2, VEC3 or VEC4");
@@ -118,6 +120,58 @@ fn output_shape(
                 }
             }
             Ok((comps, 1))
+        }
+    }
+}
+
+/// [`output_shape`] of a pointer with an Object Model type: the accessor type the
+/// extension's table gives for it (SCALAR for `float`, `float[]`, `int` and `bool`, VEC2 to
+/// VEC4 for `float2` to `float4`); float types take FLOAT or integer components (converted),
+/// `int` a non-normalized integer, `bool` UNSIGNED_BYTE.
+fn typed_shape(t: &Target, out: &AccessorInfo, op: &str, per_key: usize) -> Result<(usize, usize)> {
+    let Some(ty) = t.pointer_type else {
+        return Err(Error::input(op, "internal: an untyped pointer"));
+    };
+    let want = match ty.width() {
+        Some(1) | None => AccessorType::Scalar,
+        Some(2) => AccessorType::Vec2,
+        Some(3) => AccessorType::Vec3,
+        _ => AccessorType::Vec4,
+    };
+    let component_ok = match ty {
+        ValueType::Int => !out.normalized && out.component_type != ComponentType::F32,
+        ValueType::Bool => !out.normalized && out.component_type == ComponentType::U8,
+        _ => true,
+    };
+    if out.ty != want || !component_ok {
+        let comp = match ty {
+            ValueType::Int => " of a non-normalized integer type",
+            ValueType::Bool => " UNSIGNED_BYTE",
+            _ => "",
+        };
+        return Err(Error::input(
+            op,
+            format!(
+                "is {} but the pointer ({}) is a {} property, which needs {}{comp}",
+                out.describe(),
+                t.place,
+                ty.name(),
+                want.name()
+            ),
+        ));
+    }
+    match ty.width() {
+        Some(w) => Ok((w, 1)),
+        None => {
+            // float[]: the morph-target count, or what the counts say.
+            let n = t.morph_count.unwrap_or_else(|| {
+                if per_key > 0 && out.count.is_multiple_of(per_key) {
+                    out.count / per_key
+                } else {
+                    1
+                }
+            });
+            Ok((n, n))
         }
     }
 }
@@ -146,6 +200,22 @@ pub(super) fn read_track(
     };
     let ip = json::join(&sp, "input");
     let op = json::join(&sp, "output");
+    if interpolation != Interpolation::Step {
+        let discrete = users
+            .iter()
+            .find_map(|(_, t)| t.pointer_type.filter(|ty| !ty.is_float()));
+        if let Some(ty) = discrete {
+            return Err(Error::input(
+                json::join(&sp, "interpolation"),
+                format!(
+                    "is {} but a channel animates a {} property through KHR_animation_pointer, \
+                     which must use STEP",
+                    interpolation.as_gltf(),
+                    ty.name()
+                ),
+            ));
+        }
+    }
     let input = accessor_info(doc, sampler, "input", &sp)?;
     if input.ty != AccessorType::Scalar
         || input.component_type != ComponentType::F32

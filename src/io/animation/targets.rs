@@ -13,8 +13,13 @@ use std::collections::HashMap;
 
 use serde_json::Value;
 
+use super::pointers;
 use crate::error::{Error, Result, Warning};
+use crate::io::accessor;
+use crate::io::bytes::Bytes;
 use crate::io::json;
+use crate::options::PointerMode;
+use crate::track::pointer::ValueType;
 use crate::track::TargetPath;
 
 /// What one channel animates, resolved.
@@ -28,20 +33,28 @@ pub(super) struct Target {
     pub(super) morph_count: Option<usize>,
     /// The place of the channel's target, for messages.
     pub(super) place: String,
+    /// A pointer's Object Model type, when the bake interprets pointers and the table
+    /// gives one.
+    pub(super) pointer_type: Option<ValueType>,
 }
 
 /// Resolve the channels of the animation at `ap` and group them by the sampler they use:
 /// `users[s]` lists `(channel index, target)` of the channels of `samplers[s]`, in channel
 /// order (the animation has `sampler_count` samplers). A channel without a node is left
-/// out with a warning; a second channel on a node's (node, path) is an error, a second one
-/// on a pointer a warning.
+/// out with a warning. With `pointers` [`PointerMode::Keep`], a second channel on a node's
+/// (node, path) is an error, a second one on a pointer a warning; with
+/// [`PointerMode::Bake`] pointers are resolved (`pointers.rs`) and a second channel on one
+/// target, node path or pointer alike, is an error unless both give the same curve
+/// (see [`same_curve`]), then a warning.
 pub(super) fn resolve_channels(
     doc: &Value,
+    buffers: &[Bytes],
     ap: &str,
-    channels: &[Value],
-    sampler_count: usize,
+    (channels, samplers): (&[Value], &[Value]),
+    mode: PointerMode,
     warnings: &mut Vec<Warning>,
 ) -> Result<Vec<Vec<(usize, Target)>>> {
+    let sampler_count = samplers.len();
     let mut users: Vec<Vec<(usize, Target)>> = vec![Vec::new(); sampler_count];
     let mut seen: HashMap<String, (usize, bool)> = HashMap::new();
     for (c, ch) in channels.iter().enumerate() {
@@ -54,7 +67,7 @@ pub(super) fn resolve_channels(
                 .ok_or_else(|| Error::input(&tp, "is required but missing"))?,
             &tp,
         )?;
-        let Some((t, key)) = channel_target(doc, target, &tp, warnings)? else {
+        let Some((t, key)) = channel_target(doc, target, &tp, mode, warnings)? else {
             continue;
         };
         let slot = users.get_mut(s).ok_or_else(|| {
@@ -67,16 +80,78 @@ pub(super) fn resolve_channels(
             let message = format!(
                 "animates {key}, which channels[{prev}] of this animation already animates"
             );
-            // glTF forbids a (node, path) target twice. Pointer duplicates are refused by the
-            // extension too, but real exporters (UnityGLTF) write them: warn, keep both.
-            if t.node.is_some() && !prev_is_pointer {
-                return Err(Error::input(&tp, message));
+            if mode == PointerMode::Bake {
+                // glTF and KHR_animation_pointer both forbid one target twice in an
+                // animation: there is no single curve to bake. Unless both channels give
+                // the same one (exporters write such copies): then it is a warning.
+                let prev_sampler = channels
+                    .get(prev)
+                    .and_then(|p| p.get("sampler"))
+                    .and_then(Value::as_u64);
+                let same = prev_sampler
+                    .is_some_and(|ps| same_curve(doc, buffers, samplers, ps as usize, s));
+                if !same {
+                    return Err(Error::input(&tp, message));
+                }
+                warnings.push(Warning::new(
+                    &tp,
+                    format!("{message}, with the same keys: both are baked"),
+                ));
+            } else {
+                // glTF forbids a (node, path) target twice. Pointer duplicates are refused by
+                // the extension too, but real exporters write them: warn, keep both.
+                if t.node.is_some() && !prev_is_pointer {
+                    return Err(Error::input(&tp, message));
+                }
+                warnings.push(Warning::new(&tp, message));
             }
-            warnings.push(Warning::new(&tp, message));
         }
         slot.push((c, t));
     }
     Ok(users)
+}
+
+/// Whether `samplers[a]` and `samplers[b]` give the same curve: the same sampler, or the
+/// same interpolation with input and output accessors of the same type and values. An
+/// accessor that cannot be read counts as different (its error comes with its sampler).
+fn same_curve(doc: &Value, buffers: &[Bytes], samplers: &[Value], a: usize, b: usize) -> bool {
+    if a == b {
+        return true;
+    }
+    let (Some(sa), Some(sb)) = (samplers.get(a), samplers.get(b)) else {
+        return false;
+    };
+    let interp = |s: &Value| {
+        s.get("interpolation")
+            .and_then(Value::as_str)
+            .unwrap_or("LINEAR")
+            .to_string()
+    };
+    if interp(sa) != interp(sb) {
+        return false;
+    }
+    ["input", "output"].iter().all(|key| {
+        let (Some(ia), Some(ib)) = (
+            sa.get(*key).and_then(Value::as_u64),
+            sb.get(*key).and_then(Value::as_u64),
+        ) else {
+            return false;
+        };
+        if ia == ib {
+            return true;
+        }
+        let read = |i: u64| {
+            let info = accessor::accessor_info(doc, i as usize, "").ok()?;
+            let values = accessor::read_accessor(doc, buffers, i as usize, "")
+                .ok()?
+                .values;
+            Some((info.ty, info.component_type, info.normalized, values))
+        };
+        match (read(ia), read(ib)) {
+            (Some(x), Some(y)) => x == y,
+            _ => false,
+        }
+    })
 }
 
 /// Resolve a channel's target; `None` for a channel to ignore (no node). Also returns the
@@ -85,6 +160,7 @@ fn channel_target(
     doc: &Value,
     target: &Value,
     tp: &str,
+    mode: PointerMode,
     warnings: &mut Vec<Warning>,
 ) -> Result<Option<(Target, String)>> {
     let path = json::opt_str(target, "path", tp)?
@@ -124,6 +200,7 @@ fn channel_target(
                 path: path_kind,
                 morph_count,
                 place: tp.to_string(),
+                pointer_type: None,
             },
             key,
         )));
@@ -151,12 +228,17 @@ fn channel_target(
             "a pointer channel must not have a node; the node is ignored",
         ));
     }
-    if let Some(missing) = missing_array_item(doc, pointer) {
-        warnings.push(Warning::new(
-            &pp,
-            format!("\"{pointer}\" refers to {missing}, which is not in the document"),
-        ));
-    }
+    let pointer_type = if mode == PointerMode::Bake {
+        pointers::resolve(doc, pointer, &pp, warnings)?
+    } else {
+        if let Some(missing) = missing_array_item(doc, pointer) {
+            warnings.push(Warning::new(
+                &pp,
+                format!("\"{pointer}\" refers to {missing}, which is not in the document"),
+            ));
+        }
+        None
+    };
     let morph_count = pointer_morph_count(doc, pointer, &pp)?;
     Ok(Some((
         Target {
@@ -164,6 +246,7 @@ fn channel_target(
             path: TargetPath::Pointer(pointer.to_string()),
             morph_count,
             place: tp.to_string(),
+            pointer_type,
         },
         pointer.to_string(),
     )))
@@ -377,6 +460,107 @@ mod tests {
         let second = d.json["animations"][0].clone();
         d.json["animations"].as_array_mut().unwrap().push(second);
         assert_eq!(d.read().unwrap().0.animations.len(), 2);
+    }
+
+    fn ptr(p: &str) -> serde_json::Value {
+        json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": p}}})
+    }
+
+    /// For the bake, one target twice is an error unless both channels give the same curve,
+    /// for node paths and pointers alike; pointers are typed and resolved.
+    #[test]
+    fn the_bake_resolves_pointers_and_refuses_different_duplicates() {
+        use crate::options::PointerMode::Bake;
+        let tp1 = "animations[0].channels[1].target";
+        // A pointer and a node path on one property, different keys: an error.
+        let mut d = Doc::new();
+        d.channel(translation(0), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        d.channel(
+            ptr("/nodes/0/translation"),
+            "LINEAR",
+            &[0.0],
+            "VEC3",
+            &[1.0, 2.0, 4.0],
+        );
+        assert_err(
+            &d.bake_err(),
+            tp1,
+            "animates /nodes/0/translation, which channels[0]",
+        );
+        // Kept, it is today's warning.
+        assert_eq!(d.read().unwrap().1.len(), 1);
+        // The same keys in other accessors: a warning, both baked.
+        let mut d = Doc::new();
+        d.channel(translation(0), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        d.channel(
+            ptr("/nodes/0/translation"),
+            "LINEAR",
+            &[0.0],
+            "VEC3",
+            &[1.0, 2.0, 3.0],
+        );
+        let (set, w) = d.read_with(Bake).unwrap();
+        assert_eq!(set.animations[0].tracks.len(), 2);
+        assert_eq!(w.len(), 1);
+        assert!(
+            w[0].message.ends_with("with the same keys: both are baked"),
+            "{}",
+            w[0]
+        );
+        // Two node paths with different keys stay an error.
+        let mut d = Doc::new();
+        d.channel(translation(0), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        d.channel(translation(0), "STEP", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
+        assert_err(&d.bake_err(), tp1, "which channels[0]");
+
+        // Typed pointers: the accessor must have the Object Model's type.
+        let pp = "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer";
+        let sp = "animations[0].samplers[0]";
+        let mut d = Doc::new();
+        d.json["materials"] = json!([{}]);
+        d.channel(
+            ptr("/materials/0/emissiveFactor"),
+            "LINEAR",
+            &[0.0],
+            "VEC4",
+            &[0.0; 4],
+        );
+        assert_err(
+            &d.bake_err(),
+            &format!("{sp}.output"),
+            "is a float3 property, which needs VEC3",
+        );
+        // Pointers to nothing make the file invalid.
+        d.json["animations"][0]["channels"][0]["target"] = ptr("/materials/3/emissiveFactor");
+        assert_err(
+            &d.bake_err(),
+            pp,
+            "refers to /materials/3, but /materials has 1 items",
+        );
+        // A bool property is STEP only, from an UNSIGNED_BYTE accessor.
+        let mut d = Doc::new();
+        let input = d.floats("SCALAR", &[0.0, 1.0]);
+        let output = d.raw("SCALAR", 5121, false, 2, &[1, 0]);
+        let vis = ptr("/nodes/0/extensions/KHR_node_visibility/visible");
+        d.channel_with(vis, "LINEAR", input, output);
+        d.json["nodes"][0]["extensions"] = json!({"KHR_node_visibility": {}});
+        assert_err(
+            &d.bake_err(),
+            &format!("{sp}.interpolation"),
+            "a bool property",
+        );
+        d.json["animations"][0]["samplers"][0]["interpolation"] = json!("STEP");
+        let (set, w) = d.read_with(Bake).unwrap();
+        assert!(w.is_empty(), "{w:?}");
+        assert_eq!(set.animations[0].tracks[0].values, vec![1.0, 0.0]);
+        assert!(!crate::track::is_baked(&set.animations[0].tracks[0]));
+        d.json["accessors"][1]["componentType"] = json!(5126);
+        d.json["accessors"][1]["byteOffset"] = json!(0);
+        assert_err(
+            &d.bake_err(),
+            &format!("{sp}.output"),
+            "needs SCALAR UNSIGNED_BYTE",
+        );
     }
 
     #[test]

@@ -7,6 +7,7 @@ use serde_json::{json, Value};
 use super::read_animations_in;
 use crate::error::{Error, Result, Warning};
 use crate::io::accessor::AccessorType;
+use crate::options::PointerMode;
 use crate::track::AnimationSet;
 
 /// A document under construction: every accessor gets its own 4-aligned buffer view.
@@ -93,12 +94,23 @@ impl Doc {
         s
     }
 
+    /// Read with pointers carried through (`PointerMode::Keep`): the checks every channel gets.
     pub(super) fn read(&self) -> Result<(AnimationSet, Vec<Warning>)> {
-        read_animations_in(&self.json, &[self.buf.clone().into()])
+        self.read_with(PointerMode::Keep)
+    }
+
+    /// Read with pointers interpreted as `mode` says.
+    pub(super) fn read_with(&self, mode: PointerMode) -> Result<(AnimationSet, Vec<Warning>)> {
+        read_animations_in(&self.json, &[self.buf.clone().into()], mode)
     }
 
     pub(super) fn err(&self) -> Error {
         self.read().unwrap_err()
+    }
+
+    /// The error of reading for the bake (`PointerMode::Bake`).
+    pub(super) fn bake_err(&self) -> Error {
+        self.read_with(PointerMode::Bake).unwrap_err()
     }
 }
 

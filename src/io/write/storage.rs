@@ -184,6 +184,7 @@ pub(super) fn append_baked(
         for s in anim.samplers {
             let place = format!("animations[{}].samplers[{}]", anim.index, s.sampler);
             let (count, ok_width) = match s.accessor_type {
+                "VEC2" => (n, s.width == 2),
                 "VEC3" => (n, s.width == 3),
                 "VEC4" => (n, s.width == 4),
                 "SCALAR" => (n.saturating_mul(s.width), s.width >= 1),
