@@ -832,6 +832,67 @@ pub fn fixtures() -> Vec<Fixture> {
         );
     }
 
+    // ---- KHR_animation_pointer targets that resolve to nothing ----
+    // channels[0] (translation, VEC3) retargeted through a pointer to a float3 property.
+    for (name, pointer, extra, what) in [
+        (
+            "pointer_material_missing.gltf",
+            "/materials/99/emissiveFactor",
+            None,
+            "channels[0] points at /materials/99/emissiveFactor; the document has 1 material",
+        ),
+        (
+            "pointer_extension_missing.gltf",
+            "/materials/0/extensions/KHR_materials_volume/attenuationColor",
+            None,
+            "channels[0] points into materials[0]'s KHR_materials_volume, which the material does not have",
+        ),
+        (
+            "pointer_light_missing.gltf",
+            "/extensions/KHR_lights_punctual/lights/0/color",
+            Some(json!({"KHR_lights_punctual": {"lights": []}})),
+            "channels[0] points at lights[0] of KHR_lights_punctual, whose lights array is empty",
+        ),
+    ] {
+        let mut d = doc.clone();
+        set(&mut d, "/materials", json!([{"name": "plain"}]));
+        set(&mut d, "/extensionsUsed", json!(["KHR_animation_pointer"]));
+        if let Some(ext) = extra {
+            set(&mut d, "/extensions", ext);
+        }
+        set(
+            &mut d,
+            "/animations/0/channels/0/target",
+            json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": pointer}}}),
+        );
+        add(
+            name,
+            what,
+            "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer",
+            gltf(d, &bin),
+        );
+    }
+    {
+        let mut d = doc.clone();
+        set(&mut d, "/extensionsUsed", json!(["KHR_animation_pointer"]));
+        set(
+            &mut d,
+            "/cameras",
+            json!([{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}}]),
+        );
+        set(
+            &mut d,
+            "/animations/0/channels/0/target",
+            json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": "/cameras/0/perspective/zfar"}}}),
+        );
+        add(
+            "pointer_property_undefined.gltf",
+            "channels[0] points at cameras[0].perspective.zfar, which is absent and has no default",
+            "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer",
+            gltf(d, &bin),
+        );
+    }
+
     // ---- Required extensions ----
     for (name, ext) in [
         ("ext_meshopt_required.gltf", "EXT_meshopt_compression"),

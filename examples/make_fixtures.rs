@@ -756,6 +756,162 @@ fn mixed() -> Vec<u8> {
 }
 
 // ---------------------------------------------------------------------------------------
+// pointers.gltf
+
+/// A pointer channel target.
+fn pointer(p: &str) -> Value {
+    json!({"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": p}}})
+}
+
+/// CUBICSPLINE output of scalar keys `(in-tangent, value, out-tangent)`.
+fn cubic_scalar(keys: &[(f32, f32, f32)]) -> Vec<f32> {
+    keys.iter().flat_map(|&(a, v, b)| [a, v, b]).collect()
+}
+
+fn pointers() -> Vec<u8> {
+    let mut b = Buf::default();
+    let pos: [[f32; 3]; 3] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+    let uv: [[f32; 2]; 3] = [[0.0, 1.0], [1.0, 1.0], [0.0, 0.0]];
+    let a_pos = b.floats(&flat(&pos), "VEC3", Some(ARRAY_BUFFER), true);
+    let a_uv = b.floats(&flat(&uv), "VEC2", Some(ARRAY_BUFFER), false);
+    let a_idx = b.indices(&[0, 1, 2]);
+
+    let t4 = [0.0f32, 0.5, 1.25, 2.0];
+    let a_t4 = b.times(&t4);
+    let t3 = [0.0f32, 0.75, 2.0];
+    let a_t3 = b.times(&t3);
+    let t6 = [0.0f32, 0.25, 0.5, 1.0, 1.5, 2.0];
+    let a_t6 = b.times(&t6);
+
+    // CUBICSPLINE base color, tangents small enough to stay in [0, 1].
+    let color: Vec<([f32; 4], [f32; 4], [f32; 4])> = vec![
+        ([0.0; 4], [1.0, 0.25, 0.0, 1.0], [-0.25, 0.25, 0.25, 0.0]),
+        (
+            [-0.25, 0.25, 0.25, 0.0],
+            [0.5, 0.5, 0.5, 1.0],
+            [-0.25, 0.0, 0.25, 0.0],
+        ),
+        ([0.0; 4], [0.25, 0.5, 1.0, 1.0], [0.0; 4]),
+    ];
+    let a_color = b.floats(&cubic_output(&color), "VEC4", None, false);
+    // LINEAR metallic factor with a hold at 1: plain Catmull-Rom (--overshoot allow) leaves
+    // [0, 1] there, and the bake clamps it back.
+    let a_metal = b.floats(&[0.0, 1.0, 1.0, 0.0, 0.25, 0.0], "SCALAR", None, false);
+    // LINEAR texture offset, CUBICSPLINE texture rotation.
+    let offset: [[f32; 2]; 4] = [[0.0, 0.0], [0.25, 0.0], [0.25, 0.5], [0.0, 0.75]];
+    let a_offset = b.floats(&flat(&offset), "VEC2", None, false);
+    let a_tex_rot = b.floats(
+        &cubic_scalar(&[(0.0, 0.0, 1.0), (0.5, 0.75, 0.5), (0.0, 1.5, 0.0)]),
+        "SCALAR",
+        None,
+        false,
+    );
+    // LINEAR light color, CUBICSPLINE light intensity.
+    let light: [[f32; 3]; 4] = [
+        [1.0, 1.0, 1.0],
+        [1.0, 0.5, 0.25],
+        [0.25, 0.5, 1.0],
+        [1.0, 1.0, 1.0],
+    ];
+    let a_light = b.floats(&flat(&light), "VEC3", None, false);
+    let a_intensity = b.floats(
+        &cubic_scalar(&[(0.0, 1.0, 2.0), (0.0, 4.0, -1.0), (0.0, 2.0, 0.0)]),
+        "SCALAR",
+        None,
+        false,
+    );
+    // LINEAR camera field of view.
+    let a_yfov = b.floats(&[0.8, 0.6, 0.6, 0.4, 0.7, 0.8], "SCALAR", None, false);
+    // A node's rotation through a pointer: CUBICSPLINE on the lamp, LINEAR on the camera.
+    let rot_c: Vec<([f32; 4], [f32; 4], [f32; 4])> = [0.0f64, 1.0, 2.0]
+        .iter()
+        .map(|&a| {
+            let tan = [0.0, 0.25, 0.0, -0.125];
+            (tan, quat([0.0, 1.0, 0.0], a), tan)
+        })
+        .collect();
+    let a_rot_c = b.floats(&cubic_output(&rot_c), "VEC4", None, false);
+    let rot_l: Vec<[f32; 4]> = [0.0f64, 0.5, 1.5, 2.0]
+        .iter()
+        .map(|&a| quat([1.0, 0.0, 0.0], a))
+        .collect();
+    let a_rot_l = b.floats(&flat(&rot_l), "VEC4", None, false);
+    // STEP visibility (bool: UNSIGNED_BYTE).
+    let view = b.view(&[1, 0, 1, 0], None);
+    b.accessors
+        .push(json!({"bufferView": view, "componentType": UNSIGNED_BYTE,
+        "count": 4, "type": "SCALAR"}));
+    let a_visible = b.accessors.len() - 1;
+
+    let tex = "/materials/0/pbrMetallicRoughness/baseColorTexture/extensions/KHR_texture_transform";
+    let light0 = "/extensions/KHR_lights_punctual/lights/0";
+    let png = png_1x1([255, 255, 255, 255]);
+    let mut doc = json!({
+        "asset": asset(),
+        "extensionsUsed": ["KHR_animation_pointer", "KHR_lights_punctual",
+            "KHR_texture_transform", "KHR_node_visibility"],
+        "extensions": {"KHR_lights_punctual": {"lights": [
+            {"name": "lamp", "type": "point", "color": [1.0, 1.0, 1.0], "intensity": 1.0}
+        ]}},
+        "scene": 0,
+        "scenes": [{"nodes": [0, 1]}],
+        "nodes": [
+            {"name": "lamp", "mesh": 0, "extensions": {
+                "KHR_lights_punctual": {"light": 0},
+                "KHR_node_visibility": {"visible": true}
+            }},
+            {"name": "eye", "camera": 0, "translation": [0.0, 0.0, 4.0]}
+        ],
+        "cameras": [{"name": "eye", "type": "perspective",
+            "perspective": {"yfov": 0.8, "znear": 0.1, "zfar": 100.0}}],
+        "meshes": [{"name": "triangle", "primitives": [{
+            "attributes": {"POSITION": a_pos, "TEXCOORD_0": a_uv},
+            "indices": a_idx, "material": 0
+        }]}],
+        "materials": [{"name": "tinted", "pbrMetallicRoughness": {
+            "baseColorFactor": [1.0, 0.25, 0.0, 1.0],
+            "baseColorTexture": {"index": 0, "extensions": {
+                "KHR_texture_transform": {"offset": [0.0, 0.0], "rotation": 0.0}
+            }},
+            "metallicFactor": 0.0
+        }}],
+        "textures": [{"sampler": 0, "source": 0}],
+        "samplers": [{"magFilter": 9728, "minFilter": 9728}],
+        "images": [{"name": "white-1x1", "uri": data_uri("image/png", &png)}],
+        "animations": [{
+            "name": "pointers",
+            "samplers": [
+                {"input": a_t3, "output": a_color, "interpolation": "CUBICSPLINE"},
+                {"input": a_t6, "output": a_metal, "interpolation": "LINEAR"},
+                {"input": a_t4, "output": a_offset, "interpolation": "LINEAR"},
+                {"input": a_t3, "output": a_tex_rot, "interpolation": "CUBICSPLINE"},
+                {"input": a_t4, "output": a_light, "interpolation": "LINEAR"},
+                {"input": a_t3, "output": a_intensity, "interpolation": "CUBICSPLINE"},
+                {"input": a_t6, "output": a_yfov, "interpolation": "LINEAR"},
+                {"input": a_t3, "output": a_rot_c, "interpolation": "CUBICSPLINE"},
+                {"input": a_t4, "output": a_rot_l, "interpolation": "LINEAR"},
+                {"input": a_t4, "output": a_visible, "interpolation": "STEP"}
+            ],
+            "channels": [
+                {"sampler": 0, "target": pointer("/materials/0/pbrMetallicRoughness/baseColorFactor")},
+                {"sampler": 1, "target": pointer("/materials/0/pbrMetallicRoughness/metallicFactor")},
+                {"sampler": 2, "target": pointer(&format!("{tex}/offset"))},
+                {"sampler": 3, "target": pointer(&format!("{tex}/rotation"))},
+                {"sampler": 4, "target": pointer(&format!("{light0}/color"))},
+                {"sampler": 5, "target": pointer(&format!("{light0}/intensity"))},
+                {"sampler": 6, "target": pointer("/cameras/0/perspective/yfov")},
+                {"sampler": 7, "target": pointer("/nodes/0/rotation")},
+                {"sampler": 8, "target": pointer("/nodes/1/rotation")},
+                {"sampler": 9, "target": pointer("/nodes/0/extensions/KHR_node_visibility/visible")}
+            ]
+        }]
+    });
+    let bin = b.padded();
+    b.finish(&mut doc, Some(data_uri("application/octet-stream", &bin)));
+    pretty(&doc)
+}
+
+// ---------------------------------------------------------------------------------------
 
 fn write(dir: &Path, name: &str, bytes: &[u8]) {
     let path = dir.join(name);
@@ -773,6 +929,7 @@ pub fn generate() -> Vec<(&'static str, Vec<u8>)> {
         ("morph.glb", morph()),
         ("cubic.gltf", cubic()),
         ("mixed.gltf", mixed()),
+        ("pointers.gltf", pointers()),
     ]
 }
 

@@ -21,7 +21,10 @@ pub struct BakeStats {
     pub animations: usize,
     /// Samplers baked (LINEAR and CUBICSPLINE node channels).
     pub channels: usize,
-    /// Samplers passed through unchanged (STEP, KHR_animation_pointer).
+    /// Of `channels`, those whose channel targets through KHR_animation_pointer.
+    pub pointers: usize,
+    /// Samplers passed through unchanged (STEP; `int`, `bool` and untyped pointers;
+    /// every pointer with `--pointers keep`).
     pub kept: usize,
     /// Keys of the baked samplers, before.
     pub keys: usize,
@@ -90,6 +93,8 @@ struct TrackMeta {
     width: usize,
     accessor_type: &'static str,
     baked: bool,
+    /// Whether the channel targets through KHR_animation_pointer.
+    pointer: bool,
 }
 
 impl TrackMeta {
@@ -103,6 +108,7 @@ impl TrackMeta {
             width: crate::spline::grid_width(track),
             accessor_type: accessor_type(track),
             baked: is_baked_with(track, pointers),
+            pointer: matches!(track.path, TargetPath::Pointer(_)),
         }
     }
 }
@@ -573,6 +579,7 @@ fn skeleton(anims: &[AnimMeta], plan: &Plan<'_>, values: Vec<Samples>) -> Baked 
             a.keys += track.len;
         }
         stats.channels += 1;
+        stats.pointers += usize::from(track.pointer);
         stats.keys += track.len;
         if let Some(b) = out.last_mut() {
             stats.samples += b.times.len();

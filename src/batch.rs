@@ -589,6 +589,9 @@ impl Outcome {
                     .collect();
                 m.insert("animations".into(), Value::Array(anims));
                 m.insert("channels".into(), json!(r.stats.channels));
+                if r.stats.pointers > 0 {
+                    m.insert("pointers".into(), json!(r.stats.pointers));
+                }
                 m.insert("kept".into(), json!(r.stats.kept));
                 m.insert("keys".into(), json!(r.stats.keys));
                 m.insert("samples".into(), json!(r.stats.samples));

@@ -326,10 +326,11 @@ impl FileReport {
     /// `walk.gltf -> walk.glb: 1 animation, 5 channels baked (1 kept), 48 keys -> 155 samples, 12.3 kB -> 20.1 kB`.
     pub fn summary(&self) -> String {
         let s = &self.stats;
-        let kept = if s.kept > 0 {
-            format!(" ({} kept)", s.kept)
-        } else {
-            String::new()
+        let kept = match (s.pointers, s.kept) {
+            (0, 0) => String::new(),
+            (0, k) => format!(" ({k} kept)"),
+            (p, 0) => format!(" ({p} through pointers)"),
+            (p, k) => format!(" ({p} through pointers, {k} kept)"),
         };
         format!(
             "{} -> {}: {} {}, {} {} baked{kept}, {} keys -> {} samples, {} -> {}",

@@ -133,6 +133,11 @@ cases! {
     channel_duplicate_target: "channel_duplicate_target.gltf", "animations[0].channels[4]", "same|twice|duplicate|more than once|already";
     interpolation_unknown: "interpolation_unknown.gltf", "animations[0].samplers[2].interpolation", "QUADRATIC|interpolation|unknown";
     keys_denormal_apart: "keys_denormal_apart.gltf", "animations[0].samplers[0]", "not finite", args = ["--overshoot", "allow"];
+    // ---- KHR_animation_pointer ----
+    pointer_material_missing: "pointer_material_missing.gltf", "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer", "/materials/99, but /materials has 1 items";
+    pointer_extension_missing: "pointer_extension_missing.gltf", "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer", "needs /materials/0/extensions, which is not in the document";
+    pointer_light_missing: "pointer_light_missing.gltf", "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer", "lights/0, but /extensions/KHR_lights_punctual/lights has 0 items";
+    pointer_property_undefined: "pointer_property_undefined.gltf", "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer", "no default value";
     // ---- Required extensions ----
     ext_meshopt_required: "ext_meshopt_required.gltf", "extensionsRequired", "EXT_meshopt_compression";
     ext_unknown_required: "ext_unknown_required.gltf", "extensionsRequired", "EXT_totally_unknown";

@@ -14,7 +14,13 @@ use gltf::animation::util::ReadOutputs;
 use gltf::animation::{Interpolation, Property};
 use std::path::{Path, PathBuf};
 
-const MODELS: [&str; 4] = ["walk.gltf", "morph.glb", "cubic.gltf", "mixed.gltf"];
+const MODELS: [&str; 5] = [
+    "walk.gltf",
+    "morph.glb",
+    "cubic.gltf",
+    "mixed.gltf",
+    "pointers.gltf",
+];
 
 fn fixture(name: &str) -> PathBuf {
     common::fixtures_dir().join(name)

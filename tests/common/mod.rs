@@ -326,7 +326,13 @@ pub fn bake_inputs() -> Vec<PathBuf> {
     if v.is_empty() {
         skip_note("shared corpus absent: baking only fixtures/");
     }
-    for name in ["walk.gltf", "morph.glb", "cubic.gltf", "mixed.gltf"] {
+    for name in [
+        "walk.gltf",
+        "morph.glb",
+        "cubic.gltf",
+        "mixed.gltf",
+        "pointers.gltf",
+    ] {
         v.push(fixtures_dir().join(name));
     }
     v

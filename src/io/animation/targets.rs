@@ -237,7 +237,12 @@ fn channel_target(
                 format!("\"{pointer}\" refers to {missing}, which is not in the document"),
             ));
         }
-        None
+        // `int` and `bool` properties are read from their integer accessors even when
+        // kept: they are valid input, and nothing of them is interpreted.
+        match crate::track::pointer::lookup(pointer) {
+            crate::track::pointer::Lookup::Known(prop) if !prop.ty.is_float() => Some(prop.ty),
+            _ => None,
+        }
     };
     let morph_count = pointer_morph_count(doc, pointer, &pp)?;
     Ok(Some((
