@@ -9,7 +9,8 @@ use common::gltf_io;
 use gltf_resample::grid::grid;
 use gltf_resample::options::{BakeOptions, Ends, Overshoot, RotationMode, SplineOptions};
 use gltf_resample::spline::curve;
-use gltf_resample::{read_animations, read_asset, Interpolation, TargetPath};
+use gltf_resample::track::pointer::{lookup, Lookup};
+use gltf_resample::{read_animations, read_asset, TargetPath};
 
 fn json_index(v: &serde_json::Value, key: &str) -> usize {
     v.get(key).and_then(|x| x.as_u64()).unwrap() as usize
@@ -45,9 +46,15 @@ fn check_all(args: &[&str], opts: &BakeOptions) {
                 let s = &samplers[track.sampler];
                 let what = format!("{} {}", input.display(), track.place());
                 let times = doc.floats(json_index(s, "input"));
+                let baked = gltf_resample::track::is_baked(track);
+                let output = &doc.json["accessors"][json_index(s, "output")];
+                if !baked && output["componentType"] != 5126 {
+                    // A kept int or bool pointer (integer accessor): its keys' times.
+                    let want_t: Vec<f32> = track.times.iter().map(|t| *t as f32).collect();
+                    assert_eq!(times, want_t, "{what}: kept sampler's times changed");
+                    continue;
+                }
                 let values = doc.floats(json_index(s, "output"));
-                let baked = !matches!(track.path, TargetPath::Pointer(_))
-                    && track.interpolation != Interpolation::Step;
                 if !baked {
                     // Carried through: same interpolation, same times and values.
                     assert_eq!(
@@ -76,8 +83,20 @@ fn check_all(args: &[&str], opts: &BakeOptions) {
                 let w = track.width;
                 assert_eq!(values.len(), g.eval.len() * w, "{what}: output count");
                 let mut want = vec![0.0; w];
+                // A pointer property with a range is held within it.
+                let range = match &track.path {
+                    TargetPath::Pointer(p) => match lookup(p) {
+                        Lookup::Known(prop) => prop.range,
+                        _ => None,
+                    },
+                    _ => None,
+                };
                 for (k, t) in g.eval.iter().enumerate() {
                     c.sample_clamped(*t, &mut want);
+                    if let Some(r) = range {
+                        want.iter_mut()
+                            .for_each(|v| *v = f64::from(r.clamp(*v as f32)));
+                    }
                     for comp in 0..w {
                         let got = values[k * w + comp] as f64;
                         let tol = 1e-6 * want[comp].abs().max(1.0);
