@@ -19,7 +19,7 @@ use crate::track::{is_baked_with, AnimationSet, TargetPath, Track};
 pub struct BakeStats {
     /// Animations that had at least one sampler baked.
     pub animations: usize,
-    /// Samplers baked (LINEAR and CUBICSPLINE node channels).
+    /// Samplers baked (LINEAR and CUBICSPLINE; pointer ones too unless kept).
     pub channels: usize,
     /// Of `channels`, those whose channel targets through KHR_animation_pointer.
     pub pointers: usize,
@@ -166,7 +166,8 @@ pub struct Decoded<'a> {
 /// checked, the output accessor's type and count): that is all the grids need. Its values
 /// are decoded, checked and warned about once, by [`bake_decoded`], where they are baked —
 /// decoding them here as well would cost a second pass over most of the input. A track
-/// that is kept as it is (STEP, pointer targets) is decoded and checked completely here.
+/// that is kept as it is (STEP; pointer targets kept by the mode or untyped) is decoded and
+/// checked completely here.
 /// Every check of [`read_animations`](crate::read_animations) is made before anything is
 /// written; a file with several faults may name a different one first.
 pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {

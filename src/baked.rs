@@ -11,7 +11,7 @@ pub struct BakedAnimation {
     pub index: usize,
     /// The shared sample times (the new input accessor), strictly increasing.
     pub times: Vec<f32>,
-    /// The samplers that were baked; samplers not listed (STEP, pointer channels, unused
+    /// The samplers that were baked; samplers not listed (STEP, kept pointer channels, unused
     /// samplers) are kept as they are.
     pub samplers: Vec<BakedSampler>,
 }

@@ -15,6 +15,7 @@ mod vector;
 use super::cubic::Piecewise;
 use crate::options::SplineOptions;
 use crate::spline::quat::{self, Quat};
+use crate::track::pointer::{lookup, Lookup};
 use crate::track::{Interpolation, TargetPath, Track};
 use rotation::{rotation_bake, rotation_smooth};
 use source::source_metrics;
@@ -54,9 +55,20 @@ impl Kind {
             TargetPath::Translation => Kind::Translation,
             TargetPath::Scale => Kind::Scale,
             TargetPath::Weights => Kind::Weights,
-            TargetPath::Pointer(p) if p.ends_with("/translation") => Kind::Translation,
-            TargetPath::Pointer(p) if p.ends_with("/scale") => Kind::Scale,
-            TargetPath::Pointer(p) if p.ends_with("/weights") => Kind::Weights,
+            // A pointer by its Object Model property: a texture transform's `scale` is no
+            // node scale.
+            TargetPath::Pointer(p) => match lookup(p) {
+                Lookup::Known(prop) => match prop.template {
+                    "/nodes/{}/translation" => Kind::Translation,
+                    "/nodes/{}/scale" => Kind::Scale,
+                    "/nodes/{}/weights"
+                    | "/meshes/{}/weights"
+                    | "/nodes/{}/weights/{}"
+                    | "/meshes/{}/weights/{}" => Kind::Weights,
+                    _ => Kind::Other,
+                },
+                _ => Kind::Other,
+            },
             _ => Kind::Other,
         }
     }
@@ -391,6 +403,31 @@ mod tests {
         let b = m.bake.unwrap();
         assert!(b.max_error < 1e-6, "{}", b.max_error);
         assert_eq!(b.min_fps, Some(1));
+    }
+
+    /// A pointer is measured in its property's units: a node rotation through a pointer in
+    /// degrees, a node translation in units, a texture transform's `scale` as a plain value.
+    #[test]
+    fn pointer_kinds_follow_the_object_model() {
+        let kind = |p: &str, width: usize| {
+            let values = vec![0.0; width];
+            Kind::of(&track(
+                TargetPath::Pointer(p.into()),
+                Interpolation::Linear,
+                &[0.0],
+                width,
+                &values,
+            ))
+        };
+        assert_eq!(kind("/nodes/2/rotation", 4), Kind::Rotation);
+        assert_eq!(kind("/nodes/2/translation", 3), Kind::Translation);
+        assert_eq!(kind("/nodes/2/scale", 3), Kind::Scale);
+        assert_eq!(kind("/meshes/0/weights", 2), Kind::Weights);
+        let tex =
+            "/materials/0/pbrMetallicRoughness/baseColorTexture/extensions/KHR_texture_transform";
+        assert_eq!(kind(&format!("{tex}/scale"), 2), Kind::Other);
+        assert_eq!(kind(&format!("{tex}/rotation"), 1), Kind::Other);
+        assert_eq!(kind("/extensions/EXT_x/lights/0/rotation", 4), Kind::Other);
     }
 
     #[test]
