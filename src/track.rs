@@ -4,7 +4,7 @@
 //! in one flat `Vec<f64>` (no per-key allocation), and what it animates. Values keep the
 //! stored layout: `width` components per key, and for CUBICSPLINE three elements per key
 //! (in-tangent `a_k`, value `v_k`, out-tangent `b_k`), each `width` wide. What a
-//! `KHR_animation_pointer` target is (its type and range) is in [`pointer`].
+//! `KHR_animation_pointer` target is (its type and range) is in [`mod@pointer`].
 
 pub mod pointer;
 

@@ -101,7 +101,8 @@ fn walk(doc: &Value, pointer: &str, pp: &str, has_default: bool) -> Result<()> {
                         ),
                     ))
                 }
-                None if defaults_when_absent(seg) => return Ok(()),
+                // Its factors default; a texture inside it does not.
+                None if defaults_when_absent(seg) && i + 2 == segs.len() => return Ok(()),
                 None => {
                     return Err(Error::input(
                         pp,
@@ -228,6 +229,9 @@ mod tests {
             err("/materials/1/normalTexture/scale").contains("needs /materials/1/normalTexture")
         );
         assert!(err("/materials/7/normalTexture/offset").contains("/materials has 2 items"));
+        // An absent pbrMetallicRoughness gives defaults to its factors, not a texture.
+        let tex = "/materials/1/pbrMetallicRoughness/baseColorTexture/extensions/KHR_texture_transform/offset";
+        assert!(err(tex).contains("needs /materials/1/pbrMetallicRoughness"));
     }
 
     #[test]

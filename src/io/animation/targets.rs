@@ -76,6 +76,28 @@ pub(super) fn resolve_channels(
                 format!("refers to samplers[{s}], but the animation has {sampler_count} samplers"),
             )
         })?;
+        if mode == PointerMode::Bake && key.contains("/weights") {
+            // A weights array and one of its elements are one target too.
+            // The earliest such channel, whatever the map's order.
+            let overlap = seen
+                .iter()
+                .filter(|(k, _)| {
+                    key.strip_prefix(k.as_str())
+                        .is_some_and(|r| r.starts_with('/'))
+                        || k.strip_prefix(key.as_str())
+                            .is_some_and(|r| r.starts_with('/'))
+                })
+                .min_by_key(|(_, (prev, _))| *prev);
+            if let Some((k, (prev, _))) = overlap {
+                return Err(Error::input(
+                    &tp,
+                    format!(
+                        "animates {key}, which overlaps {k}, which channels[{prev}] of this \
+                         animation already animates"
+                    ),
+                ));
+            }
+        }
         if let Some((prev, prev_is_pointer)) = seen.insert(key.clone(), (c, t.node.is_none())) {
             let message = format!(
                 "animates {key}, which channels[{prev}] of this animation already animates"
@@ -517,6 +539,28 @@ mod tests {
         d.channel(translation(0), "LINEAR", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
         d.channel(translation(0), "STEP", &[0.0], "VEC3", &[1.0, 2.0, 3.0]);
         assert_err(&d.bake_err(), tp1, "which channels[0]");
+
+        // A weights array and one of its elements overlap.
+        let mut d = Doc::new();
+        d.channel(
+            json!({"node": 1, "path": "weights"}),
+            "LINEAR",
+            &[0.0],
+            "SCALAR",
+            &[0.0, 1.0],
+        );
+        d.channel(
+            ptr("/nodes/1/weights/1"),
+            "LINEAR",
+            &[0.0],
+            "SCALAR",
+            &[0.5],
+        );
+        assert_err(
+            &d.bake_err(),
+            tp1,
+            "/nodes/1/weights/1, which overlaps /nodes/1/weights",
+        );
 
         // Typed pointers: the accessor must have the Object Model's type.
         let pp = "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer";
