@@ -209,6 +209,38 @@ mod tests {
     }
 
     #[test]
+    fn pointers_are_baked_by_their_type_and_the_mode() {
+        let t = |p: &str, interpolation| Track {
+            animation: 0,
+            channel: 0,
+            sampler: 0,
+            node: None,
+            path: TargetPath::Pointer(p.into()),
+            interpolation,
+            times: vec![0.0],
+            width: 1,
+            values: vec![0.0],
+        };
+        let lin = Interpolation::Linear;
+        let metal = "/materials/0/pbrMetallicRoughness/metallicFactor";
+        assert!(is_baked(&t(metal, lin)));
+        assert!(is_baked(&t(metal, Interpolation::CubicSpline)));
+        assert!(!is_baked(&t(metal, Interpolation::Step)));
+        assert!(!is_baked_with(&t(metal, lin), PointerMode::Keep));
+        // Untyped: baked as floats; not in the Object Model: kept.
+        assert!(is_baked(&t(
+            "/materials/0/extensions/EXT_glow/strength",
+            lin
+        )));
+        assert!(!is_baked(&t("/materials/0/normalTexture/offset", lin)));
+        let vis = "/nodes/0/extensions/KHR_node_visibility/visible";
+        assert!(!is_baked(&t(vis, lin)));
+        assert!(TargetPath::Pointer("/nodes/3/rotation".into()).is_rotation());
+        let tex = "/materials/0/emissiveTexture/extensions/KHR_texture_transform/rotation";
+        assert!(!TargetPath::Pointer(tex.into()).is_rotation());
+    }
+
+    #[test]
     fn interpolation_names_round_trip() {
         for i in [
             Interpolation::Linear,
