@@ -10,7 +10,7 @@
 
 use std::array::from_fn;
 
-use super::lanes;
+use crate::kernels as lanes;
 use crate::options::{Ends, Overshoot};
 
 /// The slope `S_i = (p_{i+1} - p_i) / Δ_i` of one component over one segment.

@@ -7,11 +7,11 @@
 
 use super::check_keys;
 use super::hermite::power_basis;
-use super::lanes;
 use super::tangents::{interior, slope, tangent, Slopes};
 use super::vector::ends_in_effect;
 use super::walk::{by_columns, put_f32, row, walk, Columns, Piece, Segments};
 use crate::error::Result;
+use crate::kernels as lanes;
 use crate::options::{Ends, Overshoot};
 
 /// [`VectorSpline::new`](super::VectorSpline::new) then
