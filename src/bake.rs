@@ -366,18 +366,7 @@ fn clamp_to_range(track: &Track, values: &mut [f32], width: usize) -> Option<War
         return None;
     };
     let range = prop.range?;
-    let mut moved = 0usize;
-    for chunk in values.chunks_exact_mut(width.max(1)) {
-        let mut out = false;
-        for v in chunk.iter_mut() {
-            let c = range.clamp(*v);
-            if c.to_bits() != v.to_bits() {
-                out = true;
-                *v = c;
-            }
-        }
-        moved += usize::from(out);
-    }
+    let moved = range.clamp_samples(values, width);
     let total = values.len() / width.max(1);
     (moved > 0).then(|| {
         Warning::new(

@@ -116,6 +116,24 @@ impl Range {
         }
     }
 
+    /// Every component of `values` (`width` per sample) moved into the range; how many
+    /// samples had a component moved.
+    pub fn clamp_samples(&self, values: &mut [f32], width: usize) -> usize {
+        let mut moved = 0;
+        for sample in values.chunks_exact_mut(width.max(1)) {
+            let mut out = false;
+            for v in sample.iter_mut() {
+                let c = self.clamp(*v);
+                if c.to_bits() != v.to_bits() {
+                    out = true;
+                    *v = c;
+                }
+            }
+            moved += usize::from(out);
+        }
+        moved
+    }
+
     /// The range as text (`[0, 1]`, `(0, inf)`).
     pub fn describe(&self) -> String {
         let open = if self.min_exclusive { '(' } else { '[' };
@@ -553,6 +571,9 @@ mod tests {
         assert_eq!(pos.clamp(-1.0), f32::MIN_POSITIVE);
         assert_eq!(pos.clamp(3.0), 3.0);
         assert_eq!(pos.describe(), "(0, inf)");
+        let mut v = [0.5, 1.5, -1.0, 0.25, 0.0, 1.0];
+        assert_eq!(unit.clamp_samples(&mut v, 2), 2);
+        assert_eq!(v, [0.5, 1.0, 0.0, 0.25, 0.0, 1.0]);
         assert_eq!(unit.describe(), "[0, 1]");
         for prop in PROPERTIES {
             assert!(prop.template.starts_with('/'), "{}", prop.template);
