@@ -8,19 +8,23 @@ use crate::grid::{grid, grid_len, Grid};
 use crate::io::animation::{check_track_times, decode_track, plan_animations, PlanItem, TrackPlan};
 use crate::io::bytes::Bytes;
 use crate::io::source::Asset;
-use crate::options::BakeOptions;
+use crate::options::{BakeOptions, PointerMode};
 use crate::samples::{Block, Samples};
 use crate::spline::sample_grid_into;
-use crate::track::{is_baked, AnimationSet, TargetPath, Track};
+use crate::track::pointer::{self, Lookup};
+use crate::track::{is_baked_with, AnimationSet, TargetPath, Track};
 
 /// Counts of one bake, for the summary line and JSON reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct BakeStats {
     /// Animations that had at least one sampler baked.
     pub animations: usize,
-    /// Samplers baked (LINEAR and CUBICSPLINE node channels).
+    /// Samplers baked (LINEAR and CUBICSPLINE; pointer ones too unless kept).
     pub channels: usize,
-    /// Samplers passed through unchanged (STEP, KHR_animation_pointer).
+    /// Of `channels`, those whose channel targets through KHR_animation_pointer.
+    pub pointers: usize,
+    /// Samplers passed through unchanged (STEP; `int`, `bool` and untyped pointers;
+    /// every pointer with `--pointers keep`).
     pub kept: usize,
     /// Keys of the baked samplers, before.
     pub keys: usize,
@@ -59,11 +63,19 @@ pub struct Baked {
 /// The most sample bytes one document's bake may produce (4 GiB), checked before work starts.
 pub const MAX_BAKED_BYTES: u64 = 4 << 30;
 
-/// The output accessor type of a baked track.
+/// The output accessor type of a baked track: a pointer's by its width (SCALAR for
+/// morph weights, one element per weight, as for node weights).
 fn accessor_type(track: &Track) -> &'static str {
-    match track.path {
+    match &track.path {
         TargetPath::Rotation => "VEC4",
         TargetPath::Weights => "SCALAR",
+        TargetPath::Pointer(p) if p.ends_with("/weights") => "SCALAR",
+        TargetPath::Pointer(_) => match crate::spline::grid_width(track) {
+            1 => "SCALAR",
+            2 => "VEC2",
+            3 => "VEC3",
+            _ => "VEC4",
+        },
         _ => "VEC3",
     }
 }
@@ -81,10 +93,12 @@ struct TrackMeta {
     width: usize,
     accessor_type: &'static str,
     baked: bool,
+    /// Whether the channel targets through KHR_animation_pointer.
+    pointer: bool,
 }
 
 impl TrackMeta {
-    fn of(track: &Track) -> Self {
+    fn of(track: &Track, pointers: PointerMode) -> Self {
         TrackMeta {
             animation: track.animation,
             sampler: track.sampler,
@@ -93,7 +107,8 @@ impl TrackMeta {
             len: track.len(),
             width: crate::spline::grid_width(track),
             accessor_type: accessor_type(track),
-            baked: is_baked(track),
+            baked: is_baked_with(track, pointers),
+            pointer: matches!(track.path, TargetPath::Pointer(_)),
         }
     }
 }
@@ -116,7 +131,11 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
         .map(|a| AnimMeta {
             index: a.index,
             name: a.name.clone(),
-            tracks: a.tracks.iter().map(TrackMeta::of).collect(),
+            tracks: a
+                .tracks
+                .iter()
+                .map(|t| TrackMeta::of(t, opts.pointers))
+                .collect(),
         })
         .collect();
     let plan = plan_core(&metas, opts)?;
@@ -149,13 +168,23 @@ pub struct Decoded<'a> {
 /// checked, the output accessor's type and count): that is all the grids need. Its values
 /// are decoded, checked and warned about once, by [`bake_decoded`], where they are baked —
 /// decoding them here as well would cost a second pass over most of the input. A track
-/// that is kept as it is (STEP, pointer targets) is decoded and checked completely here.
+/// that is kept as it is (STEP; pointer targets kept by the mode or untyped) is decoded and
+/// checked completely here.
 /// Every check of [`read_animations`](crate::read_animations) is made before anything is
 /// written; a file with several faults may name a different one first.
 pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {
+    decode_asset_with(asset, PointerMode::Bake)
+}
+
+/// [`decode_asset`] for a bake that treats pointer channels as `pointers` says (the bake
+/// that follows must be given the same mode).
+pub fn decode_asset_with(
+    asset: &Asset,
+    pointers: PointerMode,
+) -> Result<(Decoded<'_>, Vec<Warning>)> {
     let doc = &asset.json;
     let buffers = asset.buffers.as_slice();
-    let items = plan_animations(doc);
+    let items = plan_animations(doc, buffers, pointers);
     let todo: Vec<&TrackPlan<'_>> = items
         .iter()
         .filter_map(|i| match i {
@@ -167,10 +196,10 @@ pub fn decode_asset(asset: &Asset) -> Result<(Decoded<'_>, Vec<Warning>)> {
         .par_iter()
         .map(|p| {
             let light = check_track_times(doc, buffers, p)?;
-            if is_baked(&light) {
-                return Ok((TrackMeta::of(&light), Vec::new()));
+            if is_baked_with(&light, pointers) {
+                return Ok((TrackMeta::of(&light, pointers), Vec::new()));
             }
-            decode_track(doc, buffers, p).map(|(t, w)| (TrackMeta::of(&t), w))
+            decode_track(doc, buffers, p).map(|(t, w)| (TrackMeta::of(&t, pointers), w))
         })
         .collect::<Vec<_>>()
         .into_iter();
@@ -330,7 +359,34 @@ fn sample_track(
             ),
         ));
     }
+    let mut w = w;
+    w.extend(clamp_to_range(track, values, width));
     Ok(w)
+}
+
+/// A pointer property with a range in the Object Model (colors in [0, 1], `yfov` > 0, …)
+/// never leaves it: each sample outside is moved onto the bound, and a warning counts the
+/// samples so moved. With `--overshoot clamp` and keys within the range nothing moves.
+fn clamp_to_range(track: &Track, values: &mut [f32], width: usize) -> Option<Warning> {
+    let TargetPath::Pointer(p) = &track.path else {
+        return None;
+    };
+    let Lookup::Known(prop) = pointer::lookup(p) else {
+        return None;
+    };
+    let range = prop.range?;
+    let moved = range.clamp_samples(values, width);
+    let total = values.len() / width.max(1);
+    (moved > 0).then(|| {
+        Warning::new(
+            Code::RangeClamped,
+            track.place(),
+            format!(
+                "{moved} of {total} samples of \"{p}\" left its range {} and were clamped to it",
+                range.describe()
+            ),
+        )
+    })
 }
 
 /// Samples track `ti` of animation `ai` on a grid into the given run of floats.
@@ -522,6 +578,7 @@ fn skeleton(anims: &[AnimMeta], plan: &Plan<'_>, values: Vec<Samples>) -> Baked 
             a.keys += track.len;
         }
         stats.channels += 1;
+        stats.pointers += usize::from(track.pointer);
         stats.keys += track.len;
         if let Some(b) = out.last_mut() {
             stats.samples += b.times.len();

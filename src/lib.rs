@@ -136,11 +136,13 @@ pub mod spline;
 pub use bake::{bake, AnimationStats, BakeStats, Baked};
 pub use baked::{BakedAnimation, BakedSampler};
 pub use error::{Error, ErrorKind, Result, Warning};
-pub use io::animation::read_animations;
+pub use io::animation::{read_animations, read_animations_with};
 pub use io::source::{parse_asset, read_asset, Asset};
 pub use io::write::{encode, write_atomic, Content, Encoded, OutputFormat, Sink};
 pub use kernels::memory::tune_allocator;
-pub use options::{BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions};
+pub use options::{
+    BakeOptions, Ends, LinearMode, Overshoot, PointerMode, RotationMode, SplineOptions,
+};
 pub use process::{bake_file, bake_job, BakedFile, FileReport, Job};
 pub use samples::Samples;
 pub use spline::{curve, Curve};

@@ -14,7 +14,7 @@ use clap::{Args, Parser, Subcommand, ValueHint};
 use gltf_resample::batch::Shard;
 use gltf_resample::inspect::Filter;
 use gltf_resample::options::{
-    check_fps, BakeOptions, Ends, LinearMode, Overshoot, RotationMode, SplineOptions,
+    check_fps, BakeOptions, Ends, LinearMode, Overshoot, PointerMode, RotationMode, SplineOptions,
 };
 use gltf_resample::{Error, OutputFormat};
 
@@ -255,6 +255,9 @@ pub struct BakeArgs {
     /// every machine, and adding a file moves no other. Needs --out-dir or --in-place.
     #[arg(long, value_name = "K/N", help_heading = BATCH)]
     pub shard: Option<Shard>,
+    /// KHR_animation_pointer channels: baked like node channels, or kept unchanged.
+    #[arg(long, value_enum, default_value_t = PointerMode::Bake, help_heading = CURVE)]
+    pub pointers: PointerMode,
     #[command(flatten)]
     pub curve: CurveArgs,
     /// One JSON object per file on stdout (JSON Lines), then a summary object.
@@ -280,6 +283,7 @@ impl CurveArgs {
                 linear: self.linear,
             },
             fps: self.fps,
+            ..BakeOptions::default()
         })
     }
 }

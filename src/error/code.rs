@@ -172,8 +172,14 @@ codes! {
     SamplerUnused = "SAMPLER_UNUSED", WARNING, "A sampler no channel uses.";
     AnimationNoChannels = "ANIMATION_NO_CHANNELS", WARNING, "An animation without channels.";
     UnknownTargetPath = "UNKNOWN_TARGET_PATH", INPUT, "A channel's target path is not translation, rotation, scale, weights or pointer.";
-    DuplicateTarget = "DUPLICATE_TARGET", INPUT, "Two channels of one animation animate the same node and path.";
+    DuplicateTarget = "DUPLICATE_TARGET", INPUT, "Two channels of one animation animate the same target: a node and path, or one property (or overlapping ones) through KHR_animation_pointer, with different keys.";
     DuplicatePointerTarget = "DUPLICATE_POINTER_TARGET", WARNING, "Two channels of one animation animate the same property through KHR_animation_pointer; both are kept.";
+    DuplicateTargetSameKeys = "DUPLICATE_TARGET_SAME_KEYS", WARNING, "Two channels of one animation animate the same target with the same interpolation, times and values: one curve, baked for both.";
+    PointerUnresolved = "POINTER_UNRESOLVED", INPUT, "A KHR_animation_pointer pointer names an object, array element or property the document does not have (and the property has no default).";
+    PointerNotInObjectModel = "POINTER_NOT_IN_OBJECT_MODEL", WARNING, "A pointer names a property the glTF Asset Object Model does not define; its channel is kept unbaked.";
+    PointerUntyped = "POINTER_UNTYPED", WARNING, "A pointer into an extension or extras the tool has no type table for; baked component-wise as a float vector.";
+    PointerTypeMismatch = "POINTER_TYPE_MISMATCH", INPUT, "A pointer channel's accessor or interpolation does not fit its property's Object Model type (an int or bool property must be STEP).";
+    RangeClamped = "RANGE_CLAMPED", WARNING, "Baked samples of a property left its Object Model range (with --overshoot allow) and were clamped to it.";
     ChannelNoNode = "CHANNEL_NO_NODE", WARNING, "A channel without a target node, ignored.";
     PointerInvalid = "POINTER_INVALID", INPUT, "A KHR_animation_pointer pointer is not a JSON pointer.";
     PointerWithNode = "POINTER_WITH_NODE", WARNING, "A pointer channel also has a node, which is ignored.";
