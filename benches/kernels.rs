@@ -20,10 +20,7 @@ use tracks::{track, Rng, KEYS};
 fn kernels(c: &mut Criterion) {
     let mut rng = Rng(1);
     let log = SplineOptions::default();
-    let componentwise = SplineOptions {
-        rotation: RotationMode::Componentwise,
-        ..SplineOptions::default()
-    };
+    let componentwise = SplineOptions::default().with_rotation(RotationMode::Componentwise);
     let cases = [
         (
             "vector catmull-rom (VEC3)",

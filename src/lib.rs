@@ -33,7 +33,7 @@
 //! let (tracks, _warnings) = read_animations(&asset)?;
 //!
 //! // Bake with options: 60 samples per second instead of the default 30.
-//! let opts = BakeOptions { fps: 60.0, ..BakeOptions::default() };
+//! let opts = BakeOptions::default().with_fps(60.0);
 //! let baked = bake(&tracks, &opts)?;
 //! assert!(baked.stats.samples > baked.stats.keys);
 //!

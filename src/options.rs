@@ -85,7 +85,11 @@ pub enum PointerMode {
 }
 
 /// The curve a track becomes: everything the spline module needs to know.
+///
+/// `#[non_exhaustive]`: start from [`SplineOptions::default`] and set what differs, e.g.
+/// `SplineOptions::default().with_ends(Ends::Loop)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub struct SplineOptions {
     /// End conditions.
     pub ends: Ends,
@@ -97,8 +101,12 @@ pub struct SplineOptions {
     pub linear: LinearMode,
 }
 
-/// Options of a bake: the curve, the grid, the parallelism.
+/// Options of a bake: the curve, the grid, the pointer channels.
+///
+/// `#[non_exhaustive]`: start from [`BakeOptions::default`] and set what differs, e.g.
+/// `BakeOptions::default().with_fps(60.0)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct BakeOptions {
     /// The curve each track becomes.
     pub spline: SplineOptions,
@@ -106,6 +114,52 @@ pub struct BakeOptions {
     pub fps: f64,
     /// Whether `KHR_animation_pointer` channels are baked or kept.
     pub pointers: PointerMode,
+}
+
+impl SplineOptions {
+    /// These options with [`SplineOptions::ends`] set.
+    pub fn with_ends(mut self, ends: Ends) -> Self {
+        self.ends = ends;
+        self
+    }
+
+    /// These options with [`SplineOptions::overshoot`] set.
+    pub fn with_overshoot(mut self, overshoot: Overshoot) -> Self {
+        self.overshoot = overshoot;
+        self
+    }
+
+    /// These options with [`SplineOptions::rotation`] set.
+    pub fn with_rotation(mut self, rotation: RotationMode) -> Self {
+        self.rotation = rotation;
+        self
+    }
+
+    /// These options with [`SplineOptions::linear`] set.
+    pub fn with_linear(mut self, linear: LinearMode) -> Self {
+        self.linear = linear;
+        self
+    }
+}
+
+impl BakeOptions {
+    /// These options with [`BakeOptions::spline`] set.
+    pub fn with_spline(mut self, spline: SplineOptions) -> Self {
+        self.spline = spline;
+        self
+    }
+
+    /// These options with [`BakeOptions::fps`] set (checked when the bake builds its grid).
+    pub fn with_fps(mut self, fps: f64) -> Self {
+        self.fps = fps;
+        self
+    }
+
+    /// These options with [`BakeOptions::pointers`] set.
+    pub fn with_pointers(mut self, pointers: PointerMode) -> Self {
+        self.pointers = pointers;
+        self
+    }
 }
 
 impl Default for BakeOptions {

@@ -154,12 +154,10 @@ fn baked_values_follow_the_default_curve() {
 
 #[test]
 fn baked_values_follow_the_curve_under_other_options() {
-    let spline = SplineOptions {
-        ends: Ends::Natural,
-        overshoot: Overshoot::Allow,
-        rotation: RotationMode::Componentwise,
-        ..Default::default()
-    };
+    let spline = SplineOptions::default()
+        .with_ends(Ends::Natural)
+        .with_overshoot(Overshoot::Allow)
+        .with_rotation(RotationMode::Componentwise);
     check_all(
         &[
             "--fps",
@@ -171,11 +169,7 @@ fn baked_values_follow_the_curve_under_other_options() {
             "--rotation",
             "componentwise",
         ],
-        &BakeOptions {
-            spline,
-            fps: 24.0,
-            ..BakeOptions::default()
-        },
+        &BakeOptions::default().with_spline(spline).with_fps(24.0),
     );
 }
 

@@ -196,15 +196,13 @@ fn options() -> impl Strategy<Value = BakeOptions> {
         prop_oneof![Just(LinearMode::Smooth), Just(LinearMode::Keep)],
         prop_oneof![Just(1.0), Just(24.0), Just(30.0), Just(60.0), Just(1000.0)],
     )
-        .prop_map(|(ends, overshoot, rotation, linear, fps)| BakeOptions {
-            spline: SplineOptions {
-                ends,
-                overshoot,
-                rotation,
-                linear,
-            },
-            fps,
-            ..BakeOptions::default()
+        .prop_map(|(ends, overshoot, rotation, linear, fps)| {
+            let spline = SplineOptions::default()
+                .with_ends(ends)
+                .with_overshoot(overshoot)
+                .with_rotation(rotation)
+                .with_linear(linear);
+            BakeOptions::default().with_spline(spline).with_fps(fps)
         })
 }
 

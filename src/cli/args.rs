@@ -275,16 +275,14 @@ impl CurveArgs {
     /// The bake options these flags ask for; a usage error when `--fps` is out of range.
     pub fn options(&self) -> Result<BakeOptions, Error> {
         check_fps(self.fps)?;
-        Ok(BakeOptions {
-            spline: SplineOptions {
-                ends: self.ends,
-                overshoot: self.overshoot,
-                rotation: self.rotation,
-                linear: self.linear,
-            },
-            fps: self.fps,
-            ..BakeOptions::default()
-        })
+        let spline = SplineOptions::default()
+            .with_ends(self.ends)
+            .with_overshoot(self.overshoot)
+            .with_rotation(self.rotation)
+            .with_linear(self.linear);
+        Ok(BakeOptions::default()
+            .with_spline(spline)
+            .with_fps(self.fps))
     }
 }
 
@@ -295,10 +293,9 @@ const DEFAULT_TOLERANCE: &str =
 impl FilterArgs {
     /// The library's channel filter.
     pub fn filter(&self) -> Filter {
-        Filter {
-            animation: self.animation.clone(),
-            channel: self.channel.clone(),
-        }
+        Filter::default()
+            .with_animation(self.animation.clone())
+            .with_channel(self.channel.clone())
     }
 }
 

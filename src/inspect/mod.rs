@@ -244,7 +244,10 @@ pub struct FileInspection {
 }
 
 /// Which channels to show.
+///
+/// `#[non_exhaustive]`: start from [`Filter::default`] (every channel) and set what differs.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct Filter {
     /// `--animation NAME|INDEX`.
     pub animation: Option<String>,
@@ -253,6 +256,18 @@ pub struct Filter {
 }
 
 impl Filter {
+    /// This filter with [`Filter::animation`] set.
+    pub fn with_animation(mut self, animation: Option<String>) -> Self {
+        self.animation = animation;
+        self
+    }
+
+    /// This filter with [`Filter::channel`] set.
+    pub fn with_channel(mut self, channel: Option<String>) -> Self {
+        self.channel = channel;
+        self
+    }
+
     /// Whether `r` passes.
     pub fn matches(&self, r: &ChannelReport) -> bool {
         if let Some(a) = &self.animation {
