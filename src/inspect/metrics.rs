@@ -9,6 +9,7 @@
 //! `rotation.rs`), which the doc of each field says.
 
 mod rotation;
+mod search;
 mod source;
 mod vector;
 
@@ -18,6 +19,7 @@ use crate::spline::quat::{self, Quat};
 use crate::track::pointer::{lookup, Lookup};
 use crate::track::{Interpolation, TargetPath, Track};
 use rotation::{rotation_bake, rotation_smooth};
+use search::{lowest_fps, measure_at, IntervalError};
 use source::source_metrics;
 use vector::{vector_bake, vector_smooth};
 
@@ -299,52 +301,24 @@ pub(super) fn angular_velocity(a: &Quat, b: &Quat, dt: f64) -> [f64; 3] {
     quat::log(&rel).map(|x| 2.0 * x / dt)
 }
 
-/// The bake's metrics at `opts.fps` from `error(fps)` (the largest error, where it is, the
-/// samples), and the lowest fps whose error is within `opts.tolerance`.
-pub(super) fn bake_metrics(
+/// The bake's metrics at `opts.fps` of the error `e` on the grids of `anim`, and the lowest
+/// fps whose error is within `opts.tolerance` (searched from where the error at `opts.fps`
+/// is largest).
+fn bake_metrics(
     opts: &MetricOptions,
-    error: impl Fn(f64) -> Option<(f64, f64, usize)>,
+    e: &impl IntervalError,
+    anim: (f64, f64),
 ) -> Option<BakeMetrics> {
-    let (max_error, at_time, samples) = error(opts.fps)?;
-    let min_fps = lowest_fps(opts.tolerance, |fps| error(fps).map(|r| r.0));
+    let m = measure_at(e, anim, opts.fps)?;
+    let min_fps = lowest_fps(e, anim, opts.tolerance, m.hot);
     Some(BakeMetrics {
         fps: opts.fps,
-        samples,
-        max_error,
-        at_time,
+        samples: m.samples,
+        max_error: m.max_error,
+        at_time: m.at_time,
         min_fps,
         tolerance: opts.tolerance,
     })
-}
-
-/// The lowest whole fps in 1..=MAX_FPS whose measured error is within `tol`, searched
-/// upward from 1 fps.
-///
-/// The chord error of a smooth curve sampled every `h` falls as `h²` (`h² max|p''| / 8` for a
-/// parabola), so from a failing `fps` the search jumps to `fps · sqrt(error / tol)`, which
-/// lands on the answer for such curves and short of it where the error falls more slowly
-/// (a track that stops between two samples costs `O(h)`); it never jumps past an fps whose
-/// error it has not measured as too large by that law. The result does not depend on `--fps`;
-/// every fps it reports was measured.
-fn lowest_fps(tol: f64, error: impl Fn(f64) -> Option<f64>) -> Option<u32> {
-    let mut f = 1u32;
-    for _ in 0..64 {
-        let e = error(f as f64)?;
-        if e <= tol {
-            return Some(f);
-        }
-        if f == MAX_FPS || tol.is_nan() || tol <= 0.0 {
-            return None;
-        }
-        let jump = (f as f64 * (e / tol).sqrt()).floor();
-        let next = if jump.is_finite() {
-            jump.min(MAX_FPS as f64) as u32
-        } else {
-            MAX_FPS
-        };
-        f = next.max(f + 1).min(MAX_FPS);
-    }
-    None
 }
 
 #[cfg(test)]

@@ -2,10 +2,10 @@
 //! curves have no closed form for these quantities, so each key segment is sampled
 //! (`ROTATION_STEPS` per segment) and each grid interval probed where a chord strays most.
 
+use super::search::IntervalError;
 use super::{
     angular_velocity, bake_metrics, norm, BakeMetrics, MetricOptions, SmoothMetrics, ROTATION_STEPS,
 };
-use crate::grid::grid;
 use crate::options::SplineOptions;
 use crate::spline::quat::{self, Quat};
 use crate::spline::{curve, Curve};
@@ -93,88 +93,92 @@ pub(super) fn rotation_smooth(track: &Track, opts: &SplineOptions) -> Option<Smo
     Some(m)
 }
 
-/// The rotation bake error at `fps`: the largest angle between the slerp of neighbouring
-/// baked samples and the curve. Inside each grid interval it is measured where a chord strays
+/// The rotation bake error: the largest angle between the slerp of neighbouring baked
+/// samples and the curve. Inside each grid interval it is measured where a chord strays
 /// most: at a quarter, half and three quarters of it (the smooth pieces' extremes), and at
 /// every key time and domain end inside it (where the curve bends or stops).
-fn rotation_bake_error(
-    c: &dyn Curve,
-    key_times: &[f64],
-    anim: (f64, f64),
-    fps: f64,
-) -> Option<(f64, f64, usize)> {
-    let g = grid(anim.0, anim.1, fps).ok()?;
-    let mut baked = vec![0f32; g.eval.len() * 4];
-    c.sample_grid(&g.eval, &mut baked);
-    let (d0, d1) = c.domain();
-    // Probe times, ascending, each with its interval's index.
-    let mut probes: Vec<(usize, f64)> = Vec::with_capacity(g.eval.len() * 3 + key_times.len());
-    let mut k = 0;
-    for (j, p) in g.eval.windows(2).enumerate() {
-        let (ta, tb) = (p[0], p[1]);
-        if tb <= d0 || ta >= d1 {
-            continue;
-        }
-        let quarters = [
-            ta + 0.25 * (tb - ta),
-            ta + 0.5 * (tb - ta),
-            ta + 0.75 * (tb - ta),
-        ];
-        while k < key_times.len() && key_times[k] <= ta {
-            k += 1;
-        }
-        // The quarters and the key times inside, merged in order (a quarter first on a tie).
-        let inside = key_times.get(k..).unwrap_or_default();
-        let inside = &inside[..inside.partition_point(|&x| x < tb)];
-        let (mut q, mut kk) = (quarters.iter().peekable(), inside.iter().peekable());
-        loop {
-            let next = match (q.peek(), kk.peek()) {
-                (Some(&&f), Some(&&kt)) if kt.total_cmp(&f).is_lt() => kk.next(),
-                (Some(_), _) => q.next(),
-                (None, Some(_)) => kk.next(),
-                (None, None) => break,
-            };
-            if let Some(&t) = next {
-                probes.push((j + 1, t));
+struct RotationError<'a> {
+    curve: &'a dyn Curve,
+    key_times: &'a [f64],
+}
+
+impl IntervalError for RotationError<'_> {
+    fn run(&self, times: &[f64], worst: (f64, f64), _skip: f64) -> Option<(f64, f64)> {
+        let c = self.curve;
+        let key_times = self.key_times;
+        let mut baked = vec![0f32; times.len() * 4];
+        c.sample_grid(times, &mut baked);
+        let (d0, d1) = c.domain();
+        // Probe times, ascending, each with its interval's index.
+        let mut probes: Vec<(usize, f64)> = Vec::with_capacity(times.len() * 3 + 8);
+        let mut k = key_times.partition_point(|&x| x <= times.first().copied().unwrap_or(d0));
+        for (j, p) in times.windows(2).enumerate() {
+            let (ta, tb) = (p[0], p[1]);
+            if tb <= d0 || ta >= d1 {
+                continue;
             }
-        }
-    }
-    let times: Vec<f64> = probes.iter().map(|p| p.1).collect();
-    let mut truth = vec![0f32; times.len() * 4];
-    c.sample_grid(&times, &mut truth);
-    let (mut worst, mut at) = (0.0f64, anim.0);
-    // The baked pair of the interval of the previous probe.
-    let mut pair: Option<(usize, Quat, Quat)> = None;
-    for (n, &(j, t)) in probes.iter().enumerate() {
-        let (Some(&ta), Some(&tb)) = (g.eval.get(j - 1), g.eval.get(j)) else {
-            continue;
-        };
-        let (qa, qb) = match pair {
-            Some((pj, qa, qb)) if pj == j => (qa, qb),
-            _ => {
-                let qa = quat::normalized(&quat_at_f32(&baked, j - 1))?;
-                let qb = quat::normalized(&quat_at_f32(&baked, j))?;
-                // What an engine plays: slerp along the shortest path.
-                let qb = if quat::dot(&qa, &qb) < 0.0 {
-                    qb.map(|x| -x)
-                } else {
-                    qb
+            let quarters = [
+                ta + 0.25 * (tb - ta),
+                ta + 0.5 * (tb - ta),
+                ta + 0.75 * (tb - ta),
+            ];
+            while k < key_times.len() && key_times[k] <= ta {
+                k += 1;
+            }
+            // The quarters and the key times inside, merged in order (a quarter first on a
+            // tie).
+            let inside = key_times.get(k..).unwrap_or_default();
+            let inside = &inside[..inside.partition_point(|&x| x < tb)];
+            let (mut q, mut kk) = (quarters.iter().peekable(), inside.iter().peekable());
+            loop {
+                let next = match (q.peek(), kk.peek()) {
+                    (Some(&&f), Some(&&kt)) if kt.total_cmp(&f).is_lt() => kk.next(),
+                    (Some(_), _) => q.next(),
+                    (None, Some(_)) => kk.next(),
+                    (None, None) => break,
                 };
-                pair = Some((j, qa, qb));
-                (qa, qb)
+                if let Some(&t) = next {
+                    probes.push((j + 1, t));
+                }
             }
-        };
-        let played = quat::slerp(&qa, &qb, (t - ta) / (tb - ta));
-        let Some(q) = quat::normalized(&quat_at_f32(&truth, n)) else {
-            continue;
-        };
-        let err = rotation_angle(&played, &q).to_degrees();
-        if err > worst {
-            worst = err;
-            at = t;
         }
+        let probe_times: Vec<f64> = probes.iter().map(|p| p.1).collect();
+        let mut truth = vec![0f32; probe_times.len() * 4];
+        c.sample_grid(&probe_times, &mut truth);
+        let (mut worst, mut at) = worst;
+        // The baked pair of the interval of the previous probe.
+        let mut pair: Option<(usize, Quat, Quat)> = None;
+        for (n, &(j, t)) in probes.iter().enumerate() {
+            let (Some(&ta), Some(&tb)) = (times.get(j - 1), times.get(j)) else {
+                continue;
+            };
+            let (qa, qb) = match pair {
+                Some((pj, qa, qb)) if pj == j => (qa, qb),
+                _ => {
+                    let qa = quat::normalized(&quat_at_f32(&baked, j - 1))?;
+                    let qb = quat::normalized(&quat_at_f32(&baked, j))?;
+                    // What an engine plays: slerp along the shortest path.
+                    let qb = if quat::dot(&qa, &qb) < 0.0 {
+                        qb.map(|x| -x)
+                    } else {
+                        qb
+                    };
+                    pair = Some((j, qa, qb));
+                    (qa, qb)
+                }
+            };
+            let played = quat::slerp(&qa, &qb, (t - ta) / (tb - ta));
+            let Some(q) = quat::normalized(&quat_at_f32(&truth, n)) else {
+                continue;
+            };
+            let err = rotation_angle(&played, &q).to_degrees();
+            if err > worst {
+                worst = err;
+                at = t;
+            }
+        }
+        Some((worst, at))
     }
-    Some((worst, at, g.eval.len()))
 }
 
 fn quat_at_f32(v: &[f32], i: usize) -> Quat {
@@ -195,7 +199,9 @@ pub(super) fn rotation_bake(
     opts: &MetricOptions,
 ) -> Option<BakeMetrics> {
     let (c, _) = curve(track, &opts.spline).ok()?;
-    bake_metrics(opts, |fps| {
-        rotation_bake_error(c.as_ref(), &track.times, anim, fps)
-    })
+    let e = RotationError {
+        curve: c.as_ref(),
+        key_times: &track.times,
+    };
+    bake_metrics(opts, &e, anim)
 }

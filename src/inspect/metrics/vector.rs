@@ -2,8 +2,8 @@
 //! ([`Piecewise`]): exact overshoot and range, acceleration, C2 jumps and jerk, and the
 //! exact chord error of the baked samples (the roots of each piece's error derivative).
 
+use super::search::IntervalError;
 use super::{bake_metrics, norm, BakeMetrics, Kind, MetricOptions, SmoothMetrics};
-use crate::grid::grid;
 use crate::inspect::cubic::{quadratic_roots_in, range_on, Piecewise};
 use crate::spline::hermite::eval;
 
@@ -73,18 +73,80 @@ pub(super) fn vector_smooth(
     m
 }
 
-/// The bake error of `pw` on the animation's grid at `fps` (value, time).
-fn vector_bake_error(
-    pw: &Piecewise,
+/// The exact chord error of a vector curve's bake, and a bound that lets intervals be left
+/// out: on a grid interval of length `h` the curve, clamped to its domain, strays from the
+/// chord through its ends by at most `h² max|p''| / 8` (the chord's Peano kernel), plus
+/// `h |J| / 4` for each jump `J` of the derivative inside (a key where the tangents break, a
+/// domain end where the clamped curve stops), plus the f32 rounding of the two baked samples.
+struct VectorError<'a> {
+    pw: &'a Piecewise,
     kind: Kind,
-    anim: (f64, f64),
-    fps: f64,
-) -> Option<(f64, f64, usize)> {
-    let g = grid(anim.0, anim.1, fps).ok()?;
-    let w = pw.width;
-    let (d0, d1) = (*pw.times.first()?, *pw.times.last()?);
-    // Baked values, as stored (f32), at every grid time.
-    let value_at = |t: f64, out: &mut [f64]| {
+    /// Per segment, the largest `|p''|` (units/s²; it is at an end: `p''` is linear); infinite
+    /// for a segment of no length.
+    acc: Vec<f64>,
+    /// Per key, the jump of `p'` there (units/s): at the first and last key the whole
+    /// derivative (the clamped curve stops); infinite next to a segment of no length.
+    jump: Vec<f64>,
+}
+
+impl<'a> VectorError<'a> {
+    fn new(pw: &'a Piecewise, kind: Kind) -> Self {
+        let n_seg = pw.segments();
+        let w = pw.width;
+        let mut acc = Vec::with_capacity(n_seg);
+        // Per segment, p' at its start and end (units/s).
+        let mut d_start: Vec<Vec<f64>> = Vec::with_capacity(n_seg);
+        let mut d_end: Vec<Vec<f64>> = Vec::with_capacity(n_seg);
+        for i in 0..n_seg {
+            let dt = pw.dt(i);
+            let seg = pw.segment(i).unwrap_or_default();
+            if dt.is_nan() || dt <= 0.0 || seg.len() != w {
+                acc.push(f64::INFINITY);
+                d_start.push(vec![f64::INFINITY; w]);
+                d_end.push(vec![f64::INFINITY; w]);
+                continue;
+            }
+            let inv2 = 1.0 / (dt * dt);
+            let a0: Vec<f64> = seg.iter().map(|co| 2.0 * co[2] * inv2).collect();
+            let a1: Vec<f64> = seg
+                .iter()
+                .map(|co| (2.0 * co[2] + 6.0 * co[3]) * inv2)
+                .collect();
+            acc.push(norm(&a0).max(norm(&a1)));
+            d_start.push(seg.iter().map(|co| co[1] / dt).collect());
+            d_end.push(
+                seg.iter()
+                    .map(|co| (co[1] + 2.0 * co[2] + 3.0 * co[3]) / dt)
+                    .collect(),
+            );
+        }
+        let mut jump = vec![0.0; pw.times.len()];
+        for (k, j) in jump.iter_mut().enumerate() {
+            let before = k.checked_sub(1).and_then(|i| d_end.get(i));
+            let after = d_start.get(k);
+            let d = match (before, after) {
+                (Some(b), Some(a)) => a.iter().zip(b).map(|(x, y)| x - y).collect(),
+                (Some(b), None) => b.clone(),
+                (None, Some(a)) => a.clone(),
+                (None, None) => vec![0.0; w],
+            };
+            let v = norm(&d);
+            *j = if v.is_nan() { f64::INFINITY } else { v };
+        }
+        VectorError {
+            pw,
+            kind,
+            acc,
+            jump,
+        }
+    }
+
+    /// The baked value (as stored, f32) at grid time `t`.
+    fn baked_at(&self, t: f64, out: &mut [f64]) {
+        let pw = self.pw;
+        let (Some(&d0), Some(&d1)) = (pw.times.first(), pw.times.last()) else {
+            return;
+        };
         let tc = t.clamp(d0, d1);
         let i = pw.locate(tc);
         let s = if pw.dt(i) > 0.0 {
@@ -94,75 +156,142 @@ fn vector_bake_error(
         };
         if let Some(seg) = pw.segment(i) {
             for (o, co) in out.iter_mut().zip(seg) {
-                *o = eval(co, s);
+                *o = eval(co, s) as f32 as f64;
             }
         }
-    };
-    let mut prev = vec![0.0; w];
-    let mut cur = vec![0.0; w];
-    // Candidate extremes of one piece: its ends and up to two roots per component.
-    let mut cands: Vec<f64> = Vec::with_capacity(2 + 2 * w);
-    let mut e = vec![0.0; w];
-    let mut p = vec![0.0; w];
-    let (mut worst, mut at) = (0.0f64, anim.0);
-    for j in 0..g.eval.len() {
-        let tb = g.eval[j];
-        value_at(tb, &mut cur);
-        for x in cur.iter_mut() {
-            *x = *x as f32 as f64;
+    }
+
+    /// An upper bound of the error on the interval `[ta, tb]` of the grid whose baked
+    /// samples at its ends are `prev`, `cur` (see the type's doc).
+    fn bound(&self, ta: f64, tb: f64, prev: &[f64], cur: &[f64]) -> f64 {
+        let pw = self.pw;
+        let (Some(&d0), Some(&d1)) = (pw.times.first(), pw.times.last()) else {
+            return 0.0;
+        };
+        let (lo, hi) = (ta.max(d0), tb.min(d1));
+        if hi <= lo {
+            return 0.0;
         }
-        if j > 0 {
-            let ta = g.eval[j - 1];
-            // Pieces of [ta, tb] inside the domain, split at keys.
-            let lo = ta.max(d0);
-            let hi = tb.min(d1);
-            if hi > lo {
-                let mut i = pw.locate(lo);
-                let mut a = lo;
-                while a < hi {
-                    let t_end = pw.times.get(i + 1).copied().unwrap_or(hi).min(hi);
-                    let dt = pw.dt(i);
-                    let Some(seg) = pw.segment(i) else { break };
-                    if dt > 0.0 {
-                        let (s0, s1) = ((a - pw.times[i]) / dt, (t_end - pw.times[i]) / dt);
-                        // Chord L(t) = prev + (cur - prev) (t - ta) / (tb - ta) = α + β s.
-                        cands.clear();
-                        cands.extend_from_slice(&[s0, s1]);
-                        for (c, co) in seg.iter().enumerate() {
-                            let slope = (cur[c] - prev[c]) / (tb - ta);
-                            let beta = slope * dt;
-                            let (r, k) =
-                                quadratic_roots_in(co[1] - beta, 2.0 * co[2], 3.0 * co[3], s0, s1);
-                            cands.extend_from_slice(&r[..k]);
-                        }
-                        for &s in &cands {
-                            let t = pw.times[i] + s * dt;
-                            let u = (t - ta) / (tb - ta);
-                            for c in 0..w {
-                                p[c] = eval(&seg[c], s);
-                                e[c] = p[c] - (prev[c] + (cur[c] - prev[c]) * u);
+        let h = tb - ta;
+        let mut i = pw.locate(lo);
+        let mut a = 0.0f64;
+        while let (Some(&acc), Some(&start)) = (self.acc.get(i), pw.times.get(i)) {
+            if start >= hi {
+                break;
+            }
+            a = a.max(acc);
+            i += 1;
+        }
+        // Keys strictly inside the interval.
+        let first = pw.times.partition_point(|&x| x <= ta);
+        let last = pw.times.partition_point(|&x| x < tb);
+        let kinks: f64 = self.jump.get(first..last).unwrap_or_default().iter().sum();
+        let rounding = 1.2e-7 * norm(prev).max(norm(cur));
+        let e = h * h * a / 8.0 + h * kinks / 4.0 + rounding;
+        match self.kind {
+            Kind::Scale => {
+                // |p| >= (distance from 0 to the chord) - e.
+                let d: Vec<f64> = cur.iter().zip(prev).map(|(x, y)| x - y).collect();
+                let dd: f64 = d.iter().map(|x| x * x).sum();
+                let u = if dd > 0.0 {
+                    (-prev.iter().zip(&d).map(|(p, q)| p * q).sum::<f64>() / dd).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let closest: Vec<f64> = prev.iter().zip(&d).map(|(p, q)| p + u * q).collect();
+                let low = norm(&closest) - e;
+                if low > 1e-6 {
+                    e / low
+                } else {
+                    e / 1e-6
+                }
+            }
+            _ => e,
+        }
+    }
+}
+
+impl IntervalError for VectorError<'_> {
+    fn run(&self, times: &[f64], worst: (f64, f64), skip: f64) -> Option<(f64, f64)> {
+        let pw = self.pw;
+        let kind = self.kind;
+        let w = pw.width;
+        let (d0, d1) = (*pw.times.first()?, *pw.times.last()?);
+        let mut prev = vec![0.0; w];
+        let mut cur = vec![0.0; w];
+        // Candidate extremes of one piece: its ends and up to two roots per component.
+        let mut cands: Vec<f64> = Vec::with_capacity(2 + 2 * w);
+        let mut e = vec![0.0; w];
+        let mut p = vec![0.0; w];
+        let (mut worst, mut at) = worst;
+        for j in 0..times.len() {
+            let tb = times[j];
+            self.baked_at(tb, &mut cur);
+            if j > 0 {
+                let ta = times[j - 1];
+                // An interval whose bound is below what it must beat cannot change the
+                // answer (the margin covers the rounding of the exact form).
+                let beat = worst.max(skip);
+                if beat > 0.0 && self.bound(ta, tb, &prev, &cur) < beat * (1.0 - 1e-6) {
+                    std::mem::swap(&mut prev, &mut cur);
+                    continue;
+                }
+                // Pieces of [ta, tb] inside the domain, split at keys.
+                let lo = ta.max(d0);
+                let hi = tb.min(d1);
+                if hi > lo {
+                    let mut i = pw.locate(lo);
+                    let mut a = lo;
+                    while a < hi {
+                        let t_end = pw.times.get(i + 1).copied().unwrap_or(hi).min(hi);
+                        let dt = pw.dt(i);
+                        let Some(seg) = pw.segment(i) else { break };
+                        if dt > 0.0 {
+                            let (s0, s1) = ((a - pw.times[i]) / dt, (t_end - pw.times[i]) / dt);
+                            // Chord L(t) = prev + (cur - prev) (t - ta) / (tb - ta) = α + β s.
+                            cands.clear();
+                            cands.extend_from_slice(&[s0, s1]);
+                            for (c, co) in seg.iter().enumerate() {
+                                let slope = (cur[c] - prev[c]) / (tb - ta);
+                                let beta = slope * dt;
+                                let (r, k) = quadratic_roots_in(
+                                    co[1] - beta,
+                                    2.0 * co[2],
+                                    3.0 * co[3],
+                                    s0,
+                                    s1,
+                                );
+                                cands.extend_from_slice(&r[..k]);
                             }
-                            let err = match kind {
-                                Kind::Scale => norm(&e) / norm(&p).max(1e-6),
-                                _ => norm(&e),
-                            };
-                            if err > worst {
-                                worst = err;
-                                at = t;
+                            for &s in &cands {
+                                let t = pw.times[i] + s * dt;
+                                let u = (t - ta) / (tb - ta);
+                                for c in 0..w {
+                                    p[c] = eval(&seg[c], s);
+                                    e[c] = p[c] - (prev[c] + (cur[c] - prev[c]) * u);
+                                }
+                                let err = match kind {
+                                    Kind::Scale => norm(&e) / norm(&p).max(1e-6),
+                                    _ => norm(&e),
+                                };
+                                if err > worst {
+                                    worst = err;
+                                    at = t;
+                                }
                             }
                         }
-                    }
-                    a = t_end;
-                    i += 1;
-                    if i >= pw.segments() {
-                        break;
+                        a = t_end;
+                        i += 1;
+                        if i >= pw.segments() {
+                            break;
+                        }
                     }
                 }
             }
+            std::mem::swap(&mut prev, &mut cur);
         }
-        std::mem::swap(&mut prev, &mut cur);
+        Some((worst, at))
     }
-    Some((worst, at, g.eval.len()))
 }
 
 /// The bake's metrics of `pw` on the animation's grid at `opts.fps`, and the lowest fps
@@ -173,5 +302,135 @@ pub(super) fn vector_bake(
     anim: (f64, f64),
     opts: &MetricOptions,
 ) -> Option<BakeMetrics> {
-    bake_metrics(opts, |fps| vector_bake_error(pw, kind, anim, fps))
+    bake_metrics(opts, &VectorError::new(pw, kind), anim)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::search::measure_at;
+    use super::*;
+    use crate::grid::grid;
+    use crate::options::{LinearMode, SplineOptions};
+    use crate::track::{Interpolation, TargetPath, Track};
+
+    fn track(path: TargetPath, interp: Interpolation, times: &[f64], values: Vec<f64>) -> Track {
+        let per_key = if interp == Interpolation::CubicSpline {
+            9
+        } else {
+            3
+        };
+        assert_eq!(values.len(), times.len() * per_key);
+        Track {
+            animation: 0,
+            channel: 0,
+            sampler: 0,
+            node: Some(0),
+            path,
+            interpolation: interp,
+            times: times.to_vec(),
+            width: 3,
+            values,
+        }
+    }
+
+    /// Curves with every shape the bound must cover: smooth Catmull-Rom, CUBICSPLINE with
+    /// broken tangents, straight pieces with kinks (`--linear keep`), a scale near zero; the
+    /// grid running past both ends of the keys (the clamped curve stops there).
+    fn cases() -> Vec<(Piecewise, Kind)> {
+        let times = [0.3, 0.5, 0.55, 1.1, 1.7, 1.75, 2.6];
+        let wave = |k: usize, c: usize| ((k * 7 + c * 3) as f64 * 0.9).sin() * (1.0 + c as f64);
+        let linear: Vec<f64> = (0..times.len())
+            .flat_map(|k| (0..3).map(move |c| wave(k, c)))
+            .collect();
+        let cubic: Vec<f64> = (0..times.len())
+            .flat_map(|k| {
+                (0..9).map(move |j| match j / 3 {
+                    0 => wave(k + 3, j % 3) * 4.0,
+                    1 => wave(k, j % 3),
+                    _ => wave(k + 5, j % 3) * -3.0,
+                })
+            })
+            .collect();
+        let scale: Vec<f64> = linear.iter().map(|v| v * 0.05 + 0.02).collect();
+        let smooth = SplineOptions::default();
+        let keep = SplineOptions {
+            linear: LinearMode::Keep,
+            ..SplineOptions::default()
+        };
+        let lin = |p| track(p, Interpolation::Linear, &times, linear.clone());
+        vec![
+            (
+                Piecewise::of_track(&lin(TargetPath::Translation), &smooth).unwrap(),
+                Kind::Translation,
+            ),
+            (
+                Piecewise::of_track(&lin(TargetPath::Translation), &keep).unwrap(),
+                Kind::Translation,
+            ),
+            (
+                Piecewise::of_track(
+                    &track(
+                        TargetPath::Translation,
+                        Interpolation::CubicSpline,
+                        &times,
+                        cubic,
+                    ),
+                    &smooth,
+                )
+                .unwrap(),
+                Kind::Translation,
+            ),
+            (
+                Piecewise::of_track(
+                    &track(TargetPath::Scale, Interpolation::Linear, &times, scale),
+                    &smooth,
+                )
+                .unwrap(),
+                Kind::Scale,
+            ),
+        ]
+    }
+
+    #[test]
+    fn the_bound_is_never_below_the_exact_error() {
+        for (pw, kind) in cases() {
+            let e = VectorError::new(&pw, kind);
+            for fps in [1.0, 3.0, 7.0, 24.0, 30.0, 61.0, 240.0] {
+                let g = grid(0.0, 3.0, fps).unwrap();
+                let mut prev = vec![0.0; 3];
+                let mut cur = vec![0.0; 3];
+                for p in g.eval.windows(2) {
+                    e.baked_at(p[0], &mut prev);
+                    e.baked_at(p[1], &mut cur);
+                    // skip 0 and a start of 0: every interval measured.
+                    let exact = e.run(p, (0.0, f64::NAN), 0.0).unwrap().0;
+                    let bound = e.bound(p[0], p[1], &prev, &cur);
+                    assert!(
+                        exact <= bound,
+                        "{kind:?} at {fps} fps on {p:?}: {exact} > bound {bound}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn leaving_out_bounded_intervals_keeps_the_answer() {
+        for (pw, kind) in cases() {
+            let e = VectorError::new(&pw, kind);
+            for fps in [2.0, 30.0, 97.0] {
+                // Every interval alone, folded in order: the single pass without the bound.
+                let g = grid(0.0, 3.0, fps).unwrap();
+                let (mut worst, mut at) = (0.0, 0.0);
+                for p in g.eval.windows(2) {
+                    let (w, t) = e.run(p, (0.0, f64::NAN), 0.0).unwrap();
+                    if w > worst {
+                        (worst, at) = (w, t);
+                    }
+                }
+                let m = measure_at(&e, (0.0, 3.0), fps).unwrap();
+                assert_eq!((m.max_error, m.at_time), (worst, at), "{kind:?} {fps}");
+            }
+        }
+    }
 }
