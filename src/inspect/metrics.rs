@@ -14,7 +14,9 @@ mod source;
 mod vector;
 
 use super::cubic::Piecewise;
+use crate::kernels::Scalar;
 use crate::options::SplineOptions;
+use crate::spline::curve;
 use crate::spline::quat::{self, Quat};
 use crate::track::pointer::{lookup, Lookup};
 use crate::track::{Interpolation, TargetPath, Track};
@@ -249,11 +251,17 @@ pub fn measure(
     let (smooth, bake) = if track.interpolation == Interpolation::Step {
         (None, None)
     } else if rotation {
-        let smooth = rotation_smooth(track, &opts.spline);
-        let bake = baked
-            .then(|| rotation_bake(track, anim_range, opts))
-            .flatten();
-        (smooth, bake)
+        // One curve for both: the one the bake builds.
+        match curve(track, &opts.spline) {
+            Ok((c, _)) => {
+                let smooth = rotation_smooth(c.as_ref(), track);
+                let bake = baked
+                    .then(|| rotation_bake(c.as_ref(), track, anim_range, opts))
+                    .flatten();
+                (Some(smooth), bake)
+            }
+            Err(_) => (None, None),
+        }
     } else {
         match Piecewise::of_track(track, &opts.spline) {
             Some(pw) => {
@@ -292,13 +300,14 @@ pub(super) fn quat_at(values: &[f64], i: usize) -> Quat {
     q
 }
 
-/// The angular velocity (rad/s, full angle) from `a` to `b` over `dt`.
+/// The angular velocity (rad/s, full angle) from `a` to `b` over `dt`, the angle by the
+/// inlined polynomial `atan2` of `kernels` (within 5e-16 of the standard library's).
 pub(super) fn angular_velocity(a: &Quat, b: &Quat, dt: f64) -> [f64; 3] {
     let mut rel = quat::mul(b, &quat::conj(a));
     if rel[3] < 0.0 {
         rel = rel.map(|x| -x);
     }
-    quat::log(&rel).map(|x| 2.0 * x / dt)
+    quat::log_by::<Scalar>(&rel).0.map(|x| 2.0 * x / dt)
 }
 
 /// The bake's metrics at `opts.fps` of the error `e` on the grids of `anim`, and the lowest

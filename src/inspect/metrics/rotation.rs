@@ -6,20 +6,73 @@ use super::search::IntervalError;
 use super::{
     angular_velocity, bake_metrics, norm, BakeMetrics, MetricOptions, SmoothMetrics, ROTATION_STEPS,
 };
-use crate::options::SplineOptions;
+use crate::kernels::{self, Scalar, Trig};
 use crate::spline::quat::{self, Quat};
-use crate::spline::{curve, Curve};
+use crate::spline::Curve;
 use crate::track::Track;
 
-/// The rotation angle between unit quaternions (radians, 0..π).
+/// The rotation angle between unit quaternions (radians, 0..π): [`quat::angle_between`]'s
+/// formula with the inlined polynomial `atan2` of `kernels` (within 5e-16 of the standard
+/// library's).
 fn rotation_angle(a: &Quat, b: &Quat) -> f64 {
-    2.0 * quat::angle_between(a, b)
+    let b = if quat::dot(a, b) < 0.0 {
+        b.map(|x| -x)
+    } else {
+        *b
+    };
+    let mut d = 0.0;
+    let mut s = 0.0;
+    for c in 0..4 {
+        d += (a[c] - b[c]) * (a[c] - b[c]);
+        s += (a[c] + b[c]) * (a[c] + b[c]);
+    }
+    4.0 * Scalar::atan2_pos(d.sqrt(), s.sqrt()).0
 }
 
-/// The smoothed curve's metrics of a rotation track, sampled `ROTATION_STEPS` times per
-/// key segment.
-pub(super) fn rotation_smooth(track: &Track, opts: &SplineOptions) -> Option<SmoothMetrics> {
-    let (c, _) = curve(track, opts).ok()?;
+/// [`quat::slerp`] between one pair of unit quaternions, what depends on the pair alone
+/// (the cosine, the sine and the angle between them) computed once for all the probes of a
+/// grid interval: the same operations, so the same bits.
+#[derive(Debug, Clone, Copy)]
+struct Slerp {
+    p: Quat,
+    q: Quat,
+    d: f64,
+    sin: f64,
+    phi: f64,
+}
+
+impl Slerp {
+    /// The slerp from `p` to `q` (no sign flip).
+    fn new(p: Quat, q: Quat) -> Self {
+        let d = quat::dot(&p, &q).clamp(-1.0, 1.0);
+        let sin = ((1.0 - d) * (1.0 + d)).sqrt();
+        Slerp {
+            p,
+            q,
+            d,
+            sin,
+            phi: kernels::acos(d),
+        }
+    }
+
+    /// `slerp(p, q, s)`.
+    fn at(&self, s: f64) -> Quat {
+        let (ss, cs) = Scalar::sin_cos(s * self.phi);
+        let b = ss / self.sin;
+        let [a, b] = kernels::select(self.sin < 1e-9, [1.0 - s, s], [cs - self.d * b, b]);
+        let (p, q) = (&self.p, &self.q);
+        [
+            a * p[0] + b * q[0],
+            a * p[1] + b * q[1],
+            a * p[2] + b * q[2],
+            a * p[3] + b * q[3],
+        ]
+    }
+}
+
+/// The smoothed curve's metrics of a rotation track (its curve `c`), sampled
+/// `ROTATION_STEPS` times per key segment.
+pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
     let mut m = SmoothMetrics {
         overshoot: None,
         overshoot_share: None,
@@ -90,7 +143,7 @@ pub(super) fn rotation_smooth(track: &Track, opts: &SplineOptions) -> Option<Smo
             prev_end_acc = acc.last().copied();
         }
     }
-    Some(m)
+    m
 }
 
 /// The rotation bake error: the largest angle between the slerp of neighbouring baked
@@ -146,14 +199,14 @@ impl IntervalError for RotationError<'_> {
         let mut truth = vec![0f32; probe_times.len() * 4];
         c.sample_grid(&probe_times, &mut truth);
         let (mut worst, mut at) = worst;
-        // The baked pair of the interval of the previous probe.
-        let mut pair: Option<(usize, Quat, Quat)> = None;
+        // The slerp of the baked pair of the interval of the previous probe.
+        let mut pair: Option<(usize, Slerp)> = None;
         for (n, &(j, t)) in probes.iter().enumerate() {
             let (Some(&ta), Some(&tb)) = (times.get(j - 1), times.get(j)) else {
                 continue;
             };
-            let (qa, qb) = match pair {
-                Some((pj, qa, qb)) if pj == j => (qa, qb),
+            let slerp = match pair {
+                Some((pj, sl)) if pj == j => sl,
                 _ => {
                     let qa = quat::normalized(&quat_at_f32(&baked, j - 1))?;
                     let qb = quat::normalized(&quat_at_f32(&baked, j))?;
@@ -163,11 +216,12 @@ impl IntervalError for RotationError<'_> {
                     } else {
                         qb
                     };
-                    pair = Some((j, qa, qb));
-                    (qa, qb)
+                    let sl = Slerp::new(qa, qb);
+                    pair = Some((j, sl));
+                    sl
                 }
             };
-            let played = quat::slerp(&qa, &qb, (t - ta) / (tb - ta));
+            let played = slerp.at((t - ta) / (tb - ta));
             let Some(q) = quat::normalized(&quat_at_f32(&truth, n)) else {
                 continue;
             };
@@ -191,16 +245,16 @@ fn quat_at_f32(v: &[f32], i: usize) -> Quat {
     q
 }
 
-/// The bake's metrics of a rotation track at `opts.fps`, and the lowest fps within
+/// The bake's metrics of a rotation track (its curve `c`) at `opts.fps`, and the lowest fps within
 /// `opts.tolerance`.
 pub(super) fn rotation_bake(
+    c: &dyn Curve,
     track: &Track,
     anim: (f64, f64),
     opts: &MetricOptions,
 ) -> Option<BakeMetrics> {
-    let (c, _) = curve(track, &opts.spline).ok()?;
     let e = RotationError {
-        curve: c.as_ref(),
+        curve: c,
         key_times: &track.times,
     };
     bake_metrics(opts, &e, anim)

@@ -18,14 +18,17 @@ pub(super) fn vector_smooth(
     let mut m = SmoothMetrics::default();
     let mut cmin = kmin.to_vec();
     let mut cmax = kmax.to_vec();
-    let mut acc_end_prev: Option<Vec<f64>> = None;
+    // The acceleration at the start and end of a segment, the end of the one before.
+    let (mut a0, mut a1, mut a1_prev) = (vec![0.0; w], vec![0.0; w], vec![0.0; w]);
+    let mut d = vec![0.0; w];
+    let mut have_prev = false;
     for i in 0..pw.segments() {
         let Some(seg) = pw.segment(i) else { continue };
         let dt = pw.dt(i);
         let inv2 = 1.0 / (dt * dt);
         let mut jerk2 = 0.0;
-        let mut a0 = vec![0.0; w];
-        let mut a1 = vec![0.0; w];
+        a0.fill(0.0);
+        a1.fill(0.0);
         for (c, co) in seg.iter().enumerate() {
             let (lo, hi) = range_on(co, 0.0, 1.0);
             if let (Some(x), Some(y)) = (cmin.get_mut(c), cmax.get_mut(c)) {
@@ -40,11 +43,14 @@ pub(super) fn vector_smooth(
         m.jerk_integral += jerk2 * dt;
         // |p''| is convex along the segment (p'' is linear in s): its max is at an end.
         m.peak_acceleration = m.peak_acceleration.max(norm(&a0)).max(norm(&a1));
-        if let Some(prev) = &acc_end_prev {
-            let d: Vec<f64> = a0.iter().zip(prev).map(|(a, b)| a - b).collect();
+        if have_prev {
+            for ((o, a), b) in d.iter_mut().zip(&a0).zip(&a1_prev) {
+                *o = a - b;
+            }
             m.max_c2_jump = m.max_c2_jump.max(norm(&d));
         }
-        acc_end_prev = Some(a1);
+        std::mem::swap(&mut a1, &mut a1_prev);
+        have_prev = true;
     }
     let (mut over, mut share) = (0.0f64, None);
     for c in 0..w {
@@ -93,46 +99,51 @@ impl<'a> VectorError<'a> {
     fn new(pw: &'a Piecewise, kind: Kind) -> Self {
         let n_seg = pw.segments();
         let w = pw.width;
-        let mut acc = Vec::with_capacity(n_seg);
-        // Per segment, p' at its start and end (units/s).
-        let mut d_start: Vec<Vec<f64>> = Vec::with_capacity(n_seg);
-        let mut d_end: Vec<Vec<f64>> = Vec::with_capacity(n_seg);
-        for i in 0..n_seg {
+        let sized = |i: usize| {
             let dt = pw.dt(i);
-            let seg = pw.segment(i).unwrap_or_default();
-            if dt.is_nan() || dt <= 0.0 || seg.len() != w {
-                acc.push(f64::INFINITY);
-                d_start.push(vec![f64::INFINITY; w]);
-                d_end.push(vec![f64::INFINITY; w]);
-                continue;
+            pw.segment(i)
+                .filter(|seg| seg.len() == w && dt > 0.0)
+                .map(|seg| (seg, dt))
+        };
+        let acc = (0..n_seg)
+            .map(|i| match sized(i) {
+                Some((seg, dt)) => {
+                    let inv2 = 1.0 / (dt * dt);
+                    let a0 = norm_of(seg.iter().map(|co| 2.0 * co[2] * inv2));
+                    let a1 = norm_of(seg.iter().map(|co| (2.0 * co[2] + 6.0 * co[3]) * inv2));
+                    a0.max(a1)
+                }
+                None => f64::INFINITY,
+            })
+            .collect();
+        // p' of segment i at its start (s = 0) or end (s = 1), component c (units/s).
+        let slope = |i: usize, end: bool, c: usize| -> f64 {
+            match sized(i) {
+                Some((seg, dt)) => match (seg.get(c), end) {
+                    (Some(co), false) => co[1] / dt,
+                    (Some(co), true) => (co[1] + 2.0 * co[2] + 3.0 * co[3]) / dt,
+                    (None, _) => f64::INFINITY,
+                },
+                None => f64::INFINITY,
             }
-            let inv2 = 1.0 / (dt * dt);
-            let a0: Vec<f64> = seg.iter().map(|co| 2.0 * co[2] * inv2).collect();
-            let a1: Vec<f64> = seg
-                .iter()
-                .map(|co| (2.0 * co[2] + 6.0 * co[3]) * inv2)
-                .collect();
-            acc.push(norm(&a0).max(norm(&a1)));
-            d_start.push(seg.iter().map(|co| co[1] / dt).collect());
-            d_end.push(
-                seg.iter()
-                    .map(|co| (co[1] + 2.0 * co[2] + 3.0 * co[3]) / dt)
-                    .collect(),
-            );
-        }
-        let mut jump = vec![0.0; pw.times.len()];
-        for (k, j) in jump.iter_mut().enumerate() {
-            let before = k.checked_sub(1).and_then(|i| d_end.get(i));
-            let after = d_start.get(k);
-            let d = match (before, after) {
-                (Some(b), Some(a)) => a.iter().zip(b).map(|(x, y)| x - y).collect(),
-                (Some(b), None) => b.clone(),
-                (None, Some(a)) => a.clone(),
-                (None, None) => vec![0.0; w],
-            };
-            let v = norm(&d);
-            *j = if v.is_nan() { f64::INFINITY } else { v };
-        }
+        };
+        let jump = (0..pw.times.len())
+            .map(|k| {
+                let v = match (k.checked_sub(1).filter(|&i| i < n_seg), k < n_seg) {
+                    (Some(b), true) => {
+                        norm_of((0..w).map(|c| slope(k, false, c) - slope(b, true, c)))
+                    }
+                    (Some(b), false) => norm_of((0..w).map(|c| slope(b, true, c))),
+                    (None, true) => norm_of((0..w).map(|c| slope(k, false, c))),
+                    (None, false) => 0.0,
+                };
+                if v.is_nan() {
+                    f64::INFINITY
+                } else {
+                    v
+                }
+            })
+            .collect();
         VectorError {
             pw,
             kind,
@@ -142,13 +153,22 @@ impl<'a> VectorError<'a> {
     }
 
     /// The baked value (as stored, f32) at grid time `t`.
+    #[cfg(test)]
     fn baked_at(&self, t: f64, out: &mut [f64]) {
         let pw = self.pw;
         let (Some(&d0), Some(&d1)) = (pw.times.first(), pw.times.last()) else {
             return;
         };
+        self.baked_in(pw.locate(t.clamp(d0, d1)), t, out);
+    }
+
+    /// The baked value at grid time `t`, which (clamped to the domain) is in segment `i`.
+    fn baked_in(&self, i: usize, t: f64, out: &mut [f64]) {
+        let pw = self.pw;
+        let (Some(&d0), Some(&d1)) = (pw.times.first(), pw.times.last()) else {
+            return;
+        };
         let tc = t.clamp(d0, d1);
-        let i = pw.locate(tc);
         let s = if pw.dt(i) > 0.0 {
             (tc - pw.times[i]) / pw.dt(i)
         } else {
@@ -163,7 +183,7 @@ impl<'a> VectorError<'a> {
 
     /// An upper bound of the error on the interval `[ta, tb]` of the grid whose baked
     /// samples at its ends are `prev`, `cur` (see the type's doc).
-    fn bound(&self, ta: f64, tb: f64, prev: &[f64], cur: &[f64]) -> f64 {
+    fn bound(&self, ta: f64, tb: f64, at: &Keys, prev: &[f64], cur: &[f64]) -> f64 {
         let pw = self.pw;
         let (Some(&d0), Some(&d1)) = (pw.times.first(), pw.times.last()) else {
             return 0.0;
@@ -173,7 +193,7 @@ impl<'a> VectorError<'a> {
             return 0.0;
         }
         let h = tb - ta;
-        let mut i = pw.locate(lo);
+        let mut i = at.segment(pw);
         let mut a = 0.0f64;
         while let (Some(&acc), Some(&start)) = (self.acc.get(i), pw.times.get(i)) {
             if start >= hi {
@@ -183,9 +203,12 @@ impl<'a> VectorError<'a> {
             i += 1;
         }
         // Keys strictly inside the interval.
-        let first = pw.times.partition_point(|&x| x <= ta);
-        let last = pw.times.partition_point(|&x| x < tb);
-        let kinks: f64 = self.jump.get(first..last).unwrap_or_default().iter().sum();
+        let kinks: f64 = self
+            .jump
+            .get(at.le_ta..at.lt_tb)
+            .unwrap_or_default()
+            .iter()
+            .sum();
         let rounding = 1.2e-7 * norm(prev).max(norm(cur));
         let e = h * h * a / 8.0 + h * kinks / 4.0 + rounding;
         match self.kind {
@@ -211,6 +234,58 @@ impl<'a> VectorError<'a> {
     }
 }
 
+/// Where a grid interval `[ta, tb]` is among the keys: `partition_point`s of the key times,
+/// walked forward as the intervals advance instead of searched for each.
+#[derive(Debug, Clone, Copy, Default)]
+struct Keys {
+    /// Keys `<= ta`.
+    le_ta: usize,
+    /// Keys `< tb`.
+    lt_tb: usize,
+    /// Keys `<= tb`.
+    le_tb: usize,
+}
+
+impl Keys {
+    /// The keys of `[ta, tb]`, walked forward from `self` (an earlier interval's).
+    fn walk(mut self, times: &[f64], ta: f64, tb: f64) -> Self {
+        self.le_ta = advance(times, self.le_ta, |x| x <= ta);
+        self.lt_tb = advance(times, self.lt_tb, |x| x < tb);
+        self.le_tb = advance(times, self.le_tb, |x| x <= tb);
+        self
+    }
+
+    /// [`Piecewise::locate`] of `max(ta, first key)`: the segment where the interval's part
+    /// inside the domain starts.
+    fn segment(&self, pw: &Piecewise) -> usize {
+        self.le_ta
+            .saturating_sub(1)
+            .min(pw.segments().saturating_sub(1))
+    }
+
+    /// [`Piecewise::locate`] of `tb` clamped to the domain: the segment of its baked sample.
+    fn segment_of_tb(&self, pw: &Piecewise) -> usize {
+        self.le_tb
+            .saturating_sub(1)
+            .min(pw.segments().saturating_sub(1))
+    }
+}
+
+/// `|v|` of the components `v`.
+fn norm_of(v: impl Iterator<Item = f64>) -> f64 {
+    v.map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The first index from `k` on whose time is not `below` (a `partition_point` from a start
+/// known to be at or before it).
+#[inline]
+fn advance(times: &[f64], mut k: usize, below: impl Fn(f64) -> bool) -> usize {
+    while times.get(k).is_some_and(|&x| below(x)) {
+        k += 1;
+    }
+    k
+}
+
 impl IntervalError for VectorError<'_> {
     fn run(&self, times: &[f64], worst: (f64, f64), skip: f64) -> Option<(f64, f64)> {
         let pw = self.pw;
@@ -224,15 +299,18 @@ impl IntervalError for VectorError<'_> {
         let mut e = vec![0.0; w];
         let mut p = vec![0.0; w];
         let (mut worst, mut at) = worst;
+        let first = *times.first()?;
+        let mut keys = Keys::default().walk(&pw.times, first, first);
         for j in 0..times.len() {
             let tb = times[j];
-            self.baked_at(tb, &mut cur);
+            let ta = if j > 0 { times[j - 1] } else { tb };
+            keys = keys.walk(&pw.times, ta, tb);
+            self.baked_in(keys.segment_of_tb(pw), tb, &mut cur);
             if j > 0 {
-                let ta = times[j - 1];
                 // An interval whose bound is below what it must beat cannot change the
                 // answer (the margin covers the rounding of the exact form).
                 let beat = worst.max(skip);
-                if beat > 0.0 && self.bound(ta, tb, &prev, &cur) < beat * (1.0 - 1e-6) {
+                if beat > 0.0 && self.bound(ta, tb, &keys, &prev, &cur) < beat * (1.0 - 1e-6) {
                     std::mem::swap(&mut prev, &mut cur);
                     continue;
                 }
@@ -240,7 +318,7 @@ impl IntervalError for VectorError<'_> {
                 let lo = ta.max(d0);
                 let hi = tb.min(d1);
                 if hi > lo {
-                    let mut i = pw.locate(lo);
+                    let mut i = keys.segment(pw);
                     let mut a = lo;
                     while a < hi {
                         let t_end = pw.times.get(i + 1).copied().unwrap_or(hi).min(hi);
@@ -404,7 +482,8 @@ mod tests {
                     e.baked_at(p[1], &mut cur);
                     // skip 0 and a start of 0: every interval measured.
                     let exact = e.run(p, (0.0, f64::NAN), 0.0).unwrap().0;
-                    let bound = e.bound(p[0], p[1], &prev, &cur);
+                    let keys = Keys::default().walk(&pw.times, p[0], p[1]);
+                    let bound = e.bound(p[0], p[1], &keys, &prev, &cur);
                     assert!(
                         exact <= bound,
                         "{kind:?} at {fps} fps on {p:?}: {exact} > bound {bound}"
