@@ -284,7 +284,7 @@ fn channel_target(
             _ => None,
         }
     };
-    let morph_count = pointer_morph_count(doc, pointer, &pp)?;
+    let morph_count = pointer_morph_count(doc, pointer, &pp, mode == PointerMode::Bake)?;
     Ok(Some((
         Target {
             node: None,
@@ -324,14 +324,26 @@ fn missing_array_item(doc: &Value, pointer: &str) -> Option<String> {
 }
 
 /// Morph-target count of a `/nodes/N/weights` or `/meshes/M/weights` pointer, when it
-/// resolves to a mesh with targets.
-fn pointer_morph_count(doc: &Value, pointer: &str, pp: &str) -> Result<Option<usize>> {
+/// resolves to a mesh with targets. With `check_element`, a `/nodes/N/weights/K` pointer
+/// (one weight, a scalar track) must name one of those targets.
+fn pointer_morph_count(
+    doc: &Value,
+    pointer: &str,
+    pp: &str,
+    check_element: bool,
+) -> Result<Option<usize>> {
     let parts: Vec<&str> = pointer.split('/').collect();
-    let (kind, index) = match parts.as_slice() {
+    let (kind, index, element) = match parts.as_slice() {
         ["", kind @ ("nodes" | "meshes"), i, "weights"] => match i.parse::<usize>() {
-            Ok(i) => (*kind, i),
+            Ok(i) => (*kind, i, None),
             Err(_) => return Ok(None),
         },
+        ["", kind @ ("nodes" | "meshes"), i, "weights", k] if check_element => {
+            match (i.parse::<usize>(), k.parse::<usize>()) {
+                (Ok(i), Ok(k)) => (*kind, i, Some(k)),
+                _ => return Ok(None),
+            }
+        }
         _ => return Ok(None),
     };
     let exists = json::opt_array(doc, kind, "")?.get(index).is_some();
@@ -342,11 +354,24 @@ fn pointer_morph_count(doc: &Value, pointer: &str, pp: &str) -> Result<Option<us
             format!("\"{pointer}\" refers to {kind}[{index}], which does not exist"),
         ));
     }
-    Ok(Some(if kind == "nodes" {
+    let count = if kind == "nodes" {
         node_morph_count(doc, index, pp)?
     } else {
         mesh_morph_count(doc, index, pp)?
-    }))
+    };
+    match element {
+        None => Ok(Some(count)),
+        // One weight: a scalar track, defined only for an existing morph target.
+        Some(k) if k < count => Ok(None),
+        Some(k) => Err(Error::new(
+            Code::PointerUnresolved,
+            pp,
+            format!(
+                "\"{pointer}\" refers to weight {k}, but {kind}[{index}] has {count} morph \
+                 targets"
+            ),
+        )),
+    }
 }
 
 /// The morph-target count of `nodes[n]`'s mesh (error when it has none); `place` is the
@@ -584,6 +609,27 @@ mod tests {
             tp1,
             "/nodes/1/weights/1, which overlaps /nodes/1/weights",
         );
+
+        // One weight through a pointer must name a morph target the mesh has (the node
+        // states no weights: they default to the mesh's); kept, it is not interpreted.
+        let weight = |k: usize| {
+            let mut d = Doc::new();
+            d.channel(
+                ptr(&format!("/nodes/1/weights/{k}")),
+                "LINEAR",
+                &[0.0],
+                "SCALAR",
+                &[0.5],
+            );
+            d
+        };
+        assert!(weight(1).read_with(Bake).is_ok());
+        assert_err(
+            &weight(2).bake_err(),
+            "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer",
+            "refers to weight 2, but nodes[1] has 2 morph targets",
+        );
+        assert!(weight(2).read().is_ok());
 
         // Typed pointers: the accessor must have the Object Model's type.
         let pp = "animations[0].channels[0].target.extensions.KHR_animation_pointer.pointer";
