@@ -4,7 +4,7 @@ use rayon::prelude::*;
 
 use crate::baked::{BakedAnimation, BakedSampler};
 use crate::error::{Code, Result, Warning};
-use crate::grid::{grid, grid_len, Grid};
+use crate::grid::{animation_rate, grid, grid_len, snap_to_keys, Grid, GridRate};
 use crate::io::animation::{check_track_times, decode_track, plan_animations, PlanItem, TrackPlan};
 use crate::io::bytes::Bytes;
 use crate::io::source::Asset;
@@ -45,6 +45,8 @@ pub struct AnimationStats {
     pub keys: usize,
     /// Times on the animation's grid.
     pub grid: usize,
+    /// The grid's rate (with `--fps source`, this animation's own).
+    pub rate: GridRate,
 }
 
 /// The result of baking one document's animations.
@@ -138,7 +140,14 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
                 .collect(),
         })
         .collect();
-    let plan = plan_core(&metas, opts)?;
+    let times_of = |ai: usize| -> Result<Vec<f64>> {
+        let (Some(a), Some(m)) = (set.animations.get(ai), metas.get(ai)) else {
+            return Ok(Vec::new());
+        };
+        let baked = a.tracks.iter().zip(&m.tracks).filter(|(_, m)| m.baked);
+        Ok(baked.flat_map(|(t, _)| t.times.iter().copied()).collect())
+    };
+    let plan = plan_core(&metas, opts, &times_of)?;
     bake_plan(&metas, &plan, &|ai, ti, g, out| {
         let track = set
             .animations
@@ -291,10 +300,22 @@ pub(crate) fn plan_decoded<'d, 'a>(
     decoded: &'d Decoded<'a>,
     opts: &'d BakeOptions,
 ) -> Result<PlannedBake<'d, 'a>> {
+    // With --fps source: the baked tracks' key times, decoded again (decode_asset kept
+    // only their ends).
+    let times_of = |ai: usize| -> Result<Vec<f64>> {
+        let (Some(m), Some(p)) = (decoded.metas.get(ai), decoded.plans.get(ai)) else {
+            return Ok(Vec::new());
+        };
+        let mut times = Vec::new();
+        for (_, plan) in m.tracks.iter().zip(p).filter(|(m, _)| m.baked) {
+            times.extend(check_track_times(decoded.doc, decoded.buffers, plan)?.times);
+        }
+        Ok(times)
+    };
     Ok(PlannedBake {
         decoded,
         opts,
-        plan: plan_core(&decoded.metas, opts)?,
+        plan: plan_core(&decoded.metas, opts, &times_of)?,
     })
 }
 
@@ -407,6 +428,8 @@ fn bake_plan(anims: &[AnimMeta], plan: &Plan<'_>, sample: &SampleFn<'_>) -> Resu
 /// tracks to bake in document order, and the floats each will write.
 struct Plan<'m> {
     grids: Vec<Option<Grid>>,
+    /// Each animation's grid rate.
+    rates: Vec<GridRate>,
     /// `(animation, track, meta)` of every baked track, in document order.
     jobs: Vec<(usize, usize, &'m TrackMeta)>,
     /// `grid × width` floats per job.
@@ -415,8 +438,16 @@ struct Plan<'m> {
     warnings: Vec<Warning>,
 }
 
-/// The [`Plan`] of baking `anims`: the grids, with every size check made.
-fn plan_core<'m>(anims: &'m [AnimMeta], opts: &BakeOptions) -> Result<Plan<'m>> {
+/// The key times of animation `ai`'s baked tracks (what `--fps source` must put on the grid).
+type TimesFn<'s> = dyn Fn(usize) -> Result<Vec<f64>> + 's;
+
+/// The [`Plan`] of baking `anims`: the grids, with every size check made; `times_of` is
+/// asked for an animation's key times only with `--fps source`.
+fn plan_core<'m>(
+    anims: &'m [AnimMeta],
+    opts: &BakeOptions,
+    times_of: &TimesFn<'_>,
+) -> Result<Plan<'m>> {
     // The time range of every animation that has anything to bake.
     let ranges: Vec<Option<(f64, f64)>> = anims
         .iter()
@@ -435,13 +466,29 @@ fn plan_core<'m>(anims: &'m [AnimMeta], opts: &BakeOptions) -> Result<Plan<'m>> 
         })
         .collect();
 
+    // Each animation's rate: --fps, or with --fps source its keys' own (and the key times,
+    // which its grid then takes as they are: grid::snap_to_keys).
+    let mut warnings = Vec::new();
+    let mut rates: Vec<GridRate> = Vec::with_capacity(anims.len());
+    let mut keys: Vec<Vec<f64>> = Vec::with_capacity(anims.len());
+    for (ai, (anim, range)) in anims.iter().zip(&ranges).enumerate() {
+        let (rate, w, times) = if let Some((t0, _)) = *range {
+            animation_rate(opts.fps, t0, || times_of(ai))?
+        } else {
+            (GridRate::default(), None, Vec::new())
+        };
+        warnings.extend(w.map(|w| w.at(&format!("animations[{}]", anim.index))));
+        rates.push(rate);
+        keys.push(times);
+    }
+
     // Refuse before any grid is allocated or sample computed: the output must stay a sane
     // size. Grid lengths are upper bounds (collisions after f32 rounding only drop times).
     let mut out_bytes: u64 = 0;
-    for (anim, range) in anims.iter().zip(&ranges) {
+    for ((anim, range), rate) in anims.iter().zip(&ranges).zip(&rates) {
         let Some((t0, t1)) = *range else { continue };
         let n =
-            grid_len(t0, t1, opts.fps).map_err(|e| e.at(&format!("animations[{}]", anim.index)))?;
+            grid_len(t0, t1, rate.fps).map_err(|e| e.at(&format!("animations[{}]", anim.index)))?;
         let width: u64 = anim
             .tracks
             .iter()
@@ -462,13 +509,14 @@ fn plan_core<'m>(anims: &'m [AnimMeta], opts: &BakeOptions) -> Result<Plan<'m>> 
 
     // One grid per animation that has anything to bake.
     let mut grids: Vec<Option<Grid>> = Vec::with_capacity(anims.len());
-    let mut warnings = Vec::new();
-    for (anim, range) in anims.iter().zip(&ranges) {
+    for (((anim, range), rate), keys) in anims.iter().zip(&ranges).zip(&rates).zip(&keys) {
         let Some((t0, t1)) = *range else {
             grids.push(None);
             continue;
         };
-        let g = grid(t0, t1, opts.fps).map_err(|e| e.at(&format!("animations[{}]", anim.index)))?;
+        let mut g =
+            grid(t0, t1, rate.fps).map_err(|e| e.at(&format!("animations[{}]", anim.index)))?;
+        snap_to_keys(&mut g, t0, keys);
         for w in &g.warnings {
             warnings.push(w.clone().at(&format!("animations[{}]", anim.index)));
         }
@@ -501,6 +549,7 @@ fn plan_core<'m>(anims: &'m [AnimMeta], opts: &BakeOptions) -> Result<Plan<'m>> 
         .collect();
     Ok(Plan {
         grids,
+        rates,
         jobs,
         lens,
         warnings,
@@ -565,6 +614,7 @@ fn skeleton(anims: &[AnimMeta], plan: &Plan<'_>, values: Vec<Samples>) -> Baked 
                 index: anim.index,
                 name: anim.name.clone(),
                 grid: times.len(),
+                rate: plan.rates.get(ai).copied().unwrap_or_default(),
                 ..AnimationStats::default()
             });
             out.push(BakedAnimation {

@@ -632,6 +632,10 @@ pub struct Summary {
     pub bytes_in: u64,
     /// Output bytes.
     pub bytes_out: u64,
+    /// Animation bytes of the inputs ([`FileReport::animation_bytes_in`]).
+    pub animation_bytes_in: u64,
+    /// Animation bytes of the outputs.
+    pub animation_bytes_out: u64,
     /// Wall time of the batch.
     pub elapsed: std::time::Duration,
 }
@@ -652,6 +656,8 @@ impl Summary {
                     s.samples += r.stats.samples;
                     s.bytes_in += r.bytes_in;
                     s.bytes_out += r.bytes_out;
+                    s.animation_bytes_in += r.animation_bytes_in;
+                    s.animation_bytes_out += r.animation_bytes_out;
                 }
                 Err(_) => s.failed += 1,
             }
@@ -697,7 +703,8 @@ impl Outcome {
                     .iter()
                     .map(|a| {
                         json!({"index": a.index, "name": a.name, "channels": a.channels,
-                           "keys": a.keys, "samples": a.grid})
+                           "keys": a.keys, "samples": a.grid, "fps": a.rate.fps,
+                           "fps_origin": a.rate.origin.name()})
                     })
                     .collect();
                 m.insert("animations".into(), Value::Array(anims));
@@ -710,6 +717,8 @@ impl Outcome {
                 m.insert("samples".into(), json!(r.stats.samples));
                 m.insert("bytes_in".into(), json!(r.bytes_in));
                 m.insert("bytes_out".into(), json!(r.bytes_out));
+                m.insert("animation_bytes_in".into(), json!(r.animation_bytes_in));
+                m.insert("animation_bytes_out".into(), json!(r.animation_bytes_out));
                 let t = &r.timings;
                 m.insert(
                 "timings_ms".into(),

@@ -22,6 +22,64 @@ pub fn check_fps(fps: f64) -> Result<()> {
     }
 }
 
+/// The grid rate of a bake (`--fps`): a fixed rate, or each animation's own key rate.
+///
+/// Parsed from the command line as a number or `source`; [`Fps::check`] holds a rate to
+/// (0, 1000].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Fps {
+    /// This many samples per second for every animation.
+    Rate(f64),
+    /// Per animation, the rate of the regular grid its keys lie on
+    /// ([`crate::grid::source_rate`]), so every key is a sample; where they lie on none,
+    /// [`FALLBACK_FPS`] with a warning (`NO_REGULAR_KEY_RATE`).
+    Source,
+}
+
+/// The rate `--fps source` falls back to for an animation whose keys lie on no regular grid,
+/// and the default `--fps`.
+pub const FALLBACK_FPS: f64 = 30.0;
+
+impl Default for Fps {
+    fn default() -> Self {
+        Fps::Rate(FALLBACK_FPS)
+    }
+}
+
+impl Fps {
+    /// A usage error naming `--fps` when this is a rate outside (0, 1000].
+    pub fn check(&self) -> Result<()> {
+        match *self {
+            Fps::Rate(r) => check_fps(r),
+            Fps::Source => Ok(()),
+        }
+    }
+}
+
+impl std::fmt::Display for Fps {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Fps::Rate(r) => write!(f, "{r}"),
+            Fps::Source => f.write_str("source"),
+        }
+    }
+}
+
+impl std::str::FromStr for Fps {
+    type Err = String;
+
+    /// `source`, or a number (range-checked by [`Fps::check`], not here, so that the
+    /// refusal is the tool's own usage error).
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        if s == "source" {
+            return Ok(Fps::Source);
+        }
+        s.parse::<f64>()
+            .map(Fps::Rate)
+            .map_err(|_| format!("`{s}` is neither a number nor `source`"))
+    }
+}
+
 /// End conditions of a Catmull-Rom track (SPLINES.md "End tangents").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
@@ -110,8 +168,8 @@ pub struct SplineOptions {
 pub struct BakeOptions {
     /// The curve each track becomes.
     pub spline: SplineOptions,
-    /// Samples per second of the grid, in (0, 1000].
-    pub fps: f64,
+    /// Samples per second of the grid: a rate in (0, 1000], or each animation's own.
+    pub fps: Fps,
     /// Whether `KHR_animation_pointer` channels are baked or kept.
     pub pointers: PointerMode,
 }
@@ -149,8 +207,15 @@ impl BakeOptions {
         self
     }
 
-    /// These options with [`BakeOptions::fps`] set (checked when the bake builds its grid).
+    /// These options with [`BakeOptions::fps`] set to the fixed rate `fps` (checked when the
+    /// bake builds its grid).
     pub fn with_fps(mut self, fps: f64) -> Self {
+        self.fps = Fps::Rate(fps);
+        self
+    }
+
+    /// These options with [`BakeOptions::fps`] set: a rate, or [`Fps::Source`].
+    pub fn with_fps_mode(mut self, fps: Fps) -> Self {
         self.fps = fps;
         self
     }
@@ -166,7 +231,7 @@ impl Default for BakeOptions {
     fn default() -> Self {
         BakeOptions {
             spline: SplineOptions::default(),
-            fps: 30.0,
+            fps: Fps::default(),
             pointers: PointerMode::Bake,
         }
     }
@@ -210,5 +275,20 @@ mod tests {
         for fps in [1e-9, 30.0, 1000.0] {
             assert!(check_fps(fps).is_ok(), "{fps}");
         }
+    }
+
+    #[test]
+    fn fps_parses_a_number_or_source_and_checks_the_number() {
+        assert_eq!("source".parse::<Fps>(), Ok(Fps::Source));
+        assert_eq!("29.97".parse::<Fps>(), Ok(Fps::Rate(29.97)));
+        assert!("Source".parse::<Fps>().is_err());
+        assert!("fast".parse::<Fps>().is_err());
+        assert!(Fps::Rate(0.0).check().is_err());
+        assert!(Fps::Source.check().is_ok());
+        assert_eq!(Fps::Source.to_string(), "source");
+        assert_eq!(Fps::Rate(24.0).to_string(), "24");
+        let o = BakeOptions::default().with_fps(60.0);
+        assert_eq!(o.fps, Fps::Rate(60.0));
+        assert_eq!(BakeOptions::default().fps, Fps::Rate(30.0));
     }
 }

@@ -53,6 +53,11 @@ pub struct FileReport {
     pub bytes_in: u64,
     /// Bytes of every output file together.
     pub bytes_out: u64,
+    /// The input's animation data: the bytes of every accessor an animation sampler uses,
+    /// each counted once ([`animation_bytes`](crate::io::anim_bytes::animation_bytes)).
+    pub animation_bytes_in: u64,
+    /// The same count of the output.
+    pub animation_bytes_out: u64,
     /// Warnings, in the order they were found.
     pub warnings: Vec<Warning>,
     /// Per-phase wall time.
@@ -184,7 +189,7 @@ impl Stage<'_> {
 
         let t = Instant::now();
         let (asset, job) = (self.asset, self.job);
-        let encoded = encode_with(
+        let (encoded, animation_bytes) = encode_with(
             asset,
             doc,
             baked.animations,
@@ -200,7 +205,7 @@ impl Stage<'_> {
             baked.stats,
             baked.per_animation,
             baked.warnings,
-            &encoded,
+            (&encoded, animation_bytes),
             timings,
         );
         Ok((encoded, report))
@@ -236,7 +241,7 @@ impl Stage<'_> {
             &job.output,
             self.format,
         );
-        let Ok(encoded) = layout else {
+        let Ok((encoded, animation_bytes)) = layout else {
             return Ok(None);
         };
         if job.in_place && refuse_clobbering_beside(asset, &encoded).is_err() {
@@ -263,19 +268,20 @@ impl Stage<'_> {
             skeleton.stats,
             skeleton.per_animation,
             bake_warnings,
-            &encoded,
+            (&encoded, animation_bytes),
             timings,
         )))
     }
 
     /// The report of this file: the bake's counts, every warning in the order found (the
-    /// input's and the decode's, the bake's, the encoder's) and the size of `encoded`.
+    /// input's and the decode's, the bake's, the encoder's) and the size of `encoded`, with
+    /// its animation bytes.
     fn report(
         &self,
         stats: BakeStats,
         per_animation: Vec<AnimationStats>,
         bake_warnings: Vec<Warning>,
-        encoded: &Encoded,
+        (encoded, animation_bytes_out): (&Encoded, u64),
         timings: Timings,
     ) -> FileReport {
         let mut warnings = self.warnings.clone();
@@ -288,6 +294,8 @@ impl Stage<'_> {
             per_animation,
             bytes_in: self.asset.byte_len,
             bytes_out: encoded.files.iter().map(|(_, b)| b.len() as u64).sum(),
+            animation_bytes_in: crate::io::anim_bytes::animation_bytes(&self.asset.json),
+            animation_bytes_out,
             warnings,
             timings,
         }
@@ -326,8 +334,10 @@ fn refuse_clobbering_beside(asset: &Asset, encoded: &Encoded) -> Result<()> {
 }
 
 impl FileReport {
-    /// The one-line summary the CLI prints on success:
-    /// `walk.gltf -> walk.glb: 1 animation, 5 channels baked (1 kept), 48 keys -> 155 samples, 12.3 kB -> 20.1 kB`.
+    /// The one-line summary the CLI prints on success: `walk.gltf -> walk.glb: 1 animation,
+    /// 5 channels baked (1 kept), 48 keys -> 155 samples, 12.3 kB -> 20.1 kB (animation data
+    /// 1.0 kB -> 2.9 kB)`, and with `--fps source` the rates the animations got
+    /// ([`FileReport::rates`]).
     pub fn summary(&self) -> String {
         let s = &self.stats;
         let kept = match (s.pointers, s.kept) {
@@ -348,7 +358,42 @@ impl FileReport {
             s.samples,
             human_bytes(self.bytes_in),
             human_bytes(self.bytes_out),
+        ) + &format!(
+            " (animation data {} -> {}){}",
+            human_bytes(self.animation_bytes_in),
+            human_bytes(self.animation_bytes_out),
+            self.rates()
         )
+    }
+
+    /// With `--fps source`, `; fps source: 24 (2 animations), 30 fallback (1 animation)`:
+    /// each rate the animations got and how many got it, in order of first use, a fallback
+    /// marked; empty when every animation has the fixed `--fps`.
+    pub fn rates(&self) -> String {
+        use crate::grid::RateOrigin;
+        let mut groups: Vec<(crate::grid::GridRate, usize)> = Vec::new();
+        for a in &self.per_animation {
+            match groups.iter_mut().find(|(r, _)| *r == a.rate) {
+                Some((_, n)) => *n += 1,
+                None => groups.push((a.rate, 1)),
+            }
+        }
+        if groups.iter().all(|(r, _)| r.origin == RateOrigin::Fixed) {
+            return String::new();
+        }
+        let parts: Vec<String> = groups
+            .iter()
+            .map(|(r, n)| {
+                let fallback = if r.origin == RateOrigin::Fallback {
+                    " fallback"
+                } else {
+                    ""
+                };
+                let what = plural(*n, "animation", "animations");
+                format!("{}{fallback} ({n} {what})", r.fps)
+            })
+            .collect();
+        format!("; fps source: {}", parts.join(", "))
     }
 }
 
@@ -473,6 +518,7 @@ mod tests {
             &r.per_animation,
             r.bytes_in,
             r.bytes_out,
+            (r.animation_bytes_in, r.animation_bytes_out),
             &r.warnings,
         )
     }

@@ -1,13 +1,14 @@
 //! The baked numbers: read back from the written file by the independent `gltf` crate
 //! reader, they equal the project's own curve evaluation at the grid times (SPLINES.md),
 //! pass through the keys that fall on the grid, are unit quaternions for rotations, and
-//! leave STEP samplers untouched.
+//! leave STEP samplers untouched. With `--fps source`, every key of an animation baked at
+//! its keys' own rate is a sample, and the sample there is the key.
 
 mod common;
 
 use common::gltf_io;
-use gltf_resample::grid::grid;
-use gltf_resample::options::{BakeOptions, Ends, Overshoot, RotationMode, SplineOptions};
+use gltf_resample::grid::{grid, snap_to_keys, RateOrigin};
+use gltf_resample::options::{BakeOptions, Ends, Fps, Overshoot, RotationMode, SplineOptions};
 use gltf_resample::spline::curve;
 use gltf_resample::track::pointer::{lookup, Lookup};
 use gltf_resample::{read_animations, read_asset, TargetPath};
@@ -16,8 +17,11 @@ fn json_index(v: &serde_json::Value, key: &str) -> usize {
     v.get(key).and_then(|x| x.as_u64()).unwrap() as usize
 }
 
-/// Bake every input under `opts` (given as CLI args too) and check every sampler.
-fn check_all(args: &[&str], opts: &BakeOptions) {
+/// Bake every input under `opts` (given as CLI args too) and check every sampler; the number
+/// of keys checked to be samples of an animation at its keys' own rate.
+fn check_all(args: &[&str], opts: &BakeOptions) -> usize {
+    let mut source_keys = 0usize;
+    let source_keys = &mut source_keys;
     let dir = tempfile::tempdir().unwrap();
     let mut checked = 0;
     for input in common::bake_inputs() {
@@ -40,7 +44,10 @@ fn check_all(args: &[&str], opts: &BakeOptions) {
                 .iter()
                 .map(|t| *t.times.last().unwrap())
                 .fold(f64::NEG_INFINITY, f64::max);
-            let g = grid(t0, t1, opts.fps).unwrap();
+            let (rate, _, keys) = gltf_resample::inspect::animation_fps(anim, opts.fps);
+            let mut g = grid(t0, t1, rate.fps).unwrap();
+            snap_to_keys(&mut g, t0, &keys);
+            let every_key_a_sample = rate.origin == RateOrigin::Source;
             let samplers = &doc.json["animations"][anim.index]["samplers"];
             for track in &anim.tracks {
                 let s = &samplers[track.sampler];
@@ -115,10 +122,16 @@ fn check_all(args: &[&str], opts: &BakeOptions) {
                         );
                     }
                 }
-                // Keys that fall on the grid are passed through (the curve interpolates keys).
+                // Keys that fall on the grid are passed through (the curve interpolates keys);
+                // at the keys' own rate (--fps source), every key does, at its exact time.
                 for i in 0..track.len() {
                     let tk = track.times[i];
-                    if let Some(k) = g.eval.iter().position(|t| *t == tk) {
+                    let at = g.eval.iter().position(|t| *t == tk);
+                    if every_key_a_sample {
+                        assert!(at.is_some(), "{what}: key {i} at t = {tk} is not a sample");
+                        *source_keys += 1;
+                    }
+                    if let Some(k) = at {
                         let mut key: Vec<f64> = track.key(i).to_vec();
                         if track.is_rotation() {
                             let n = key.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -145,11 +158,23 @@ fn check_all(args: &[&str], opts: &BakeOptions) {
         }
     }
     assert!(checked > 5, "only {checked} baked samplers checked");
+    *source_keys
 }
 
 #[test]
 fn baked_values_follow_the_default_curve() {
-    check_all(&[], &BakeOptions::default());
+    assert_eq!(check_all(&[], &BakeOptions::default()), 0);
+}
+
+/// `--fps source`: each animation's grid at its keys' own rate (30 where they lie on no
+/// regular grid), every key of the former a sample whose values are the key's (within 1e-6
+/// relative, f32 rounding of the curve at a knot; rotations up to sign).
+#[test]
+fn at_the_source_rate_every_key_is_a_sample() {
+    let opts = BakeOptions::default().with_fps_mode(Fps::Source);
+    let keys = check_all(&["--fps", "source"], &opts);
+    // The fixtures alone have hundreds of keys on a regular grid; the corpus thousands.
+    assert!(keys > 100, "only {keys} keys at a source rate");
 }
 
 #[test]
@@ -158,7 +183,7 @@ fn baked_values_follow_the_curve_under_other_options() {
         .with_ends(Ends::Natural)
         .with_overshoot(Overshoot::Allow)
         .with_rotation(RotationMode::Componentwise);
-    check_all(
+    let _ = check_all(
         &[
             "--fps",
             "24",

@@ -209,8 +209,11 @@ fn options() -> impl Strategy<Value = BakeOptions> {
 /// `opts` with the fps lowered so the track's grid stays small.
 fn bounded(spec: &Spec, mut opts: BakeOptions) -> BakeOptions {
     let span = f64::from(*spec.times.last().unwrap_or(&0.0)) - f64::from(spec.times[0]);
-    if span * opts.fps > MAX_CASE_SAMPLES {
-        opts.fps = MAX_CASE_SAMPLES / span;
+    let gltf_resample::Fps::Rate(fps) = opts.fps else {
+        return opts;
+    };
+    if span * fps > MAX_CASE_SAMPLES {
+        opts = opts.with_fps(MAX_CASE_SAMPLES / span);
     }
     opts
 }

@@ -14,7 +14,7 @@ use clap::{Args, Parser, Subcommand, ValueHint};
 use gltf_resample::batch::Shard;
 use gltf_resample::inspect::Filter;
 use gltf_resample::options::{
-    check_fps, BakeOptions, Ends, LinearMode, Overshoot, PointerMode, RotationMode, SplineOptions,
+    BakeOptions, Ends, Fps, LinearMode, Overshoot, PointerMode, RotationMode, SplineOptions,
 };
 use gltf_resample::{Error, OutputFormat};
 
@@ -193,12 +193,13 @@ pub struct CurveArgs {
     /// What LINEAR source samplers become: smoothed, or resampled as the straight segments.
     #[arg(long, value_enum, default_value_t = LinearMode::Smooth, help_heading = CURVE)]
     pub linear: LinearMode,
-    /// Samples per second of the baked grid, in (0, 1000].
+    /// Samples per second of the baked grid, in (0, 1000], or `source`.
     ///
     /// Per animation the grid is T0 + k/fps from its first key to its last, which is always
-    /// a sample.
-    #[arg(long, default_value_t = 30.0, help_heading = CURVE)]
-    pub fps: f64,
+    /// a sample. `source`: per animation, the rate of the regular grid its keys lie on, so
+    /// every key is a sample (30, with a warning, where they lie on none).
+    #[arg(long, value_name = "FPS", default_value_t = Fps::default(), help_heading = CURVE)]
+    pub fps: Fps,
 }
 
 /// `gltf-resample bake`: at most one destination.
@@ -274,7 +275,7 @@ pub struct BakeArgs {
 impl CurveArgs {
     /// The bake options these flags ask for; a usage error when `--fps` is out of range.
     pub fn options(&self) -> Result<BakeOptions, Error> {
-        check_fps(self.fps)?;
+        self.fps.check()?;
         let spline = SplineOptions::default()
             .with_ends(self.ends)
             .with_overshoot(self.overshoot)
@@ -282,7 +283,7 @@ impl CurveArgs {
             .with_linear(self.linear);
         Ok(BakeOptions::default()
             .with_spline(spline)
-            .with_fps(self.fps))
+            .with_fps_mode(self.fps))
     }
 }
 

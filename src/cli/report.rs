@@ -106,6 +106,8 @@ impl Reporter<'_> {
                 "samples": s.samples,
                 "bytes_in": s.bytes_in,
                 "bytes_out": s.bytes_out,
+                "animation_bytes_in": s.animation_bytes_in,
+                "animation_bytes_out": s.animation_bytes_out,
                 "seconds": s.elapsed.as_secs_f64(),
             });
             let _ = writeln!(std::io::stdout().lock(), "{v}");
@@ -126,13 +128,16 @@ impl Reporter<'_> {
             String::new()
         };
         self.err_line(&format!(
-            "{} files{failed}{skipped}, {} channels, {} keys -> {} samples, {} -> {}, {:.2} s",
+            "{} files{failed}{skipped}, {} channels, {} keys -> {} samples, {} -> {} \
+             (animation data {} -> {}), {:.2} s",
             s.files,
             s.channels,
             s.keys,
             s.samples,
             human_bytes(s.bytes_in),
             human_bytes(s.bytes_out),
+            human_bytes(s.animation_bytes_in),
+            human_bytes(s.animation_bytes_out),
             s.elapsed.as_secs_f64()
         ));
     }

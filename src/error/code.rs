@@ -191,6 +191,7 @@ codes! {
     TimeRangeInvalid = "TIME_RANGE_INVALID", INPUT, "An animation's time range is not finite and ordered.";
     TooManySamples = "TOO_MANY_SAMPLES", LIMIT, "The bake would take more samples, or bytes of samples, than the tool's limit; lower --fps.";
     SampleTimesCollide = "SAMPLE_TIMES_COLLIDE", WARNING, "Sample times that collide after f32 rounding; the duplicates are dropped.";
+    NoRegularKeyRate = "NO_REGULAR_KEY_RATE", WARNING, "--fps source on an animation whose keys lie on no regular grid; it is baked at 30 fps.";
     LoopEndsDiffer = "LOOP_ENDS_DIFFER", WARNING, "--ends loop on a track whose ends differ; its ends use reflect.";
     CurveNotFinite = "CURVE_NOT_FINITE", INPUT, "The curve overshoots beyond f32 (keys too close together with --overshoot allow).";
     // Images (warnings: the image is kept as it is).

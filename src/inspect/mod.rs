@@ -16,9 +16,10 @@ use rayon::prelude::*;
 use serde_json::Value;
 
 use crate::error::{Result, Warning};
+use crate::grid::{animation_rate, source_rate, GridRate, SourceRate};
 use crate::io::animation::read_animations;
 use crate::io::source::read_asset;
-use crate::options::SplineOptions;
+use crate::options::{Fps, SplineOptions};
 use crate::track::is_baked;
 use crate::track::{Animation, AnimationSet, Interpolation, TargetPath, Track};
 use metrics::{measure, ChannelMetrics, Kind, MetricOptions};
@@ -143,8 +144,9 @@ pub struct Gates {
 pub struct InspectOptions {
     /// The curve the bake would build.
     pub spline: SplineOptions,
-    /// The fps of the bake error.
-    pub fps: f64,
+    /// The fps of the bake error: a rate, or with [`Fps::Source`] each animation's own
+    /// (as `bake --fps source` picks it).
+    pub fps: Fps,
     /// Tolerances of the lowest-fps search.
     pub tolerance: PerKind,
     /// The CI thresholds.
@@ -155,7 +157,7 @@ impl Default for InspectOptions {
     fn default() -> Self {
         InspectOptions {
             spline: SplineOptions::default(),
-            fps: 30.0,
+            fps: Fps::default(),
             tolerance: PerKind::default_tolerance(),
             gates: Gates::default(),
         }
@@ -241,6 +243,10 @@ pub struct FileInspection {
     pub warnings: Vec<Warning>,
     /// Animations in the file.
     pub animations: usize,
+    /// `(animation index, its keys' own rate)` of every animation with a baked channel, in
+    /// document order: the rate `--fps source` bakes it at, `None` where its keys lie on no
+    /// regular grid (or at one time only).
+    pub key_rates: Vec<(usize, Option<f64>)>,
 }
 
 /// Which channels to show.
@@ -363,6 +369,29 @@ pub fn animation_range(anim: &Animation) -> (f64, f64) {
     (t0, t1)
 }
 
+/// The key times `--fps source` puts on `anim`'s grid: its baked tracks'.
+fn baked_key_times(anim: &Animation) -> Vec<f64> {
+    anim.tracks
+        .iter()
+        .filter(|t| is_baked(t))
+        .flat_map(|t| t.times.iter().copied())
+        .collect()
+}
+
+/// The grid rate of `anim` under `fps` (what `bake` uses), the warning of a `--fps source`
+/// fallback, placed at the animation, and the key times its grid takes
+/// ([`crate::grid::snap_to_keys`]; none unless the rate is the keys' own).
+pub fn animation_fps(anim: &Animation, fps: Fps) -> (GridRate, Option<Warning>, Vec<f64>) {
+    let t0 = animation_range(anim).0;
+    let (rate, w, keys) = animation_rate(fps, t0, || Ok(baked_key_times(anim))).unwrap_or((
+        GridRate::default(),
+        None,
+        Vec::new(),
+    ));
+    let w = w.map(|w| w.at(&format!("animations[{}]", anim.index)));
+    (rate, w, keys)
+}
+
 /// Measure the decoded animations `set` of the document `json` (see [`inspect_file`]).
 pub fn inspect_set(
     path: &Path,
@@ -372,9 +401,20 @@ pub fn inspect_set(
     opts: &InspectOptions,
     filter: &Filter,
 ) -> FileInspection {
-    let mut rows: Vec<(ChannelReport, &Track, (f64, f64))> = Vec::new();
+    let mut rows: Vec<(ChannelReport, &Track, (f64, f64), f64)> = Vec::new();
+    let mut warnings = warnings;
+    let mut key_rates = Vec::new();
     for anim in &set.animations {
         let range = animation_range(anim);
+        let (rate, w, _) = animation_fps(anim, opts.fps);
+        warnings.extend(w);
+        if anim.tracks.iter().any(is_baked) {
+            let own = match source_rate(range.0, &baked_key_times(anim)) {
+                SourceRate::Regular(r) => Some(r),
+                SourceRate::Single | SourceRate::Irregular => None,
+            };
+            key_rates.push((anim.index, own));
+        }
         for track in &anim.tracks {
             let pointer = match &track.path {
                 TargetPath::Pointer(p) => Some(p.clone()),
@@ -396,17 +436,17 @@ pub fn inspect_set(
                 exceeded: Vec::new(),
             };
             if filter.matches(&r) {
-                rows.push((r, track, range));
+                rows.push((r, track, range, rate.fps));
             }
         }
     }
     let mut channels: Vec<ChannelReport> = rows
         .into_par_iter()
-        .map(|(mut r, track, range)| {
+        .map(|(mut r, track, range, fps)| {
             let tol = opts.tolerance.get(r.kind).unwrap_or(1e-3);
             let mo = MetricOptions {
                 spline: opts.spline,
-                fps: opts.fps,
+                fps,
                 tolerance: tol,
             };
             r.metrics = measure(track, range, r.baked, &mo);
@@ -421,5 +461,6 @@ pub fn inspect_set(
         channels,
         warnings,
         animations: set.animations.len(),
+        key_rates,
     }
 }

@@ -6,6 +6,7 @@ use serde_json::{json, Map, Value};
 use super::metrics::{Kind, MetricOptions};
 use super::{ChannelReport, FileInspection, InspectOptions, PerKind};
 use crate::options::{Ends, LinearMode, Overshoot, RotationMode};
+use crate::options::{Fps, FALLBACK_FPS};
 
 /// The version of the JSON layout (described by `docs/inspect.schema.json`); bumped on any
 /// incompatible change.
@@ -238,7 +239,7 @@ pub fn table(f: &FileInspection, opts: &InspectOptions) -> String {
         } else {
             "channels"
         },
-        num(opts.fps),
+        fps_text(opts.fps),
         ends_name(opts.spline.ends),
         overshoot_name(opts.spline.overshoot),
         rotation_name(opts.spline.rotation),
@@ -345,7 +346,10 @@ fn per_kind_json(p: &PerKind) -> Value {
 /// The options block of the JSON document.
 pub fn options_json(opts: &InspectOptions) -> Value {
     json!({
-        "fps": jnum(opts.fps),
+        "fps": match opts.fps {
+            Fps::Rate(r) => jnum(r),
+            Fps::Source => json!("source"),
+        },
         "ends": ends_name(opts.spline.ends),
         "overshoot": overshoot_name(opts.spline.overshoot),
         "rotation": rotation_name(opts.spline.rotation),
@@ -422,6 +426,7 @@ pub fn file_json(f: &FileInspection) -> Value {
         "file": f.file,
         "errors": [],
         "animations": f.animations,
+        "key_rates": f.key_rates.iter().map(|&(a, r)| json!({"animation": a, "fps": r.map(jnum)})).collect::<Vec<_>>(),
         "warnings": f.warnings.iter().map(|w| w.diagnostic().to_json()).collect::<Vec<_>>(),
         "channels": f.channels.iter().map(channel_json).collect::<Vec<_>>(),
         "exceeded": f.channels.iter().filter(|r| !r.exceeded.is_empty()).count(),
@@ -445,11 +450,24 @@ pub fn document_json(files: Vec<Value>, opts: &InspectOptions) -> Value {
     })
 }
 
-/// The metric options a channel of `kind` is measured under.
+/// `--fps` in the table's header: the rate, or `source`.
+fn fps_text(fps: Fps) -> String {
+    match fps {
+        Fps::Rate(r) => num(r),
+        Fps::Source => "source".into(),
+    }
+}
+
+/// The metric options a channel of `kind` is measured under (with `--fps source`, at
+/// [`FALLBACK_FPS`]: the rate of a channel's own animation is
+/// [`animation_fps`](super::animation_fps)'s).
 pub fn metric_options(opts: &InspectOptions, kind: Kind) -> MetricOptions {
     MetricOptions {
         spline: opts.spline,
-        fps: opts.fps,
+        fps: match opts.fps {
+            Fps::Rate(r) => r,
+            Fps::Source => FALLBACK_FPS,
+        },
         tolerance: opts.tolerance.get(kind).unwrap_or(1e-3),
     }
 }

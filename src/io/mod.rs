@@ -1,6 +1,7 @@
 //! Bytes in and bytes out: containers and buffers, accessor decoding, track reading, the writer.
 
 pub mod accessor;
+pub mod anim_bytes;
 pub mod animation;
 pub mod bytes;
 pub mod glb;

@@ -139,7 +139,7 @@ pub fn encode(
     out: &Path,
     format: OutputFormat,
 ) -> Result<Encoded> {
-    encode_with(asset, None, baked.to_vec(), Values::Baked, out, format)
+    encode_with(asset, None, baked.to_vec(), Values::Baked, out, format).map(|(e, _)| e)
 }
 
 /// What the baked values handed to [`encode_with`] are.
@@ -156,7 +156,8 @@ pub(crate) enum Values {
 /// The encoder behind [`encode`]. `doc` is the copy of `asset.json` to edit, when the caller
 /// made one (the pipeline makes it while the tracks are decoded, off this single-threaded
 /// step; `None`: copied here). The baked animations are taken by value: their sample vectors
-/// become pieces of the output [`Content`] as they are, not copies.
+/// become pieces of the output [`Content`] as they are, not copies. With the files, the
+/// output's animation bytes ([`animation_bytes`](crate::io::anim_bytes::animation_bytes)).
 pub(crate) fn encode_with(
     asset: &Asset,
     doc: Option<Value>,
@@ -164,7 +165,7 @@ pub(crate) fn encode_with(
     values: Values,
     out: &Path,
     format: OutputFormat,
-) -> Result<Encoded> {
+) -> Result<(Encoded, u64)> {
     let finite = || {
         if values == Values::Baked {
             all_finite(&baked)
@@ -223,6 +224,7 @@ pub(crate) fn encode_with(
         drop_if_empty(&mut doc, key);
     }
 
+    let animation_bytes = crate::io::anim_bytes::animation_bytes(&doc);
     let files = match format {
         OutputFormat::Glb => vec![(out.to_path_buf(), glb(&doc, bin)?)],
         OutputFormat::Gltf => {
@@ -237,7 +239,7 @@ pub(crate) fn encode_with(
         OutputFormat::Embedded => vec![(out.to_path_buf(), Content::from(pretty(&doc)?))],
     };
     refuse_overwriting_inputs(asset, &files)?;
-    Ok(Encoded { files, warnings })
+    Ok((Encoded { files, warnings }, animation_bytes))
 }
 
 /// The files the input reads besides itself: relative buffer and image URIs, with their

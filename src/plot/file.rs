@@ -5,12 +5,14 @@ use std::path::Path;
 
 use super::{channel_svg, review_html, ChannelChart};
 use crate::error::{Code, Error, Result};
-use crate::grid::grid;
+use crate::grid::{grid, snap_to_keys};
 use crate::inspect::report::labelled_row;
-use crate::inspect::{animation_range, inspect_set, ChannelReport, Filter, InspectOptions};
+use crate::inspect::{
+    animation_fps, animation_range, inspect_set, ChannelReport, Filter, InspectOptions,
+};
 use crate::io::animation::read_animations;
 use crate::io::source::read_asset;
-use crate::options::{LinearMode, SplineOptions};
+use crate::options::{Fps, LinearMode, SplineOptions};
 use crate::spline::{curve, Curve};
 use crate::track::{AnimationSet, Track};
 
@@ -68,10 +70,17 @@ struct Drawn {
     values: Vec<f32>,
 }
 
-fn find_track<'a>(set: &'a AnimationSet, r: &ChannelReport) -> Option<(&'a Track, (f64, f64))> {
+/// The track of row `r`, its animation's range, and its grid's rate under `fps` with the
+/// key times the grid takes (as `bake` builds it).
+fn find_track<'a>(
+    set: &'a AnimationSet,
+    r: &ChannelReport,
+    fps: Fps,
+) -> Option<(&'a Track, (f64, f64), (f64, Vec<f64>))> {
     let anim = set.animations.iter().find(|a| a.index == r.animation)?;
     let t = anim.tracks.iter().find(|t| t.sampler == r.sampler)?;
-    Some((t, animation_range(anim)))
+    let (rate, _, keys) = animation_fps(anim, fps);
+    Some((t, animation_range(anim), (rate.fps, keys)))
 }
 
 /// The title of a channel: `animation / target / path`.
@@ -91,6 +100,7 @@ pub fn channel_title(r: &ChannelReport) -> String {
 fn draw(
     track: &Track,
     range: (f64, f64),
+    (fps, keys): (f64, Vec<f64>),
     r: &ChannelReport,
     opts: &InspectOptions,
 ) -> Result<Drawn> {
@@ -102,7 +112,8 @@ fn draw(
     };
     let (source, _) = curve(track, &keep)?;
     let (times, values) = if r.baked {
-        let g = grid(range.0, range.1, opts.fps)?;
+        let mut g = grid(range.0, range.1, fps)?;
+        snap_to_keys(&mut g, range.0, &keys);
         let mut v = vec![0f32; g.eval.len() * smooth.width()];
         smooth.sample_grid(&g.eval, &mut v);
         (g.eval, v)
@@ -141,14 +152,14 @@ pub fn plot_file(path: &Path, options: &PlotOptions) -> Result<String> {
         }
         let mut drawn = Vec::with_capacity(rows.len());
         for r in rows {
-            let (track, range) = find_track(&set, r).ok_or_else(|| {
+            let (track, range, fps) = find_track(&set, r, opts.fps).ok_or_else(|| {
                 Error::new(
                     Code::Internal,
                     format!("animations[{}].samplers[{}]", r.animation, r.sampler),
                     "channel not found",
                 )
             })?;
-            drawn.push((draw(track, range, r, opts)?, track, r));
+            drawn.push((draw(track, range, fps, r, opts)?, track, r));
         }
         fn chart<'a>(d: &'a (Drawn, &'a Track, &'a ChannelReport)) -> ChannelChart<'a> {
             ChannelChart {
