@@ -92,6 +92,10 @@ fn every_bake_json_line_matches_the_schema() {
         false,
         &[&["--out-dir", out_s][..], &check].concat(),
     ));
+    // --fps source: the rates per animation (source, and fallback on the fixtures).
+    let source = tmp.path().join("source");
+    let source_s = source.to_str().expect("utf-8 temp path");
+    lines.extend(bake_json(true, &["--out-dir", source_s, "--fps", "source"]));
 
     let mut statuses = std::collections::BTreeSet::new();
     let (mut errors, mut warnings, mut summaries) = (0, 0, 0);
@@ -106,7 +110,7 @@ fn every_bake_json_line_matches_the_schema() {
         errors += line["errors"].as_array().map_or(0, Vec::len);
         warnings += line["warnings"].as_array().map_or(0, Vec::len);
     }
-    assert_eq!(summaries, 4, "one summary line per run");
+    assert_eq!(summaries, 5, "one summary line per run");
     let all: Vec<&str> = statuses.iter().map(String::as_str).collect();
     assert_eq!(all, ["error", "missing", "ok", "stale", "up-to-date"]);
     assert!(errors >= 4 * 50, "the bad fixtures' errors: {errors}");
@@ -129,6 +133,7 @@ fn inspect_json_matches_the_schema() {
     for args in [
         &[][..],
         &["--ends", "loop", "--rotation", "componentwise"][..],
+        &["--fps", "source"][..],
     ] {
         let out = Command::new(common::bin())
             .arg("inspect")

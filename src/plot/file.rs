@@ -70,13 +70,15 @@ struct Drawn {
     values: Vec<f32>,
 }
 
-/// The track of row `r`, its animation's range, and its grid's rate under `fps` with the
-/// key times the grid takes (as `bake` builds it).
+/// An animation's grid rate and the key times its grid takes (as `bake` builds it).
+type RateKeys = (f64, Vec<f64>);
+
+/// The track of row `r`, its animation's range, and its grid's [`RateKeys`] under `fps`.
 fn find_track<'a>(
     set: &'a AnimationSet,
     r: &ChannelReport,
     fps: Fps,
-) -> Option<(&'a Track, (f64, f64), (f64, Vec<f64>))> {
+) -> Option<(&'a Track, (f64, f64), RateKeys)> {
     let anim = set.animations.iter().find(|a| a.index == r.animation)?;
     let t = anim.tracks.iter().find(|t| t.sampler == r.sampler)?;
     let (rate, _, keys) = animation_fps(anim, fps);
@@ -100,7 +102,7 @@ pub fn channel_title(r: &ChannelReport) -> String {
 fn draw(
     track: &Track,
     range: (f64, f64),
-    (fps, keys): (f64, Vec<f64>),
+    (fps, keys): RateKeys,
     r: &ChannelReport,
     opts: &InspectOptions,
 ) -> Result<Drawn> {
