@@ -14,7 +14,6 @@ mod source;
 mod vector;
 
 use super::cubic::Piecewise;
-use crate::kernels::Scalar;
 use crate::options::SplineOptions;
 use crate::spline::curve;
 use crate::spline::quat::{self, Quat};
@@ -300,14 +299,13 @@ pub(super) fn quat_at(values: &[f64], i: usize) -> Quat {
     q
 }
 
-/// The angular velocity (rad/s, full angle) from `a` to `b` over `dt`, the angle by the
-/// inlined polynomial `atan2` of `kernels` (within 5e-16 of the standard library's).
+/// The angular velocity (rad/s, full angle) from `a` to `b` over `dt`.
 pub(super) fn angular_velocity(a: &Quat, b: &Quat, dt: f64) -> [f64; 3] {
     let mut rel = quat::mul(b, &quat::conj(a));
     if rel[3] < 0.0 {
         rel = rel.map(|x| -x);
     }
-    quat::log_by::<Scalar>(&rel).0.map(|x| 2.0 * x / dt)
+    quat::log(&rel).map(|x| 2.0 * x / dt)
 }
 
 /// The bake's metrics at `opts.fps` of the error `e` on the grids of `anim`, and the lowest

@@ -11,22 +11,9 @@ use crate::spline::quat::{self, Quat};
 use crate::spline::Curve;
 use crate::track::Track;
 
-/// The rotation angle between unit quaternions (radians, 0..π): [`quat::angle_between`]'s
-/// formula with the inlined polynomial `atan2` of `kernels` (within 5e-16 of the standard
-/// library's).
+/// The rotation angle between unit quaternions (radians, 0..π).
 fn rotation_angle(a: &Quat, b: &Quat) -> f64 {
-    let b = if quat::dot(a, b) < 0.0 {
-        b.map(|x| -x)
-    } else {
-        *b
-    };
-    let mut d = 0.0;
-    let mut s = 0.0;
-    for c in 0..4 {
-        d += (a[c] - b[c]) * (a[c] - b[c]);
-        s += (a[c] + b[c]) * (a[c] + b[c]);
-    }
-    4.0 * Scalar::atan2_pos(d.sqrt(), s.sqrt()).0
+    2.0 * quat::angle_between(a, b)
 }
 
 /// [`quat::slerp`] between one pair of unit quaternions, what depends on the pair alone
