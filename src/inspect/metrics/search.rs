@@ -183,9 +183,6 @@ pub(super) fn lowest_fps(
         }
         let g = grid(anim.0, anim.1, fps).ok()?;
         let (worst, at) = sweep(e, &g.eval, (0.0, anim.0), Some(tol), &mut Vec::new())?;
-        if std::env::var_os("TRACE_FPS").is_some() {
-            eprintln!("SWEEP {tol} {f} {} {} {}", worst <= tol, g.eval.len(), at);
-        }
         if worst <= tol {
             return Some(f);
         }
