@@ -11,10 +11,11 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use gltf_resample::grid::MAX_SOURCE_FPS;
 use gltf_resample::io::animation::read_animations;
 use gltf_resample::io::source::parse_asset;
 use gltf_resample::io::write::{encode, OutputFormat};
-use gltf_resample::{bake, BakeOptions, Ends, LinearMode, Overshoot, RotationMode};
+use gltf_resample::{bake, BakeOptions, Ends, Fps, LinearMode, Overshoot, RotationMode};
 use libfuzzer_sys::fuzz_target;
 
 /// Grids larger than this are legal (the library's limit is 10^8 samples) but would only make
@@ -53,7 +54,12 @@ fn options(b: u8) -> BakeOptions {
     if b & 16 != 0 {
         o.spline.linear = LinearMode::Keep;
     }
-    o.fps = [30.0, 1.0, 24.0, 1000.0][usize::from((b >> 5) & 3)];
+    o.fps = match (b >> 5) & 3 {
+        0 => Fps::Rate(30.0),
+        1 => Fps::Rate(1.0),
+        2 => Fps::Source,
+        _ => Fps::Rate(1000.0),
+    };
     o
 }
 
@@ -83,7 +89,12 @@ fuzz_target!(|data: &[u8]| {
                 t1 = t1.max(*b);
             }
         }
-        if t1 >= t0 && (t1 - t0) * opts.fps > MAX_FUZZ_GRID {
+        // --fps source may pick any rate up to MAX_SOURCE_FPS: bound it by that.
+        let fps = match opts.fps {
+            Fps::Rate(r) => r,
+            Fps::Source => MAX_SOURCE_FPS,
+        };
+        if t1 >= t0 && (t1 - t0) * fps > MAX_FUZZ_GRID {
             return;
         }
     }
