@@ -153,23 +153,14 @@ impl PlanOptions {
     }
 }
 
-/// Turn PATHs and a destination into jobs, sorted by input path and free of collisions.
-///
-/// `options` gives the output format ([`PlanOptions`]); with `Destination::File` the output
-/// name decides the format (`embed` selects embedded for `.gltf`).
-pub fn plan(paths: &[PathBuf], dest: &Destination, options: &PlanOptions) -> Result<Vec<Job>> {
-    let PlanOptions {
-        format,
-        embed,
-        shard,
-    } = *options;
+/// The inputs PATHs stand for, by the walk of this module's documentation: each as
+/// `(input, path relative to the PATH it was found under)`, sorted by input, each file once
+/// (a file named twice, or through its folder, is one input). Folders `skip` (the output
+/// folder) are not entered. `inspect` and `plot` take their FILEs through this too.
+pub fn inputs(paths: &[PathBuf], skip: Option<&Path>) -> Result<Vec<(PathBuf, PathBuf)>> {
     if paths.is_empty() {
         return Err(Error::usage(Code::NoInput, "no input given"));
     }
-    let skip = match dest {
-        Destination::OutDir(d) => Some(d.as_path()),
-        _ => None,
-    };
     let mut found = Vec::new();
     for p in paths {
         discover(p, skip, &mut found)?;
@@ -182,6 +173,24 @@ pub fn plan(paths: &[PathBuf], dest: &Destination, options: &PlanOptions) -> Res
     }
     // Inputs as the user named them (for messages), in a stable order.
     let by_input: BTreeMap<PathBuf, PathBuf> = by_key.into_values().collect();
+    Ok(by_input.into_iter().collect())
+}
+
+/// Turn PATHs and a destination into jobs, sorted by input path and free of collisions.
+///
+/// `options` gives the output format ([`PlanOptions`]); with `Destination::File` the output
+/// name decides the format (`embed` selects embedded for `.gltf`).
+pub fn plan(paths: &[PathBuf], dest: &Destination, options: &PlanOptions) -> Result<Vec<Job>> {
+    let PlanOptions {
+        format,
+        embed,
+        shard,
+    } = *options;
+    let skip = match dest {
+        Destination::OutDir(d) => Some(d.as_path()),
+        _ => None,
+    };
+    let by_input: BTreeMap<PathBuf, PathBuf> = inputs(paths, skip)?.into_iter().collect();
     // The shard is taken last, so every check below sees the whole batch: two inputs that
     // would write one output, or share one .bin, are refused on every machine alike.
     let kept: BTreeSet<PathBuf> = by_input

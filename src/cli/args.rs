@@ -96,18 +96,50 @@ pub struct FilterArgs {
     pub channel: Option<String>,
 }
 
+/// What `inspect` prints.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ReportFormat {
+    /// An aligned table per file, fitted to the terminal's width.
+    #[default]
+    Table,
+    /// One JSON document (docs/inspect.schema.json).
+    Json,
+    /// One CSV table of every channel of every file, for a spreadsheet.
+    Csv,
+    /// Markdown tables per file, for a pull-request comment.
+    Md,
+}
+
 /// `gltf-resample inspect`.
 #[derive(Args, Debug)]
 pub struct InspectArgs {
-    /// Assets to inspect (.gltf, .glb).
-    #[arg(required = true, value_name = "FILE", value_hint = ValueHint::FilePath)]
-    pub files: Vec<PathBuf>,
-    /// Write one JSON document to stdout instead of the table.
+    /// Assets (.gltf, .glb) or folders, walked recursively for *.gltf and *.glb as by bake.
     ///
-    /// The document has `schema_version`, the tool's `version`, the options, and one object
-    /// per file with its channels, in a stable key order.
+    /// Hidden folders and folders already seen through a symlink are skipped; each file
+    /// gets its own report.
+    #[arg(
+        required_unless_present = "explain",
+        value_name = "PATH",
+        value_hint = ValueHint::AnyPath
+    )]
+    pub files: Vec<PathBuf>,
+    /// How the results are printed: table, json, csv or md.
+    #[arg(long, value_enum, value_name = "FORMAT", conflicts_with = "json", help_heading = REPORT)]
+    pub format: Option<ReportFormat>,
+    /// Write one JSON document to stdout instead of the table (--format json).
+    ///
+    /// The document has `schema_version`, the tool's `version`, the options, one object
+    /// per file with its channels and animations, and the summary's counts, in a stable key
+    /// order.
     #[arg(long, help_heading = REPORT)]
     pub json: bool,
+    /// Print what each column of the table means, and exit.
+    #[arg(long, help_heading = REPORT)]
+    pub explain: bool,
+    /// Fit the table to N columns (0: no limit; default: the terminal's width, or no limit
+    /// when stdout is not a terminal).
+    #[arg(long, value_name = "N", help_heading = REPORT)]
+    pub width: Option<usize>,
     /// Bake-error tolerance for the lowest-fps column (VALUE or KIND=VALUE,...).
     ///
     /// One number for every kind, or KIND=VALUE,... with kinds translation (units), rotation
@@ -131,6 +163,12 @@ pub struct InspectArgs {
     /// Exit 1 when a LINEAR source kinks more than this at a key (units/s; rotation deg/s).
     #[arg(long, value_name = "SPEC", help_heading = GATES)]
     pub max_kink: Vec<String>,
+    /// Exit 1 when a channel's value jumps more than this where a loop wraps (units).
+    ///
+    /// The jump from the value at the animation's end back to its start: translation in
+    /// scene units, rotation in degrees, scale relative. Checked on every channel when set.
+    #[arg(long, value_name = "SPEC", help_heading = GATES)]
+    pub max_seam: Vec<String>,
     #[command(flatten)]
     pub filter: FilterArgs,
     /// Worker threads (default: all cores).
@@ -150,20 +188,23 @@ pub struct InspectArgs {
 #[derive(Args, Debug)]
 #[command(group(clap::ArgGroup::new("plot_out").args(["output", "html"]).required(true)))]
 pub struct PlotArgs {
-    /// The asset (.gltf, .glb).
-    #[arg(value_hint = ValueHint::FilePath)]
-    pub file: PathBuf,
-    /// Write one channel's chart as SVG (--channel must select exactly one).
+    /// The asset (.gltf, .glb); with --html also several, or folders walked as by bake.
+    #[arg(required = true, value_name = "PATH", value_hint = ValueHint::AnyPath)]
+    pub inputs: Vec<PathBuf>,
+    /// Write one channel's chart as SVG (--channel must select exactly one); `-`: stdout.
     #[arg(short, long, value_name = "OUT.svg", value_hint = ValueHint::FilePath, help_heading = OUTPUT)]
     pub output: Option<PathBuf>,
-    /// Write a self-contained review page with a chart per channel, worst first.
+    /// Write a self-contained review page with a chart per channel, worst first; `-`: stdout.
     ///
     /// No scripts and no network resources: the page can be attached to a review as it is.
+    /// Its header has the options, a table of contents links each channel's worst figure to
+    /// its chart, figures over their tolerance are marked, and each chart marks the time of
+    /// its worst bake error.
     #[arg(long, value_name = "OUT.html", value_hint = ValueHint::FilePath, help_heading = OUTPUT)]
     pub html: Option<PathBuf>,
-    /// SVG size in pixels, WIDTHxHEIGHT.
-    #[arg(long, default_value = "900x360", value_name = "WxH", help_heading = OUTPUT)]
-    pub size: String,
+    /// Chart size in pixels, WIDTHxHEIGHT (default 900x360 for -o, 720x260 for --html).
+    #[arg(long, value_name = "WxH", help_heading = OUTPUT)]
+    pub size: Option<String>,
     #[command(flatten)]
     pub filter: FilterArgs,
     /// Bake-error tolerance for the lowest-fps metric (as in inspect).
@@ -323,13 +364,16 @@ const INSPECT_EXAMPLES: &str = "\
 Examples:
   gltf-resample inspect walk.glb
   gltf-resample inspect walk.glb --channel Hips/rotation --fps 60
-  gltf-resample inspect assets/*.glb --json --max-bake-error translation=0.001,rotation=0.1";
+  gltf-resample inspect assets/ --format md --ends loop --max-seam rotation=0.5
+  gltf-resample inspect assets/*.glb --json --max-bake-error translation=0.001,rotation=0.1
+  gltf-resample inspect --explain";
 
 /// The examples after `plot --help`.
 const PLOT_EXAMPLES: &str = "\
 Examples:
   gltf-resample plot walk.glb --channel mid/rotation -o mid-rotation.svg
-  gltf-resample plot walk.glb --html review.html --ends loop";
+  gltf-resample plot walk.glb --html review.html --ends loop
+  gltf-resample plot assets/ --html - --size 600x220 > review.html";
 
 /// The examples after `completions --help`.
 const COMPLETIONS_EXAMPLES: &str = "\

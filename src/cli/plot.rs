@@ -1,14 +1,17 @@
-//! `gltf-resample plot`: one channel's SVG or the HTML review page of every channel, drawn by
-//! the library and written atomically; the `--size` flag's parsing.
+//! `gltf-resample plot`: one channel's SVG or the HTML review page of every channel of the
+//! files and folders given (walked as `bake` walks them), drawn by the library and written
+//! atomically, or to stdout for `-`; the `--size` flag's parsing.
 
+use std::io::Write;
+use std::path::Path;
 use std::process::ExitCode;
 
 use gltf_resample::error::{Code, Error};
 use gltf_resample::io::write::{write_atomic, Content, Encoded};
-use gltf_resample::plot::{plot_file, PlotKind, PlotOptions};
+use gltf_resample::plot::{plot_file, plot_files, PlotKind, PlotOptions};
 
 use super::args::PlotArgs;
-use super::inspect::inspect_options;
+use super::inspect::{inspect_options, is_stdout, walk};
 
 /// `--size WIDTHxHEIGHT` (`x` or `X`), each side 64 to 10000 pixels.
 fn parse_size(s: &str) -> Result<(u32, u32), Error> {
@@ -32,11 +35,14 @@ fn parse_size(s: &str) -> Result<(u32, u32), Error> {
     Ok((w, h))
 }
 
-/// `plot`: one SVG or one HTML page, written atomically.
+/// `plot`: one SVG or one HTML page, written atomically, or to stdout for `-`.
 pub fn plot_command(args: &PlotArgs) -> Result<ExitCode, Error> {
     let opts = inspect_options(&args.curve, &args.tolerance)?;
     let filter = args.filter.filter();
-    let (kind, out) = match (&args.output, &args.html) {
+    let mut options = PlotOptions::default()
+        .with_inspect(opts)
+        .with_filter(filter);
+    let (text, out) = match (&args.output, &args.html) {
         (Some(o), _) => {
             if args.filter.channel.is_none() {
                 return Err(Error::usage(
@@ -44,10 +50,35 @@ pub fn plot_command(args: &PlotArgs) -> Result<ExitCode, Error> {
                     "an SVG shows one channel: give --channel SELECTOR (or use --html)",
                 ));
             }
-            let (width, height) = parse_size(&args.size)?;
-            (PlotKind::Svg(width, height), o)
+            let (width, height) = parse_size(args.size.as_deref().unwrap_or("900x360"))?;
+            let file = match args.inputs.as_slice() {
+                [one] => one,
+                _ => {
+                    return Err(Error::usage(
+                        Code::OptionConflict,
+                        "-o draws one channel of one file; use --html for several files",
+                    ))
+                }
+            };
+            options = options.with_kind(PlotKind::Svg(width, height));
+            (plot_file(file, &options)?, o)
         }
-        (None, Some(h)) => (PlotKind::Html, h),
+        (None, Some(h)) => {
+            if let Some(size) = &args.size {
+                options = options.with_size(parse_size(size)?);
+            }
+            let mut files = Vec::new();
+            for found in walk(&args.inputs, None) {
+                files.push(found.map_err(|(path, e)| e.in_file(&path))?);
+            }
+            if files.is_empty() {
+                return Err(Error::usage(
+                    Code::NoInput,
+                    "no .gltf or .glb file found in the PATHs given",
+                ));
+            }
+            (plot_files(&files, &options.with_kind(PlotKind::Html))?, h)
+        }
         (None, None) => {
             return Err(Error::usage(
                 Code::MissingOption,
@@ -55,11 +86,14 @@ pub fn plot_command(args: &PlotArgs) -> Result<ExitCode, Error> {
             ))
         }
     };
-    let options = PlotOptions::default()
-        .with_inspect(opts)
-        .with_filter(filter)
-        .with_kind(kind);
-    let text = plot_file(&args.file, &options)?;
+    if is_stdout(out) {
+        let mut stdout = std::io::stdout().lock();
+        stdout
+            .write_all(text.as_bytes())
+            .and_then(|()| stdout.flush())
+            .map_err(|e| Error::io(Path::new("-"), &e))?;
+        return Ok(ExitCode::SUCCESS);
+    }
     let encoded = Encoded {
         files: vec![(out.clone(), Content::from(text.into_bytes()))],
         warnings: Vec::new(),

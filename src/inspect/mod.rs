@@ -1,14 +1,18 @@
 //! `inspect`: how smooth each channel is, and what a bake does to it.
 //!
-//! [`inspect_file`] reads an asset and measures every channel ([`metrics`]); [`select`]
-//! applies the `--animation` / `--channel` filters; [`report`] renders the table and JSON
-//! and checks the CI thresholds.
+//! [`inspect_file`] reads an asset and measures every channel ([`metrics`], and its loop
+//! [`seam`]); [`select`] applies the `--animation` / `--channel` filters; [`clip`] sums
+//! each animation up; [`report`] renders the table, CSV, Markdown and JSON and checks the
+//! CI thresholds.
 
 // The closed forms behind the metrics: internal.
+pub mod angle;
+pub mod clip;
 #[doc(hidden)]
 pub mod cubic;
 pub mod metrics;
 pub mod report;
+pub mod seam;
 
 use std::path::Path;
 
@@ -21,7 +25,9 @@ use crate::io::source::read_asset;
 use crate::options::SplineOptions;
 use crate::track::is_baked;
 use crate::track::{Animation, AnimationSet, Interpolation, TargetPath, Track};
+use clip::{clip_reports, ClipReport};
 use metrics::{measure, ChannelMetrics, Kind, MetricOptions};
+use seam::Seam;
 
 /// A value per [`Kind`] (thresholds and tolerances): `None` means "not set".
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -132,6 +138,17 @@ pub struct Gates {
     pub overshoot: PerKind,
     /// `--max-kink`.
     pub kink: PerKind,
+    /// `--max-seam`: the value jump across a loop's wrap.
+    pub seam: PerKind,
+}
+
+impl Gates {
+    /// Whether any gate is set.
+    pub fn any(&self) -> bool {
+        [self.bake_error, self.overshoot, self.kink, self.seam]
+            .iter()
+            .any(|p| Kind::ALL.iter().any(|k| p.get(*k).is_some()))
+    }
 }
 
 /// Options of `inspect` (and of `plot`, which measures the same way).
@@ -189,7 +206,12 @@ pub struct ChannelReport {
     pub baked: bool,
     /// The measurements.
     pub metrics: ChannelMetrics,
-    /// The gates this channel exceeds (`bake-error`, `overshoot`, `kink`).
+    /// Rotations: the largest angle between a key and the first key (degrees).
+    pub angle_from_first: Option<f64>,
+    /// The loop seam: the jumps across the wrap from the animation's end to its start
+    /// (`None` with fewer than two keys).
+    pub seam: Option<Seam>,
+    /// The gates this channel exceeds (`bake-error`, `overshoot`, `kink`, `seam`).
     pub exceeded: Vec<&'static str>,
 }
 
@@ -209,6 +231,15 @@ impl ChannelReport {
             (None, None, Some(i)) => format!("node {i}"),
             _ => "?".into(),
         }
+    }
+
+    /// Whether the bake at `--fps` strays beyond the channel's tolerance (its lowest fps
+    /// is above `--fps`): checked with or without gates.
+    pub fn over_tolerance(&self) -> bool {
+        self.metrics
+            .bake
+            .as_ref()
+            .is_some_and(|b| b.max_error > b.tolerance)
     }
 
     /// How bad the channel is, for sorting worst first: exceeded gates first, then the
@@ -241,6 +272,8 @@ pub struct FileInspection {
     pub warnings: Vec<Warning>,
     /// Animations in the file.
     pub animations: usize,
+    /// One row per animation with a channel shown, in document order.
+    pub clips: Vec<ClipReport>,
 }
 
 /// Which channels to show.
@@ -312,7 +345,12 @@ fn node_name(json: &Value, node: Option<usize>) -> Option<String> {
         .map(str::to_string)
 }
 
-fn check_gates(kind: Kind, m: &ChannelMetrics, g: &Gates) -> Vec<&'static str> {
+fn check_gates(
+    kind: Kind,
+    m: &ChannelMetrics,
+    seam: Option<&Seam>,
+    g: &Gates,
+) -> Vec<&'static str> {
     let mut out = Vec::new();
     if let (Some(t), Some(b)) = (g.bake_error.get(kind), &m.bake) {
         if b.max_error > t {
@@ -330,6 +368,11 @@ fn check_gates(kind: Kind, m: &ChannelMetrics, g: &Gates) -> Vec<&'static str> {
     if let (Some(t), Some(k)) = (g.kink.get(kind), m.source.max_kink) {
         if k > t {
             out.push("kink");
+        }
+    }
+    if let (Some(t), Some(s)) = (g.seam.get(kind), seam) {
+        if s.value_jump > t {
+            out.push("seam");
         }
     }
     out
@@ -393,6 +436,8 @@ pub fn inspect_set(
                 interpolation: track.interpolation,
                 baked: is_baked(track),
                 metrics: ChannelMetrics::empty(),
+                angle_from_first: angle::angle_from_first(track),
+                seam: None,
                 exceeded: Vec::new(),
             };
             if filter.matches(&r) {
@@ -410,16 +455,19 @@ pub fn inspect_set(
                 tolerance: tol,
             };
             r.metrics = measure(track, range, r.baked, &mo);
-            r.exceeded = check_gates(r.kind, &r.metrics, &opts.gates);
+            r.seam = seam::measure(track, range, &opts.spline);
+            r.exceeded = check_gates(r.kind, &r.metrics, r.seam.as_ref(), &opts.gates);
             r
         })
         .collect();
     // Stable: equal severities keep document order.
     channels.sort_by(|a, b| b.severity().total_cmp(&a.severity()));
+    let clips = clip_reports(set, &channels, opts);
     FileInspection {
         file: path.to_path_buf(),
         channels,
         warnings,
         animations: set.animations.len(),
+        clips,
     }
 }

@@ -1,13 +1,20 @@
-//! A file's channels as pictures: loads the asset, measures its channels (for the order and
-//! the metric rows), builds the three curves of each, and renders one SVG or the review page.
+//! Files' channels as pictures: loads each asset, measures its channels (for the order and
+//! the figures), builds the three curves of each, and renders one SVG or the review page
+//! (of one file or many: [`plot_files`]).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use super::{channel_svg, review_html, ChannelChart};
+use super::html::{review_page, Figure, ReviewChannel, ReviewGroup, ReviewPage, HTML_CHART_SIZE};
+use super::svg::Marker;
+use super::{channel_svg, ChannelChart};
 use crate::error::{Code, Error, Result};
 use crate::grid::grid;
-use crate::inspect::report::labelled_row;
-use crate::inspect::{animation_range, inspect_set, ChannelReport, Filter, InspectOptions};
+use crate::inspect::report::cells::{shown, COLUMNS};
+use crate::inspect::report::legend::LEGEND;
+use crate::inspect::report::{self, labelled_row};
+use crate::inspect::{
+    animation_range, inspect_set, ChannelReport, FileInspection, Filter, InspectOptions,
+};
 use crate::io::animation::read_animations;
 use crate::io::source::read_asset;
 use crate::options::{LinearMode, SplineOptions};
@@ -27,8 +34,9 @@ pub enum PlotKind {
 /// What [`plot_file`] draws and how it measures it.
 ///
 /// `#[non_exhaustive]`: start from [`PlotOptions::default`] (every channel on the HTML
-/// review page, measured with [`InspectOptions::default`]) and set what differs.
-#[derive(Debug, Clone, Default, PartialEq)]
+/// review page at [`HTML_CHART_SIZE`], measured with [`InspectOptions::default`]) and set
+/// what differs.
+#[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub struct PlotOptions {
     /// The curve and the metric rows, as `inspect` measures them.
@@ -37,6 +45,19 @@ pub struct PlotOptions {
     pub filter: Filter,
     /// One SVG or the HTML page.
     pub kind: PlotKind,
+    /// The size of each chart on the HTML page, pixels.
+    pub size: (u32, u32),
+}
+
+impl Default for PlotOptions {
+    fn default() -> Self {
+        PlotOptions {
+            inspect: InspectOptions::default(),
+            filter: Filter::default(),
+            kind: PlotKind::default(),
+            size: HTML_CHART_SIZE,
+        }
+    }
 }
 
 impl PlotOptions {
@@ -57,6 +78,12 @@ impl PlotOptions {
         self.kind = kind;
         self
     }
+
+    /// These options with [`PlotOptions::size`] set.
+    pub fn with_size(mut self, size: (u32, u32)) -> Self {
+        self.size = size;
+        self
+    }
 }
 
 /// Everything drawn for one channel, owned.
@@ -68,10 +95,15 @@ struct Drawn {
     values: Vec<f32>,
 }
 
-fn find_track<'a>(set: &'a AnimationSet, r: &ChannelReport) -> Option<(&'a Track, (f64, f64))> {
-    let anim = set.animations.iter().find(|a| a.index == r.animation)?;
-    let t = anim.tracks.iter().find(|t| t.sampler == r.sampler)?;
-    Some((t, animation_range(anim)))
+/// Where `r`'s track is in `set` (animation and track positions), and its animation's range.
+fn find_track(set: &AnimationSet, r: &ChannelReport) -> Option<((usize, usize), (f64, f64))> {
+    let (a, anim) = set
+        .animations
+        .iter()
+        .enumerate()
+        .find(|(_, a)| a.index == r.animation)?;
+    let t = anim.tracks.iter().position(|t| t.sampler == r.sampler)?;
+    Some(((a, t), animation_range(anim)))
 }
 
 /// The title of a channel: `animation / target / path`.
@@ -122,71 +154,218 @@ fn draw(
     })
 }
 
-/// Render `path`'s channels that pass `options.filter` as `options.kind`.
-pub fn plot_file(path: &Path, options: &PlotOptions) -> Result<String> {
-    let (opts, filter, kind) = (&options.inspect, &options.filter, options.kind);
-    let run = || -> Result<String> {
+/// One file loaded, measured and drawn: the charts borrow from it.
+struct Loaded {
+    path: PathBuf,
+    set: AnimationSet,
+    inspection: FileInspection,
+    /// Per row of `inspection.channels`: what is drawn, and where its track is in `set`.
+    drawn: Vec<(Drawn, (usize, usize))>,
+}
+
+fn load(path: &Path, opts: &InspectOptions, filter: &Filter) -> Result<Loaded> {
+    let run = || -> Result<Loaded> {
         let asset = read_asset(path)?;
         let (set, warnings) = read_animations(&asset)?;
         let inspection = inspect_set(path, &asset.json, &set, warnings, opts, filter);
-        let rows = &inspection.channels;
-        if rows.is_empty() {
-            return Err(Error::usage(
-                Code::NoChannelMatches,
-                match &filter.channel {
-                    Some(sel) => format!("no channel matches --channel {sel}"),
-                    None => "the file has no animation channel to draw".to_string(),
-                },
-            ));
-        }
-        let mut drawn = Vec::with_capacity(rows.len());
-        for r in rows {
-            let (track, range) = find_track(&set, r).ok_or_else(|| {
+        let mut drawn = Vec::with_capacity(inspection.channels.len());
+        for r in &inspection.channels {
+            let (at, range) = find_track(&set, r).ok_or_else(|| {
                 Error::new(
                     Code::Internal,
                     format!("animations[{}].samplers[{}]", r.animation, r.sampler),
                     "channel not found",
                 )
             })?;
-            drawn.push((draw(track, range, r, opts)?, track, r));
+            let track = set
+                .animations
+                .get(at.0)
+                .and_then(|a| a.tracks.get(at.1))
+                .ok_or_else(|| Error::new(Code::Internal, "", "track not found"))?;
+            drawn.push((draw(track, range, r, opts)?, at));
         }
-        fn chart<'a>(d: &'a (Drawn, &'a Track, &'a ChannelReport)) -> ChannelChart<'a> {
-            ChannelChart {
-                title: &d.0.title,
-                track: d.1,
-                smooth: d.0.smooth.as_ref(),
-                source: d.0.source.as_ref(),
-                baked_times: &d.0.times,
-                baked_values: &d.0.values,
-            }
-        }
-        match kind {
-            PlotKind::Svg(w, h) => {
-                if let [one] = drawn.as_slice() {
-                    Ok(channel_svg(&chart(one), (w, h)))
-                } else {
-                    let names: Vec<String> =
-                        drawn.iter().take(8).map(|d| d.0.title.clone()).collect();
-                    Err(Error::usage(Code::ChannelAmbiguous, format!(
-                        "--channel matches {} channels ({}{}); an SVG shows one: narrow it (NODE/PATH), or use --html",
-                        drawn.len(),
-                        names.join(", "),
-                        if drawn.len() > 8 { ", ..." } else { "" }
-                    )))
-                }
-            }
-            PlotKind::Html => {
-                let charts: Vec<(ChannelChart<'_>, Vec<(String, String)>)> = drawn
-                    .iter()
-                    .map(|d| (chart(d), labelled_row(d.2)))
-                    .collect();
-                let title = path
-                    .file_name()
-                    .map(|n| n.to_string_lossy().into_owned())
-                    .unwrap_or_default();
-                Ok(review_html(&title, &charts))
-            }
-        }
+        Ok(Loaded {
+            path: path.to_path_buf(),
+            set,
+            inspection,
+            drawn,
+        })
     };
     run().map_err(|e| e.in_file(path))
+}
+
+impl Loaded {
+    /// The charts, aligned with `inspection.channels`.
+    fn charts(&self) -> Vec<ChannelChart<'_>> {
+        self.drawn
+            .iter()
+            .filter_map(|(d, (a, t))| {
+                let track = self.set.animations.get(*a)?.tracks.get(*t)?;
+                Some(ChannelChart {
+                    title: &d.title,
+                    track,
+                    smooth: d.smooth.as_ref(),
+                    source: d.source.as_ref(),
+                    baked_times: &d.times,
+                    baked_values: &d.values,
+                })
+            })
+            .collect()
+    }
+
+    fn file_name(&self) -> String {
+        self.path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    }
+}
+
+fn no_channel(filter: &Filter) -> Error {
+    Error::usage(
+        Code::NoChannelMatches,
+        match &filter.channel {
+            Some(sel) => format!("no channel matches --channel {sel}"),
+            None => "the file has no animation channel to draw".to_string(),
+        },
+    )
+}
+
+/// The column a gate is about.
+fn gate_column(gate: &str) -> &'static str {
+    match gate {
+        "bake-error" => "BAKE ERR u",
+        "overshoot" => "OVERSHOOT u",
+        "kink" => "KINK u/s",
+        "seam" => "SEAM u",
+        _ => "",
+    }
+}
+
+/// A channel on the review page: its figures (those over the tolerance or a gate marked),
+/// its worst figure for the contents, and the time of its worst bake error.
+fn review_channel<'a>(
+    chart: ChannelChart<'a>,
+    r: &ChannelReport,
+    seams: bool,
+) -> ReviewChannel<'a> {
+    let over_tol = r.over_tolerance();
+    let figures = labelled_row(r, seams)
+        .into_iter()
+        .map(|(label, value)| {
+            let over = (over_tol && (label == "BAKE ERR u" || label == "MIN FPS"))
+                || r.exceeded.iter().any(|g| gate_column(g) == label);
+            Figure { label, value, over }
+        })
+        .collect();
+    let unit = report::unit(r.kind);
+    let (worst, marker) = match &r.metrics.bake {
+        Some(b) => (
+            format!(
+                "bake error {} {} at {} fps, MIN FPS {}",
+                report::error_cell(b.max_error, r.kind),
+                unit,
+                report::num(b.fps),
+                report::fps_needed(r)
+            ),
+            Some(Marker {
+                time: b.at_time,
+                label: format!(
+                    "worst bake error {} {} at {} s",
+                    report::error_cell(b.max_error, r.kind),
+                    unit,
+                    report::num(b.at_time)
+                ),
+            }),
+        ),
+        None => (format!("not baked ({})", r.interpolation.as_gltf()), None),
+    };
+    ReviewChannel {
+        chart,
+        figures,
+        worst,
+        over: over_tol || !r.exceeded.is_empty(),
+        marker,
+    }
+}
+
+/// The review page of `paths` (files, each with its channels that pass `options.filter`,
+/// worst first); an error when no file has a channel to draw.
+pub fn plot_files(paths: &[PathBuf], options: &PlotOptions) -> Result<String> {
+    let (opts, filter) = (&options.inspect, &options.filter);
+    let loaded: Vec<Loaded> = paths
+        .iter()
+        .map(|p| load(p, opts, filter))
+        .collect::<Result<_>>()?;
+    if loaded.iter().all(|l| l.inspection.channels.is_empty()) {
+        let e = no_channel(filter);
+        return Err(match paths {
+            [one] => e.in_file(one),
+            _ => e,
+        });
+    }
+    let groups: Vec<ReviewGroup<'_>> = loaded
+        .iter()
+        .filter(|l| !l.inspection.channels.is_empty())
+        .map(|l| {
+            let seams = report::show_seams(&l.inspection, opts);
+            ReviewGroup {
+                name: l.path.display().to_string(),
+                summary: report::summary_line(&l.inspection, opts),
+                channels: l
+                    .charts()
+                    .into_iter()
+                    .zip(&l.inspection.channels)
+                    .map(|(c, r)| review_channel(c, r, seams))
+                    .collect(),
+            }
+        })
+        .collect();
+    let title = match loaded.as_slice() {
+        [one] => one.file_name(),
+        many => format!("{} files", many.len()),
+    };
+    let seams = loaded
+        .iter()
+        .any(|l| report::show_seams(&l.inspection, opts));
+    let legend = shown(seams)
+        .into_iter()
+        .skip(3)
+        .filter_map(|c| {
+            let h = COLUMNS.get(c)?.header;
+            let (_, meaning) = LEGEND.iter().find(|(k, _)| *k == h)?;
+            Some((h.to_string(), meaning.to_string()))
+        })
+        .collect();
+    Ok(review_page(&ReviewPage {
+        title,
+        options: report::options_shown(opts),
+        legend,
+        size: options.size,
+        groups,
+    }))
+}
+
+/// Render `path`'s channels that pass `options.filter` as `options.kind`.
+pub fn plot_file(path: &Path, options: &PlotOptions) -> Result<String> {
+    match options.kind {
+        PlotKind::Html => plot_files(&[path.to_path_buf()], options),
+        PlotKind::Svg(w, h) => {
+            let l = load(path, &options.inspect, &options.filter)?;
+            let charts = l.charts();
+            match charts.as_slice() {
+                [] => Err(no_channel(&options.filter).in_file(path)),
+                [one] => Ok(channel_svg(one, (w, h))),
+                many => {
+                    let names: Vec<&str> = many.iter().take(8).map(|c| c.title).collect();
+                    Err(Error::usage(Code::ChannelAmbiguous, format!(
+                        "--channel matches {} channels ({}{}); an SVG shows one: narrow it (NODE/PATH), or use --html",
+                        many.len(),
+                        names.join(", "),
+                        if many.len() > 8 { ", ..." } else { "" }
+                    )).in_file(path))
+                }
+            }
+        }
+    }
 }

@@ -4,12 +4,21 @@
 //! it: every element closed, attributes quoted, text escaped, no named entities. It needs
 //! nothing from the network (inline CSS, inline SVGs, no scripts, fonts or images), and
 //! the only URI in it is the SVG namespace of the inlined charts.
+//!
+//! [`review_page`] lays out a [`ReviewPage`]: a header with the options the figures were
+//! measured under, a table of contents (`<nav class="toc">`) with each channel's worst
+//! figure linking to its chart (`#channel-N`), then per file (a [`ReviewGroup`]) its
+//! summary and its channels, each chart with its figures beside it; figures over their
+//! tolerance or a gate carry `class="over"` (and a `▲`, for readers without colour), and
+//! each chart marks the time of its worst bake error ([`Marker`]). A legend of the figures
+//! closes the page. [`review_html`] is the plain form: one group, no options.
 
 use std::fmt::Write as _;
 
-use super::{channel_svg, escape_xml, ChannelChart};
+use super::svg::{channel_svg_marked, Marker};
+use super::{escape_xml, ChannelChart};
 
-/// The size of each chart on the review page, pixels.
+/// The default size of each chart on the review page, pixels (`plot --size` sets it).
 pub const HTML_CHART_SIZE: (u32, u32) = (720, 260);
 
 /// The page's style sheet.
@@ -17,23 +26,89 @@ const CSS: &str = "\
 body{margin:16px;font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;color:#222;background:#f6f6f6}
 header{margin-bottom:12px}
 h1{font-size:18px;margin:0 0 4px 0;word-break:break-all}
+h2{font-size:16px;margin:16px 0 6px 0;word-break:break-all}
 header p{margin:0;color:#555}
+table.options{border-collapse:collapse;font-size:13px;margin:6px 0}
+table.options th{text-align:left;font-weight:normal;color:#555;padding:1px 12px 1px 0}
+nav.toc{background:#fff;border:1px solid #ddd;border-radius:4px;padding:8px;margin:0 0 12px 0}
+nav.toc table{border-collapse:collapse;font-size:13px}
+nav.toc td{padding:1px 12px 1px 0;white-space:nowrap}
+p.summary{margin:0 0 8px 0}
 section.channel{display:flex;flex-wrap:wrap;align-items:flex-start;gap:12px;background:#fff;border:1px solid #ddd;border-radius:4px;padding:8px;margin:0 0 12px 0}
 section.channel svg{max-width:100%;height:auto;flex:0 1 auto}
 table.metrics{border-collapse:collapse;font-size:13px;margin-top:8px}
 table.metrics th{text-align:left;font-weight:normal;color:#555;padding:2px 12px 2px 0;white-space:nowrap}
 table.metrics td{text-align:right;font-variant-numeric:tabular-nums;padding:2px 0;white-space:nowrap}
+.over{color:#b00020;font-weight:bold}
+footer dl{font-size:13px;color:#444}
+footer dt{font-weight:bold;margin-top:4px}
 ";
 
-/// One page with a chart for every channel, in the order given (the caller sorts, e.g.
-/// worst first), each with its metrics (`(label, value)` pairs, shown as given) beside it;
-/// a header with `title` (the file name) and the number of channels.
-///
-/// Each chart is [`channel_svg`] at [`HTML_CHART_SIZE`], inlined. The result is
-/// deterministic and well-formed XML (see the module documentation).
-pub fn review_html(title: &str, charts: &[(ChannelChart<'_>, Vec<(String, String)>)]) -> String {
-    let title = escape_xml(title);
-    let count = charts.len();
+/// One figure beside a chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// The column it comes from, e.g. `BAKE ERR u`.
+    pub label: String,
+    /// As shown.
+    pub value: String,
+    /// Over the channel's tolerance or a gate: marked.
+    pub over: bool,
+}
+
+/// One channel on the page.
+#[derive(Clone)]
+pub struct ReviewChannel<'a> {
+    /// The chart.
+    pub chart: ChannelChart<'a>,
+    /// The figures beside it.
+    pub figures: Vec<Figure>,
+    /// The worst figure, for the table of contents (e.g. `bake error 0.12 deg, 61 fps`).
+    pub worst: String,
+    /// Whether the channel is over its tolerance or a gate (its contents line is marked).
+    pub over: bool,
+    /// The time marked on the chart (the worst bake error).
+    pub marker: Option<Marker>,
+}
+
+/// One file's channels.
+#[derive(Clone)]
+pub struct ReviewGroup<'a> {
+    /// The file's name (a heading; none when empty).
+    pub name: String,
+    /// Its summary line (none when empty).
+    pub summary: String,
+    /// Its channels, in the order shown (worst first).
+    pub channels: Vec<ReviewChannel<'a>>,
+}
+
+/// A whole review page.
+#[derive(Clone)]
+pub struct ReviewPage<'a> {
+    /// The title (the file's name, or the folder's).
+    pub title: String,
+    /// The options the figures were measured under, `(name, value)`.
+    pub options: Vec<(String, String)>,
+    /// What each figure means, `(label, meaning)`.
+    pub legend: Vec<(String, String)>,
+    /// Each chart's size, pixels.
+    pub size: (u32, u32),
+    /// The files.
+    pub groups: Vec<ReviewGroup<'a>>,
+}
+
+/// A value, with the `▲` mark when over.
+fn shown(value: &str, over: bool) -> String {
+    if over {
+        format!("{} \u{25b2}", escape_xml(value))
+    } else {
+        escape_xml(value)
+    }
+}
+
+/// The page of `page` (see the module documentation); deterministic, well-formed XML.
+pub fn review_page(page: &ReviewPage<'_>) -> String {
+    let title = escape_xml(&page.title);
+    let count: usize = page.groups.iter().map(|g| g.channels.len()).sum();
     let noun = if count == 1 { "channel" } else { "channels" };
     let mut s = String::with_capacity(4096 + count * 24 * 1024);
     let _ = write!(
@@ -43,33 +118,122 @@ pub fn review_html(title: &str, charts: &[(ChannelChart<'_>, Vec<(String, String
             "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n",
             "<title>{title} — animation review</title>\n<style>\n{css}</style>\n</head>\n",
             "<body>\n<header>\n<h1>{title}</h1>\n<p class=\"count\">{count} {noun}</p>\n",
-            "</header>\n<main>\n"
         ),
         title = title,
         css = CSS,
         count = count,
         noun = noun,
     );
-    for (i, (chart, metrics)) in charts.iter().enumerate() {
-        let _ = writeln!(
-            s,
-            "<section class=\"channel\" id=\"channel-{i}\" title=\"{}\">",
-            escape_xml(chart.title)
-        );
-        s.push_str(&channel_svg(chart, HTML_CHART_SIZE));
-        s.push_str("<table class=\"metrics\">\n");
-        for (label, value) in metrics {
+    if !page.options.is_empty() {
+        s.push_str("<table class=\"options\">\n");
+        for (k, v) in &page.options {
             let _ = writeln!(
                 s,
                 "<tr><th>{}</th><td>{}</td></tr>",
-                escape_xml(label),
-                escape_xml(value)
+                escape_xml(k),
+                escape_xml(v)
             );
         }
-        s.push_str("</table>\n</section>\n");
+        s.push_str("</table>\n");
     }
-    s.push_str("</main>\n</body>\n</html>\n");
+    s.push_str("</header>\n");
+    // The table of contents: each channel's worst figure, linking to its chart.
+    s.push_str("<nav class=\"toc\">\n<table>\n");
+    let mut id = 0usize;
+    for g in &page.groups {
+        if !g.name.is_empty() && page.groups.len() > 1 {
+            let _ = writeln!(
+                s,
+                "<tr class=\"file\"><th colspan=\"2\">{}</th></tr>",
+                escape_xml(&g.name)
+            );
+        }
+        for c in &g.channels {
+            let class = if c.over { " class=\"over\"" } else { "" };
+            let _ = writeln!(
+                s,
+                "<tr{class}><td><a href=\"#channel-{id}\">{}</a></td><td>{}</td></tr>",
+                escape_xml(c.chart.title),
+                shown(&c.worst, c.over)
+            );
+            id += 1;
+        }
+    }
+    s.push_str("</table>\n</nav>\n<main>\n");
+    let mut id = 0usize;
+    for g in &page.groups {
+        if !g.name.is_empty() && page.groups.len() > 1 {
+            let _ = writeln!(s, "<h2>{}</h2>", escape_xml(&g.name));
+        }
+        if !g.summary.is_empty() {
+            let _ = writeln!(s, "<p class=\"summary\">{}</p>", escape_xml(&g.summary));
+        }
+        for c in &g.channels {
+            let _ = writeln!(
+                s,
+                "<section class=\"channel\" id=\"channel-{id}\" title=\"{}\">",
+                escape_xml(c.chart.title)
+            );
+            id += 1;
+            s.push_str(&channel_svg_marked(&c.chart, page.size, c.marker.as_ref()));
+            s.push_str("<table class=\"metrics\">\n");
+            for f in &c.figures {
+                let class = if f.over { " class=\"over\"" } else { "" };
+                let _ = writeln!(
+                    s,
+                    "<tr><th>{}</th><td{class}>{}</td></tr>",
+                    escape_xml(&f.label),
+                    shown(&f.value, f.over)
+                );
+            }
+            s.push_str("</table>\n</section>\n");
+        }
+    }
+    s.push_str("</main>\n");
+    if !page.legend.is_empty() {
+        s.push_str("<footer>\n<dl>\n");
+        for (k, v) in &page.legend {
+            let _ = writeln!(s, "<dt>{}</dt><dd>{}</dd>", escape_xml(k), escape_xml(v));
+        }
+        s.push_str("</dl>\n</footer>\n");
+    }
+    s.push_str("</body>\n</html>\n");
     s
+}
+
+/// One page with a chart for every channel, in the order given (the caller sorts, e.g.
+/// worst first), each with its metrics (`(label, value)` pairs, shown as given) beside it;
+/// a header with `title` (the file name) and the number of channels; charts at
+/// [`HTML_CHART_SIZE`], no options, marks or legend (see [`review_page`] for those).
+pub fn review_html(title: &str, charts: &[(ChannelChart<'_>, Vec<(String, String)>)]) -> String {
+    let channels = charts
+        .iter()
+        .map(|(chart, metrics)| ReviewChannel {
+            chart: *chart,
+            figures: metrics
+                .iter()
+                .map(|(label, value)| Figure {
+                    label: label.clone(),
+                    value: value.clone(),
+                    over: false,
+                })
+                .collect(),
+            worst: String::new(),
+            over: false,
+            marker: None,
+        })
+        .collect();
+    review_page(&ReviewPage {
+        title: title.to_string(),
+        options: Vec::new(),
+        legend: Vec::new(),
+        size: HTML_CHART_SIZE,
+        groups: vec![ReviewGroup {
+            name: String::new(),
+            summary: String::new(),
+            channels,
+        }],
+    })
 }
 
 #[cfg(test)]
@@ -179,7 +343,11 @@ mod tests {
         assert_eq!(count, Some("3 channels"));
         let td = doc
             .descendants()
-            .filter(|n| n.has_tag_name("td"))
+            .filter(|n| {
+                n.has_tag_name("td")
+                    && n.ancestors()
+                        .any(|a| a.attribute("class") == Some("metrics"))
+            })
             .filter_map(|n| n.text())
             .nth(2);
         assert_eq!(td, Some("a & b < c"));

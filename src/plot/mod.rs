@@ -33,9 +33,11 @@ mod file;
 mod html;
 mod svg;
 
-pub use file::{plot_file, PlotKind, PlotOptions};
-pub use html::{review_html, HTML_CHART_SIZE};
-pub use svg::channel_svg;
+pub use file::{plot_file, plot_files, PlotKind, PlotOptions};
+pub use html::{
+    review_html, review_page, Figure, ReviewChannel, ReviewGroup, ReviewPage, HTML_CHART_SIZE,
+};
+pub use svg::{channel_svg, channel_svg_marked, Marker};
 
 use crate::spline::Curve;
 use crate::track::{Interpolation, TargetPath, Track};

@@ -51,10 +51,31 @@ const LINE_H: f64 = 15.0;
 /// and as visible text; a legend of series styles and component colours. Constant tracks
 /// get a small range around their value, and a one-key track a one-second window.
 pub fn channel_svg(chart: &ChannelChart<'_>, size: (u32, u32)) -> String {
+    channel_svg_marked(chart, size, None)
+}
+
+/// A time marked on a chart: a vertical line across the plot area with its label (the
+/// review page marks where the bake error is largest).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marker {
+    /// The time, seconds.
+    pub time: f64,
+    /// The label drawn beside the line, e.g. `worst bake error 0.12 deg at 1.23 s`.
+    pub label: String,
+}
+
+/// [`channel_svg`] with an optional [`Marker`]: a `<g class="marker">` holding a dashed
+/// vertical `<line>` at the marker's time and its `<text>`, drawn over the series. Without
+/// a marker the bytes are those of [`channel_svg`].
+pub fn channel_svg_marked(
+    chart: &ChannelChart<'_>,
+    size: (u32, u32),
+    marker: Option<&Marker>,
+) -> String {
     let w = size.0.clamp(MIN_SIZE.0, MAX_SIZE);
     let h = size.1.clamp(MIN_SIZE.1, MAX_SIZE);
     let data = ChartData::from_chart(chart, (w as usize) / 4 + 1);
-    render(chart.title, &data, f64::from(w), f64::from(h))
+    render(chart.title, &data, f64::from(w), f64::from(h), marker)
 }
 
 /// The colour of component `c`.
@@ -232,7 +253,7 @@ impl Frame {
 }
 
 /// Lay out and write the SVG.
-fn render(title: &str, data: &ChartData, w: f64, h_asked: f64) -> String {
+fn render(title: &str, data: &ChartData, w: f64, h_asked: f64, marker: Option<&Marker>) -> String {
     // Legend entries, wrapped over the full width.
     let mut legend: Vec<(Swatch, String)> = vec![
         (Swatch::Series("keys"), format!("keys ({})", data.key_count)),
@@ -512,6 +533,31 @@ fn render(title: &str, data: &ChartData, w: f64, h_asked: f64) -> String {
             dense,
         ));
     });
+    if let Some(m) = marker {
+        let x = f.x(m.time);
+        // The label on the side of the line with more room.
+        let (tx, anchor) = if x - pl > pr - x {
+            (x - 4.0, "end")
+        } else {
+            (x + 4.0, "start")
+        };
+        let _ = write!(
+            s,
+            concat!(
+                "<g class=\"marker\" data-time=\"{t}\">\n<line x1=\"{x}\" y1=\"{y0}\" x2=\"{x}\" ",
+                "y2=\"{y1}\" stroke=\"#b00020\" stroke-width=\"1\" stroke-dasharray=\"3 2\"/>\n",
+                "<text x=\"{tx}\" y=\"{ty}\" text-anchor=\"{anchor}\" fill=\"#b00020\">{label}</text>\n</g>\n"
+            ),
+            t = m.time,
+            x = coord(x),
+            y0 = coord(pt),
+            y1 = coord(pb),
+            tx = coord(tx),
+            ty = coord(pt + 12.0),
+            anchor = anchor,
+            label = escape_xml(&m.label),
+        );
+    }
     s.push_str("</svg>\n");
     s
 }
