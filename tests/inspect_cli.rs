@@ -31,7 +31,7 @@ fn stderr(o: &Output) -> String {
 
 #[test]
 fn inspect_prints_a_table_worst_first_and_exits_0() {
-    let o = run(&["inspect", &fixture("walk.gltf")]);
+    let o = run(&["inspect", &fixture("walk.gltf"), "--width", "0"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let text = String::from_utf8(o.stdout).unwrap();
     let lines: Vec<&str> = text.lines().collect();
@@ -41,16 +41,25 @@ fn inspect_prints_a_table_worst_first_and_exits_0() {
     );
     assert!(
         lines[1].starts_with("ANIM")
-            && lines[1].contains("BAKE ERR")
+            && lines[1].contains("BAKE ERR u")
             && lines[1].contains("MIN FPS")
+            && lines[1].contains("KINK u/s")
+            && lines[1].contains("PEAK ACC u/s²")
     );
-    // 5 channels, then the summary.
-    assert_eq!(lines.len(), 2 + 5 + 1, "{text}");
-    assert!(lines[7].starts_with("5 channels"), "{text}");
+    // 5 channels, a blank line, the animation's header and row, the summary's two lines,
+    // the footer.
+    assert_eq!(lines.len(), 2 + 5 + 3 + 2 + 1, "{text}");
+    assert!(lines[8].starts_with("ANIMATION") && lines[8].contains("DURATION s"));
+    assert!(
+        lines[9].starts_with("walk") && lines[9].contains("2.5"),
+        "{text}"
+    );
+    assert!(lines[10].starts_with("5 channels"), "{text}");
+    assert!(lines[12].contains("inspect --explain"), "{text}");
     // Columns are aligned: every row has the header's width up to its last column.
-    let flags_at = lines[1].find("FLAGS").unwrap();
+    let flags_at = lines[1][..lines[1].find("FLAGS").unwrap()].chars().count();
     for row in &lines[2..7] {
-        assert!(row.len() >= flags_at - 2, "{row}");
+        assert!(row.chars().count() >= flags_at - 2, "{row}");
     }
     // Sign flips stored in the fixture are reported.
     assert!(text.contains("sign-flips"), "{text}");
@@ -173,9 +182,12 @@ fn json_carries_every_field_and_nothing_else_is_on_stdout() {
         "spacing",
         "value_min",
         "value_max",
+        "angle_from_first",
         "source",
         "smooth",
         "bake",
+        "seam",
+        "over_tolerance",
         "exceeded",
     ];
     let mut baked = 0;

@@ -258,22 +258,19 @@ fn review_channel<'a>(
             Figure { label, value, over }
         })
         .collect();
-    let unit = report::unit(r.kind);
     let (worst, marker) = match &r.metrics.bake {
         Some(b) => (
             format!(
-                "bake error {} {} at {} fps, MIN FPS {}",
-                report::error_cell(b.max_error, r.kind),
-                unit,
+                "bake error {} at {} fps, needs {}",
+                report::error_text(b.max_error, r.kind),
                 report::num(b.fps),
                 report::fps_needed(r)
             ),
             Some(Marker {
                 time: b.at_time,
                 label: format!(
-                    "worst bake error {} {} at {} s",
-                    report::error_cell(b.max_error, r.kind),
-                    unit,
+                    "worst bake error {} at {} s",
+                    report::error_text(b.max_error, r.kind),
                     report::num(b.at_time)
                 ),
             }),

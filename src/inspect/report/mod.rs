@@ -97,6 +97,11 @@ pub(crate) fn error_cell(v: f64, kind: Kind) -> String {
     }
 }
 
+/// `v` in a kind's error unit, spelled out: `0.12 deg`, `0.003 m`, `6.7e-4 rel`, `0.01`.
+pub fn error_text(v: f64, kind: Kind) -> String {
+    format!("{}{}", num(v), tolerance_unit(kind))
+}
+
 /// The flags column: what stands out about a channel.
 pub fn flags(r: &ChannelReport) -> Vec<String> {
     let m = &r.metrics;
