@@ -129,6 +129,15 @@ fn inspect_json_matches_the_schema() {
     for args in [
         &[][..],
         &["--ends", "loop", "--rotation", "componentwise"][..],
+        // Gates set, seams gated: the summary's counts and the over-tolerance entries.
+        &[
+            "--max-seam",
+            "0.5",
+            "--max-bake-error",
+            "rotation=0.1",
+            "--fps",
+            "12",
+        ][..],
     ] {
         let out = Command::new(common::bin())
             .arg("inspect")

@@ -202,13 +202,13 @@ mod tests {
 
     #[test]
     fn a_closed_translation_cycle_has_no_value_jump_and_loop_ends_remove_the_velocity_jump() {
-        // x goes 0 -> 1 -> 0 -> -1 -> 0: a sine-like cycle.
+        // x goes 0 -> 2 -> 0 -> -1 -> 0: a cycle leaving faster than it comes back.
         let t = track(
             TargetPath::Translation,
             3,
             vec![0.0, 1.0, 2.0, 3.0, 4.0],
             vec![
-                0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
             ],
         );
         let reflect = measure(&t, (0.0, 4.0), &SplineOptions::default()).unwrap();

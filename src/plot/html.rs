@@ -395,7 +395,7 @@ mod tests {
             };
             write(
                 &format!("{name}.svg"),
-                &super::channel_svg(&chart, (800, 300)),
+                &crate::plot::channel_svg(&chart, (800, 300)),
             );
         }
     }
