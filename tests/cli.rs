@@ -70,7 +70,7 @@ fn a_missing_argument_shows_the_usage_and_exits_2() {
     let o = run(&["inspect"]);
     assert_eq!(code(&o), 2);
     let e = stderr(&o);
-    assert!(e.contains("<FILE>..."), "{e}");
+    assert!(e.contains("<PATH>..."), "{e}");
     assert!(e.contains("Usage: gltf-resample inspect"), "{e}");
 }
 
