@@ -47,10 +47,12 @@ fn without_gates_the_summary_says_so_and_counts_the_channels_that_need_more_than
     assert_eq!(code(&o), 0, "no gate, nothing to fail");
     let text = stdout(&o);
     assert!(!text.contains("all within thresholds"), "{text}");
+    // One finding a line: the gates, the channels over their tolerance, the remedy.
     assert!(
         text.contains(
-            "no gates set; 1 translation channel needs more than 30 fps for 0.001 m \
-             (worst: walk / root translation, 61 fps); bake with --fps 61, or bake --reduce"
+            "\nno gates set\n1 translation channel needs more than 30 fps for 0.001 m \
+             (worst: walk / root translation, 61 fps)\nremedy: bake with --fps 61 (what the \
+             worst channel needs), or a looser --tolerance\n"
         ),
         "{text}"
     );
@@ -85,13 +87,13 @@ fn without_gates_the_summary_says_so_and_counts_the_channels_that_need_more_than
     // At 61 fps every channel is within its tolerance; with a gate the summary names it.
     let o = run(&["inspect", &fixture("walk.gltf"), "--fps", "61"]);
     assert!(
-        stdout(&o).contains("no gates set; every channel is within its tolerance at 61 fps"),
+        stdout(&o).contains("\nno gates set\nevery channel is within its tolerance at 61 fps\n"),
         "{}",
         stdout(&o)
     );
     let o = run(&["inspect", &fixture("walk.gltf"), "--max-bake-error", "1"]);
     assert_eq!(code(&o), 0);
-    assert!(stdout(&o).contains("all within the gates; 1 translation channel needs"));
+    assert!(stdout(&o).contains("\nall within the gates\n1 translation channel needs"));
 }
 
 /// A minimal RFC 4180 reader: fields split on commas outside quotes, `""` an escaped quote.
@@ -223,7 +225,10 @@ fn markdown_reads_back_as_tables_with_the_json_s_figures() {
     assert_eq!(clips[0][0], "ANIMATION");
     assert_eq!(clips[2][0], "walk");
     assert_eq!(clips[2][1], "2.5");
-    assert!(text.contains("**Checked:** no gates set; 1 translation channel"));
+    assert!(
+        text.contains("**Checked:**\n\n- no gates set\n- 1 translation channel"),
+        "{text}"
+    );
 }
 
 fn copy(from: &Path, to: &Path) {
@@ -516,5 +521,147 @@ fn explain_says_what_every_column_means() {
             text.lines().any(|l| l.trim_start().starts_with(col)),
             "{col} not explained:\n{text}"
         );
+    }
+}
+
+/// Each animation's bytes by the `gltf` crate: the accessors its samplers use, once each, at
+/// `count ×` the crate's element size (indexed by animation).
+fn oracle_bytes_each(path: &Path) -> Vec<u64> {
+    let bytes = std::fs::read(path).expect("read");
+    let g = gltf::Gltf::from_slice_without_validation(&bytes).expect("gltf parses");
+    let accessors: Vec<_> = g.accessors().collect();
+    g.animations()
+        .map(|a| {
+            let used: std::collections::BTreeSet<usize> = a
+                .samplers()
+                .flat_map(|s| [s.input().index(), s.output().index()])
+                .collect();
+            used.iter()
+                .map(|&i| (accessors[i].count() * accessors[i].size()) as u64)
+                .sum()
+        })
+        .collect()
+}
+
+/// The animation rows' BYTES and BAKED BYTES are what `bake` reports and writes: per
+/// animation, the input's and the baked output's accessors counted by an independent reader,
+/// and over a file the same total as `bake`'s `animation_bytes_in`/`_out` where no accessor
+/// is shared between animations.
+#[test]
+fn each_animation_s_bytes_before_and_after_are_what_bake_writes() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut checked = 0;
+    for input in common::bake_inputs() {
+        let text = std::fs::read(&input).unwrap();
+        // The gltf crate cannot represent KHR_animation_pointer channels.
+        if text.windows(9).any(|w| w == b"\"pointer\"") {
+            continue;
+        }
+        let args: &[&str] = if input.ends_with("Fox.gltf") {
+            &["--fps", "source"]
+        } else {
+            &[]
+        };
+        let output = dir.path().join("out.glb");
+        let mut bake = vec!["bake", input.to_str().unwrap(), "-o"];
+        bake.extend([output.to_str().unwrap(), "--json"]);
+        bake.extend_from_slice(args);
+        let o = run(&bake);
+        assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+        let line: Value = serde_json::from_str(stdout(&o).lines().next().unwrap()).unwrap();
+        let mut a = vec![input.to_str().unwrap()];
+        a.extend_from_slice(args);
+        let v = json(&a);
+        let (before, after) = (oracle_bytes_each(&input), oracle_bytes_each(&output));
+        let clips = v["files"][0]["clips"].as_array().unwrap();
+        let what = input.display();
+        for c in clips {
+            let i = c["animation"].as_u64().unwrap() as usize;
+            assert_eq!(
+                c["bytes_in"].as_u64(),
+                before.get(i).copied(),
+                "{what} #{i}"
+            );
+            assert_eq!(
+                c["bytes_out"].as_u64(),
+                after.get(i).copied(),
+                "{what} #{i}"
+            );
+        }
+        if clips.len() == before.len() && before.iter().sum::<u64>() == line["animation_bytes_in"] {
+            let sum = |k: &str| clips.iter().map(|c| c[k].as_u64().unwrap()).sum::<u64>();
+            assert_eq!(sum("bytes_in"), line["animation_bytes_in"], "{what}");
+            assert_eq!(sum("bytes_out"), line["animation_bytes_out"], "{what}");
+        }
+        checked += 1;
+    }
+    assert!(checked >= 4, "{checked} files checked");
+    // The table shows them in kB, beside the other animation figures.
+    let text = stdout(&run(&["inspect", &fixture("walk.gltf"), "--width", "0"]));
+    let header = text
+        .lines()
+        .find(|l| l.starts_with("ANIMATION"))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert!(header.ends_with("BYTES  BAKED BYTES"), "{header}");
+}
+
+/// The bake error does not always fall as the rate rises: where a channel is over its
+/// tolerance at --fps but a lower rate is within it, the row says so instead of "needs".
+#[test]
+fn a_channel_within_at_a_lower_rate_is_flagged_over_at_the_rate_measured() {
+    let Some(corpus) = common::corpus_dir() else {
+        common::skip_note("the shared corpus is not here");
+        return;
+    };
+    let fox = corpus.join("Fox.gltf");
+    let v = json(&[fox.to_str().unwrap()]);
+    let odd: Vec<&Value> = v["files"][0]["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["over_tolerance"] == true && c["bake"]["min_fps"].as_u64() <= Some(30))
+        .collect();
+    assert!(
+        !odd.is_empty(),
+        "Fox has such a channel (Survey / b_Neck_04)"
+    );
+    let text = stdout(&run(&["inspect", fox.to_str().unwrap(), "--width", "0"]));
+    for c in odd {
+        let flag = format!("over at 30 fps ({} fps is within)", c["bake"]["min_fps"]);
+        let node = c["node_name"].as_str().unwrap();
+        assert!(
+            text.lines().any(|l| l.contains(node) && l.contains(&flag)),
+            "{node}: {flag}\n{text}"
+        );
+    }
+}
+
+/// Every line of the table report fits the width asked for: the rows, the animation rows,
+/// the header line and the summary (wrapped), on the widest corpus file at 80 and 120.
+#[test]
+fn every_line_fits_80_and_120_columns() {
+    let Some(corpus) = common::corpus_dir() else {
+        common::skip_note("the shared corpus is not here");
+        return;
+    };
+    for name in [
+        "BlenderIO_24_animation_pointer.gltf",
+        "Fox.gltf",
+        "InterpolationTest.gltf",
+    ] {
+        let f = corpus.join(name);
+        for w in [80, 120] {
+            let o = run(&["inspect", f.to_str().unwrap(), "--width", &w.to_string()]);
+            let text = stdout(&o);
+            for l in text.lines() {
+                // A single word longer than the line (a long pointer) may stand alone.
+                let one_word = !l.trim().contains(' ');
+                assert!(
+                    l.chars().count() <= w || one_word,
+                    "{name} at {w}: {} columns: {l}",
+                    l.chars().count()
+                );
+            }
+        }
     }
 }

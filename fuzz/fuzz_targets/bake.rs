@@ -35,8 +35,9 @@ fn asset_dir() -> &'static Path {
     })
 }
 
-/// Bake options from one byte: 2 bits ends, 1 overshoot, 1 rotation, 1 linear, 2 fps, 1 name.
-fn options(b: u8) -> BakeOptions {
+/// Bake options from one byte: 2 bits ends, 1 overshoot, 1 rotation, 1 linear, 2 fps, 1 name;
+/// with the fps they set.
+fn options(b: u8) -> (BakeOptions, f64) {
     let mut o = BakeOptions::default();
     o.spline.ends = match b & 3 {
         0 => Ends::Reflect,
@@ -53,15 +54,15 @@ fn options(b: u8) -> BakeOptions {
     if b & 16 != 0 {
         o.spline.linear = LinearMode::Keep;
     }
-    o.fps = [30.0, 1.0, 24.0, 1000.0][usize::from((b >> 5) & 3)];
-    o
+    let fps = [30.0, 1.0, 24.0, 1000.0][usize::from((b >> 5) & 3)];
+    (o.with_fps(fps), fps)
 }
 
 fuzz_target!(|data: &[u8]| {
     let Some((&first, rest)) = data.split_first() else {
         return;
     };
-    let opts = options(first);
+    let (opts, fps) = options(first);
     let dir = asset_dir();
     let name = if first & 128 != 0 {
         "in.glb"
@@ -83,7 +84,7 @@ fuzz_target!(|data: &[u8]| {
                 t1 = t1.max(*b);
             }
         }
-        if t1 >= t0 && (t1 - t0) * opts.fps > MAX_FUZZ_GRID {
+        if t1 >= t0 && (t1 - t0) * fps > MAX_FUZZ_GRID {
             return;
         }
     }

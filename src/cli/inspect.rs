@@ -144,7 +144,7 @@ pub fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
         ReportFormat::Table | ReportFormat::Md if count > 1 => {
             let _ = writeln!(
                 out,
-                "{} files ({} unreadable); {}; {} {} over their tolerance at {} fps",
+                "{} files ({} unreadable); {}; {} {} over their tolerance at {}",
                 count,
                 failed,
                 if opts.gates.any() {
@@ -154,7 +154,7 @@ pub fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
                 },
                 over,
                 if over == 1 { "channel" } else { "channels" },
-                report::num(opts.fps)
+                report::fps_phrase(opts.fps)
             );
         }
         _ => {}

@@ -1,10 +1,14 @@
 //! One row per animation: what an animator sees in a clip list (its duration, how many
 //! channels and keys it has) and what `inspect` concluded about it as a whole (whether it
-//! looks like a cycle, how many of its channels need more than `--fps`).
+//! looks like a cycle, how many of its channels need more than `--fps`), and its animation
+//! bytes before and after a bake, counted as `bake` counts them
+//! ([`crate::io::anim_bytes`]).
 
 use super::seam::looks_cyclic;
 use super::{animation_range, ChannelReport, InspectOptions};
+use crate::io::anim_bytes::animation_bytes_each;
 use crate::track::AnimationSet;
+use serde_json::Value;
 
 /// One animation's row.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,6 +28,13 @@ pub struct ClipReport {
     pub cyclic: bool,
     /// Channels whose bake at `--fps` is beyond their tolerance.
     pub over_tolerance: usize,
+    /// Its animation bytes in the input: the accessors its samplers use, each once
+    /// ([`animation_bytes_each`]; an accessor another animation shares counts in both).
+    pub bytes_in: u64,
+    /// The same count after a bake with these options
+    /// ([`baked_animation_bytes`](crate::process::baked_animation_bytes)); `None` where it
+    /// was not worked out ([`inspect_set`](super::inspect_set) alone) or the bake would fail.
+    pub bytes_out: Option<u64>,
 }
 
 impl ClipReport {
@@ -40,13 +51,15 @@ impl ClipReport {
     }
 }
 
-/// The rows of `set`'s animations with at least one channel among `channels`, in document
-/// order.
+/// The rows of `set`'s animations (decoded from the document `json`) with at least one
+/// channel among `channels`, in document order; `bytes_out` is left `None`.
 pub fn clip_reports(
     set: &AnimationSet,
+    json: &Value,
     channels: &[ChannelReport],
     opts: &InspectOptions,
 ) -> Vec<ClipReport> {
+    let bytes = animation_bytes_each(json);
     set.animations
         .iter()
         .filter_map(|anim| {
@@ -78,6 +91,8 @@ pub fn clip_reports(
                 keys: mine.iter().map(|r| r.metrics.keys).sum(),
                 cyclic,
                 over_tolerance: mine.iter().filter(|r| r.over_tolerance()).count(),
+                bytes_in: bytes.get(anim.index).copied().unwrap_or(0),
+                bytes_out: None,
             })
         })
         .collect()

@@ -20,9 +20,11 @@ use rayon::prelude::*;
 use serde_json::Value;
 
 use crate::error::{Result, Warning};
+use crate::grid::{animation_rate, source_rate, GridRate, SourceRate};
 use crate::io::animation::read_animations;
 use crate::io::source::read_asset;
-use crate::options::SplineOptions;
+use crate::options::{BakeOptions, Fps, SplineOptions};
+use crate::process::baked_animation_bytes;
 use crate::track::is_baked;
 use crate::track::{Animation, AnimationSet, Interpolation, TargetPath, Track};
 use clip::{clip_reports, ClipReport};
@@ -160,8 +162,9 @@ impl Gates {
 pub struct InspectOptions {
     /// The curve the bake would build.
     pub spline: SplineOptions,
-    /// The fps of the bake error.
-    pub fps: f64,
+    /// The fps of the bake error: a rate, or with [`Fps::Source`] each animation's own
+    /// (as `bake --fps source` picks it).
+    pub fps: Fps,
     /// Tolerances of the lowest-fps search.
     pub tolerance: PerKind,
     /// The CI thresholds.
@@ -172,7 +175,7 @@ impl Default for InspectOptions {
     fn default() -> Self {
         InspectOptions {
             spline: SplineOptions::default(),
-            fps: 30.0,
+            fps: Fps::default(),
             tolerance: PerKind::default_tolerance(),
             gates: Gates::default(),
         }
@@ -274,6 +277,10 @@ pub struct FileInspection {
     pub animations: usize,
     /// One row per animation with a channel shown, in document order.
     pub clips: Vec<ClipReport>,
+    /// `(animation index, its keys' own rate)` of every animation with a baked channel, in
+    /// document order: the rate `--fps source` bakes it at, `None` where its keys lie on no
+    /// regular grid (or at one time only).
+    pub key_rates: Vec<(usize, Option<f64>)>,
 }
 
 /// Which channels to show.
@@ -379,14 +386,28 @@ fn check_gates(
 }
 
 /// Read `path` and measure every channel that passes `filter`, in parallel on the current
-/// rayon pool; rows sorted worst first (ties in document order).
+/// rayon pool; rows sorted worst first (ties in document order). Each animation row also
+/// gets its bytes after a bake with these options ([`ClipReport::bytes_out`]).
 pub fn inspect_file(path: &Path, opts: &InspectOptions, filter: &Filter) -> Result<FileInspection> {
     let run = || -> Result<FileInspection> {
         let asset = read_asset(path)?;
         let (set, mut warnings) = read_animations(&asset)?;
         let mut all = asset.warnings.clone();
         all.append(&mut warnings);
-        Ok(inspect_set(path, &asset.json, &set, all, opts, filter))
+        let bake = BakeOptions::default()
+            .with_spline(opts.spline)
+            .with_fps_mode(opts.fps);
+        let (mut f, after) = rayon::join(
+            || inspect_set(path, &asset.json, &set, all, opts, filter),
+            || baked_animation_bytes(&asset, &bake),
+        );
+        // A bake that would fail leaves the figures unknown: the bake reports its error.
+        if let Ok(after) = after {
+            for c in &mut f.clips {
+                c.bytes_out = after.get(c.animation).copied();
+            }
+        }
+        Ok(f)
     };
     run().map_err(|e| e.in_file(path))
 }
@@ -406,6 +427,29 @@ pub fn animation_range(anim: &Animation) -> (f64, f64) {
     (t0, t1)
 }
 
+/// The key times `--fps source` puts on `anim`'s grid: its baked tracks'.
+fn baked_key_times(anim: &Animation) -> Vec<f64> {
+    anim.tracks
+        .iter()
+        .filter(|t| is_baked(t))
+        .flat_map(|t| t.times.iter().copied())
+        .collect()
+}
+
+/// The grid rate of `anim` under `fps` (what `bake` uses), the warning of a `--fps source`
+/// fallback, placed at the animation, and the key times its grid takes
+/// ([`crate::grid::snap_to_keys`]; none unless the rate is the keys' own).
+pub fn animation_fps(anim: &Animation, fps: Fps) -> (GridRate, Option<Warning>, Vec<f64>) {
+    let t0 = animation_range(anim).0;
+    let (rate, w, keys) = animation_rate(fps, t0, || Ok(baked_key_times(anim))).unwrap_or((
+        GridRate::default(),
+        None,
+        Vec::new(),
+    ));
+    let w = w.map(|w| w.at(&format!("animations[{}]", anim.index)));
+    (rate, w, keys)
+}
+
 /// Measure the decoded animations `set` of the document `json` (see [`inspect_file`]).
 pub fn inspect_set(
     path: &Path,
@@ -415,9 +459,20 @@ pub fn inspect_set(
     opts: &InspectOptions,
     filter: &Filter,
 ) -> FileInspection {
-    let mut rows: Vec<(ChannelReport, &Track, (f64, f64))> = Vec::new();
+    let mut rows: Vec<(ChannelReport, &Track, (f64, f64), f64)> = Vec::new();
+    let mut warnings = warnings;
+    let mut key_rates = Vec::new();
     for anim in &set.animations {
         let range = animation_range(anim);
+        let (rate, w, _) = animation_fps(anim, opts.fps);
+        warnings.extend(w);
+        if anim.tracks.iter().any(is_baked) {
+            let own = match source_rate(range.0, &baked_key_times(anim)) {
+                SourceRate::Regular(r) => Some(r),
+                SourceRate::Single | SourceRate::Irregular => None,
+            };
+            key_rates.push((anim.index, own));
+        }
         for track in &anim.tracks {
             let pointer = match &track.path {
                 TargetPath::Pointer(p) => Some(p.clone()),
@@ -441,17 +496,17 @@ pub fn inspect_set(
                 exceeded: Vec::new(),
             };
             if filter.matches(&r) {
-                rows.push((r, track, range));
+                rows.push((r, track, range, rate.fps));
             }
         }
     }
     let mut channels: Vec<ChannelReport> = rows
         .into_par_iter()
-        .map(|(mut r, track, range)| {
+        .map(|(mut r, track, range, fps)| {
             let tol = opts.tolerance.get(r.kind).unwrap_or(1e-3);
             let mo = MetricOptions {
                 spline: opts.spline,
-                fps: opts.fps,
+                fps,
                 tolerance: tol,
             };
             r.metrics = measure(track, range, r.baked, &mo);
@@ -462,12 +517,13 @@ pub fn inspect_set(
         .collect();
     // Stable: equal severities keep document order.
     channels.sort_by(|a, b| b.severity().total_cmp(&a.severity()));
-    let clips = clip_reports(set, &channels, opts);
+    let clips = clip_reports(set, json, &channels, opts);
     FileInspection {
         file: path.to_path_buf(),
         channels,
         warnings,
         animations: set.animations.len(),
         clips,
+        key_rates,
     }
 }

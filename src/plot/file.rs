@@ -8,16 +8,17 @@ use super::html::{review_page, Figure, ReviewChannel, ReviewGroup, ReviewPage, H
 use super::svg::Marker;
 use super::{channel_svg, ChannelChart};
 use crate::error::{Code, Error, Result};
-use crate::grid::grid;
+use crate::grid::{grid, snap_to_keys};
 use crate::inspect::report::cells::{shown, COLUMNS};
 use crate::inspect::report::legend::LEGEND;
 use crate::inspect::report::{self, labelled_row};
 use crate::inspect::{
-    animation_range, inspect_set, ChannelReport, FileInspection, Filter, InspectOptions,
+    animation_fps, animation_range, inspect_set, ChannelReport, FileInspection, Filter,
+    InspectOptions,
 };
 use crate::io::animation::read_animations;
 use crate::io::source::read_asset;
-use crate::options::{LinearMode, SplineOptions};
+use crate::options::{Fps, LinearMode, SplineOptions};
 use crate::spline::{curve, Curve};
 use crate::track::{AnimationSet, Track};
 
@@ -95,15 +96,27 @@ struct Drawn {
     values: Vec<f32>,
 }
 
-/// Where `r`'s track is in `set` (animation and track positions), and its animation's range.
-fn find_track(set: &AnimationSet, r: &ChannelReport) -> Option<((usize, usize), (f64, f64))> {
+/// An animation's grid rate and the key times its grid takes (as `bake` builds it).
+type RateKeys = (f64, Vec<f64>);
+
+/// Where a track is in an [`AnimationSet`]: animation and track positions.
+type TrackAt = (usize, usize);
+
+/// Where `r`'s track is in `set`, its animation's range, and its grid's [`RateKeys`] under
+/// `fps`.
+fn find_track(
+    set: &AnimationSet,
+    r: &ChannelReport,
+    fps: Fps,
+) -> Option<(TrackAt, (f64, f64), RateKeys)> {
     let (a, anim) = set
         .animations
         .iter()
         .enumerate()
         .find(|(_, a)| a.index == r.animation)?;
     let t = anim.tracks.iter().position(|t| t.sampler == r.sampler)?;
-    Some(((a, t), animation_range(anim)))
+    let (rate, _, keys) = animation_fps(anim, fps);
+    Some(((a, t), animation_range(anim), (rate.fps, keys)))
 }
 
 /// The title of a channel: `animation / target / path`.
@@ -123,6 +136,7 @@ pub fn channel_title(r: &ChannelReport) -> String {
 fn draw(
     track: &Track,
     range: (f64, f64),
+    (fps, keys): RateKeys,
     r: &ChannelReport,
     opts: &InspectOptions,
 ) -> Result<Drawn> {
@@ -134,7 +148,8 @@ fn draw(
     };
     let (source, _) = curve(track, &keep)?;
     let (times, values) = if r.baked {
-        let g = grid(range.0, range.1, opts.fps)?;
+        let mut g = grid(range.0, range.1, fps)?;
+        snap_to_keys(&mut g, range.0, &keys);
         let mut v = vec![0f32; g.eval.len() * smooth.width()];
         smooth.sample_grid(&g.eval, &mut v);
         (g.eval, v)
@@ -160,7 +175,7 @@ struct Loaded {
     set: AnimationSet,
     inspection: FileInspection,
     /// Per row of `inspection.channels`: what is drawn, and where its track is in `set`.
-    drawn: Vec<(Drawn, (usize, usize))>,
+    drawn: Vec<(Drawn, TrackAt)>,
 }
 
 fn load(path: &Path, opts: &InspectOptions, filter: &Filter) -> Result<Loaded> {
@@ -170,7 +185,7 @@ fn load(path: &Path, opts: &InspectOptions, filter: &Filter) -> Result<Loaded> {
         let inspection = inspect_set(path, &asset.json, &set, warnings, opts, filter);
         let mut drawn = Vec::with_capacity(inspection.channels.len());
         for r in &inspection.channels {
-            let (at, range) = find_track(&set, r).ok_or_else(|| {
+            let (at, range, fps) = find_track(&set, r, opts.fps).ok_or_else(|| {
                 Error::new(
                     Code::Internal,
                     format!("animations[{}].samplers[{}]", r.animation, r.sampler),
@@ -182,7 +197,7 @@ fn load(path: &Path, opts: &InspectOptions, filter: &Filter) -> Result<Loaded> {
                 .get(at.0)
                 .and_then(|a| a.tracks.get(at.1))
                 .ok_or_else(|| Error::new(Code::Internal, "", "track not found"))?;
-            drawn.push((draw(track, range, r, opts)?, at));
+            drawn.push((draw(track, range, fps, r, opts)?, at));
         }
         Ok(Loaded {
             path: path.to_path_buf(),

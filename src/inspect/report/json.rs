@@ -8,6 +8,7 @@ use serde_json::{json, Map, Value};
 use super::super::metrics::Kind;
 use super::super::{ChannelReport, FileInspection, InspectOptions, PerKind};
 use super::{ends_name, linear_name, over_tolerance, overshoot_name, rotation_name, show_seams};
+use crate::options::Fps;
 
 /// The version of the JSON layout (described by `docs/inspect.schema.json`); bumped on any
 /// incompatible change.
@@ -41,10 +42,18 @@ fn unit_name(kind: Kind) -> &'static str {
     }
 }
 
+/// `--fps` as JSON: the rate, or `"source"`.
+fn fps_json(fps: Fps) -> Value {
+    match fps {
+        Fps::Rate(r) => jnum(r),
+        Fps::Source => json!("source"),
+    }
+}
+
 /// The options block of the JSON document.
 pub fn options_json(opts: &InspectOptions) -> Value {
     json!({
-        "fps": jnum(opts.fps),
+        "fps": fps_json(opts.fps),
         "ends": ends_name(opts.spline.ends),
         "overshoot": overshoot_name(opts.spline.overshoot),
         "rotation": rotation_name(opts.spline.rotation),
@@ -145,7 +154,7 @@ pub fn over_tolerance_json(channels: &[ChannelReport], opts: &InspectOptions) ->
         })
         .collect();
     json!({
-        "fps": jnum(opts.fps),
+        "fps": fps_json(opts.fps),
         "count": over.iter().map(|o| o.count).sum::<usize>(),
         "by_kind": by_kind,
     })
@@ -157,6 +166,7 @@ pub fn file_json(f: &FileInspection, opts: &InspectOptions) -> Value {
         "file": f.file,
         "errors": [],
         "animations": f.animations,
+        "key_rates": f.key_rates.iter().map(|&(a, r)| json!({"animation": a, "fps": r.map(jnum)})).collect::<Vec<_>>(),
         "warnings": f.warnings.iter().map(|w| w.diagnostic().to_json()).collect::<Vec<_>>(),
         "channels": f.channels.iter().map(channel_json).collect::<Vec<_>>(),
         "exceeded": f.channels.iter().filter(|r| !r.exceeded.is_empty()).count(),
@@ -169,6 +179,8 @@ pub fn file_json(f: &FileInspection, opts: &InspectOptions) -> Value {
             "keys": c.keys,
             "cyclic": c.cyclic,
             "over_tolerance": c.over_tolerance,
+            "bytes_in": c.bytes_in,
+            "bytes_out": c.bytes_out,
         })).collect::<Vec<_>>(),
         "seams_shown": show_seams(f, opts),
         "gates_set": opts.gates.any(),

@@ -2,7 +2,7 @@
 //! the review page shows it under its header.
 
 /// Each column's header and what it means, in table order, then the animation rows'.
-pub const LEGEND: [(&str, &str); 24] = [
+pub const LEGEND: [(&str, &str); 26] = [
     ("ANIM", "the animation (its name, or its index)"),
     ("TARGET", "the node (its name, or `node N`), or the KHR_animation_pointer target"),
     ("PATH", "translation, rotation, scale, weights[N] (N morph targets) or pointer[N]"),
@@ -75,6 +75,15 @@ pub const LEGEND: [(&str, &str); 24] = [
          start: then the seam columns are shown",
     ),
     ("OVER TOL", "its channels whose bake at --fps is beyond their tolerance"),
+    (
+        "BYTES",
+        "its animation data: the bytes of the accessors its samplers use, each once, as bake \
+         counts them (an accessor shared with another animation counts in both)",
+    ),
+    (
+        "BAKED BYTES",
+        "the same count after a bake with these options (-: the bake would fail)",
+    ),
 ];
 
 /// The legend as text: one column a line, its meaning wrapped under it.
@@ -82,11 +91,10 @@ pub fn explain() -> String {
     let mut out = String::from(
         "Columns of `gltf-resample inspect` (worst channels first; `u` is the row's UNIT):\n\n",
     );
-    for (i, (header, meaning)) in LEGEND.iter().enumerate() {
+    for (header, meaning) in LEGEND {
         if header.starts_with("ANIMATION") {
             out.push_str("\nThe animation rows:\n\n");
         }
-        let _ = i;
         out.push_str(&format!("  {:<14} {}\n", header.trim_end(), meaning));
     }
     out.push_str(

@@ -4,7 +4,10 @@
 
 use super::super::{FileInspection, InspectOptions};
 use super::cells::{cells, shown, Role, COLUMNS};
-use super::{num, options_shown, show_seams, summary_line};
+use super::{
+    clip_cells, clip_figure, counts, options_shown, show_seams, verdict_lines, worst_line,
+    CLIP_HEADERS,
+};
 
 /// A cell's text made safe inside a Markdown table: `|` escaped, line breaks as spaces.
 pub fn cell(s: &str) -> String {
@@ -66,63 +69,27 @@ pub fn file_md(f: &FileInspection, opts: &InspectOptions) -> String {
         .map(|(k, v)| format!("{k} `{v}`"))
         .collect();
     let mut out = format!(
-        "### {}\n\n{} {}, {} {}; {}\n\n",
+        "### {}\n\n{}; {}\n\n",
         cell(&f.file.display().to_string()),
-        f.animations,
-        if f.animations == 1 {
-            "animation"
-        } else {
-            "animations"
-        },
-        f.channels.len(),
-        if f.channels.len() == 1 {
-            "channel"
-        } else {
-            "channels"
-        },
+        counts(f),
         options.join(", ")
     );
     out.push_str(&table(&header, &right, &rows));
     if !f.clips.is_empty() {
-        let header: Vec<String> = [
-            "ANIMATION",
-            "DURATION s",
-            "CHANNELS",
-            "KEYS",
-            "CYCLIC",
-            "OVER TOL",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        let rows: Vec<Vec<String>> = f
-            .clips
-            .iter()
-            .map(|c| {
-                vec![
-                    c.label(),
-                    num(c.duration()),
-                    c.channels.to_string(),
-                    c.keys.to_string(),
-                    if c.cyclic { "yes" } else { "no" }.to_string(),
-                    c.over_tolerance.to_string(),
-                ]
-            })
-            .collect();
+        let header: Vec<String> = CLIP_HEADERS.iter().map(|s| s.to_string()).collect();
+        let right: Vec<bool> = (0..CLIP_HEADERS.len()).map(clip_figure).collect();
+        let rows: Vec<Vec<String>> = f.clips.iter().map(clip_cells).collect();
         out.push('\n');
-        out.push_str(&table(
-            &header,
-            &[false, true, true, true, false, true],
-            &rows,
-        ));
+        out.push_str(&table(&header, &right, &rows));
     }
-    let summary = summary_line(f, opts);
-    let (worst, verdict) = summary.split_once('\n').unwrap_or((&summary, ""));
     out.push_str(&format!(
-        "\n**Summary:** {}\n\n**Checked:** {}\n\n",
-        cell(worst),
-        cell(verdict)
+        "\n**Summary:** {}\n\n**Checked:**\n\n",
+        cell(&worst_line(f))
     ));
+    for line in verdict_lines(&f.channels, opts) {
+        out.push_str(&format!("- {}\n", cell(&line)));
+    }
+    out.push('\n');
     out
 }
 

@@ -23,9 +23,10 @@ pub use cells::labelled_row;
 pub use json::{document_json, error_json, file_json, SCHEMA_VERSION};
 pub use table::table;
 
+use super::clip::ClipReport;
 use super::metrics::{Kind, MetricOptions};
 use super::{ChannelReport, FileInspection, InspectOptions};
-use crate::options::{Ends, LinearMode, Overshoot, RotationMode};
+use crate::options::{Ends, Fps, LinearMode, Overshoot, RotationMode, FALLBACK_FPS};
 
 /// A number in at most 4 significant digits, plain or in exponent form.
 pub fn num(v: f64) -> String {
@@ -52,6 +53,22 @@ pub fn num(v: f64) -> String {
         }
     } else {
         format!("{v:.2e}")
+    }
+}
+
+/// `--fps` as the header and the options show it: the rate, or `source`.
+pub fn fps_text(fps: Fps) -> String {
+    match fps {
+        Fps::Rate(r) => num(r),
+        Fps::Source => "source".into(),
+    }
+}
+
+/// `--fps` in a sentence: `30 fps`, or `the source rate` (each animation's own).
+pub fn fps_phrase(fps: Fps) -> String {
+    match fps {
+        Fps::Rate(r) => format!("{} fps", num(r)),
+        Fps::Source => "the source rate".into(),
     }
 }
 
@@ -111,7 +128,7 @@ pub fn flags(r: &ChannelReport) -> Vec<String> {
         f.push(format!("EXCEEDS {e}"));
     }
     if r.over_tolerance() {
-        f.push(format!("needs {}", fps_needed(r)));
+        f.push(over_flag(r));
     }
     if !r.baked {
         f.push("kept".into());
@@ -140,6 +157,18 @@ pub fn flags(r: &ChannelReport) -> Vec<String> {
         }
     }
     f
+}
+
+/// The flag of a channel over its tolerance: `needs 61 fps`, or where a lower rate than the
+/// one measured is within it (the error does not always fall as the rate rises: the grid
+/// meets the keys differently) `over at 30 fps (29 fps is within)`.
+pub fn over_flag(r: &ChannelReport) -> String {
+    match r.metrics.bake.as_ref() {
+        Some(b) if b.min_fps.is_some_and(|m| f64::from(m) <= b.fps) => {
+            format!("over at {} fps ({} is within)", num(b.fps), fps_needed(r))
+        }
+        _ => format!("needs {}", fps_needed(r)),
+    }
 }
 
 /// The lowest fps a channel needs, as text: `61 fps`, or `>1000 fps`.
@@ -195,6 +224,56 @@ pub fn over_tolerance<'a>(
         .collect()
 }
 
+/// `1 channel`, `63 channels`: a count and its noun.
+pub fn plural(n: usize, one: &str) -> String {
+    if n == 1 {
+        format!("{n} {one}")
+    } else {
+        format!("{n} {one}s")
+    }
+}
+
+/// `3 animations, 63 channels`: what a file's report covers.
+pub fn counts(f: &FileInspection) -> String {
+    format!(
+        "{}, {}",
+        plural(f.animations, "animation"),
+        plural(f.channels.len(), "channel")
+    )
+}
+
+/// The headers of the row per animation (the terminal and Markdown tables).
+pub const CLIP_HEADERS: [&str; 8] = [
+    "ANIMATION",
+    "DURATION s",
+    "CHANNELS",
+    "KEYS",
+    "CYCLIC",
+    "OVER TOL",
+    "BYTES",
+    "BAKED BYTES",
+];
+
+/// Whether a [`CLIP_HEADERS`] column is a figure (right-aligned).
+pub fn clip_figure(column: usize) -> bool {
+    column > 0 && column != 4
+}
+
+/// The cells of one animation's row, under [`CLIP_HEADERS`].
+pub fn clip_cells(c: &ClipReport) -> Vec<String> {
+    vec![
+        c.label(),
+        num(c.duration()),
+        c.channels.to_string(),
+        c.keys.to_string(),
+        if c.cyclic { "yes" } else { "no" }.to_string(),
+        c.over_tolerance.to_string(),
+        crate::process::human_bytes(c.bytes_in),
+        c.bytes_out
+            .map_or_else(|| "-".to_string(), crate::process::human_bytes),
+    ]
+}
+
 /// `walk / Hips rotation`: a channel named for the summary.
 pub fn channel_name(r: &ChannelReport) -> String {
     if r.pointer.is_some() {
@@ -204,9 +283,10 @@ pub fn channel_name(r: &ChannelReport) -> String {
     }
 }
 
-/// What was checked, in words: the gates (or "no gates set"), then the channels that need
-/// more than `--fps` for their tolerance, the worst of each kind named, and the remedy.
-pub fn verdict(channels: &[ChannelReport], opts: &InspectOptions) -> String {
+/// What was checked, in words, one finding a line: the gates (or "no gates set"), then per
+/// kind the channels whose bake at `--fps` is beyond their tolerance with the worst named,
+/// then the remedy.
+pub fn verdict_lines(channels: &[ChannelReport], opts: &InspectOptions) -> Vec<String> {
     let mut parts = Vec::new();
     let exceeded = channels.iter().filter(|r| !r.exceeded.is_empty()).count();
     parts.push(if !opts.gates.any() {
@@ -216,20 +296,24 @@ pub fn verdict(channels: &[ChannelReport], opts: &InspectOptions) -> String {
     } else {
         format!(
             "{exceeded} {} the gates",
-            if exceeded == 1 { "exceeds" } else { "exceed" }
+            if exceeded == 1 {
+                "channel exceeds"
+            } else {
+                "channels exceed"
+            }
         )
     });
     let over = over_tolerance(channels, opts);
     if over.is_empty() {
         parts.push(format!(
-            "every channel is within its tolerance at {} fps",
-            num(opts.fps)
+            "every channel is within its tolerance at {}",
+            fps_phrase(opts.fps)
         ));
-        return parts.join("; ");
+        return parts;
     }
     for o in &over {
         parts.push(format!(
-            "{} {} {} more than {} fps for {}{} (worst: {}, {})",
+            "{} {} {} more than {} for {}{} (worst: {}, {})",
             o.count,
             o.kind.name(),
             if o.count == 1 {
@@ -237,34 +321,38 @@ pub fn verdict(channels: &[ChannelReport], opts: &InspectOptions) -> String {
             } else {
                 "channels need"
             },
-            num(opts.fps),
+            fps_phrase(opts.fps),
             num(o.tolerance),
             tolerance_unit(o.kind),
             channel_name(o.worst),
             fps_needed(o.worst)
         ));
     }
-    let worst = over.iter().map(|o| fps_rank(o.worst)).max().unwrap_or(0);
-    parts.push(if worst <= super::metrics::MAX_FPS {
-        format!("bake with --fps {worst}, or bake --reduce to place samples where they are needed")
-    } else {
-        "no fps up to 1000 is enough: bake --reduce, or a looser --tolerance".to_string()
-    });
-    parts.join("; ")
+    parts.push(remedy(&over));
+    parts
 }
 
-/// Two lines: `N channels; worst rotation bake error 0.12 deg (walk / Hips); ...`, then the
-/// [`verdict`].
-pub fn summary_line(f: &FileInspection, opts: &InspectOptions) -> String {
-    let mut parts = vec![format!(
-        "{} {}",
-        f.channels.len(),
-        if f.channels.len() == 1 {
-            "channel"
-        } else {
-            "channels"
-        }
-    )];
+/// The remedy for the channels over their tolerance: the `--fps` the worst of them needs,
+/// or a looser `--tolerance` when no rate up to 1000 fps is enough.
+fn remedy(over: &[OverTolerance<'_>]) -> String {
+    let worst = over.iter().map(|o| fps_rank(o.worst)).max().unwrap_or(0);
+    if worst <= super::metrics::MAX_FPS {
+        format!("remedy: bake with --fps {worst} (what the worst channel needs), or a looser --tolerance")
+    } else {
+        "remedy: no rate up to 1000 fps is enough for the worst channel: a looser --tolerance"
+            .to_string()
+    }
+}
+
+/// [`verdict_lines`] on one line, `; ` between the findings.
+pub fn verdict(channels: &[ChannelReport], opts: &InspectOptions) -> String {
+    verdict_lines(channels, opts).join("; ")
+}
+
+/// `N channels; worst rotation bake error 0.12 deg (walk / Hips); ...`: the count and the
+/// worst bake error of each kind, in its unit.
+pub fn worst_line(f: &FileInspection) -> String {
+    let mut parts = vec![plural(f.channels.len(), "channel")];
     for kind in Kind::ALL {
         let worst = f
             .channels
@@ -273,19 +361,21 @@ pub fn summary_line(f: &FileInspection, opts: &InspectOptions) -> String {
             .filter_map(|r| r.metrics.bake.as_ref().map(|b| (b.max_error, r)))
             .max_by(|a, b| a.0.total_cmp(&b.0));
         if let Some((e, r)) = worst {
-            let unit = error_unit(kind);
             parts.push(format!(
-                "worst {} bake error {}{}{} ({} / {})",
+                "worst {} bake error {} ({} / {})",
                 kind.name(),
-                num(e),
-                if unit.is_empty() { "" } else { " " },
-                unit,
+                error_text(e, kind),
                 r.animation_label(),
                 r.target_label()
             ));
         }
     }
-    format!("{}\n{}", parts.join("; "), verdict(&f.channels, opts))
+    parts.join("; ")
+}
+
+/// Two lines: the [`worst_line`], then the [`verdict`].
+pub fn summary_line(f: &FileInspection, opts: &InspectOptions) -> String {
+    format!("{}\n{}", worst_line(f), verdict(&f.channels, opts))
 }
 
 /// `--ends` as written on the command line.
@@ -333,7 +423,7 @@ pub fn options_shown(opts: &InspectOptions) -> Vec<(String, String)> {
             .join(",")
     };
     let mut out = vec![
-        ("fps".to_string(), num(opts.fps)),
+        ("fps".to_string(), fps_text(opts.fps)),
         ("ends".to_string(), ends_name(opts.spline.ends).to_string()),
         (
             "overshoot".to_string(),
@@ -369,11 +459,16 @@ pub fn show_seams(f: &FileInspection, opts: &InspectOptions) -> bool {
     opts.spline.ends == Ends::Loop || f.clips.iter().any(|c| c.cyclic)
 }
 
-/// The metric options a channel of `kind` is measured under.
+/// The metric options a channel of `kind` is measured under (with `--fps source`, at
+/// [`FALLBACK_FPS`]: the rate of a channel's own animation is
+/// [`animation_fps`](super::animation_fps)'s).
 pub fn metric_options(opts: &InspectOptions, kind: Kind) -> MetricOptions {
     MetricOptions {
         spline: opts.spline,
-        fps: opts.fps,
+        fps: match opts.fps {
+            Fps::Rate(r) => r,
+            Fps::Source => FALLBACK_FPS,
+        },
         tolerance: opts.tolerance.get(kind).unwrap_or(1e-3),
     }
 }

@@ -1,18 +1,27 @@
 //! The terminal table of one file: a header line with the options, the channel rows (worst
 //! first), a row per animation, and the summary that says what was checked.
 //!
-//! The table fits a width: when the natural table is wider, the names (ANIM, TARGET, PATH)
-//! are shortened in the middle (`b_Left…d_011`) down to 10 characters and FLAGS at its end
-//! down to 16; if that is not enough, the least needed figures are hidden (SPACING first,
-//! then PEAK ACC and C2 JUMP, TIME, INTERP, ...), which a footer line names. Names are whole
-//! in the other formats.
+//! The table fits a width: when the natural table is wider, the names are shortened in the
+//! middle (`b_Left…d_011`), the animation's first (down to 6 characters), the target's last
+//! (down to 16: it is what tells rows apart), and FLAGS at its end down to 16; if that is not
+//! enough, the least needed figures are hidden (SPACING first, then PEAK ACC and C2 JUMP,
+//! TIME, INTERP, ...), which a footer line names; with none left to hide, the target goes
+//! down to 10. Lines above and below the rows wrap at the width. Names are whole in the
+//! other formats.
 
 use super::super::FileInspection;
 use super::super::InspectOptions;
 use super::cells::{cells, shown, Role, COLUMNS};
-use super::{num, options_shown, show_seams, summary_line};
+use super::{
+    clip_cells, clip_figure, counts, options_shown, show_seams, verdict_lines, worst_line,
+    CLIP_HEADERS,
+};
 
-/// Narrowest a shortened name gets.
+/// Narrowest a shortened ANIM gets.
+const MIN_ANIM: usize = 6;
+/// Narrowest a shortened TARGET gets while a figure column can still be hidden instead.
+const MIN_TARGET: usize = 16;
+/// Narrowest a shortened TARGET or PATH gets at all.
 const MIN_NAME: usize = 10;
 /// Narrowest the shortened flags get.
 const MIN_FLAGS: usize = 16;
@@ -43,6 +52,35 @@ pub fn shorten_end(s: &str, width: usize) -> String {
     }
     let mut out: String = s.chars().take(width.saturating_sub(1)).collect();
     out.push('…');
+    out
+}
+
+/// `text` wrapped at spaces into lines of at most `width` characters (0: one line), the
+/// lines after the first indented by two spaces; a word longer than a line stands alone.
+pub fn wrap(text: &str, width: usize) -> String {
+    if width == 0 || chars(text) <= width {
+        return format!("{text}\n");
+    }
+    let mut out = String::new();
+    let mut line = String::new();
+    for word in text.split(' ') {
+        let indent = if out.is_empty() { 0 } else { 2 };
+        if !line.is_empty() && indent + chars(&line) + 1 + chars(word) > width {
+            out.push_str(&" ".repeat(indent));
+            out.push_str(&line);
+            out.push('\n');
+            line.clear();
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() {
+        out.push_str(if out.is_empty() { "" } else { "  " });
+        out.push_str(&line);
+        out.push('\n');
+    }
     out
 }
 
@@ -144,6 +182,42 @@ fn fitted(
             })
             .collect()
     };
+    // How far a column may be shortened: `last` when no figure column is left to hide.
+    let floor = |c: usize, last: bool| {
+        let col = COLUMNS.get(c);
+        let head = col.map_or(0, |col| chars(col.header));
+        match (col.map(|col| col.role), col.map(|col| col.header)) {
+            (Some(Role::Name), Some("ANIM")) => MIN_ANIM.max(head),
+            (Some(Role::Name), Some("TARGET")) if !last => MIN_TARGET,
+            (Some(Role::Name), _) => MIN_NAME.max(head),
+            (Some(Role::Flags), _) => MIN_FLAGS,
+            _ => usize::MAX,
+        }
+    };
+    // Shorten ANIM first, then the widest of the others, a character at a time, while the
+    // rows are too wide and a column is above its floor.
+    let shrink = |cols: &[usize], limits: &mut Vec<usize>, mut over: usize, last: bool| {
+        while over > 0 {
+            let above =
+                |(i, &c): &(usize, &usize)| limits.get(*i).is_some_and(|&l| l > floor(c, last));
+            let anim = cols
+                .iter()
+                .enumerate()
+                .filter(above)
+                .find(|(_, &c)| COLUMNS.get(c).is_some_and(|col| col.header == "ANIM"));
+            let pick = anim.or_else(|| {
+                cols.iter()
+                    .enumerate()
+                    .filter(above)
+                    .max_by_key(|(i, _)| limits.get(*i).copied().unwrap_or(0))
+            });
+            let Some((i, _)) = pick else { break };
+            if let Some(l) = limits.get_mut(i) {
+                *l -= 1;
+            }
+            over -= 1;
+        }
+    };
     let mut hidden = Vec::new();
     loop {
         let mut limits = natural(&shown_cols);
@@ -151,27 +225,10 @@ fn fitted(
         if width == 0 || total_width(&rows) <= width {
             return (shown_cols, rows, hidden);
         }
-        // Shorten the widest shortenable column, one character at a time, while any is
-        // above its floor.
-        let floor = |c: usize| match COLUMNS.get(c).map(|col| col.role) {
-            Some(Role::Name) => MIN_NAME.max(COLUMNS.get(c).map_or(0, |col| chars(col.header))),
-            Some(Role::Flags) => MIN_FLAGS,
-            _ => usize::MAX,
-        };
-        let mut over = total_width(&rows) - width;
-        while over > 0 {
-            let widest = shown_cols
-                .iter()
-                .enumerate()
-                .filter(|(i, &c)| limits.get(*i).is_some_and(|&l| l > floor(c)))
-                .max_by_key(|(i, _)| limits.get(*i).copied().unwrap_or(0))
-                .map(|(i, _)| i);
-            let Some(i) = widest else { break };
-            if let Some(l) = limits.get_mut(i) {
-                *l -= 1;
-            }
-            over -= 1;
-        }
+        let last = !shown_cols
+            .iter()
+            .any(|&c| COLUMNS.get(c).is_some_and(|col| col.keep > 0));
+        shrink(&shown_cols, &mut limits, total_width(&rows) - width, last);
         let rows = build(&shown_cols, &limits);
         if total_width(&rows) <= width {
             return (shown_cols, rows, hidden);
@@ -197,27 +254,23 @@ fn fitted(
 
 /// The row per animation: name, duration, channels, keys, whether it looks cyclic, and how
 /// many of its channels are over their tolerance at `--fps`.
-fn clip_rows(f: &FileInspection) -> Vec<Vec<String>> {
-    let mut rows = vec![[
-        "ANIMATION",
-        "DURATION s",
-        "CHANNELS",
-        "KEYS",
-        "CYCLIC",
-        "OVER TOL",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect::<Vec<_>>()];
-    for c in &f.clips {
-        rows.push(vec![
-            c.label(),
-            num(c.duration()),
-            c.channels.to_string(),
-            c.keys.to_string(),
-            if c.cyclic { "yes" } else { "no" }.to_string(),
-            c.over_tolerance.to_string(),
-        ]);
+/// Fitted to `width` (0: no limit) by shortening the names in the middle, down to 10.
+fn clip_rows(f: &FileInspection, width: usize) -> Vec<Vec<String>> {
+    let mut rows: Vec<Vec<String>> = vec![CLIP_HEADERS.iter().map(|s| s.to_string()).collect()];
+    rows.extend(f.clips.iter().map(clip_cells));
+    let over = total_width(&rows).saturating_sub(width);
+    if width > 0 && over > 0 {
+        let name = rows
+            .iter()
+            .filter_map(|r| r.first().map(|s| chars(s)))
+            .max()
+            .unwrap_or(0);
+        let limit = name.saturating_sub(over).max(MIN_NAME);
+        for r in rows.iter_mut().skip(1) {
+            if let Some(n) = r.first_mut() {
+                *n = shorten_middle(n, limit);
+            }
+        }
     }
     rows
 }
@@ -231,22 +284,14 @@ pub fn table(f: &FileInspection, opts: &InspectOptions, width: usize) -> String 
         .into_iter()
         .map(|(k, v)| format!("{k} {v}"))
         .collect();
-    let mut out = format!(
-        "== {}: {} {}, {} {} ({})\n",
-        f.file.display(),
-        f.animations,
-        if f.animations == 1 {
-            "animation"
-        } else {
-            "animations"
-        },
-        f.channels.len(),
-        if f.channels.len() == 1 {
-            "channel"
-        } else {
-            "channels"
-        },
-        options.join(", "),
+    let mut out = wrap(
+        &format!(
+            "== {}: {} ({})",
+            f.file.display(),
+            counts(f),
+            options.join(", "),
+        ),
+        width,
     );
     let (cols, rows, hidden) = fitted(f, seams, width);
     out.push_str(&align(&rows, |i| {
@@ -256,10 +301,12 @@ pub fn table(f: &FileInspection, opts: &InspectOptions, width: usize) -> String 
     }));
     if !f.clips.is_empty() {
         out.push('\n');
-        out.push_str(&align(&clip_rows(f), |c| c > 0 && c != 4));
+        out.push_str(&align(&clip_rows(f, width), clip_figure));
     }
-    out.push_str(&summary_line(f, opts));
-    out.push('\n');
+    out.push_str(&wrap(&worst_line(f), width));
+    for line in verdict_lines(&f.channels, opts) {
+        out.push_str(&wrap(&line, width));
+    }
     let mut footer =
         String::from("u: the row's UNIT; `inspect --explain` says what each column means");
     if !hidden.is_empty() {
@@ -268,8 +315,7 @@ pub fn table(f: &FileInspection, opts: &InspectOptions, width: usize) -> String 
             hidden.join(", ")
         ));
     }
-    out.push_str(&footer);
-    out.push('\n');
+    out.push_str(&wrap(&footer, width));
     out
 }
 
@@ -283,6 +329,19 @@ mod tests {
         assert_eq!(shorten_middle("short", 9), "short");
         assert_eq!(shorten_middle("abcdef", 1), "…");
         assert_eq!(shorten_end("sign-flips 3, kept", 8), "sign-fl…");
+    }
+
+    #[test]
+    fn long_lines_wrap_at_spaces_with_an_indent() {
+        assert_eq!(wrap("one two three four", 9), "one two\n  three\n  four\n");
+        assert_eq!(wrap("one two three four", 0), "one two three four\n");
+        assert_eq!(
+            wrap("averyveryverylongword x", 5),
+            "averyveryverylongword\n  x\n"
+        );
+        for line in wrap(&"word ".repeat(40), 30).lines() {
+            assert!(line.chars().count() <= 30, "{line}");
+        }
     }
 
     #[test]
