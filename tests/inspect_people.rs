@@ -463,7 +463,7 @@ fn a_cyclic_clip_shows_its_seams_and_max_seam_gates_them() {
         .filter(|l| l.contains("EXCEEDS seam"))
         .collect();
     assert_eq!(marked.len(), 1, "only the 1.118 translation seam:\n{text}");
-    assert!(text.contains("1 exceeds the gates"), "{text}");
+    assert!(text.contains("\n1 channel exceeds the gates\n"), "{text}");
     let o = run(&["inspect", &cubic, "--max-seam", "translation=2"]);
     assert_eq!(code(&o), 0);
 }

@@ -102,6 +102,7 @@ pub fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
         let _ = write!(out, "{}", csv::header());
     }
     let count = files.len();
+    let mut tables = 0usize;
     for found in files {
         let result = found.and_then(|file| {
             pool.install(|| inspect_file(&file, &opts, &filter))
@@ -119,7 +120,12 @@ pub fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
                         docs.push(report::file_json(&f, &opts));
                         Ok(())
                     }
-                    ReportFormat::Table => write!(out, "{}", report::table(&f, &opts, width)),
+                    ReportFormat::Table => {
+                        // A blank line between the files' reports.
+                        let gap = if tables > 0 { "\n" } else { "" };
+                        tables += 1;
+                        write!(out, "{gap}{}", report::table(&f, &opts, width))
+                    }
                     ReportFormat::Csv => write!(out, "{}", csv::lines(&f)),
                     ReportFormat::Md => write!(out, "{}", md::file_md(&f, &opts)),
                 };
@@ -142,20 +148,26 @@ pub fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
             let _ = writeln!(out, "{text}");
         }
         ReportFormat::Table | ReportFormat::Md if count > 1 => {
-            let _ = writeln!(
-                out,
-                "{} files ({} unreadable); {}; {} {} over their tolerance at {}",
+            let totals = format!(
+                "{} files ({} unreadable); {}; {} over their tolerance at {}",
                 count,
                 failed,
-                if opts.gates.any() {
-                    format!("{exceeded} channels exceed the gates")
-                } else {
+                if !opts.gates.any() {
                     "no gates set".to_string()
+                } else if exceeded == 1 {
+                    "1 channel exceeds the gates".to_string()
+                } else {
+                    format!("{exceeded} channels exceed the gates")
                 },
-                over,
-                if over == 1 { "channel" } else { "channels" },
+                report::plural(over, "channel"),
                 report::fps_phrase(opts.fps)
             );
+            let totals = if format == ReportFormat::Table {
+                format!("\n{}", report::table::wrap(&totals, width))
+            } else {
+                format!("{totals}\n")
+            };
+            let _ = write!(out, "{totals}");
         }
         _ => {}
     }

@@ -323,7 +323,11 @@ pub fn plot_files(paths: &[PathBuf], options: &PlotOptions) -> Result<String> {
             let seams = report::show_seams(&l.inspection, opts);
             ReviewGroup {
                 name: l.path.display().to_string(),
-                summary: report::summary_line(&l.inspection, opts),
+                // One finding a line, as the terminal shows them.
+                summary: std::iter::once(report::worst_line(&l.inspection))
+                    .chain(report::verdict_lines(&l.inspection.channels, opts))
+                    .collect::<Vec<_>>()
+                    .join("\n"),
                 channels: l
                     .charts()
                     .into_iter()

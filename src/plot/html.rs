@@ -33,7 +33,7 @@ table.options th{text-align:left;font-weight:normal;color:#555;padding:1px 12px 
 nav.toc{background:#fff;border:1px solid #ddd;border-radius:4px;padding:8px;margin:0 0 12px 0}
 nav.toc table{border-collapse:collapse;font-size:13px}
 nav.toc td{padding:1px 12px 1px 0;white-space:nowrap}
-p.summary{margin:0 0 8px 0}
+p.summary{margin:0 0 8px 0;white-space:pre-line}
 section.channel{display:flex;flex-wrap:wrap;align-items:flex-start;gap:12px;background:#fff;border:1px solid #ddd;border-radius:4px;padding:8px;margin:0 0 12px 0}
 section.channel svg{max-width:100%;height:auto;flex:0 1 auto}
 table.metrics{border-collapse:collapse;font-size:13px;margin-top:8px}

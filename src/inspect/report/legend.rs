@@ -4,17 +4,29 @@
 /// Each column's header and what it means, in table order, then the animation rows'.
 pub const LEGEND: [(&str, &str); 26] = [
     ("ANIM", "the animation (its name, or its index)"),
-    ("TARGET", "the node (its name, or `node N`), or the KHR_animation_pointer target"),
-    ("PATH", "translation, rotation, scale, weights[N] (N morph targets) or pointer[N]"),
+    (
+        "TARGET",
+        "the node (its name, or `node N`), or the KHR_animation_pointer target",
+    ),
+    (
+        "PATH",
+        "translation, rotation, scale, weights[N] (N morph targets) or pointer[N]",
+    ),
     (
         "UNIT",
         "u, the row's unit: m (glTF's metres), deg (rotation), x (scale factor), w (morph \
          weight), - (a pointer target's own unit)",
     ),
-    ("INTERP", "the source interpolation: LINEAR, STEP or CUBICSPLINE"),
+    (
+        "INTERP",
+        "the source interpolation: LINEAR, STEP or CUBICSPLINE",
+    ),
     ("KEYS", "keyframes in the source"),
     ("TIME s", "first and last key time, seconds"),
-    ("SPACING s", "smallest and largest time between two keys, seconds"),
+    (
+        "SPACING s",
+        "smallest and largest time between two keys, seconds",
+    ),
     (
         "VALUES u",
         "rotation: 0..A, the largest angle (degrees) any key turns away from the first key; \
@@ -47,7 +59,7 @@ pub const LEGEND: [(&str, &str); 26] = [
     (
         "MIN FPS",
         "the lowest whole fps whose bake error is within --tolerance (>1000: none up to \
-         1000); above --fps, the row is flagged over-tolerance",
+         1000); a row whose bake at --fps is beyond --tolerance is flagged (FLAGS)",
     ),
     (
         "SEAM u",
@@ -61,20 +73,28 @@ pub const LEGEND: [(&str, &str); 26] = [
     ),
     (
         "FLAGS",
-        "EXCEEDS <gate>, needs N fps (the bake at --fps is beyond --tolerance), kept (not baked), constant, \
+        "EXCEEDS <gate>; needs N fps (the bake at --fps is beyond --tolerance), or over at F fps \
+         (N fps is within) where a lower rate holds it (the error does not always fall as the \
+         rate rises); kept (not baked), constant, \
          sign-flips, non-unit keys, keys<1ms apart, tangent-breaks, scale-crosses-0, \
          weights-leave-[0,1]",
     ),
     ("ANIMATION", "one row per animation"),
     ("DURATION s", "from its first key to its last, seconds"),
-    ("CHANNELS", "channels inspected (after --animation / --channel)"),
+    (
+        "CHANNELS",
+        "channels inspected (after --animation / --channel)",
+    ),
     ("KEYS ", "keyframes over those channels"),
     (
         "CYCLIC",
         "yes when most of its animated channels end within their tolerance of where they \
          start: then the seam columns are shown",
     ),
-    ("OVER TOL", "its channels whose bake at --fps is beyond their tolerance"),
+    (
+        "OVER TOL",
+        "its channels whose bake at --fps is beyond their tolerance",
+    ),
     (
         "BYTES",
         "its animation data: the bytes of the accessors its samplers use, each once, as bake \
@@ -86,6 +106,9 @@ pub const LEGEND: [(&str, &str); 26] = [
     ),
 ];
 
+/// The width [`explain`] wraps its meanings to.
+const EXPLAIN_WIDTH: usize = 80;
+
 /// The legend as text: one column a line, its meaning wrapped under it.
 pub fn explain() -> String {
     let mut out = String::from(
@@ -95,13 +118,25 @@ pub fn explain() -> String {
         if header.starts_with("ANIMATION") {
             out.push_str("\nThe animation rows:\n\n");
         }
-        out.push_str(&format!("  {:<14} {}\n", header.trim_end(), meaning));
+        // The meaning wrapped under itself, so the legend reads in 80 columns.
+        let wrapped = super::table::wrap(meaning, EXPLAIN_WIDTH - 15);
+        let mut lines = wrapped.lines();
+        out.push_str(&format!(
+            "  {:<14} {}\n",
+            header.trim_end(),
+            lines.next().unwrap_or("")
+        ));
+        for l in lines {
+            out.push_str(&format!("{:<15}{l}\n", ""));
+        }
     }
-    out.push_str(
-        "\nThe summary says which gates were set (--max-bake-error, --max-overshoot, \
+    out.push('\n');
+    out.push_str(&super::table::wrap(
+        "The summary says which gates were set (--max-bake-error, --max-overshoot, \
          --max-kink, --max-seam; exit 1 when one is exceeded), and counts the channels that \
-         need more than --fps to stay within --tolerance whether or not a gate is set.\n",
-    );
+         need more than --fps to stay within --tolerance whether or not a gate is set.",
+        EXPLAIN_WIDTH,
+    ));
     out
 }
 
