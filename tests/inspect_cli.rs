@@ -46,16 +46,26 @@ fn inspect_prints_a_table_worst_first_and_exits_0() {
             && lines[1].contains("KINK u/s")
             && lines[1].contains("PEAK ACC u/s²")
     );
-    // 5 channels, a blank line, the animation's header and row, the summary's two lines,
-    // the footer.
-    assert_eq!(lines.len(), 2 + 5 + 3 + 2 + 1, "{text}");
+    // 5 channels, a blank line, the animation's header and row, the worst errors, then a
+    // line each: the gates, the channels over their tolerance, the remedy; the footer.
+    assert_eq!(lines.len(), 2 + 5 + 3 + 1 + 3 + 1, "{text}");
     assert!(lines[8].starts_with("ANIMATION") && lines[8].contains("DURATION s"));
+    assert!(lines[8].ends_with("BYTES  BAKED BYTES"), "{text}");
     assert!(
         lines[9].starts_with("walk") && lines[9].contains("2.5"),
         "{text}"
     );
     assert!(lines[10].starts_with("5 channels"), "{text}");
-    assert!(lines[12].contains("inspect --explain"), "{text}");
+    assert_eq!(lines[11], "no gates set", "{text}");
+    assert!(
+        lines[12].starts_with("1 translation channel needs"),
+        "{text}"
+    );
+    assert!(
+        lines[13].starts_with("remedy: bake with --fps 61"),
+        "{text}"
+    );
+    assert!(lines[14].contains("inspect --explain"), "{text}");
     // Columns are aligned: every row has the header's width up to its last column.
     let flags_at = lines[1][..lines[1].find("FLAGS").unwrap()].chars().count();
     for row in &lines[2..7] {
