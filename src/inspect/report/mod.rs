@@ -2,7 +2,7 @@
 //!
 //! - [`cells`]: the columns a person reads (units in the headers, rotations in degrees), the
 //!   same for the terminal table, the Markdown table and the review page;
-//! - [`table`]: the terminal table, fitted to a width (long names shortened in the middle),
+//! - [`table`](mod@table): the terminal table, fitted to a width (long names shortened in the middle),
 //!   with a row per animation and the summary;
 //! - [`csv`] and [`md`]: the same results for a spreadsheet and for a pull-request comment;
 //! - [`json`]: the machine document (`schema_version`, stable key order);
