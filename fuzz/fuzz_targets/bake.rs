@@ -11,10 +11,11 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use gltf_resample::grid::MAX_SOURCE_FPS;
 use gltf_resample::io::animation::read_animations;
 use gltf_resample::io::source::parse_asset;
 use gltf_resample::io::write::{encode, OutputFormat};
-use gltf_resample::{bake, BakeOptions, Ends, LinearMode, Overshoot, RotationMode};
+use gltf_resample::{bake, BakeOptions, Ends, Fps, LinearMode, Overshoot, RotationMode};
 use libfuzzer_sys::fuzz_target;
 
 /// Grids larger than this are legal (the library's limit is 10^8 samples) but would only make
@@ -35,9 +36,8 @@ fn asset_dir() -> &'static Path {
     })
 }
 
-/// Bake options from one byte: 2 bits ends, 1 overshoot, 1 rotation, 1 linear, 2 fps, 1 name;
-/// with the fps they set.
-fn options(b: u8) -> (BakeOptions, f64) {
+/// Bake options from one byte: 2 bits ends, 1 overshoot, 1 rotation, 1 linear, 2 fps, 1 name.
+fn options(b: u8) -> BakeOptions {
     let mut o = BakeOptions::default();
     o.spline.ends = match b & 3 {
         0 => Ends::Reflect,
@@ -54,15 +54,20 @@ fn options(b: u8) -> (BakeOptions, f64) {
     if b & 16 != 0 {
         o.spline.linear = LinearMode::Keep;
     }
-    let fps = [30.0, 1.0, 24.0, 1000.0][usize::from((b >> 5) & 3)];
-    (o.with_fps(fps), fps)
+    o.fps = match (b >> 5) & 3 {
+        0 => Fps::Rate(30.0),
+        1 => Fps::Rate(1.0),
+        2 => Fps::Source,
+        _ => Fps::Rate(1000.0),
+    };
+    o
 }
 
 fuzz_target!(|data: &[u8]| {
     let Some((&first, rest)) = data.split_first() else {
         return;
     };
-    let (opts, fps) = options(first);
+    let opts = options(first);
     let dir = asset_dir();
     let name = if first & 128 != 0 {
         "in.glb"
@@ -84,6 +89,11 @@ fuzz_target!(|data: &[u8]| {
                 t1 = t1.max(*b);
             }
         }
+        // --fps source may pick any rate up to MAX_SOURCE_FPS: bound it by that.
+        let fps = match opts.fps {
+            Fps::Rate(r) => r,
+            Fps::Source => MAX_SOURCE_FPS,
+        };
         if t1 >= t0 && (t1 - t0) * fps > MAX_FUZZ_GRID {
             return;
         }
