@@ -162,6 +162,28 @@ pub fn bake_file(input: &Path, output: &Path, opts: &BakeOptions) -> Result<File
     bake_job(&job, opts, Sink::Mapped).map(|b| b.report)
 }
 
+/// The animation bytes each of `asset`'s animations would have after a bake with `opts`, in
+/// document order: [`AnimationBytes::each`](crate::io::anim_bytes::AnimationBytes::each) of
+/// the output document the writer lays out from the bake's shape (no sample is computed and
+/// nothing is written). `inspect` shows these beside the input's own count; an error is one
+/// the bake itself would give.
+pub fn baked_animation_bytes(asset: &Asset, opts: &BakeOptions) -> Result<Vec<u64>> {
+    let (decoded, _) = decode_asset_with(asset, opts.pointers)?;
+    let planned = plan_decoded(&decoded, opts)?;
+    let skeleton = planned.skeleton(placeholders(planned.lens()));
+    // The layout is the same in every format; a .gltf's leaves images as they are.
+    let out = asset.dir.join("gltf-resample-layout.gltf");
+    let (_, bytes) = encode_with(
+        asset,
+        None,
+        skeleton.animations,
+        Values::Placeholders,
+        &out,
+        OutputFormat::Gltf,
+    )?;
+    Ok(bytes.each)
+}
+
 /// A file read, its tracks checked and its bake planned: what both ways of baking it take.
 struct Stage<'s> {
     job: &'s Job,
@@ -205,7 +227,7 @@ impl Stage<'_> {
             baked.stats,
             baked.per_animation,
             baked.warnings,
-            (&encoded, animation_bytes),
+            (&encoded, animation_bytes.total),
             timings,
         );
         Ok((encoded, report))
@@ -268,7 +290,7 @@ impl Stage<'_> {
             skeleton.stats,
             skeleton.per_animation,
             bake_warnings,
-            (&encoded, animation_bytes),
+            (&encoded, animation_bytes.total),
             timings,
         )))
     }

@@ -8,18 +8,53 @@
 //! counts as the dense elements it stands for). A reference that names no accessor, or an
 //! accessor without a known `type`, `componentType` or `count`, adds nothing: the reader
 //! refuses such samplers before a bake, so only a report of a broken document could see it.
+//! [`animation_bytes_each`] is the same count per animation (`inspect`'s animation rows).
 
 use std::collections::BTreeSet;
 
 use serde_json::Value;
 
+/// A document's animation bytes, whole ([`animation_bytes`]) and per animation
+/// ([`animation_bytes_each`]).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct AnimationBytes {
+    /// The whole document's.
+    pub total: u64,
+    /// Each animation's, in document order.
+    pub each: Vec<u64>,
+}
+
+impl AnimationBytes {
+    /// The counts of `doc`.
+    pub fn of(doc: &Value) -> Self {
+        AnimationBytes {
+            total: animation_bytes(doc),
+            each: animation_bytes_each(doc),
+        }
+    }
+}
+
 /// The animation bytes of `doc` (see the module documentation for what is counted).
 pub fn animation_bytes(doc: &Value) -> u64 {
-    let used: BTreeSet<u64> = doc
-        .get("animations")
-        .and_then(Value::as_array)
+    let animations = doc.get("animations").and_then(Value::as_array);
+    sum_used(doc, animations.into_iter().flatten())
+}
+
+/// The animation bytes of each of `doc`'s animations, in document order: the same count
+/// as [`animation_bytes`] over that animation's samplers alone. An accessor that two
+/// animations share counts in both, so the figures can add up to more than the document's.
+pub fn animation_bytes_each(doc: &Value) -> Vec<u64> {
+    let animations = doc.get("animations").and_then(Value::as_array);
+    animations
         .into_iter()
         .flatten()
+        .map(|a| sum_used(doc, std::iter::once(a)))
+        .collect()
+}
+
+/// The bytes of every accessor that a sampler of `animations` uses, each once.
+fn sum_used<'a>(doc: &Value, animations: impl Iterator<Item = &'a Value>) -> u64 {
+    let used: BTreeSet<u64> = animations
         .filter_map(|a| a.get("samplers").and_then(Value::as_array))
         .flatten()
         .flat_map(|s| [s.get("input"), s.get("output")])
@@ -76,6 +111,11 @@ mod tests {
         // 40 (times, once) + 120 + 80 (int16 VEC4) + 9 (uint8 VEC3, no padding); the mesh
         // accessor 3 and the missing 9 add nothing.
         assert_eq!(animation_bytes(&doc), 40 + 120 + 80 + 9);
+        // Per animation, the shared times (accessor 0) count in each.
+        assert_eq!(
+            animation_bytes_each(&doc),
+            vec![40 + 120 + 80, 40 + 9 + 120]
+        );
         assert_eq!(animation_bytes(&json!({})), 0);
         assert_eq!(
             animation_bytes(&json!({"animations": [{"samplers": [{"input": 0}]}]})),

@@ -90,6 +90,7 @@ use crate::baked::BakedAnimation;
 use crate::error::{Code, Error, Result, Warning};
 use crate::io::source::Asset;
 
+use crate::io::anim_bytes::AnimationBytes;
 use compact::SamplerId;
 use format::{bin_path, pretty};
 use glb::glb;
@@ -157,7 +158,7 @@ pub(crate) enum Values {
 /// made one (the pipeline makes it while the tracks are decoded, off this single-threaded
 /// step; `None`: copied here). The baked animations are taken by value: their sample vectors
 /// become pieces of the output [`Content`] as they are, not copies. With the files, the
-/// output's animation bytes ([`animation_bytes`](crate::io::anim_bytes::animation_bytes)).
+/// output's animation bytes ([`AnimationBytes`]: the whole and per animation).
 pub(crate) fn encode_with(
     asset: &Asset,
     doc: Option<Value>,
@@ -165,7 +166,7 @@ pub(crate) fn encode_with(
     values: Values,
     out: &Path,
     format: OutputFormat,
-) -> Result<(Encoded, u64)> {
+) -> Result<(Encoded, AnimationBytes)> {
     let finite = || {
         if values == Values::Baked {
             all_finite(&baked)
@@ -224,7 +225,7 @@ pub(crate) fn encode_with(
         drop_if_empty(&mut doc, key);
     }
 
-    let animation_bytes = crate::io::anim_bytes::animation_bytes(&doc);
+    let animation_bytes = AnimationBytes::of(&doc);
     let files = match format {
         OutputFormat::Glb => vec![(out.to_path_buf(), glb(&doc, bin)?)],
         OutputFormat::Gltf => {
