@@ -62,7 +62,7 @@ fn inspect_prints_a_table_worst_first_and_exits_0() {
         "{text}"
     );
     assert!(
-        lines[13].starts_with("remedy: bake with --fps 61"),
+        lines[13].starts_with("remedy: bake with --fps 57"),
         "{text}"
     );
     assert!(lines[14].contains("inspect --explain"), "{text}");

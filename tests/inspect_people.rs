@@ -40,7 +40,7 @@ fn json(args: &[&str]) -> Value {
     serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{e}: {}", stdout(&o)))
 }
 
-/// The walk fixture's root translation needs 61 fps for 0.001: over 30 fps.
+/// The walk fixture's root translation needs 57 fps for 0.001: over 30 fps.
 #[test]
 fn without_gates_the_summary_says_so_and_counts_the_channels_that_need_more_than_30_fps() {
     let o = run(&["inspect", &fixture("walk.gltf"), "--width", "0"]);
@@ -51,7 +51,7 @@ fn without_gates_the_summary_says_so_and_counts_the_channels_that_need_more_than
     assert!(
         text.contains(
             "\nno gates set\n1 translation channel needs more than 30 fps for 0.001 m \
-             (worst: walk / root translation, 61 fps)\nremedy: bake with --fps 61 (what the \
+             (worst: walk / root translation, 57 fps)\nremedy: bake with --fps 57 (what the \
              worst channel needs), or a looser --tolerance\n"
         ),
         "{text}"
@@ -59,7 +59,7 @@ fn without_gates_the_summary_says_so_and_counts_the_channels_that_need_more_than
     // Per row: only that channel is flagged.
     let flagged: Vec<&str> = text
         .lines()
-        .filter(|l| l.contains("needs 61 fps"))
+        .filter(|l| l.contains("needs 57 fps"))
         .collect();
     assert_eq!(flagged.len(), 1, "{text}");
     assert!(flagged[0].contains("root") && flagged[0].contains("translation"));
@@ -73,7 +73,7 @@ fn without_gates_the_summary_says_so_and_counts_the_channels_that_need_more_than
     assert_eq!(f["over_tolerance"]["by_kind"]["translation"]["count"], 1);
     assert_eq!(
         f["over_tolerance"]["by_kind"]["translation"]["worst"]["min_fps"],
-        61
+        57
     );
     assert_eq!(v["summary"]["over_tolerance"], 1);
     assert_eq!(v["summary"]["gates_set"], false);
