@@ -8,7 +8,8 @@ use crate::grid::{grid, grid_len, Grid};
 use crate::io::animation::{check_track_times, decode_track, plan_animations, PlanItem, TrackPlan};
 use crate::io::bytes::Bytes;
 use crate::io::source::Asset;
-use crate::options::{BakeOptions, PointerMode};
+use crate::options::{BakeOptions, PointerMode, Tolerance};
+use crate::reduce::{reduce_track, Reduced};
 use crate::samples::{Block, Samples};
 use crate::spline::sample_grid_into;
 use crate::track::pointer::{self, Lookup};
@@ -28,8 +29,12 @@ pub struct BakeStats {
     pub kept: usize,
     /// Keys of the baked samplers, before.
     pub keys: usize,
-    /// Sample times written per baked sampler, summed: the "after" of `keys`.
+    /// Sample times of the grid per baked sampler, summed: the "after" of `keys` (with
+    /// `--reduce`, the samples the reduction started from).
     pub samples: usize,
+    /// With `--reduce`, the sample times kept per baked sampler, summed (of `samples`);
+    /// `None` without.
+    pub reduced: Option<usize>,
 }
 
 /// Counts of one baked animation.
@@ -139,15 +144,19 @@ pub fn bake(set: &AnimationSet, opts: &BakeOptions) -> Result<Baked> {
         })
         .collect();
     let plan = plan_core(&metas, opts)?;
-    bake_plan(&metas, &plan, &|ai, ti, g, out| {
-        let track = set
-            .animations
+    let track_of = |ai: usize, ti: usize| {
+        set.animations
             .get(ai)
             .and_then(|a| a.tracks.get(ti))
-            .ok_or_else(|| {
-                crate::error::Error::new(Code::Internal, "", "internal: no such track")
-            })?;
-        sample_track(track, g, opts, out)
+            .ok_or_else(|| crate::error::Error::new(Code::Internal, "", "internal: no such track"))
+    };
+    if let Some(tol) = &opts.reduce {
+        return bake_reduced(&metas, &plan, &|ai, ti, g| {
+            reduce_sampled(track_of(ai, ti)?, g, opts, tol)
+        });
+    }
+    bake_plan(&metas, &plan, &|ai, ti, g, out| {
+        sample_track(track_of(ai, ti)?, g, opts, out)
     })
 }
 
@@ -321,9 +330,31 @@ impl PlannedBake<'_, '_> {
         )
     }
 
-    /// Bake every sampler into one block of memory ([`bake_decoded`] after its plan).
+    /// Whether the bake can be computed into the output file, its layout known from the
+    /// plan: not when `--reduce` decides the sizes from the values.
+    pub(crate) fn fills_in_place(&self) -> bool {
+        self.opts.reduce.is_none()
+    }
+
+    /// Bake every sampler into one block of memory ([`bake_decoded`] after its plan); with
+    /// `--reduce`, each track sampled, reduced and its dense samples dropped.
     pub(crate) fn bake(&self) -> Result<Baked> {
         let (decoded, opts) = (self.decoded, self.opts);
+        if let Some(tol) = &opts.reduce {
+            return bake_reduced(&decoded.metas, &self.plan, &|ai, ti, g| {
+                let plan = decoded
+                    .plans
+                    .get(ai)
+                    .and_then(|p| p.get(ti))
+                    .ok_or_else(|| {
+                        crate::error::Error::new(Code::Internal, "", "internal: no such track")
+                    })?;
+                let (track, mut warnings) = decode_track(decoded.doc, decoded.buffers, plan)?;
+                let (r, w) = reduce_sampled(&track, g, opts, tol)?;
+                warnings.extend(w);
+                Ok((r, warnings))
+            });
+        }
         bake_plan(&decoded.metas, &self.plan, &|ai, ti, g, out| {
             sample_decoded(decoded, opts, ai, ti, g, out)
         })
@@ -387,6 +418,92 @@ fn clamp_to_range(track: &Track, values: &mut [f32], width: usize) -> Option<War
             ),
         )
     })
+}
+
+/// Track `track` sampled on `g` into memory of its own, then reduced within `tol`; the
+/// sampling's warnings, and one when some span of the grid itself exceeds the bound.
+fn reduce_sampled(
+    track: &Track,
+    g: &Grid,
+    opts: &BakeOptions,
+    tol: &Tolerance,
+) -> Result<(Reduced, Vec<Warning>)> {
+    let width = crate::spline::grid_width(track);
+    let mut dense = vec![0f32; g.eval.len().saturating_mul(width)];
+    let mut warnings = sample_track(track, g, opts, &mut dense)?;
+    let r = reduce_track(track, &opts.spline, tol, &g.times, &dense)?;
+    if r.unmet > 0 {
+        warnings.push(Warning::new(
+            Code::ReduceBoundUnmet,
+            track.place(),
+            format!(
+                "--reduce: {} of {} spans between neighbouring samples at {} fps stray further \
+                 than the bound ({}) from the curve and are kept as they are; raise --fps",
+                r.unmet,
+                g.times.len().saturating_sub(1),
+                opts.fps,
+                crate::reduce::bound_for(track, tol)
+            ),
+        ));
+    }
+    Ok((r, warnings))
+}
+
+/// Reduces track `ti` of animation `ai` on a grid.
+type ReduceFn<'s> = dyn Fn(usize, usize, &Grid) -> Result<(Reduced, Vec<Warning>)> + Sync + 's;
+
+/// Bake `plan` of `anims` with `--reduce`: each job sampled and reduced by `reduce`, in
+/// parallel on the current rayon pool, the result assembled in document order. A constant
+/// track is one key where its animation has a track that is not constant (which spans the
+/// clip), else two, at the clip's ends.
+fn bake_reduced(anims: &[AnimMeta], plan: &Plan<'_>, reduce: &ReduceFn<'_>) -> Result<Baked> {
+    let results: Vec<Result<(Reduced, Vec<Warning>)>> = plan
+        .jobs
+        .par_iter()
+        .map(|&(ai, ti, track)| {
+            let g = plan.grids.get(ai).and_then(Option::as_ref).ok_or_else(|| {
+                crate::error::Error::new(
+                    Code::Internal,
+                    format!(
+                        "animations[{}].samplers[{}]",
+                        track.animation, track.sampler
+                    ),
+                    "internal: no grid for this animation",
+                )
+            })?;
+            reduce(ai, ti, g)
+        })
+        .collect();
+    let mut reduced = Vec::with_capacity(results.len());
+    let mut warnings = Vec::new();
+    for r in results {
+        let (r, w) = r?;
+        warnings.extend(w);
+        reduced.push(r);
+    }
+    let values: Vec<Samples> = reduced
+        .iter_mut()
+        .map(|r| Samples::from(std::mem::take(&mut r.values)))
+        .collect();
+    let mut baked = skeleton(anims, plan, values);
+    baked.warnings.extend(warnings);
+    let mut reduced = reduced.into_iter();
+    let mut kept = 0usize;
+    for anim in &mut baked.animations {
+        let mine: Vec<Reduced> = reduced.by_ref().take(anim.samplers.len()).collect();
+        let spans = mine.iter().any(|r| !r.constant);
+        for (s, r) in anim.samplers.iter_mut().zip(mine) {
+            let mut times = r.times;
+            if r.constant && spans {
+                times.truncate(1);
+                s.values = Samples::from(s.values.get(..s.width).unwrap_or_default().to_vec());
+            }
+            kept += times.len();
+            s.times = Some(times);
+        }
+    }
+    baked.stats.reduced = Some(kept);
+    Ok(baked)
 }
 
 /// Samples track `ti` of animation `ai` on a grid into the given run of floats.
@@ -587,6 +704,7 @@ fn skeleton(anims: &[AnimMeta], plan: &Plan<'_>, values: Vec<Samples>) -> Baked 
                 accessor_type: track.accessor_type,
                 width: track.width,
                 values,
+                times: None,
             });
         }
     }

@@ -16,7 +16,8 @@ pub struct BakedAnimation {
     pub samplers: Vec<BakedSampler>,
 }
 
-/// One baked sampler: LINEAR, float32 outputs on the animation's shared times.
+/// One baked sampler: LINEAR, float32 outputs on the animation's shared times, or on times
+/// of its own (a reduced track, `--reduce`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BakedSampler {
     /// Index in `animations[a].samplers`.
@@ -26,6 +27,10 @@ pub struct BakedSampler {
     /// Components per sample time (3, 4, or the morph-target count for weights).
     pub width: usize,
     /// `times.len() * width` floats, sample-major (a run of the bake's one shared block:
-    /// [`Samples`]).
+    /// [`Samples`]), `times` being [`BakedSampler::times`] when set.
     pub values: Samples,
+    /// The sampler's own sample times, strictly increasing (a reduced track); `None`: the
+    /// animation's shared times. Samplers of one animation with equal times share one input
+    /// accessor.
+    pub times: Option<Vec<f32>>,
 }

@@ -628,6 +628,8 @@ pub struct Summary {
     pub keys: usize,
     /// Samples written.
     pub samples: usize,
+    /// With `--reduce`, the samples kept (of `samples`).
+    pub samples_kept: Option<usize>,
     /// Input bytes.
     pub bytes_in: u64,
     /// Output bytes.
@@ -650,6 +652,9 @@ impl Summary {
                     s.channels += r.stats.channels;
                     s.keys += r.stats.keys;
                     s.samples += r.stats.samples;
+                    if let Some(k) = r.stats.reduced {
+                        s.samples_kept = Some(s.samples_kept.unwrap_or(0) + k);
+                    }
                     s.bytes_in += r.bytes_in;
                     s.bytes_out += r.bytes_out;
                 }
@@ -708,6 +713,9 @@ impl Outcome {
                 m.insert("kept".into(), json!(r.stats.kept));
                 m.insert("keys".into(), json!(r.stats.keys));
                 m.insert("samples".into(), json!(r.stats.samples));
+                if let Some(k) = r.stats.reduced {
+                    m.insert("samples_kept".into(), json!(k));
+                }
                 m.insert("bytes_in".into(), json!(r.bytes_in));
                 m.insert("bytes_out".into(), json!(r.bytes_out));
                 let t = &r.timings;

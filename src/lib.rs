@@ -111,6 +111,7 @@ pub mod inspect;
 pub mod options;
 pub mod plot;
 pub mod process;
+pub mod reduce;
 pub mod track;
 
 // The machinery behind them: public only so the binary, the tests, the benches and the fuzz
@@ -141,7 +142,7 @@ pub use io::source::{parse_asset, read_asset, Asset};
 pub use io::write::{encode, write_atomic, Content, Encoded, OutputFormat, Sink};
 pub use kernels::memory::tune_allocator;
 pub use options::{
-    BakeOptions, Ends, LinearMode, Overshoot, PointerMode, RotationMode, SplineOptions,
+    BakeOptions, Ends, LinearMode, Overshoot, PointerMode, RotationMode, SplineOptions, Tolerance,
 };
 pub use process::{bake_file, bake_job, BakedFile, FileReport, Job};
 pub use samples::Samples;

@@ -114,6 +114,43 @@ pub struct BakeOptions {
     pub fps: f64,
     /// Whether `KHR_animation_pointer` channels are baked or kept.
     pub pointers: PointerMode,
+    /// `--reduce`: each baked track reduced to as few LINEAR samples as keep what an engine
+    /// plays within these bounds of the smooth curve (`None`: every grid sample is kept).
+    pub reduce: Option<Tolerance>,
+}
+
+/// The error bound of a reduced bake, per kind of channel, in `inspect --tolerance`'s units:
+/// translation, weights and other values in their own units (the distance between the played
+/// and the smooth value, all components together), scale relative, rotation in degrees.
+///
+/// `#[non_exhaustive]`: start from [`Tolerance::all`] or from `inspect`'s defaults
+/// (`gltf_resample::reduce::default_tolerance`) and set what differs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct Tolerance {
+    /// Translation, in scene units.
+    pub translation: f64,
+    /// Rotation, in degrees.
+    pub rotation: f64,
+    /// Scale, relative to the scale's length.
+    pub scale: f64,
+    /// Morph weights.
+    pub weights: f64,
+    /// Every other baked value (pointer channels), in its own units.
+    pub other: f64,
+}
+
+impl Tolerance {
+    /// The same bound for every kind (rotation in degrees).
+    pub fn all(v: f64) -> Self {
+        Tolerance {
+            translation: v,
+            rotation: v,
+            scale: v,
+            weights: v,
+            other: v,
+        }
+    }
 }
 
 impl SplineOptions {
@@ -160,6 +197,12 @@ impl BakeOptions {
         self.pointers = pointers;
         self
     }
+
+    /// These options with [`BakeOptions::reduce`] set.
+    pub fn with_reduce(mut self, reduce: Option<Tolerance>) -> Self {
+        self.reduce = reduce;
+        self
+    }
 }
 
 impl Default for BakeOptions {
@@ -168,6 +211,7 @@ impl Default for BakeOptions {
             spline: SplineOptions::default(),
             fps: 30.0,
             pointers: PointerMode::Bake,
+            reduce: None,
         }
     }
 }

@@ -124,7 +124,7 @@ pub fn bake_job(job: &Job, opts: &BakeOptions, sink: Sink) -> Result<BakedFile> 
             timings,
         };
         let mut doc = Some(doc);
-        if sink == Sink::Mapped {
+        if sink == Sink::Mapped && planned.fills_in_place() {
             if let Some(report) = file.fill_in_place(&planned, &mut doc)? {
                 return Ok(BakedFile {
                     report,
@@ -336,8 +336,12 @@ impl FileReport {
             (p, 0) => format!(" ({p} through pointers)"),
             (p, k) => format!(" ({p} through pointers, {k} kept)"),
         };
+        let reduced = s
+            .reduced
+            .map(|k| format!(", {k} kept by --reduce"))
+            .unwrap_or_default();
         format!(
-            "{} -> {}: {} {}, {} {} baked{kept}, {} keys -> {} samples, {} -> {}",
+            "{} -> {}: {} {}, {} {} baked{kept}, {} keys -> {} samples{reduced}, {} -> {}",
             self.input.display(),
             self.output.display(),
             s.animations,

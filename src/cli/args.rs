@@ -258,6 +258,23 @@ pub struct BakeArgs {
     /// KHR_animation_pointer channels: baked like node channels, or kept unchanged.
     #[arg(long, value_enum, default_value_t = PointerMode::Bake, help_heading = CURVE)]
     pub pointers: PointerMode,
+    /// Keep only the samples needed to play within SPEC of the smooth curve (as --tolerance).
+    ///
+    /// Each baked track becomes the fewest LINEAR samples of its grid such that what an engine
+    /// plays (lerp, slerp for rotations) stays within SPEC of the smooth curve at every time
+    /// of the clip; a track that fits one value becomes a constant. SPEC is inspect's
+    /// --tolerance: VALUE, or KIND=VALUE,... with kinds translation, rotation (degrees),
+    /// scale (relative), weights, other; a kind not given keeps its default
+    /// (translation=0.001,rotation=0.1,scale=0.001,weights=0.001,other=0.001). Without SPEC,
+    /// the defaults. Put it after the PATHs, or write --reduce=SPEC.
+    #[arg(
+        long,
+        value_name = "SPEC",
+        num_args = 0..=1,
+        default_missing_value = "",
+        help_heading = CURVE
+    )]
+    pub reduce: Option<String>,
     #[command(flatten)]
     pub curve: CurveArgs,
     /// One JSON object per file on stdout (JSON Lines), then a summary object.

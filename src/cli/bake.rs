@@ -16,6 +16,12 @@ use super::{dry_run, pool, EXIT_ERROR, EXIT_FINDINGS};
 pub fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
     let mut opts = args.curve.options()?;
     opts.pointers = args.pointers;
+    if let Some(spec) = &args.reduce {
+        let per = gltf_resample::inspect::PerKind::default_tolerance()
+            .parse_over(spec)
+            .map_err(|m| Error::usage(Code::InvalidOption, format!("--reduce {spec}: {m}")))?;
+        opts.reduce = Some(gltf_resample::reduce::tolerance_of(&per));
+    }
     let dest = match (&args.output, &args.out_dir, args.in_place) {
         (Some(o), _, _) => Destination::File(o.clone()),
         (_, Some(d), _) => Destination::OutDir(d.clone()),

@@ -94,7 +94,7 @@ impl Reporter<'_> {
     /// The run's summary: a JSON object, or with more than one file planned a text line.
     pub fn summary(&self, s: &Summary, planned: usize) {
         if self.args.json {
-            let v = serde_json::json!({
+            let mut v = serde_json::json!({
                 "schema_version": gltf_resample::batch::SCHEMA_VERSION,
                 "summary": true,
                 "files": s.files,
@@ -108,6 +108,9 @@ impl Reporter<'_> {
                 "bytes_out": s.bytes_out,
                 "seconds": s.elapsed.as_secs_f64(),
             });
+            if let (Some(k), Some(m)) = (s.samples_kept, v.as_object_mut()) {
+                m.insert("samples_kept".into(), serde_json::json!(k));
+            }
             let _ = writeln!(std::io::stdout().lock(), "{v}");
             return;
         }
@@ -125,8 +128,12 @@ impl Reporter<'_> {
         } else {
             String::new()
         };
+        let kept = s
+            .samples_kept
+            .map(|k| format!(", {k} kept by --reduce"))
+            .unwrap_or_default();
         self.err_line(&format!(
-            "{} files{failed}{skipped}, {} channels, {} keys -> {} samples, {} -> {}, {:.2} s",
+            "{} files{failed}{skipped}, {} channels, {} keys -> {} samples{kept}, {} -> {}, {:.2} s",
             s.files,
             s.channels,
             s.keys,

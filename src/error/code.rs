@@ -180,6 +180,7 @@ codes! {
     PointerUntyped = "POINTER_UNTYPED", WARNING, "A pointer into an extension or extras the tool has no type table for; baked component-wise as a float vector.";
     PointerTypeMismatch = "POINTER_TYPE_MISMATCH", INPUT, "A pointer channel's accessor or interpolation does not fit its property's Object Model type (an int or bool property must be STEP).";
     RangeClamped = "RANGE_CLAMPED", WARNING, "Baked samples of a property left its Object Model range (with --overshoot allow) and were clamped to it.";
+    ReduceBoundUnmet = "REDUCE_BOUND_UNMET", WARNING, "With --reduce, neighbouring grid samples stray further from the curve than the bound; those spans are kept as they are (raise --fps).";
     ChannelNoNode = "CHANNEL_NO_NODE", WARNING, "A channel without a target node, ignored.";
     PointerInvalid = "POINTER_INVALID", INPUT, "A KHR_animation_pointer pointer is not a JSON pointer.";
     PointerWithNode = "POINTER_WITH_NODE", WARNING, "A pointer channel also has a node, which is ignored.";

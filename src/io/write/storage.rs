@@ -1,7 +1,8 @@
 //! The output's one buffer: the bytes of every kept bufferView copied in (each at its old
 //! offset modulo 4, meshopt-compressed bytes with them), then the baked animations' new
 //! storage (a FLOAT accessor in its own bufferView per sample-time list and per baked
-//! sampler, the sampler re-pointed at them), and the `buffers` entry that describes it.
+//! sampler, the sampler re-pointed at them; one per distinct list of a reduced animation's
+//! own times), and the `buffers` entry that describes it.
 
 use rayon::prelude::*;
 use serde_json::{Map, Value};
@@ -190,10 +191,61 @@ pub(super) fn append_baked(
                 "baked sample times are not finite and strictly increasing",
             ));
         }
-        let n = anim.times.len();
-        let input = push_floats(doc, bin, anim.times, n, "SCALAR", Some((first, last)))?;
+        // The shared input, written before the first sampler that uses it (a bake without
+        // `--reduce` has only that one, first); a reduced sampler's own times are written
+        // before its output, once per distinct list of times in the animation.
+        let mut shared: Option<usize> = None;
+        let mut own: Vec<(Vec<f32>, usize)> = Vec::new();
         for s in anim.samplers {
             let place = format!("animations[{}].samplers[{}]", anim.index, s.sampler);
+            let (input, n) = match s.times {
+                None => {
+                    let n = anim.times.len();
+                    let input = match shared {
+                        Some(i) => i,
+                        None => {
+                            let i = push_floats(
+                                doc,
+                                bin,
+                                anim.times.clone(),
+                                n,
+                                "SCALAR",
+                                Some((first, last)),
+                            )?;
+                            shared = Some(i);
+                            i
+                        }
+                    };
+                    (input, n)
+                }
+                Some(times) => {
+                    let n = times.len();
+                    let (Some(&a), Some(&b)) = (times.first(), times.last()) else {
+                        return Err(Error::new(
+                            Code::BakedDataInvalid,
+                            place,
+                            "baked sampler has no sample times",
+                        ));
+                    };
+                    let increasing = times.windows(2).all(|w| matches!(w, [a, b] if a < b));
+                    if !a.is_finite() || !b.is_finite() || !increasing {
+                        return Err(Error::new(
+                            Code::BakedDataInvalid,
+                            place,
+                            "baked sample times are not finite and strictly increasing",
+                        ));
+                    }
+                    match own.iter().find(|(t, _)| *t == times) {
+                        Some(&(_, i)) => (i, n),
+                        None => {
+                            let i =
+                                push_floats(doc, bin, times.clone(), n, "SCALAR", Some((a, b)))?;
+                            own.push((times, i));
+                            (i, n)
+                        }
+                    }
+                }
+            };
             let (count, ok_width) = match s.accessor_type {
                 "VEC2" => (n, s.width == 2),
                 "VEC3" => (n, s.width == 3),

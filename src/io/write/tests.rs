@@ -152,6 +152,7 @@ fn baked() -> Vec<BakedAnimation> {
                 accessor_type: "VEC3",
                 width: 3,
                 values: values0.into(),
+                times: None,
             }],
         },
         BakedAnimation {
@@ -162,6 +163,7 @@ fn baked() -> Vec<BakedAnimation> {
                 accessor_type: "VEC4",
                 width: 4,
                 values: values1.into(),
+                times: None,
             }],
         },
     ]
@@ -713,6 +715,7 @@ fn weights_count_is_times_times_width() {
         accessor_type: "SCALAR",
         width: 2,
         values: vec![0.0, 1.0, 0.5, 0.5, 1.0, 0.0, 0.25, 0.75].into(),
+        times: None,
     };
     let enc = encode(&a, &b, &dir.path().join("o.glb"), OutputFormat::Glb).unwrap();
     let (json, bin) = split_glb(&enc.files[0].1.to_vec());

@@ -1,0 +1,253 @@
+//! `--reduce`: a baked track as few LINEAR samples as keep what an engine plays within a
+//! bound of the smooth curve at every time of the clip, not only at the samples dropped.
+//!
+//! The candidates are the track's dense samples on its animation's grid (the values the
+//! bake wrote, as stored in f32); the kept ones are the fewest that a chain of spans can
+//! join with every span within the bound ([`path`]: a shortest path, better than a greedy
+//! walk). The first and the last sample are always kept, so a reduced track starts at its
+//! clip's start and ends at its end. A track whose whole clip fits one value (within the
+//! bound, for example a hold with noise below it) becomes a constant: one value, written as
+//! one key, or two at the clip's ends where the animation has no other track that spans it
+//! (so the clip keeps its length).
+//!
+//! What "within" means is per kind, in `inspect --tolerance`'s units ([`Tolerance`]):
+//! - vector tracks (translation, scale relative, weights, pointer floats): the exact
+//!   chord error in continuous time, from the closed forms `inspect` has ([`vector`]);
+//! - rotations, in degrees: a check that walks each span in steps no peak can hide in,
+//!   bounded by a proven limit of how fast the curve turns ([`rotation`]).
+//!
+//! Where even two adjacent grid samples stray further than the bound (the grid is too
+//! coarse for the curve), that span is kept as it is and counted ([`Reduced::unmet`]); the
+//! bake warns (`REDUCE_BOUND_UNMET`), and a higher `--fps` is the cure.
+//!
+//! Data flows one way: this module reads tracks, curves (`spline`) and `inspect`'s closed
+//! forms; the bake calls it per track; the writer sees only the kept samples.
+
+mod path;
+mod rotation;
+mod vector;
+
+use crate::error::{Code, Error, Result};
+use crate::grid::grid;
+use crate::inspect::metrics::Kind;
+use crate::inspect::PerKind;
+use crate::options::{SplineOptions, Tolerance};
+use crate::spline::quat::{self, Quat};
+use crate::spline::{grid_width, sample_grid_into};
+use crate::track::Track;
+use rotation::{quat_of, RotationBound};
+use vector::VectorBound;
+
+/// One reduced track: its kept sample times and values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reduced {
+    /// The kept times (a subset of the grid's, the first and last included), ascending;
+    /// for a constant track the grid's first and last time.
+    pub times: Vec<f32>,
+    /// `times.len() * width` values, sample-major.
+    pub values: Vec<f32>,
+    /// Whether the track is one value over its whole clip (`values` repeats it).
+    pub constant: bool,
+    /// Spans of adjacent grid samples that exceed the bound (kept as they are).
+    pub unmet: usize,
+}
+
+/// `inspect --tolerance`'s defaults: 0.001 for translation, scale (relative), weights and
+/// other values, 0.1° for rotation.
+pub fn default_tolerance() -> Tolerance {
+    tolerance_of(&PerKind::default_tolerance())
+}
+
+/// The bounds of a [`PerKind`] (as `inspect --tolerance` parses it); a kind not set takes
+/// its default ([`default_tolerance`]).
+pub fn tolerance_of(p: &PerKind) -> Tolerance {
+    let d = PerKind::default_tolerance();
+    let get = |k: Kind| p.get(k).or_else(|| d.get(k)).unwrap_or(1e-3);
+    let mut t = Tolerance::all(get(Kind::Translation));
+    t.rotation = get(Kind::Rotation);
+    t.scale = get(Kind::Scale);
+    t.weights = get(Kind::Weights);
+    t.other = get(Kind::Other);
+    t
+}
+
+/// The bound that holds for `track`, by its kind.
+pub fn bound_for(track: &Track, tol: &Tolerance) -> f64 {
+    match Kind::of(track) {
+        Kind::Translation => tol.translation,
+        Kind::Rotation => tol.rotation,
+        Kind::Scale => tol.scale,
+        Kind::Weights => tol.weights,
+        Kind::Other => tol.other,
+    }
+}
+
+/// The bound of one track, by kind.
+enum Bound {
+    Vector(VectorBound),
+    Rotation(RotationBound),
+}
+
+/// Reduce `track`, whose curve under `opts` was sampled at the grid `times` into `dense`
+/// (`times.len() *` [`grid_width`] floats, as the bake stores them), to the fewest samples
+/// within `tol`.
+pub fn reduce_track(
+    track: &Track,
+    opts: &SplineOptions,
+    tol: &Tolerance,
+    times: &[f32],
+    dense: &[f32],
+) -> Result<Reduced> {
+    let w = grid_width(track);
+    let n = times.len();
+    if w == 0 || dense.len() != n.saturating_mul(w) {
+        return Err(Error::new(
+            Code::Internal,
+            track.place(),
+            "internal: the dense samples do not match the grid",
+        ));
+    }
+    let bound = if track.is_rotation() {
+        Bound::Rotation(RotationBound::new(track, opts, tol.rotation)?)
+    } else {
+        let relative = Kind::of(track) == Kind::Scale;
+        match VectorBound::new(track, opts, bound_for(track, tol), relative) {
+            Some(b) if b.width() == w => Bound::Vector(b),
+            _ => {
+                return Err(Error::new(
+                    Code::Internal,
+                    track.place(),
+                    "internal: a baked track without a vector curve",
+                ))
+            }
+        }
+    };
+    let t = |k: usize| times.get(k).map_or(0.0, |&x| f64::from(x));
+    let value = |k: usize| -> Vec<f64> {
+        dense
+            .get(k * w..(k + 1) * w)
+            .unwrap_or_default()
+            .iter()
+            .map(|&x| f64::from(x))
+            .collect()
+    };
+    let unit =
+        |k: usize| -> Quat { quat::normalized(&quat_of(&value(k))).unwrap_or(quat::IDENTITY) };
+    if n <= 2 {
+        return Ok(Reduced {
+            times: times.to_vec(),
+            values: dense.to_vec(),
+            constant: false,
+            unmet: 0,
+        });
+    }
+    let (t0, t1) = (t(0), t(n - 1));
+
+    // A constant: one value over the whole clip.
+    let constant: Option<Vec<f32>> = match &bound {
+        Bound::Vector(b) => {
+            let mid: Vec<f32> = (0..w)
+                .map(|c| {
+                    let (lo, hi) = dense
+                        .iter()
+                        .skip(c)
+                        .step_by(w)
+                        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
+                            (lo.min(v), hi.max(v))
+                        });
+                    ((f64::from(lo) + f64::from(hi)) / 2.0) as f32
+                })
+                .collect();
+            let v: Vec<f64> = mid.iter().map(|&x| f64::from(x)).collect();
+            b.within(t0, &v, t1, &v).then_some(mid)
+        }
+        Bound::Rotation(b) => {
+            let first = unit(0);
+            let mut sum = [0.0; 4];
+            for k in 0..n {
+                let q = unit(k);
+                let s = if quat::dot(&first, &q) < 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                };
+                for c in 0..4 {
+                    sum[c] += s * q[c];
+                }
+            }
+            let mean = quat::normalized(&sum).unwrap_or(first);
+            let stored: Vec<f32> = mean.iter().map(|&x| x as f32).collect();
+            let q = quat::normalized(&quat_of(
+                &stored.iter().map(|&x| f64::from(x)).collect::<Vec<_>>(),
+            ))
+            .unwrap_or(first);
+            b.within(t0, &q, t1, &q).then_some(stored)
+        }
+    };
+    if let Some(v) = constant {
+        let mut values = v.clone();
+        values.extend_from_slice(&v);
+        return Ok(Reduced {
+            times: vec![times[0], times[n - 1]],
+            values,
+            constant: true,
+            unmet: 0,
+        });
+    }
+
+    let (path, unmet) = match &bound {
+        Bound::Vector(b) => {
+            let mut ok = |i: usize, j: usize| b.within(t(i), &value(i), t(j), &value(j));
+            let mut ok2 = |i: usize, j: usize| b.within(t(i), &value(i), t(j), &value(j));
+            path::shortest(n, &mut ok, &mut ok2)
+        }
+        Bound::Rotation(b) => {
+            let mut screen = |i: usize, j: usize| {
+                let (ta, tb) = (t(i), t(j));
+                b.screen(
+                    ta,
+                    &unit(i),
+                    tb,
+                    &unit(j),
+                    (i + 1..j).map(|k| (t(k), unit(k))),
+                )
+            };
+            let mut prove = |i: usize, j: usize| b.within(t(i), &unit(i), t(j), &unit(j));
+            path::shortest(n, &mut screen, &mut prove)
+        }
+    };
+    let mut kept_times = Vec::with_capacity(path.len());
+    let mut values = Vec::with_capacity(path.len() * w);
+    for &k in &path {
+        kept_times.push(times[k]);
+        values.extend_from_slice(dense.get(k * w..(k + 1) * w).unwrap_or_default());
+    }
+    Ok(Reduced {
+        times: kept_times,
+        values,
+        constant: false,
+        unmet,
+    })
+}
+
+/// How many samples a `--reduce` bake at `fps` would keep of `track` (baked on the grid of
+/// its animation's time range `range`), under `opts` and `tol`: what `inspect` shows
+/// before a bake. A constant counts 1 (the bake writes it as one key where another track
+/// spans the clip). The track must be one the bake bakes (not STEP).
+pub fn kept_samples(
+    track: &Track,
+    opts: &SplineOptions,
+    tol: &Tolerance,
+    fps: f64,
+    range: (f64, f64),
+) -> Result<usize> {
+    let g = grid(range.0, range.1, fps)?;
+    let w = grid_width(track);
+    let mut dense = vec![0f32; g.eval.len() * w];
+    sample_grid_into(track, opts, &g.eval, &mut dense)?;
+    let r = reduce_track(track, opts, tol, &g.times, &dense)?;
+    Ok(if r.constant { 1 } else { r.times.len() })
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,304 @@
+//! The chord bound of a rotation track: how far the slerp between two kept samples strays
+//! from the smooth curve, checked densely enough that no peak can be missed.
+//!
+//! Rotation curves have no closed form for this, so the check samples the error
+//! `e(t)` = the rotation angle between the curve and the slerp (shortest path, as glTF
+//! plays it), and steps by a proven bound on how fast `e` can change. Both are unit
+//! quaternions; the rotation-angle distance obeys the triangle inequality, so
+//! `|e(t) - e(t')| <= (M + ω) |t - t'|`, with `ω` the slerp's constant angular speed and `M`
+//! a bound of the curve's angular speed on `[t, t']`. From a time `t` with error `e(t)`,
+//! nothing in the next `(tol - e(t)) / (M + ω)` seconds can exceed `tol`: the check walks
+//! `[ta, tb]` in such steps and fails where the room runs out. That is a proof, not a
+//! sampling: the chord is accepted only when every time of it is covered.
+//!
+//! `M` per key segment, in rotation-angle radians per second (twice the speed on the unit
+//! sphere of quaternions):
+//! - `--rotation log`: the segment is a De Casteljau spherical Bézier of control points
+//!   `c0..c3` with arcs of at most `Θ` (on the unit sphere). A first-level point runs along
+//!   its arc at speed `θ_j <= Θ` per unit of the parameter. A slerp `γ(s) = slerp(x(s),
+//!   y(s), s)` moves at most at `L + sec(L/2) max(|x'|, |y'|)`, with `L` the length of its arc
+//!   (the parameter's own motion, plus the Jacobi field of the sphere, whose endpoints
+//!   weights `sin((1-s)L)/sin L + sin(sL)/sin L` are at most `sec(L/2)`); the arcs of the
+//!   later levels are no longer than `Θ` (the triangle inequality through the shared middle
+//!   point). So the curve moves at most at `Θ (1 + sec(Θ/2) + sec²(Θ/2))` per unit of the
+//!   parameter, `3Θ` for small arcs like a Euclidean cubic Bézier; over `Δ` seconds, times 2.
+//!   Where `Θ` reaches `0.9 π` no bound is claimed and the check fails.
+//! - `--rotation componentwise` and CUBICSPLINE sources: the curve is `p / |p|` with `p` a
+//!   cubic per component, which moves at most at `|p'| / |p|`; `|p'|` is bounded by each
+//!   component's largest derivative on the segment (a quadratic's, exact), `|p|` from below
+//!   by each component's smallest magnitude (its range) and by `|p(0)|` minus the distance
+//!   `p` can travel.
+//! - `--linear keep`: slerp between the keys, at exactly the key arc's speed.
+//!
+//! Before a screening test is worth a proof, [`RotationBound::screen`] compares the chord
+//! with the dense samples (the curve at the grid's times) only: a necessary condition,
+//! cheap, used while searching; the proof ([`RotationBound::within`]) is made for the spans
+//! that are kept.
+
+use crate::error::Result;
+use crate::inspect::cubic::{range_on, Piecewise};
+use crate::options::{LinearMode, SplineOptions};
+use crate::spline::quat::{self, Quat};
+use crate::spline::{curve, smooth, Curve, Spline};
+use crate::track::{Interpolation, Track};
+
+/// The most error evaluations one proof may take before it gives up (and fails).
+const MAX_STEPS: usize = 200_000;
+
+/// The bound of one rotation track.
+pub(super) struct RotationBound {
+    curve: Box<dyn Curve>,
+    /// Key times.
+    times: Vec<f64>,
+    /// Per key segment, the bound `M` of the curve's angular speed (rad/s; infinite where
+    /// none is claimed).
+    speed: Vec<f64>,
+    /// The bound, radians of rotation angle.
+    tol: f64,
+}
+
+/// The angle of the arc from unit `a` to unit `b` on the unit sphere, without a sign flip
+/// (the long way when `a · b < 0`), in radians.
+fn arc(a: &Quat, b: &Quat) -> f64 {
+    let (mut d, mut s) = (0.0, 0.0);
+    for c in 0..4 {
+        d += (a[c] - b[c]) * (a[c] - b[c]);
+        s += (a[c] + b[c]) * (a[c] + b[c]);
+    }
+    2.0 * d.sqrt().atan2(s.sqrt())
+}
+
+/// The rotation angle between two unit quaternions (radians, `0..π`).
+pub(super) fn rotation_angle(a: &Quat, b: &Quat) -> f64 {
+    2.0 * quat::angle_between(a, b)
+}
+
+/// The spherical Bézier's speed bound per unit of its parameter (sphere radians), or
+/// infinity.
+fn bezier_speed(c: &[Quat; 4]) -> f64 {
+    let theta = arc(&c[0], &c[1])
+        .max(arc(&c[1], &c[2]))
+        .max(arc(&c[2], &c[3]));
+    if theta >= 0.9 * std::f64::consts::PI {
+        return f64::INFINITY;
+    }
+    let sec = 1.0 / (theta / 2.0).cos();
+    theta * (1.0 + sec + sec * sec)
+}
+
+/// `p / |p|`'s speed bound per unit of the parameter for a cubic `p` (four components),
+/// or infinity where `|p|` may come near zero.
+fn normalized_cubic_speed(seg: &[[f64; 4]]) -> f64 {
+    let (mut dsq, mut low_sq, mut p0_sq) = (0.0, 0.0, 0.0);
+    for co in seg {
+        // p' = c1 + 2 c2 s + 3 c3 s², largest magnitude at an end or at its vertex.
+        let d = |s: f64| co[1] + 2.0 * co[2] * s + 3.0 * co[3] * s * s;
+        let mut m = d(0.0).abs().max(d(1.0).abs());
+        if co[3] != 0.0 {
+            let v = -co[2] / (3.0 * co[3]);
+            if v > 0.0 && v < 1.0 {
+                m = m.max(d(v).abs());
+            }
+        }
+        dsq += m * m;
+        let (mn, mx) = range_on(co, 0.0, 1.0);
+        let small = if mn <= 0.0 && mx >= 0.0 {
+            0.0
+        } else {
+            mn.abs().min(mx.abs())
+        };
+        low_sq += small * small;
+        p0_sq += co[0] * co[0];
+    }
+    let dmax = dsq.sqrt();
+    let low = low_sq.sqrt().max(p0_sq.sqrt() - dmax);
+    if low <= 1e-3 {
+        f64::INFINITY
+    } else {
+        dmax / low
+    }
+}
+
+impl RotationBound {
+    /// The bound of rotation `track`'s curve under `opts`, `tol_deg` degrees.
+    pub(super) fn new(track: &Track, opts: &SplineOptions, tol_deg: f64) -> Result<Self> {
+        let times = track.times.clone();
+        let dts: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+        let per_second = |per_s: Vec<f64>| -> Vec<f64> {
+            per_s
+                .iter()
+                .zip(&dts)
+                .map(|(v, dt)| {
+                    if *dt > 0.0 {
+                        2.0 * v / dt
+                    } else {
+                        f64::INFINITY
+                    }
+                })
+                .collect()
+        };
+        let (curve, speed): (Box<dyn Curve>, Vec<f64>) = match (track.interpolation, opts.linear) {
+            (Interpolation::Linear, LinearMode::Smooth) => {
+                let (s, _) = smooth(track, opts)?;
+                let per_s: Vec<f64> = match &s {
+                    Spline::Rotation(r) => (0..dts.len())
+                        .map(|i| r.control_points(i).map_or(f64::INFINITY, bezier_speed))
+                        .collect(),
+                    Spline::Componentwise(v) | Spline::Vector(v) => (0..dts.len())
+                        .map(|i| {
+                            v.segment_coefficients(i)
+                                .map_or(f64::INFINITY, normalized_cubic_speed)
+                        })
+                        .collect(),
+                };
+                (Box::new(s), per_second(per_s))
+            }
+            (Interpolation::Linear, LinearMode::Keep) => {
+                let keys = quat::align(&track.values).unwrap_or_default();
+                let per_s = (0..dts.len())
+                    .map(
+                        |i| match (keys.get(4 * i..4 * i + 4), keys.get(4 * i + 4..4 * i + 8)) {
+                            (Some(a), Some(b)) => {
+                                let (a, b) = (quat_of(a), quat_of(b));
+                                arc(&a, &b)
+                            }
+                            _ => f64::INFINITY,
+                        },
+                    )
+                    .collect();
+                (curve(track, opts)?.0, per_second(per_s))
+            }
+            _ => {
+                let pw = Piecewise::of_track(track, opts);
+                let per_s = (0..dts.len())
+                    .map(|i| {
+                        pw.as_ref()
+                            .and_then(|p| p.segment(i))
+                            .map_or(f64::INFINITY, normalized_cubic_speed)
+                    })
+                    .collect();
+                (curve(track, opts)?.0, per_second(per_s))
+            }
+        };
+        Ok(RotationBound {
+            curve,
+            times,
+            speed,
+            tol: tol_deg.to_radians(),
+        })
+    }
+
+    /// The largest curve speed bound over `[ta, tb]` (0 outside the keys, where it holds).
+    fn speed_over(&self, ta: f64, tb: f64) -> f64 {
+        let n = self.times.len();
+        if n < 2 {
+            return 0.0;
+        }
+        let first = self.times.partition_point(|&x| x <= ta).saturating_sub(1);
+        let mut m = 0.0f64;
+        for i in first..n - 1 {
+            let (Some(&a), Some(&b)) = (self.times.get(i), self.times.get(i + 1)) else {
+                break;
+            };
+            if a >= tb {
+                break;
+            }
+            if b <= ta {
+                continue;
+            }
+            m = m.max(self.speed.get(i).copied().unwrap_or(f64::INFINITY));
+        }
+        m
+    }
+
+    /// The curve at `t`, normalized.
+    fn at(&self, t: f64) -> Quat {
+        let mut out = [0.0; 4];
+        self.curve.sample_clamped(t, &mut out);
+        quat::normalized(&out).unwrap_or(quat::IDENTITY)
+    }
+
+    /// Whether the slerp from `(ta, va)` to `(tb, vb)` (unit quaternions) stays within the
+    /// bound at every time of `[ta, tb]`: the proof of the module doc.
+    pub(super) fn within(&self, ta: f64, va: &Quat, tb: f64, vb: &Quat) -> bool {
+        if !(tb > ta) {
+            return false;
+        }
+        let vb = aligned(va, vb);
+        let omega = rotation_angle(va, &vb) / (tb - ta);
+        let lip = self.speed_over(ta, tb) + omega;
+        if !lip.is_finite() {
+            return false;
+        }
+        let tol = self.tol * (1.0 - 1e-9);
+        let mut t = ta;
+        for _ in 0..MAX_STEPS {
+            let played = quat::slerp(va, &vb, (t - ta) / (tb - ta));
+            let played = quat::normalized(&played).unwrap_or(*va);
+            let e = rotation_angle(&self.at(t), &played);
+            let room = tol - e;
+            if room <= 0.0 {
+                return false;
+            }
+            if lip == 0.0 {
+                return true;
+            }
+            t += room / lip;
+            if t >= tb {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// A necessary condition for [`RotationBound::within`]: the slerp within the bound at
+    /// the dense samples `(times[k], values[k])` strictly between its ends.
+    pub(super) fn screen(
+        &self,
+        ta: f64,
+        va: &Quat,
+        tb: f64,
+        vb: &Quat,
+        inside: impl Iterator<Item = (f64, Quat)>,
+    ) -> bool {
+        let vb = aligned(va, vb);
+        for (t, q) in inside {
+            let played = quat::slerp(va, &vb, (t - ta) / (tb - ta));
+            let played = quat::normalized(&played).unwrap_or(*va);
+            if rotation_angle(&q, &played) > self.tol {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+/// `b` or `-b`, whichever is nearer `a` (the slerp glTF plays takes the shortest path).
+fn aligned(a: &Quat, b: &Quat) -> Quat {
+    if quat::dot(a, b) < 0.0 {
+        b.map(|x| -x)
+    } else {
+        *b
+    }
+}
+
+/// Four numbers as a quaternion (zeros past the end).
+pub(super) fn quat_of(v: &[f64]) -> Quat {
+    let mut q = [0.0; 4];
+    for (o, x) in q.iter_mut().zip(v) {
+        *o = *x;
+    }
+    q
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bezier_with_equal_arcs_moves_at_most_three_times_its_arc() {
+        let c: [Quat; 4] = std::array::from_fn(|k| quat::exp(&[0.01 * k as f64, 0.0, 0.0]));
+        let v = bezier_speed(&c);
+        assert!(v >= 3.0 * 0.01 && v < 3.0 * 0.01 * 1.001, "{v}");
+    }
+}

@@ -1,0 +1,1 @@
+//! Tests of the reduction, against an independent evaluation.
