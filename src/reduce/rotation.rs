@@ -43,7 +43,7 @@ use crate::spline::{curve, smooth, Curve, Spline};
 use crate::track::{Interpolation, Track};
 
 /// The most error evaluations one proof may take before it gives up (and fails).
-const MAX_STEPS: usize = 200_000;
+const MAX_STEPS: usize = 2_000;
 
 /// The bound of one rotation track.
 pub(super) struct RotationBound {
