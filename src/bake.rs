@@ -431,7 +431,8 @@ fn reduce_sampled(
     let width = crate::spline::grid_width(track);
     let mut dense = vec![0f32; g.eval.len().saturating_mul(width)];
     let mut warnings = sample_track(track, g, opts, &mut dense)?;
-    let r = reduce_track(track, &opts.spline, tol, &g.times, &dense)?;
+    let quantize = crate::reduce::quantizes(track, &opts.quantize);
+    let r = reduce_track(track, &opts.spline, tol, &g.times, &dense, quantize)?;
     if r.unmet > 0 {
         warnings.push(Warning::new(
             Code::ReduceBoundUnmet,
@@ -500,6 +501,7 @@ fn bake_reduced(anims: &[AnimMeta], plan: &Plan<'_>, reduce: &ReduceFn<'_>) -> R
             }
             kept += times.len();
             s.times = Some(times);
+            s.quantized = r.quantized;
         }
     }
     baked.stats.reduced = Some(kept);
@@ -705,6 +707,7 @@ fn skeleton(anims: &[AnimMeta], plan: &Plan<'_>, values: Vec<Samples>) -> Baked 
                 width: track.width,
                 values,
                 times: None,
+                quantized: false,
             });
         }
     }

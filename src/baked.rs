@@ -33,4 +33,7 @@ pub struct BakedSampler {
     /// animation's shared times. Samplers of one animation with equal times share one input
     /// accessor.
     pub times: Option<Vec<f32>>,
+    /// Whether the output is stored as normalized int16 (`--quantize`): every value is then
+    /// `k / 32767` for an integer `k` in `-32767..=32767`, rounded to f32.
+    pub quantized: bool,
 }

@@ -142,7 +142,8 @@ pub use io::source::{parse_asset, read_asset, Asset};
 pub use io::write::{encode, write_atomic, Content, Encoded, OutputFormat, Sink};
 pub use kernels::memory::tune_allocator;
 pub use options::{
-    BakeOptions, Ends, LinearMode, Overshoot, PointerMode, RotationMode, SplineOptions, Tolerance,
+    BakeOptions, Ends, LinearMode, Overshoot, PointerMode, Quantize, RotationMode, SplineOptions,
+    Tolerance,
 };
 pub use process::{bake_file, bake_job, BakedFile, FileReport, Job};
 pub use samples::Samples;

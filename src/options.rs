@@ -117,6 +117,36 @@ pub struct BakeOptions {
     /// `--reduce`: each baked track reduced to as few LINEAR samples as keep what an engine
     /// plays within these bounds of the smooth curve (`None`: every grid sample is kept).
     pub reduce: Option<Tolerance>,
+    /// `--quantize`: which reduced outputs are stored as normalized 16-bit integers, their
+    /// rounding counted inside the `reduce` bound (no effect without `reduce`).
+    pub quantize: Quantize,
+}
+
+/// Which outputs of a reduced bake are stored as normalized int16 (`componentType` SHORT,
+/// `normalized: true`), as core glTF allows for rotations and morph weights.
+///
+/// `#[non_exhaustive]`: start from [`Quantize::default`] (nothing quantized).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub struct Quantize {
+    /// Rotation outputs (unit quaternions).
+    pub rotation: bool,
+    /// Morph weights outputs (a track with a weight outside [-1, 1] stays float).
+    pub weights: bool,
+}
+
+impl Quantize {
+    /// These settings with [`Quantize::rotation`] set.
+    pub fn with_rotation(mut self, on: bool) -> Self {
+        self.rotation = on;
+        self
+    }
+
+    /// These settings with [`Quantize::weights`] set.
+    pub fn with_weights(mut self, on: bool) -> Self {
+        self.weights = on;
+        self
+    }
 }
 
 /// The error bound of a reduced bake, per kind of channel, in `inspect --tolerance`'s units:
@@ -198,6 +228,12 @@ impl BakeOptions {
         self
     }
 
+    /// These options with [`BakeOptions::quantize`] set.
+    pub fn with_quantize(mut self, quantize: Quantize) -> Self {
+        self.quantize = quantize;
+        self
+    }
+
     /// These options with [`BakeOptions::reduce`] set.
     pub fn with_reduce(mut self, reduce: Option<Tolerance>) -> Self {
         self.reduce = reduce;
@@ -212,6 +248,7 @@ impl Default for BakeOptions {
             fps: 30.0,
             pointers: PointerMode::Bake,
             reduce: None,
+            quantize: Quantize::default(),
         }
     }
 }

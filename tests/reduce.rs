@@ -30,10 +30,15 @@ impl Out {
         Out { doc, bin }
     }
 
-    /// The floats of FLOAT accessor `i`, and its components per element.
+    /// The values of FLOAT or normalized SHORT accessor `i` (decoded as glTF says:
+    /// `max(k / 32767, -1)`), and its components per element.
     fn floats(&self, i: u64) -> (Vec<f64>, usize) {
         let a = &self.doc["accessors"][i as usize];
-        assert_eq!(a["componentType"], 5126, "accessors[{i}] is not FLOAT");
+        let short = a["componentType"] == 5122;
+        assert!(
+            a["componentType"] == 5126 || (short && a["normalized"] == true),
+            "accessors[{i}] is neither FLOAT nor normalized SHORT"
+        );
         let comps = match a["type"].as_str().unwrap() {
             "SCALAR" => 1,
             "VEC2" => 2,
@@ -44,11 +49,19 @@ impl Out {
         let v = &self.doc["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
         let start = v["byteOffset"].as_u64().unwrap_or(0) + a["byteOffset"].as_u64().unwrap_or(0);
         let n = a["count"].as_u64().unwrap() as usize * comps;
-        let bytes = &self.bin[start as usize..start as usize + 4 * n];
-        let vals = bytes
-            .chunks_exact(4)
-            .map(|c| f64::from(f32::from_le_bytes([c[0], c[1], c[2], c[3]])))
-            .collect();
+        let size = if short { 2 } else { 4 };
+        let bytes = &self.bin[start as usize..start as usize + size * n];
+        let vals = if short {
+            bytes
+                .chunks_exact(2)
+                .map(|c| (f64::from(i16::from_le_bytes([c[0], c[1]])) / 32767.0).max(-1.0))
+                .collect()
+        } else {
+            bytes
+                .chunks_exact(4)
+                .map(|c| f64::from(f32::from_le_bytes([c[0], c[1], c[2], c[3]])))
+                .collect()
+        };
         (vals, comps)
     }
 }
@@ -310,15 +323,35 @@ fn every_kind_plays_within_the_tolerance_between_kept_samples() {
     ];
     let mut kinds: Vec<Kind> = Vec::new();
     for (input, name) in &cases {
-        for (k, spec) in [
-            (1.0, "--reduce"),
-            (
-                10.0,
-                "--reduce=translation=0.01,rotation=1,scale=0.01,weights=0.01,other=0.01",
-            ),
+        let ten = "--reduce=translation=0.01,rotation=1,scale=0.01,weights=0.01,other=0.01";
+        for (k, spec, quantize) in [
+            (1.0, "--reduce", false),
+            (10.0, ten, false),
+            (1.0, "--reduce", true),
         ] {
-            let out = dir.path().join(format!("{name}-{k}.gltf"));
-            let stderr = bake(input, &out, &["--fps", "120", spec]);
+            let out = dir.path().join(format!("{name}-{k}-{quantize}.gltf"));
+            let mut args = vec!["--fps", "120", spec];
+            if quantize {
+                args.extend(["--quantize", "rotation,weights"]);
+            }
+            let stderr = bake(input, &out, &args);
+            if quantize {
+                // Every case has a rotation or weights channel: some output is SHORT.
+                let o = Out::read(&out);
+                let shorts = o.doc["accessors"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .filter(|a| a["componentType"] == 5122 && a["normalized"] == true)
+                    .count();
+                assert!(shorts > 0, "{name}: no quantized output");
+                if common::validator_available() {
+                    common::assert_no_new_findings(
+                        &common::validate_one(input),
+                        &common::validate_one(&out),
+                    );
+                }
+            }
             assert!(!stderr.contains("REDUCE_BOUND_UNMET"), "{name}: {stderr}");
             assert!(stderr.contains("kept by --reduce"), "{stderr}");
             let worst = assert_within(input, &out, &SplineOptions::default(), k);

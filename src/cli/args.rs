@@ -275,6 +275,19 @@ pub struct BakeArgs {
         help_heading = CURVE
     )]
     pub reduce: Option<String>,
+    /// With --reduce: store these outputs as normalized int16, the rounding within SPEC.
+    ///
+    /// `rotation`, `weights` or both (`rotation,weights`), as core glTF allows; a weights
+    /// track with a value outside [-1, 1] stays float.
+    #[arg(
+        long,
+        value_name = "KIND,...",
+        value_delimiter = ',',
+        value_parser = ["rotation", "weights"],
+        requires = "reduce",
+        help_heading = CURVE
+    )]
+    pub quantize: Vec<String>,
     #[command(flatten)]
     pub curve: CurveArgs,
     /// One JSON object per file on stdout (JSON Lines), then a summary object.

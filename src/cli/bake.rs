@@ -22,6 +22,9 @@ pub fn bake_command(args: &BakeArgs) -> Result<ExitCode, Error> {
             .map_err(|m| Error::usage(Code::InvalidOption, format!("--reduce {spec}: {m}")))?;
         opts.reduce = Some(gltf_resample::reduce::tolerance_of(&per));
     }
+    opts.quantize = gltf_resample::Quantize::default()
+        .with_rotation(args.quantize.iter().any(|k| k == "rotation"))
+        .with_weights(args.quantize.iter().any(|k| k == "weights"));
     let dest = match (&args.output, &args.out_dir, args.in_place) {
         (Some(o), _, _) => Destination::File(o.clone()),
         (_, Some(d), _) => Destination::OutDir(d.clone()),

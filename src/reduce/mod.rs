@@ -50,6 +50,27 @@ pub struct Reduced {
     pub constant: bool,
     /// Spans of adjacent grid samples that exceed the bound (kept as they are).
     pub unmet: usize,
+    /// Whether `values` are normalized int16 steps (`k / 32767`, see [`quantized`]).
+    pub quantized: bool,
+}
+
+/// The steps of a normalized int16: `k / 32767`.
+const STEPS: f64 = 32767.0;
+
+/// `v` rounded to the nearest normalized int16 value `k / 32767` (as f32), for `v` in
+/// [-1, 1]: the value an engine decodes from the stored `k`.
+pub fn quantized(v: f32) -> f32 {
+    ((f64::from(v) * STEPS).round().clamp(-STEPS, STEPS) / STEPS) as f32
+}
+
+/// Whether `--quantize` asks for `track`'s outputs as normalized int16: rotations, and
+/// morph weights (node, mesh or pointer).
+pub fn quantizes(track: &Track, q: &crate::options::Quantize) -> bool {
+    if track.is_rotation() {
+        q.rotation
+    } else {
+        q.weights && Kind::of(track) == Kind::Weights
+    }
 }
 
 /// `inspect --tolerance`'s defaults: 0.001 for translation, scale (relative), weights and
@@ -97,8 +118,19 @@ pub fn reduce_track(
     tol: &Tolerance,
     times: &[f32],
     dense: &[f32],
+    quantize: bool,
 ) -> Result<Reduced> {
     let w = grid_width(track);
+    // Quantized outputs: the candidates are the stored steps themselves, so every check
+    // below measures what an engine decodes (weights outside [-1, 1] stay float).
+    let quantize = quantize && dense.iter().all(|v| (-1.0..=1.0).contains(v));
+    let stepped: Vec<f32>;
+    let dense = if quantize {
+        stepped = dense.iter().map(|&v| quantized(v)).collect();
+        &stepped[..]
+    } else {
+        dense
+    };
     let n = times.len();
     if w == 0 || dense.len() != n.saturating_mul(w) {
         return Err(Error::new(
@@ -139,6 +171,7 @@ pub fn reduce_track(
             values: dense.to_vec(),
             constant: false,
             unmet: 0,
+            quantized: quantize,
         });
     }
     let (t0, t1) = (t(0), t(n - 1));
@@ -155,7 +188,12 @@ pub fn reduce_track(
                         .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
                             (lo.min(v), hi.max(v))
                         });
-                    ((f64::from(lo) + f64::from(hi)) / 2.0) as f32
+                    let m = ((f64::from(lo) + f64::from(hi)) / 2.0) as f32;
+                    if quantize {
+                        quantized(m)
+                    } else {
+                        m
+                    }
                 })
                 .collect();
             let v: Vec<f64> = mid.iter().map(|&x| f64::from(x)).collect();
@@ -176,7 +214,16 @@ pub fn reduce_track(
                 }
             }
             let mean = quat::normalized(&sum).unwrap_or(first);
-            let stored: Vec<f32> = mean.iter().map(|&x| x as f32).collect();
+            let stored: Vec<f32> = mean
+                .iter()
+                .map(|&x| {
+                    if quantize {
+                        quantized(x as f32)
+                    } else {
+                        x as f32
+                    }
+                })
+                .collect();
             let q = quat::normalized(&quat_of(
                 &stored.iter().map(|&x| f64::from(x)).collect::<Vec<_>>(),
             ))
@@ -192,6 +239,7 @@ pub fn reduce_track(
             values,
             constant: true,
             unmet: 0,
+            quantized: quantize,
         });
     }
 
@@ -227,6 +275,7 @@ pub fn reduce_track(
         values,
         constant: false,
         unmet,
+        quantized: quantize,
     })
 }
 
@@ -245,7 +294,7 @@ pub fn kept_samples(
     let w = grid_width(track);
     let mut dense = vec![0f32; g.eval.len() * w];
     sample_grid_into(track, opts, &g.eval, &mut dense)?;
-    let r = reduce_track(track, opts, tol, &g.times, &dense)?;
+    let r = reduce_track(track, opts, tol, &g.times, &dense, false)?;
     Ok(if r.constant { 1 } else { r.times.len() })
 }
 

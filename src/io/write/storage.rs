@@ -152,6 +152,50 @@ fn push_floats(
     Ok(index)
 }
 
+/// `componentType` SHORT.
+const SHORT: u32 = 5122;
+
+/// Append `values` (each `k / 32767` rounded to f32, `--quantize`) as a new bufferView of
+/// little-endian int16 `k` and a normalized SHORT accessor over it; returns the accessor's
+/// index.
+fn push_shorts(
+    doc: &mut Value,
+    bin: &mut Content,
+    values: &[f32],
+    count: usize,
+    ty: &str,
+) -> Result<usize> {
+    bin.pad_to(0);
+    let offset = bin.len();
+    let bytes: Vec<u8> = values
+        .iter()
+        .flat_map(|&v| {
+            let k = (f64::from(v) * 32767.0).round().clamp(-32767.0, 32767.0) as i16;
+            k.to_le_bytes()
+        })
+        .collect();
+    let byte_length = bytes.len();
+    bin.push_vec(bytes);
+    let views = array_mut(doc, "bufferViews")?;
+    let view = views.len();
+    let mut v = Map::new();
+    v.insert("buffer".into(), Value::from(0));
+    v.insert("byteOffset".into(), Value::from(offset));
+    v.insert("byteLength".into(), Value::from(byte_length));
+    views.push(Value::Object(v));
+
+    let accessors = array_mut(doc, "accessors")?;
+    let index = accessors.len();
+    let mut a = Map::new();
+    a.insert("bufferView".into(), Value::from(view));
+    a.insert("componentType".into(), Value::from(SHORT));
+    a.insert("normalized".into(), Value::from(true));
+    a.insert("count".into(), Value::from(count));
+    a.insert("type".into(), Value::from(ty));
+    accessors.push(Value::Object(a));
+    Ok(index)
+}
+
 /// Whether each baked sampler's values are all finite, sampler by sampler in document
 /// order, the samplers in parallel (one pass each without an early exit: it vectorizes).
 pub(super) fn all_finite(baked: &[BakedAnimation]) -> Vec<bool> {
@@ -278,7 +322,11 @@ pub(super) fn append_baked(
                     "baked output values are not finite",
                 ));
             }
-            let output = push_floats(doc, bin, s.values, count, s.accessor_type, None)?;
+            let output = if s.quantized {
+                push_shorts(doc, bin, &s.values, count, s.accessor_type)?
+            } else {
+                push_floats(doc, bin, s.values, count, s.accessor_type, None)?
+            };
             let sampler = doc
                 .get_mut("animations")
                 .and_then(|a| a.get_mut(anim.index))

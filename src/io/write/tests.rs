@@ -153,6 +153,7 @@ fn baked() -> Vec<BakedAnimation> {
                 width: 3,
                 values: values0.into(),
                 times: None,
+                quantized: false,
             }],
         },
         BakedAnimation {
@@ -164,6 +165,7 @@ fn baked() -> Vec<BakedAnimation> {
                 width: 4,
                 values: values1.into(),
                 times: None,
+                quantized: false,
             }],
         },
     ]
