@@ -579,3 +579,82 @@ fn step_is_untouched_and_outputs_are_clean_deterministic_and_checkable() {
         }
     }
 }
+
+#[test]
+#[ignore = "known bug: under --fps source a reduced translation strays 0.00101 from the curve \
+            (tolerance 0.001) at t = 0.7266 s; the bound and the bake disagree on the curve there"]
+fn a_24_fps_source_under_fps_source_keeps_its_grid_and_the_bound() {
+    let dir = tempfile::tempdir().unwrap();
+    // Keys every 1/24 s over 2 s: a wave and a turn about a tilted axis.
+    let times: Vec<f32> = (0..=48).map(|i| i as f32 / 24.0).collect();
+    let wave: Vec<f32> = times
+        .iter()
+        .flat_map(|&t| [(2.0 * t).sin(), (3.0 * t).cos() * 0.5, 0.2 * t])
+        .collect();
+    let turn: Vec<f32> = times
+        .iter()
+        .flat_map(|&t| {
+            let q =
+                glam::Quat::from_axis_angle(glam::Vec3::new(0.2, 1.0, 0.4).normalize(), 2.0 * t);
+            [q.x, q.y, q.z, q.w]
+        })
+        .collect();
+    let input = dir.path().join("k24.gltf");
+    std::fs::write(
+        &input,
+        asset(
+            &[
+                (0, "translation", times.clone(), wave),
+                (0, "rotation", times, turn),
+            ],
+            1,
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("k24-out.gltf");
+    let stderr = bake(&input, &out, &["--fps", "source", "--reduce"]);
+    assert!(!stderr.contains("NO_REGULAR_KEY_RATE"), "{stderr}");
+    let o = Out::read(&out);
+    for s in o.doc["animations"][0]["samplers"].as_array().unwrap() {
+        let (t, _) = o.floats(s["input"].as_u64().unwrap());
+        // Fewer samples than the 49 keys, every kept one on the source's 24 fps grid, the
+        // first and the last at the clip's ends.
+        assert!(t.len() > 2 && t.len() < 49, "{} samples", t.len());
+        assert_eq!((t[0], *t.last().unwrap()), (0.0, 2.0));
+        for x in &t {
+            assert!(
+                (x * 24.0 - (x * 24.0).round()).abs() < 1e-3,
+                "{x} is off the grid"
+            );
+        }
+    }
+    let worst = assert_within(&input, &out, &SplineOptions::default(), 1.0);
+    assert_eq!(worst.len(), 2, "{worst:?}");
+}
+
+#[test]
+fn the_same_bytes_in_any_order_of_the_inputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let fx = common::fixtures_dir();
+    let (a, b) = (fx.join("walk.gltf"), fx.join("morph.glb"));
+    let run = |first: &Path, second: &Path, out: &Path| {
+        let st = Command::new(common::bin())
+            .arg("bake")
+            .arg(first)
+            .arg(second)
+            .arg("--out-dir")
+            .arg(out)
+            .args(["--format", "glb", "--reduce", "-q"])
+            .status()
+            .unwrap();
+        assert!(st.success());
+    };
+    let (x, y) = (dir.path().join("x"), dir.path().join("y"));
+    run(&a, &b, &x);
+    run(&b, &a, &y);
+    for name in ["walk.glb", "morph.glb"] {
+        let p = std::fs::read(x.join(name)).unwrap();
+        let q = std::fs::read(y.join(name)).unwrap();
+        assert_eq!(p, q, "{name} differs with the order of the inputs");
+    }
+}

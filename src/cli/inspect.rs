@@ -49,7 +49,8 @@ pub fn inspect_options(curve: &CurveArgs, tolerance: &str) -> Result<InspectOpti
 /// `inspect`: every file reported (an unreadable one as an error line), exit 2 if any could
 /// not be read, else 1 if any channel exceeds a threshold, else 0.
 pub fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
-    let mut opts = inspect_options(&args.curve, &args.tolerance)?;
+    let mut opts = inspect_options(&args.curve, &args.tolerance)?
+        .with_kept_samples(gltf_resample::reduce::kept_for_inspect);
     opts.gates.bake_error = per_kind(PerKind::default(), &args.max_bake_error, "--max-bake-error")?;
     opts.gates.overshoot = per_kind(PerKind::default(), &args.max_overshoot, "--max-overshoot")?;
     opts.gates.kink = per_kind(PerKind::default(), &args.max_kink, "--max-kink")?;

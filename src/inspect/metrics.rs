@@ -161,6 +161,9 @@ pub struct BakeMetrics {
     pub min_fps: Option<u32>,
     /// The tolerance `min_fps` was found for.
     pub tolerance: f64,
+    /// The samples a `--reduce` bake at `fps` and the inspect tolerances would keep (of
+    /// `samples`; a constant counts 1), [`crate::reduce::kept_samples`]; `None` until set.
+    pub reduce_kept: Option<usize>,
 }
 
 /// Everything measured about one channel.
@@ -314,6 +317,7 @@ pub(super) fn bake_metrics(
         at_time,
         min_fps,
         tolerance: opts.tolerance,
+        reduce_kept: None,
     })
 }
 

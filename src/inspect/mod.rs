@@ -139,6 +139,8 @@ pub struct Gates {
 ///
 /// `#[non_exhaustive]`: start from [`InspectOptions::default`] (the bake's default curve at
 /// 30 fps, the default tolerances, no gates) and set what differs.
+// `kept_samples` compares by address: two options are equal when they name the same function.
+#[allow(unpredictable_function_pointer_comparisons)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct InspectOptions {
@@ -151,6 +153,22 @@ pub struct InspectOptions {
     pub tolerance: PerKind,
     /// The CI thresholds.
     pub gates: Gates,
+    /// How many samples a `--reduce` bake would keep of a track (the `REDUCE` column and
+    /// `bake.reduce_kept`); `None`: not measured. The CLI sets
+    /// [`crate::reduce::kept_for_inspect`].
+    pub kept_samples: Option<KeptSamplesFn>,
+}
+
+/// How many samples a `--reduce` bake would keep of `track` under the curve options, the
+/// tolerances, at a grid rate, over the animation's time range.
+pub type KeptSamplesFn = fn(&Track, &SplineOptions, &PerKind, f64, (f64, f64)) -> Option<usize>;
+
+impl InspectOptions {
+    /// With the samples a `--reduce` bake would keep measured by `f`.
+    pub fn with_kept_samples(mut self, f: KeptSamplesFn) -> Self {
+        self.kept_samples = Some(f);
+        self
+    }
 }
 
 impl Default for InspectOptions {
@@ -160,6 +178,7 @@ impl Default for InspectOptions {
             fps: Fps::default(),
             tolerance: PerKind::default_tolerance(),
             gates: Gates::default(),
+            kept_samples: None,
         }
     }
 }
@@ -450,6 +469,9 @@ pub fn inspect_set(
                 tolerance: tol,
             };
             r.metrics = measure(track, range, r.baked, &mo);
+            if let (Some(f), Some(b)) = (opts.kept_samples, r.metrics.bake.as_mut()) {
+                b.reduce_kept = f(track, &opts.spline, &opts.tolerance, fps, range);
+            }
             r.exceeded = check_gates(r.kind, &r.metrics, &opts.gates);
             r
         })

@@ -111,7 +111,7 @@ pub fn flags(r: &ChannelReport) -> Vec<String> {
 }
 
 /// The table columns, header first.
-const HEADER: [&str; 14] = [
+const HEADER: [&str; 15] = [
     "ANIM",
     "TARGET",
     "PATH",
@@ -126,6 +126,7 @@ const HEADER: [&str; 14] = [
     "C2 JUMP",
     "BAKE ERR",
     "MIN FPS",
+    "REDUCE",
 ];
 
 fn row(r: &ChannelReport) -> Vec<String> {
@@ -186,6 +187,10 @@ fn row(r: &ChannelReport) -> Vec<String> {
                     .map(|f| f.to_string())
                     .unwrap_or_else(|| ">1000".into())
             })
+            .unwrap_or_else(dash),
+        m.bake
+            .as_ref()
+            .and_then(|b| b.reduce_kept.map(|k| format!("{k}/{}", b.samples)))
             .unwrap_or_else(dash),
     ]
 }
@@ -415,6 +420,7 @@ pub fn channel_json(r: &ChannelReport) -> Value {
             "unit": match r.kind { Kind::Rotation => "degrees", Kind::Scale => "relative", _ => "units" },
             "tolerance": jnum(b.tolerance),
             "min_fps": b.min_fps,
+            "reduce_kept": b.reduce_kept,
         })),
         "exceeded": r.exceeded,
     })

@@ -2,9 +2,10 @@
 //! bound of the smooth curve at every time of the clip, not only at the samples dropped.
 //!
 //! The candidates are the track's dense samples on its animation's grid (the values the
-//! bake wrote, as stored in f32); the kept ones are the fewest that a chain of spans can
-//! join with every span within the bound ([`path`]: a shortest path, better than a greedy
-//! walk). The first and the last sample are always kept, so a reduced track starts at its
+//! bake wrote, as stored in f32), each also with values moved off the curve by up to the
+//! bound where that lets a span reach further ([`candidates`]); the kept ones are the
+//! fewest that a chain of spans can join with every span within the bound ([`path`]: a
+//! shortest path, better than a greedy walk). The first and the last sample are always kept, so a reduced track starts at its
 //! clip's start and ends at its end. A track whose whole clip fits one value (within the
 //! bound, for example a hold with noise below it) becomes a constant: one value, written as
 //! one key, or two at the clip's ends where the animation has no other track that spans it
@@ -23,6 +24,7 @@
 //! Data flows one way: this module reads tracks, curves (`spline`) and `inspect`'s closed
 //! forms; the bake calls it per track; the writer sees only the kept samples.
 
+mod candidates;
 mod path;
 mod rotation;
 mod vector;
@@ -35,6 +37,7 @@ use crate::options::{SplineOptions, Tolerance};
 use crate::spline::quat::{self, Quat};
 use crate::spline::{grid_width, sample_grid_into};
 use crate::track::Track;
+use candidates::{Candidates, SHIFT};
 use rotation::{quat_of, RotationBound};
 use vector::VectorBound;
 
@@ -228,7 +231,7 @@ pub fn reduce_track(
                 &stored.iter().map(|&x| f64::from(x)).collect::<Vec<_>>(),
             ))
             .unwrap_or(first);
-            b.within(t0, &q, t1, &q).then_some(stored)
+            b.within(t0, &q, t1, &q, n).then_some(stored)
         }
     };
     if let Some(v) = constant {
@@ -243,32 +246,51 @@ pub fn reduce_track(
         });
     }
 
+    let levels = SHIFT.len();
+    let cands = match &bound {
+        Bound::Vector(_) => {
+            let relative = Kind::of(track) == Kind::Scale;
+            Candidates::vector(track, dense, w, bound_for(track, tol), relative, quantize)
+        }
+        Bound::Rotation(_) => Candidates::rotation(dense, tol.rotation.to_radians(), quantize),
+    };
+    let cand = |k: usize, a: usize| -> Vec<f64> {
+        cands.get(k, a).iter().map(|&x| f64::from(x)).collect()
+    };
+    let cand_unit =
+        |k: usize, a: usize| quat::normalized(&quat_of(&cand(k, a))).unwrap_or(quat::IDENTITY);
     let (path, unmet) = match &bound {
         Bound::Vector(b) => {
-            let mut ok = |i: usize, j: usize| b.within(t(i), &value(i), t(j), &value(j));
-            let mut ok2 = |i: usize, j: usize| b.within(t(i), &value(i), t(j), &value(j));
-            path::shortest(n, &mut ok, &mut ok2)
+            let mut ok = |i: usize, a: usize, j: usize, c: usize| {
+                b.within(t(i), &cand(i, a), t(j), &cand(j, c))
+            };
+            let mut ok2 = |i: usize, a: usize, j: usize, c: usize| {
+                b.within(t(i), &cand(i, a), t(j), &cand(j, c))
+            };
+            path::shortest(n, levels, &mut ok, &mut ok2)
         }
         Bound::Rotation(b) => {
-            let mut screen = |i: usize, j: usize| {
+            let mut screen = |i: usize, a: usize, j: usize, c: usize| {
                 let (ta, tb) = (t(i), t(j));
                 b.screen(
                     ta,
-                    &unit(i),
+                    &cand_unit(i, a),
                     tb,
-                    &unit(j),
+                    &cand_unit(j, c),
                     (i + 1..j).map(|k| (t(k), unit(k))),
                 )
             };
-            let mut prove = |i: usize, j: usize| b.within(t(i), &unit(i), t(j), &unit(j));
-            path::shortest(n, &mut screen, &mut prove)
+            let mut prove = |i: usize, a: usize, j: usize, c: usize| {
+                b.within(t(i), &cand_unit(i, a), t(j), &cand_unit(j, c), j - i)
+            };
+            path::shortest(n, levels, &mut screen, &mut prove)
         }
     };
     let mut kept_times = Vec::with_capacity(path.len());
     let mut values = Vec::with_capacity(path.len() * w);
-    for &k in &path {
+    for &(k, a) in &path {
         kept_times.push(times[k]);
-        values.extend_from_slice(dense.get(k * w..(k + 1) * w).unwrap_or_default());
+        values.extend_from_slice(cands.get(k, a));
     }
     Ok(Reduced {
         times: kept_times,
@@ -296,6 +318,18 @@ pub fn kept_samples(
     sample_grid_into(track, opts, &g.eval, &mut dense)?;
     let r = reduce_track(track, opts, tol, &g.times, &dense, false)?;
     Ok(if r.constant { 1 } else { r.times.len() })
+}
+
+/// [`kept_samples`] under `inspect`'s tolerances (a [`crate::inspect::KeptSamplesFn`]):
+/// `None` where the track cannot be reduced (the bake reports why).
+pub fn kept_for_inspect(
+    track: &Track,
+    opts: &SplineOptions,
+    tol: &PerKind,
+    fps: f64,
+    range: (f64, f64),
+) -> Option<usize> {
+    kept_samples(track, opts, &tolerance_of(tol), fps, range).ok()
 }
 
 #[cfg(test)]

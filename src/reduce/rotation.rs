@@ -42,8 +42,14 @@ use crate::spline::quat::{self, Quat};
 use crate::spline::{curve, smooth, Curve, Spline};
 use crate::track::{Interpolation, Track};
 
-/// The most error evaluations one proof may take before it gives up (and fails).
-const MAX_STEPS: usize = 2_000;
+/// The error evaluations one proof may take before it gives up (and fails): this many, plus
+/// [`STEPS_PER_SAMPLE`] per dense sample the span covers, so a long span of a smooth curve
+/// gets the steps it needs and a short span whose error sits at the bound (a grid too
+/// coarse for the curve) fails soon.
+const BASE_STEPS: usize = 200;
+
+/// See [`BASE_STEPS`].
+const STEPS_PER_SAMPLE: usize = 250;
 
 /// The bound of one rotation track.
 pub(super) struct RotationBound {
@@ -218,10 +224,11 @@ impl RotationBound {
         quat::normalized(&out).unwrap_or(quat::IDENTITY)
     }
 
-    /// Whether the slerp from `(ta, va)` to `(tb, vb)` (unit quaternions) stays within the
-    /// bound at every time of `[ta, tb]`: the proof of the module doc.
-    pub(super) fn within(&self, ta: f64, va: &Quat, tb: f64, vb: &Quat) -> bool {
-        if !(tb > ta) {
+    /// Whether the slerp from `(ta, va)` to `(tb, vb)` (unit quaternions), a span over
+    /// `samples` dense samples, stays within the bound at every time of `[ta, tb]`: the
+    /// proof of the module doc.
+    pub(super) fn within(&self, ta: f64, va: &Quat, tb: f64, vb: &Quat, samples: usize) -> bool {
+        if tb.partial_cmp(&ta) != Some(std::cmp::Ordering::Greater) {
             return false;
         }
         let vb = aligned(va, vb);
@@ -232,7 +239,8 @@ impl RotationBound {
         }
         let tol = self.tol * (1.0 - 1e-9);
         let mut t = ta;
-        for _ in 0..MAX_STEPS {
+        let steps = BASE_STEPS.saturating_add(STEPS_PER_SAMPLE.saturating_mul(samples));
+        for _ in 0..steps {
             let played = quat::slerp(va, &vb, (t - ta) / (tb - ta));
             let played = quat::normalized(&played).unwrap_or(*va);
             let e = rotation_angle(&self.at(t), &played);
@@ -299,6 +307,6 @@ mod tests {
     fn a_bezier_with_equal_arcs_moves_at_most_three_times_its_arc() {
         let c: [Quat; 4] = std::array::from_fn(|k| quat::exp(&[0.01 * k as f64, 0.0, 0.0]));
         let v = bezier_speed(&c);
-        assert!(v >= 3.0 * 0.01 && v < 3.0 * 0.01 * 1.001, "{v}");
+        assert!((3.0 * 0.01..3.0 * 0.01 * 1.001).contains(&v), "{v}");
     }
 }

@@ -8,7 +8,9 @@
 //! at a root of its derivative, a quadratic ([`quadratic_roots_in`]): exact, not sampled.
 //! The distance of all components together is bounded by the square root of the sum of each
 //! component's largest square, which is never below the true largest distance (and equal to
-//! it for one component). Scale is relative: that distance over a lower bound of the
+//! it for one component); where that bound exceeds the tolerance but the exact distance at
+//! the components' peaks does not, the piece is halved and each half bounded again (a few
+//! times), so components that peak at different times do not cost samples. Scale is relative: that distance over a lower bound of the
 //! curve's length on the piece (each component's smallest magnitude there, from its range).
 
 use crate::inspect::cubic::{quadratic_roots_in, range_on, Piecewise};
@@ -82,7 +84,10 @@ impl VectorBound {
     /// `(ta, va)` to `(tb, vb)` against the curve on `[ta, tb]`.
     pub(super) fn error(&self, ta: f64, va: &[f64], tb: f64, vb: &[f64]) -> f64 {
         let w = self.pw.width;
-        if !(tb > ta) || va.len() != w || vb.len() != w {
+        if tb.partial_cmp(&ta) != Some(std::cmp::Ordering::Greater)
+            || va.len() != w
+            || vb.len() != w
+        {
             return f64::INFINITY;
         }
         let span = tb - ta;
@@ -97,10 +102,8 @@ impl VectorBound {
         let after = (tb > d1).then(|| (ta.max(d1), tb, &self.last));
         for (lo, hi, held) in [before, after].into_iter().flatten() {
             let mut sq = 0.0;
-            for c in 0..w {
-                let m = (held[c] - line(c, lo))
-                    .abs()
-                    .max((held[c] - line(c, hi)).abs());
+            for (c, h) in held.iter().enumerate().take(w) {
+                let m = (h - line(c, lo)).abs().max((h - line(c, hi)).abs());
                 sq += m * m;
             }
             let mut err = sq.sqrt();
@@ -122,33 +125,20 @@ impl VectorBound {
                 let end = self.pw.times.get(i + 1).copied().unwrap_or(hi).min(hi);
                 if dt > 0.0 && end > a {
                     let (s0, s1) = ((a - t_i) / dt, (end - t_i) / dt);
-                    let (mut sq, mut len_sq) = (0.0, 0.0);
-                    for (c, co) in seg.iter().enumerate() {
-                        let slope = (vb[c] - va[c]) / span;
-                        let alpha = va[c] + slope * (t_i - ta);
-                        let beta = slope * dt;
-                        let e = [co[0] - alpha, co[1] - beta, co[2], co[3]];
-                        let mut m = eval(&e, s0).abs().max(eval(&e, s1).abs());
-                        let (roots, k) = quadratic_roots_in(e[1], 2.0 * e[2], 3.0 * e[3], s0, s1);
-                        for r in roots.iter().take(k) {
-                            m = m.max(eval(&e, *r).abs());
-                        }
-                        sq += m * m;
-                        if self.relative {
-                            let (mn, mx) = range_on(co, s0, s1);
-                            let small = if mn <= 0.0 && mx >= 0.0 {
-                                0.0
-                            } else {
-                                mn.abs().min(mx.abs())
-                            };
-                            len_sq += small * small;
-                        }
-                    }
-                    let mut err = sq.sqrt();
-                    if self.relative {
-                        err /= len_sq.sqrt().max(MIN_SCALE);
-                    }
-                    worst = worst.max(err);
+                    // Per component, the error curve minus line as a cubic in the piece's
+                    // parameter.
+                    let errs: Vec<[f64; 4]> = seg
+                        .iter()
+                        .enumerate()
+                        .map(|(c, co)| {
+                            let slope = (vb[c] - va[c]) / span;
+                            let alpha = va[c] + slope * (t_i - ta);
+                            let beta = slope * dt;
+                            [co[0] - alpha, co[1] - beta, co[2], co[3]]
+                        })
+                        .collect();
+                    let rel = self.relative.then_some(seg);
+                    worst = worst.max(self.refined(&errs, rel, s0, s1, REFINE_DEPTH));
                 }
                 a = end;
                 i += 1;
@@ -156,7 +146,93 @@ impl VectorBound {
         }
         worst
     }
+    /// The error of one piece on `[s0, s1]` of its parameter, `errs` per component (curve
+    /// minus line, cubics), relative to the curve `rel`'s length for scale: an upper bound
+    /// where it is within the bound. The bound of several components (the root of the sum
+    /// of each one's largest square) is loose where they peak at different times; where it
+    /// exceeds the bound but the exact distance at the components' peaks does not, the
+    /// interval is halved and each half bounded again, up to `depth` times; where the
+    /// halving runs out the loose bound stands (so a span may fail that would hold, never
+    /// the other way).
+    fn refined(
+        &self,
+        errs: &[[f64; 4]],
+        rel: Option<&[[f64; 4]]>,
+        s0: f64,
+        s1: f64,
+        depth: u32,
+    ) -> f64 {
+        let mut sq = 0.0;
+        // The times where a component peaks: the exact distance there is a lower bound.
+        let mut peaks = [s0; 2 + MAX_PEAK_COMPONENTS];
+        peaks[1] = s1;
+        let mut np = 2;
+        for e in errs {
+            let (mut m, mut at) = (eval(e, s0).abs(), s0);
+            if eval(e, s1).abs() > m {
+                (m, at) = (eval(e, s1).abs(), s1);
+            }
+            let (roots, k) = quadratic_roots_in(e[1], 2.0 * e[2], 3.0 * e[3], s0, s1);
+            for r in roots.iter().take(k) {
+                if eval(e, *r).abs() > m {
+                    (m, at) = (eval(e, *r).abs(), *r);
+                }
+            }
+            sq += m * m;
+            if np < peaks.len() {
+                peaks[np] = at;
+                np += 1;
+            }
+        }
+        let len = |lo: f64, hi: f64| -> f64 {
+            let Some(curve) = rel else { return 1.0 };
+            let mut len_sq = 0.0;
+            for co in curve {
+                let (mn, mx) = range_on(co, lo, hi);
+                let small = if mn <= 0.0 && mx >= 0.0 {
+                    0.0
+                } else {
+                    mn.abs().min(mx.abs())
+                };
+                len_sq += small * small;
+            }
+            len_sq.sqrt().max(MIN_SCALE)
+        };
+        let upper = sq.sqrt() / len(s0, s1);
+        if upper <= self.tol || depth == 0 || errs.len() < 2 && rel.is_none() {
+            return upper;
+        }
+        // The exact distance at the peaks, over the largest length there (for scale).
+        let lower = peaks.iter().take(np).fold(0.0f64, |acc, &s| {
+            let d: f64 = errs.iter().map(|e| eval(e, s).powi(2)).sum::<f64>().sqrt();
+            let l = rel.map_or(1.0, |curve| {
+                curve
+                    .iter()
+                    .map(|co| eval(co, s).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+                    .max(MIN_SCALE)
+            });
+            acc.max(d / l)
+        });
+        if lower > self.tol {
+            return lower;
+        }
+        let mid = 0.5 * (s0 + s1);
+        let a = self.refined(errs, rel, s0, mid, depth - 1);
+        if a > self.tol {
+            return a;
+        }
+        a.max(self.refined(errs, rel, mid, s1, depth - 1))
+    }
 }
+
+/// How many times [`VectorBound`] halves a piece where its bound of several components is
+/// loose.
+const REFINE_DEPTH: u32 = 6;
+
+/// The components whose peaks give the lower bound (the first ones; more only cost time).
+const MAX_PEAK_COMPONENTS: usize = 16;
 
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
@@ -204,5 +280,23 @@ mod tests {
         let b = VectorBound::new(&t, &SplineOptions::default(), 0.5, false).unwrap();
         let e = b.error(0.0, &[0.0], 2.0, &[0.0]);
         assert!((e - 1.0).abs() < 1e-9, "{e}");
+    }
+
+    #[test]
+    fn components_that_peak_at_different_times_are_not_summed() {
+        // A straight curve; the chord's start is 0.01 off in x, its end 0.01 off in y.
+        // The errors peak at the two ends, so the distance is 0.01 at most, not 0.0141.
+        let t = track(
+            &[0.0, 1.0],
+            &[0.0, 0.0, 1.0, 1.0],
+            2,
+            TargetPath::Translation,
+        );
+        let b = VectorBound::new(&t, &SplineOptions::default(), 0.012, false).unwrap();
+        let e = b.error(0.0, &[0.01, 0.0], 1.0, &[1.0, 1.01]);
+        assert!((0.01 - 1e-12..=0.012).contains(&e), "{e}");
+        assert!(b.within(0.0, &[0.01, 0.0], 1.0, &[1.0, 1.01]));
+        // Off by 0.013 at one end: over the bound, found as such.
+        assert!(!b.within(0.0, &[0.013, 0.0], 1.0, &[1.0, 1.01]));
     }
 }

@@ -718,6 +718,7 @@ fn weights_count_is_times_times_width() {
         width: 2,
         values: vec![0.0, 1.0, 0.5, 0.5, 1.0, 0.0, 0.25, 0.75].into(),
         times: None,
+        quantized: false,
     };
     let enc = encode(&a, &b, &dir.path().join("o.glb"), OutputFormat::Glb).unwrap();
     let (json, bin) = split_glb(&enc.files[0].1.to_vec());
