@@ -202,6 +202,8 @@ pub fn labelled_row(r: &ChannelReport) -> Vec<(String, String)> {
         .map(|h| h.to_string())
         .zip(row(r))
         .skip(3)
+        // The review page has no --reduce measure: no empty REDUCE row.
+        .filter(|(h, v)| !(h == "REDUCE" && v == "-"))
         .collect();
     let f = flags(r);
     if !f.is_empty() {
