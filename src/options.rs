@@ -172,6 +172,73 @@ pub struct BakeOptions {
     pub fps: Fps,
     /// Whether `KHR_animation_pointer` channels are baked or kept.
     pub pointers: PointerMode,
+    /// `--reduce`: each baked track reduced to as few LINEAR samples as keep what an engine
+    /// plays within these bounds of the smooth curve (`None`: every grid sample is kept).
+    pub reduce: Option<Tolerance>,
+    /// `--quantize`: which reduced outputs are stored as normalized 16-bit integers, their
+    /// rounding counted inside the `reduce` bound (no effect without `reduce`).
+    pub quantize: Quantize,
+}
+
+/// Which outputs of a reduced bake are stored as normalized int16 (`componentType` SHORT,
+/// `normalized: true`), as core glTF allows for rotations and morph weights.
+///
+/// `#[non_exhaustive]`: start from [`Quantize::default`] (nothing quantized).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub struct Quantize {
+    /// Rotation outputs (unit quaternions).
+    pub rotation: bool,
+    /// Morph weights outputs (a track with a weight outside [-1, 1] stays float).
+    pub weights: bool,
+}
+
+impl Quantize {
+    /// These settings with [`Quantize::rotation`] set.
+    pub fn with_rotation(mut self, on: bool) -> Self {
+        self.rotation = on;
+        self
+    }
+
+    /// These settings with [`Quantize::weights`] set.
+    pub fn with_weights(mut self, on: bool) -> Self {
+        self.weights = on;
+        self
+    }
+}
+
+/// The error bound of a reduced bake, per kind of channel, in `inspect --tolerance`'s units:
+/// translation, weights and other values in their own units (the distance between the played
+/// and the smooth value, all components together), scale relative, rotation in degrees.
+///
+/// `#[non_exhaustive]`: start from [`Tolerance::all`] or from `inspect`'s defaults
+/// (`gltf_resample::reduce::default_tolerance`) and set what differs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct Tolerance {
+    /// Translation, in scene units.
+    pub translation: f64,
+    /// Rotation, in degrees.
+    pub rotation: f64,
+    /// Scale, relative to the scale's length.
+    pub scale: f64,
+    /// Morph weights.
+    pub weights: f64,
+    /// Every other baked value (pointer channels), in its own units.
+    pub other: f64,
+}
+
+impl Tolerance {
+    /// The same bound for every kind (rotation in degrees).
+    pub fn all(v: f64) -> Self {
+        Tolerance {
+            translation: v,
+            rotation: v,
+            scale: v,
+            weights: v,
+            other: v,
+        }
+    }
 }
 
 impl SplineOptions {
@@ -225,6 +292,18 @@ impl BakeOptions {
         self.pointers = pointers;
         self
     }
+
+    /// These options with [`BakeOptions::quantize`] set.
+    pub fn with_quantize(mut self, quantize: Quantize) -> Self {
+        self.quantize = quantize;
+        self
+    }
+
+    /// These options with [`BakeOptions::reduce`] set.
+    pub fn with_reduce(mut self, reduce: Option<Tolerance>) -> Self {
+        self.reduce = reduce;
+        self
+    }
 }
 
 impl Default for BakeOptions {
@@ -233,6 +312,8 @@ impl Default for BakeOptions {
             spline: SplineOptions::default(),
             fps: Fps::default(),
             pointers: PointerMode::Bake,
+            reduce: None,
+            quantize: Quantize::default(),
         }
     }
 }

@@ -129,7 +129,7 @@ pub fn bake_job(job: &Job, opts: &BakeOptions, sink: Sink) -> Result<BakedFile> 
             timings,
         };
         let mut doc = Some(doc);
-        if sink == Sink::Mapped {
+        if sink == Sink::Mapped && planned.fills_in_place() {
             if let Some(report) = file.fill_in_place(&planned, &mut doc)? {
                 return Ok(BakedFile {
                     report,
@@ -368,8 +368,12 @@ impl FileReport {
             (p, 0) => format!(" ({p} through pointers)"),
             (p, k) => format!(" ({p} through pointers, {k} kept)"),
         };
+        let reduced = s
+            .reduced
+            .map(|k| format!(", {k} kept by --reduce"))
+            .unwrap_or_default();
         format!(
-            "{} -> {}: {} {}, {} {} baked{kept}, {} keys -> {} samples, {} -> {}",
+            "{} -> {}: {} {}, {} {} baked{kept}, {} keys -> {} samples{reduced}, {} -> {}",
             self.input.display(),
             self.output.display(),
             s.animations,
@@ -427,23 +431,7 @@ fn plural<'a>(n: usize, one: &'a str, many: &'a str) -> &'a str {
     }
 }
 
-/// `1234` → `1.2 kB` (decimal units, one decimal place).
-pub fn human_bytes(n: u64) -> String {
-    const UNITS: [&str; 4] = ["kB", "MB", "GB", "TB"];
-    if n < 1000 {
-        return format!("{n} B");
-    }
-    let mut v = n as f64 / 1000.0;
-    let mut unit = UNITS[0];
-    for u in UNITS.iter().skip(1) {
-        if v < 1000.0 {
-            break;
-        }
-        v /= 1000.0;
-        unit = u;
-    }
-    format!("{v:.1} {unit}")
-}
+pub use crate::io::anim_bytes::human_bytes;
 
 #[cfg(test)]
 mod tests {

@@ -140,6 +140,13 @@ pub struct InspectArgs {
     /// when stdout is not a terminal).
     #[arg(long, value_name = "N", help_heading = REPORT)]
     pub width: Option<usize>,
+    /// Also count, per channel, the samples `bake --reduce` with this --tolerance would
+    /// keep (the REDUCE column, `bake.reduce_kept` in JSON).
+    ///
+    /// Off by default: it runs the reduction of every channel, which on a large asset takes
+    /// far longer than the other metrics.
+    #[arg(long, help_heading = REPORT)]
+    pub reduce: bool,
     /// Bake-error tolerance for the lowest-fps column (VALUE or KIND=VALUE,...).
     ///
     /// One number for every kind, or KIND=VALUE,... with kinds translation (units), rotation
@@ -300,6 +307,36 @@ pub struct BakeArgs {
     /// KHR_animation_pointer channels: baked like node channels, or kept unchanged.
     #[arg(long, value_enum, default_value_t = PointerMode::Bake, help_heading = CURVE)]
     pub pointers: PointerMode,
+    /// Keep only the samples needed to play within SPEC of the smooth curve (as --tolerance).
+    ///
+    /// Each baked track becomes the fewest LINEAR samples of its grid such that what an engine
+    /// plays (lerp, slerp for rotations) stays within SPEC of the smooth curve at every time
+    /// of the clip; a track that fits one value becomes a constant. SPEC is inspect's
+    /// --tolerance: VALUE, or KIND=VALUE,... with kinds translation, rotation (degrees),
+    /// scale (relative), weights, other; a kind not given keeps its default
+    /// (translation=0.001,rotation=0.1,scale=0.001,weights=0.001,other=0.001). Without SPEC,
+    /// the defaults. Put it after the PATHs, or write --reduce=SPEC.
+    #[arg(
+        long,
+        value_name = "SPEC",
+        num_args = 0..=1,
+        default_missing_value = "",
+        help_heading = CURVE
+    )]
+    pub reduce: Option<String>,
+    /// With --reduce: store these outputs as normalized int16, the rounding within SPEC.
+    ///
+    /// `rotation`, `weights` or both (`rotation,weights`), as core glTF allows; a weights
+    /// track with a value outside [-1, 1] stays float.
+    #[arg(
+        long,
+        value_name = "KIND,...",
+        value_delimiter = ',',
+        value_parser = ["rotation", "weights"],
+        requires = "reduce",
+        help_heading = CURVE
+    )]
+    pub quantize: Vec<String>,
     #[command(flatten)]
     pub curve: CurveArgs,
     /// One JSON object per file on stdout (JSON Lines), then a summary object.

@@ -45,10 +45,12 @@ pub fn walk(paths: &[PathBuf], shard: Option<Shard>) -> Vec<Result<PathBuf, (Pat
     out
 }
 
-/// The options of `inspect` and `plot`: the curve flags and `--tolerance`, no gates.
+/// The options of `inspect` and `plot`: the curve flags and `--tolerance`, no gates, the
+/// animation bytes after a bake worked out by the bake's own layout.
 pub fn inspect_options(curve: &CurveArgs, tolerance: &str) -> Result<InspectOptions, Error> {
     let bake = curve.options()?;
-    let mut opts = InspectOptions::default();
+    let mut opts =
+        InspectOptions::default().with_baked_bytes(gltf_resample::process::baked_animation_bytes);
     opts.spline = bake.spline;
     opts.fps = bake.fps;
     opts.tolerance = per_kind(PerKind::default(), &[tolerance.to_string()], "--tolerance")?;
@@ -88,6 +90,9 @@ pub fn inspect_command(args: &InspectArgs) -> Result<ExitCode, Error> {
         (false, f) => f.unwrap_or_default(),
     };
     let mut opts = inspect_options(&args.curve, &args.tolerance)?;
+    if args.reduce {
+        opts = opts.with_kept_samples(gltf_resample::reduce::kept_for_inspect);
+    }
     opts.gates.bake_error = per_kind(PerKind::default(), &args.max_bake_error, "--max-bake-error")?;
     opts.gates.overshoot = per_kind(PerKind::default(), &args.max_overshoot, "--max-overshoot")?;
     opts.gates.kink = per_kind(PerKind::default(), &args.max_kink, "--max-kink")?;

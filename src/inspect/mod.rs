@@ -22,9 +22,8 @@ use serde_json::Value;
 use crate::error::{Result, Warning};
 use crate::grid::{animation_rate, source_rate, GridRate, SourceRate};
 use crate::io::animation::read_animations;
-use crate::io::source::read_asset;
+use crate::io::source::{read_asset, Asset};
 use crate::options::{BakeOptions, Fps, SplineOptions};
-use crate::process::baked_animation_bytes;
 use crate::track::is_baked;
 use crate::track::{Animation, AnimationSet, Interpolation, TargetPath, Track};
 use clip::{clip_reports, ClipReport};
@@ -157,6 +156,8 @@ impl Gates {
 ///
 /// `#[non_exhaustive]`: start from [`InspectOptions::default`] (the bake's default curve at
 /// 30 fps, the default tolerances, no gates) and set what differs.
+// `kept_samples` and `baked_bytes` compare by address: two options are equal when they name the same function.
+#[allow(unpredictable_function_pointer_comparisons)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct InspectOptions {
@@ -169,6 +170,36 @@ pub struct InspectOptions {
     pub tolerance: PerKind,
     /// The CI thresholds.
     pub gates: Gates,
+    /// How many samples a `--reduce` bake would keep of a track (the `REDUCE` column and
+    /// `bake.reduce_kept`); `None`: not measured. The CLI sets
+    /// [`crate::reduce::kept_for_inspect`].
+    pub kept_samples: Option<KeptSamplesFn>,
+    /// The animation bytes of each animation after a bake (the animation rows' `BAKED
+    /// BYTES`, `bytes_out`); `None`: not shown. The CLI sets
+    /// [`crate::process::baked_animation_bytes`].
+    pub baked_bytes: Option<BakedBytesFn>,
+}
+
+/// The animation bytes each animation of an asset would have after a bake with the options,
+/// in document order; an error is one the bake itself would give.
+pub type BakedBytesFn = fn(&Asset, &BakeOptions) -> Result<Vec<u64>>;
+
+/// How many samples a `--reduce` bake would keep of `track` under the curve options, the
+/// tolerances, at a grid rate, over the animation's time range.
+pub type KeptSamplesFn = fn(&Track, &SplineOptions, &PerKind, f64, (f64, f64)) -> Option<usize>;
+
+impl InspectOptions {
+    /// With the samples a `--reduce` bake would keep measured by `f`.
+    pub fn with_kept_samples(mut self, f: KeptSamplesFn) -> Self {
+        self.kept_samples = Some(f);
+        self
+    }
+
+    /// With each animation's bytes after a bake worked out by `f`.
+    pub fn with_baked_bytes(mut self, f: BakedBytesFn) -> Self {
+        self.baked_bytes = Some(f);
+        self
+    }
 }
 
 impl Default for InspectOptions {
@@ -178,6 +209,8 @@ impl Default for InspectOptions {
             fps: Fps::default(),
             tolerance: PerKind::default_tolerance(),
             gates: Gates::default(),
+            kept_samples: None,
+            baked_bytes: None,
         }
     }
 }
@@ -399,10 +432,10 @@ pub fn inspect_file(path: &Path, opts: &InspectOptions, filter: &Filter) -> Resu
             .with_fps_mode(opts.fps);
         let (mut f, after) = rayon::join(
             || inspect_set(path, &asset.json, &set, all, opts, filter),
-            || baked_animation_bytes(&asset, &bake),
+            || opts.baked_bytes.map(|f| f(&asset, &bake)),
         );
         // A bake that would fail leaves the figures unknown: the bake reports its error.
-        if let Ok(after) = after {
+        if let Some(Ok(after)) = after {
             for c in &mut f.clips {
                 c.bytes_out = after.get(c.animation).copied();
             }
@@ -510,6 +543,9 @@ pub fn inspect_set(
                 tolerance: tol,
             };
             r.metrics = measure(track, range, r.baked, &mo);
+            if let (Some(f), Some(b)) = (opts.kept_samples, r.metrics.bake.as_mut()) {
+                b.reduce_kept = f(track, &opts.spline, &opts.tolerance, fps, range);
+            }
             r.seam = seam::measure(track, range, &opts.spline);
             r.exceeded = check_gates(r.kind, &r.metrics, r.seam.as_ref(), &opts.gates);
             r

@@ -344,7 +344,7 @@ pub fn plot_files(paths: &[PathBuf], options: &PlotOptions) -> Result<String> {
     let seams = loaded
         .iter()
         .any(|l| report::show_seams(&l.inspection, opts));
-    let legend = shown(seams)
+    let legend = shown(seams, false)
         .into_iter()
         .skip(3)
         .filter_map(|c| {

@@ -31,6 +31,8 @@ pub struct Column {
     pub keep: u8,
     /// Only shown with seams (a cyclic clip, or `--ends loop`).
     pub seam: bool,
+    /// Only shown when the samples a `--reduce` bake keeps were counted (`inspect --reduce`).
+    pub reduce: bool,
 }
 
 const fn col(header: &'static str, role: Role, keep: u8) -> Column {
@@ -39,11 +41,12 @@ const fn col(header: &'static str, role: Role, keep: u8) -> Column {
         role,
         keep,
         seam: false,
+        reduce: false,
     }
 }
 
 /// Every channel column, in order (FLAGS last).
-pub const COLUMNS: [Column; 18] = [
+pub const COLUMNS: [Column; 19] = [
     col("ANIM", Role::Name, 0),
     col("TARGET", Role::Name, 0),
     col("PATH", Role::Name, 0),
@@ -60,16 +63,25 @@ pub const COLUMNS: [Column; 18] = [
     col("BAKE ERR u", Role::Figure, 0),
     col("MIN FPS", Role::Figure, 0),
     Column {
+        header: "REDUCE",
+        role: Role::Figure,
+        keep: 9,
+        seam: false,
+        reduce: true,
+    },
+    Column {
         header: "SEAM u",
         role: Role::Figure,
         keep: 9,
         seam: true,
+        reduce: false,
     },
     Column {
         header: "SEAM VEL u/s",
         role: Role::Figure,
         keep: 9,
         seam: true,
+        reduce: false,
     },
     col("FLAGS", Role::Flags, 0),
 ];
@@ -150,6 +162,10 @@ pub fn cells(r: &ChannelReport) -> Vec<String> {
                     .unwrap_or_else(|| ">1000".into())
             })
             .unwrap_or_else(dash),
+        m.bake
+            .as_ref()
+            .and_then(|b| b.reduce_kept.map(|k| format!("{k}/{}", b.samples)))
+            .unwrap_or_else(dash),
         r.seam
             .map(|s| error_cell(s.value_jump, r.kind))
             .unwrap_or_else(dash),
@@ -161,18 +177,33 @@ pub fn cells(r: &ChannelReport) -> Vec<String> {
     ]
 }
 
-/// Which of [`COLUMNS`] are shown: all, or all but the seam columns.
-pub fn shown(seams: bool) -> Vec<usize> {
+/// Which of [`COLUMNS`] are shown: the seam columns only with `seams`, REDUCE only with
+/// `reduce`.
+pub fn shown(seams: bool, reduce: bool) -> Vec<usize> {
     (0..COLUMNS.len())
-        .filter(|&c| seams || !COLUMNS.get(c).is_some_and(|col| col.seam))
+        .filter(|&c| {
+            COLUMNS
+                .get(c)
+                .is_some_and(|col| (seams || !col.seam) && (reduce || !col.reduce))
+        })
         .collect()
+}
+
+/// Whether `channels` carry the samples a `--reduce` bake keeps (`inspect --reduce`).
+pub fn show_reduce(channels: &[ChannelReport]) -> bool {
+    channels.iter().any(|r| {
+        r.metrics
+            .bake
+            .as_ref()
+            .is_some_and(|b| b.reduce_kept.is_some())
+    })
 }
 
 /// The row of `r` as `(column, value)` pairs from UNIT on, as the table shows it, flags
 /// last when there are any (for the review page).
 pub fn labelled_row(r: &ChannelReport, seams: bool) -> Vec<(String, String)> {
     let cells = cells(r);
-    shown(seams)
+    shown(seams, false)
         .into_iter()
         .skip(3)
         .filter_map(|c| {

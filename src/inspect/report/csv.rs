@@ -8,7 +8,7 @@ use super::super::{ChannelReport, FileInspection};
 use super::{error_unit, flags, unit};
 
 /// The header line's fields.
-pub const FIELDS: [&str; 31] = [
+pub const FIELDS: [&str; 32] = [
     "file",
     "animation",
     "animation_name",
@@ -34,6 +34,7 @@ pub const FIELDS: [&str; 31] = [
     "bake_error_unit",
     "bake_error_at_s",
     "min_fps",
+    "reduce_kept",
     "tolerance",
     "over_tolerance",
     "seam_value_jump",
@@ -99,6 +100,8 @@ pub fn record(file: &str, r: &ChannelReport) -> Vec<String> {
         number(b.map(|b| b.at_time)),
         b.and_then(|b| b.min_fps.map(|f| f.to_string()))
             .or_else(|| b.map(|_| ">1000".to_string()))
+            .unwrap_or_default(),
+        b.and_then(|b| b.reduce_kept.map(|k| k.to_string()))
             .unwrap_or_default(),
         number(b.map(|b| b.tolerance)),
         r.over_tolerance().to_string(),

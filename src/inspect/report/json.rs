@@ -117,6 +117,7 @@ pub fn channel_json(r: &ChannelReport) -> Value {
             "unit": unit_name(r.kind),
             "tolerance": jnum(b.tolerance),
             "min_fps": b.min_fps,
+            "reduce_kept": b.reduce_kept,
         })),
         "seam": r.seam.map(|s| json!({
             "value_jump": jnum(s.value_jump),

@@ -2,7 +2,7 @@
 //! the review page shows it under its header.
 
 /// Each column's header and what it means, in table order, then the animation rows'.
-pub const LEGEND: [(&str, &str); 26] = [
+pub const LEGEND: [(&str, &str); 27] = [
     ("ANIM", "the animation (its name, or its index)"),
     (
         "TARGET",
@@ -60,6 +60,11 @@ pub const LEGEND: [(&str, &str); 26] = [
         "MIN FPS",
         "the lowest whole fps whose bake error is within --tolerance (>1000: none up to \
          1000); a row whose bake at --fps is beyond --tolerance is flagged (FLAGS)",
+    ),
+    (
+        "REDUCE",
+        "with --reduce: the samples a `bake --reduce` at --tolerance keeps of the samples \
+         the bake at --fps writes",
     ),
     (
         "SEAM u",

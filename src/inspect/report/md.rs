@@ -3,7 +3,7 @@
 //! table and the summary.
 
 use super::super::{FileInspection, InspectOptions};
-use super::cells::{cells, shown, Role, COLUMNS};
+use super::cells::{cells, show_reduce, shown, Role, COLUMNS};
 use super::{
     clip_cells, clip_figure, counts, options_shown, show_seams, verdict_lines, worst_line,
     CLIP_HEADERS,
@@ -41,7 +41,7 @@ fn table(header: &[String], right: &[bool], rows: &[Vec<String>]) -> String {
 
 /// One file as Markdown.
 pub fn file_md(f: &FileInspection, opts: &InspectOptions) -> String {
-    let cols = shown(show_seams(f, opts));
+    let cols = shown(show_seams(f, opts), show_reduce(&f.channels));
     let header: Vec<String> = cols
         .iter()
         .filter_map(|&c| COLUMNS.get(c).map(|col| col.header.to_string()))

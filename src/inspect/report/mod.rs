@@ -268,9 +268,9 @@ pub fn clip_cells(c: &ClipReport) -> Vec<String> {
         c.keys.to_string(),
         if c.cyclic { "yes" } else { "no" }.to_string(),
         c.over_tolerance.to_string(),
-        crate::process::human_bytes(c.bytes_in),
+        crate::io::anim_bytes::human_bytes(c.bytes_in),
         c.bytes_out
-            .map_or_else(|| "-".to_string(), crate::process::human_bytes),
+            .map_or_else(|| "-".to_string(), crate::io::anim_bytes::human_bytes),
     ]
 }
 

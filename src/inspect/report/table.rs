@@ -11,7 +11,7 @@
 
 use super::super::FileInspection;
 use super::super::InspectOptions;
-use super::cells::{cells, shown, Role, COLUMNS};
+use super::cells::{cells, show_reduce, shown, Role, COLUMNS};
 use super::{
     clip_cells, clip_figure, counts, options_shown, show_seams, verdict_lines, worst_line,
     CLIP_HEADERS,
@@ -147,7 +147,7 @@ fn fitted(
     width: usize,
 ) -> (Vec<usize>, Vec<Vec<String>>, Vec<&'static str>) {
     let all: Vec<Vec<String>> = f.channels.iter().map(cells).collect();
-    let mut shown_cols = shown(seams);
+    let mut shown_cols = shown(seams, show_reduce(&f.channels));
     let build = |cols: &[usize], limits: &[usize]| -> Vec<Vec<String>> {
         let mut rows = vec![cols
             .iter()

@@ -1,7 +1,8 @@
 //! The output's one buffer: the bytes of every kept bufferView copied in (each at its old
 //! offset modulo 4, meshopt-compressed bytes with them), then the baked animations' new
 //! storage (a FLOAT accessor in its own bufferView per sample-time list and per baked
-//! sampler, the sampler re-pointed at them), and the `buffers` entry that describes it.
+//! sampler, the sampler re-pointed at them; one per distinct list of a reduced animation's
+//! own times), and the `buffers` entry that describes it.
 
 use rayon::prelude::*;
 use serde_json::{Map, Value};
@@ -151,6 +152,50 @@ fn push_floats(
     Ok(index)
 }
 
+/// `componentType` SHORT.
+const SHORT: u32 = 5122;
+
+/// Append `values` (each `k / 32767` rounded to f32, `--quantize`) as a new bufferView of
+/// little-endian int16 `k` and a normalized SHORT accessor over it; returns the accessor's
+/// index.
+fn push_shorts(
+    doc: &mut Value,
+    bin: &mut Content,
+    values: &[f32],
+    count: usize,
+    ty: &str,
+) -> Result<usize> {
+    bin.pad_to(0);
+    let offset = bin.len();
+    let bytes: Vec<u8> = values
+        .iter()
+        .flat_map(|&v| {
+            let k = (f64::from(v) * 32767.0).round().clamp(-32767.0, 32767.0) as i16;
+            k.to_le_bytes()
+        })
+        .collect();
+    let byte_length = bytes.len();
+    bin.push_vec(bytes);
+    let views = array_mut(doc, "bufferViews")?;
+    let view = views.len();
+    let mut v = Map::new();
+    v.insert("buffer".into(), Value::from(0));
+    v.insert("byteOffset".into(), Value::from(offset));
+    v.insert("byteLength".into(), Value::from(byte_length));
+    views.push(Value::Object(v));
+
+    let accessors = array_mut(doc, "accessors")?;
+    let index = accessors.len();
+    let mut a = Map::new();
+    a.insert("bufferView".into(), Value::from(view));
+    a.insert("componentType".into(), Value::from(SHORT));
+    a.insert("normalized".into(), Value::from(true));
+    a.insert("count".into(), Value::from(count));
+    a.insert("type".into(), Value::from(ty));
+    accessors.push(Value::Object(a));
+    Ok(index)
+}
+
 /// Whether each baked sampler's values are all finite, sampler by sampler in document
 /// order, the samplers in parallel (one pass each without an early exit: it vectorizes).
 pub(super) fn all_finite(baked: &[BakedAnimation]) -> Vec<bool> {
@@ -190,10 +235,61 @@ pub(super) fn append_baked(
                 "baked sample times are not finite and strictly increasing",
             ));
         }
-        let n = anim.times.len();
-        let input = push_floats(doc, bin, anim.times, n, "SCALAR", Some((first, last)))?;
+        // The shared input, written before the first sampler that uses it (a bake without
+        // `--reduce` has only that one, first); a reduced sampler's own times are written
+        // before its output, once per distinct list of times in the animation.
+        let mut shared: Option<usize> = None;
+        let mut own: Vec<(Vec<f32>, usize)> = Vec::new();
         for s in anim.samplers {
             let place = format!("animations[{}].samplers[{}]", anim.index, s.sampler);
+            let (input, n) = match s.times {
+                None => {
+                    let n = anim.times.len();
+                    let input = match shared {
+                        Some(i) => i,
+                        None => {
+                            let i = push_floats(
+                                doc,
+                                bin,
+                                anim.times.clone(),
+                                n,
+                                "SCALAR",
+                                Some((first, last)),
+                            )?;
+                            shared = Some(i);
+                            i
+                        }
+                    };
+                    (input, n)
+                }
+                Some(times) => {
+                    let n = times.len();
+                    let (Some(&a), Some(&b)) = (times.first(), times.last()) else {
+                        return Err(Error::new(
+                            Code::BakedDataInvalid,
+                            place,
+                            "baked sampler has no sample times",
+                        ));
+                    };
+                    let increasing = times.windows(2).all(|w| matches!(w, [a, b] if a < b));
+                    if !a.is_finite() || !b.is_finite() || !increasing {
+                        return Err(Error::new(
+                            Code::BakedDataInvalid,
+                            place,
+                            "baked sample times are not finite and strictly increasing",
+                        ));
+                    }
+                    match own.iter().find(|(t, _)| *t == times) {
+                        Some(&(_, i)) => (i, n),
+                        None => {
+                            let i =
+                                push_floats(doc, bin, times.clone(), n, "SCALAR", Some((a, b)))?;
+                            own.push((times, i));
+                            (i, n)
+                        }
+                    }
+                }
+            };
             let (count, ok_width) = match s.accessor_type {
                 "VEC2" => (n, s.width == 2),
                 "VEC3" => (n, s.width == 3),
@@ -226,7 +322,11 @@ pub(super) fn append_baked(
                     "baked output values are not finite",
                 ));
             }
-            let output = push_floats(doc, bin, s.values, count, s.accessor_type, None)?;
+            let output = if s.quantized {
+                push_shorts(doc, bin, &s.values, count, s.accessor_type)?
+            } else {
+                push_floats(doc, bin, s.values, count, s.accessor_type, None)?
+            };
             let sampler = doc
                 .get_mut("animations")
                 .and_then(|a| a.get_mut(anim.index))
