@@ -3,8 +3,8 @@
 //!
 //! The candidates are the track's dense samples on its animation's grid (the values the
 //! bake wrote, as stored in f32), each also with values moved off the curve by up to the
-//! bound where that lets a span reach further ([`candidates`]); the kept ones are the
-//! fewest that a chain of spans can join with every span within the bound ([`path`]: a
+//! bound where that lets a span reach further (`candidates`); the kept ones are the
+//! fewest that a chain of spans can join with every span within the bound (`path`: a
 //! shortest path, better than a greedy walk). The first and the last sample are always kept, so a reduced track starts at its
 //! clip's start and ends at its end. A track whose whole clip fits one value (within the
 //! bound, for example a hold with noise below it) becomes a constant: one value, written as
@@ -13,9 +13,9 @@
 //!
 //! What "within" means is per kind, in `inspect --tolerance`'s units ([`Tolerance`]):
 //! - vector tracks (translation, scale relative, weights, pointer floats): the exact
-//!   chord error in continuous time, from the closed forms `inspect` has ([`vector`]);
+//!   chord error in continuous time, from the closed forms `inspect` has (`vector`);
 //! - rotations, in degrees: a check that walks each span in steps no peak can hide in,
-//!   bounded by a proven limit of how fast the curve turns ([`rotation`]).
+//!   bounded by a proven limit of how fast the curve turns (`rotation`).
 //!
 //! Where even two adjacent grid samples stray further than the bound (the grid is too
 //! coarse for the curve), that span is kept as it is and counted ([`Reduced::unmet`]); the
