@@ -483,16 +483,7 @@ fn bake_reduced(anims: &[AnimMeta], plan: &Plan<'_>, reduce: &ReduceFn<'_>) -> R
         .jobs
         .par_iter()
         .map(|&(ai, ti, track)| {
-            let g = plan.grids.get(ai).and_then(Option::as_ref).ok_or_else(|| {
-                crate::error::Error::new(
-                    Code::Internal,
-                    format!(
-                        "animations[{}].samplers[{}]",
-                        track.animation, track.sampler
-                    ),
-                    "internal: no grid for this animation",
-                )
-            })?;
+            let g = plan.grid(ai, track)?;
             reduce(ai, ti, g)
         })
         .collect();
@@ -555,6 +546,23 @@ struct Plan<'m> {
     lens: Vec<usize>,
     /// The grids' warnings.
     warnings: Vec<Warning>,
+}
+
+impl Plan<'_> {
+    /// The grid of animation `ai`, which every baked track of it has (an internal error
+    /// naming `track`'s sampler if not).
+    fn grid(&self, ai: usize, track: &TrackMeta) -> Result<&Grid> {
+        self.grids.get(ai).and_then(Option::as_ref).ok_or_else(|| {
+            crate::error::Error::new(
+                Code::Internal,
+                format!(
+                    "animations[{}].samplers[{}]",
+                    track.animation, track.sampler
+                ),
+                "internal: no grid for this animation",
+            )
+        })
+    }
 }
 
 /// The key times of animation `ai`'s baked tracks (what `--fps source` must put on the grid).
@@ -691,16 +699,7 @@ fn run_jobs(plan: &Plan<'_>, sample: &SampleFn<'_>, runs: Vec<&mut [f32]>) -> Re
         .par_iter()
         .zip(runs)
         .map(|(&(ai, ti, track), run)| {
-            let g = plan.grids.get(ai).and_then(Option::as_ref).ok_or_else(|| {
-                crate::error::Error::new(
-                    Code::Internal,
-                    format!(
-                        "animations[{}].samplers[{}]",
-                        track.animation, track.sampler
-                    ),
-                    "internal: no grid for this animation",
-                )
-            })?;
+            let g = plan.grid(ai, track)?;
             sample(ai, ti, g, run)
         })
         .collect();
