@@ -129,13 +129,7 @@ fn push_floats(
     let values = values.into();
     let byte_length = values.len() * 4;
     bin.push_floats(values);
-    let views = array_mut(doc, "bufferViews")?;
-    let view = views.len();
-    let mut v = Map::new();
-    v.insert("buffer".into(), Value::from(0));
-    v.insert("byteOffset".into(), Value::from(offset));
-    v.insert("byteLength".into(), Value::from(byte_length));
-    views.push(Value::Object(v));
+    let view = push_view(doc, offset, byte_length)?;
 
     let accessors = array_mut(doc, "accessors")?;
     let index = accessors.len();
@@ -150,6 +144,18 @@ fn push_floats(
     }
     accessors.push(Value::Object(a));
     Ok(index)
+}
+
+/// Append a bufferView of buffer 0 over `byte_length` bytes at `offset`; returns its index.
+fn push_view(doc: &mut Value, offset: usize, byte_length: usize) -> Result<usize> {
+    let views = array_mut(doc, "bufferViews")?;
+    let view = views.len();
+    let mut v = Map::new();
+    v.insert("buffer".into(), Value::from(0));
+    v.insert("byteOffset".into(), Value::from(offset));
+    v.insert("byteLength".into(), Value::from(byte_length));
+    views.push(Value::Object(v));
+    Ok(view)
 }
 
 /// `componentType` SHORT.
@@ -176,13 +182,7 @@ fn push_shorts(
         .collect();
     let byte_length = bytes.len();
     bin.push_vec(bytes);
-    let views = array_mut(doc, "bufferViews")?;
-    let view = views.len();
-    let mut v = Map::new();
-    v.insert("buffer".into(), Value::from(0));
-    v.insert("byteOffset".into(), Value::from(offset));
-    v.insert("byteLength".into(), Value::from(byte_length));
-    views.push(Value::Object(v));
+    let view = push_view(doc, offset, byte_length)?;
 
     let accessors = array_mut(doc, "accessors")?;
     let index = accessors.len();
