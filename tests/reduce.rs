@@ -580,16 +580,13 @@ fn step_is_untouched_and_outputs_are_clean_deterministic_and_checkable() {
     }
 }
 
-#[test]
-#[ignore = "known bug: under --fps source a reduced translation strays 0.00101 from the curve \
-            (tolerance 0.001) at t = 0.7266 s; the bound and the bake disagree on the curve there"]
-fn a_24_fps_source_under_fps_source_keeps_its_grid_and_the_bound() {
-    let dir = tempfile::tempdir().unwrap();
-    // Keys every 1/24 s over 2 s: a wave and a turn about a tilted axis.
+/// A 24 fps source of a wave (amplitude `amp`) and a turn about a tilted axis, keys every
+/// 1/24 s over 2 s, baked `--fps source --reduce`: the bake's stderr and the output's path.
+fn bake_24_fps_source(dir: &Path, amp: f32) -> (String, std::path::PathBuf, std::path::PathBuf) {
     let times: Vec<f32> = (0..=48).map(|i| i as f32 / 24.0).collect();
     let wave: Vec<f32> = times
         .iter()
-        .flat_map(|&t| [(2.0 * t).sin(), (3.0 * t).cos() * 0.5, 0.2 * t])
+        .flat_map(|&t| [amp * (2.0 * t).sin(), amp * (3.0 * t).cos() * 0.5, 0.2 * t])
         .collect();
     let turn: Vec<f32> = times
         .iter()
@@ -599,7 +596,7 @@ fn a_24_fps_source_under_fps_source_keeps_its_grid_and_the_bound() {
             [q.x, q.y, q.z, q.w]
         })
         .collect();
-    let input = dir.path().join("k24.gltf");
+    let input = dir.join(format!("k24-{amp}.gltf"));
     std::fs::write(
         &input,
         asset(
@@ -611,9 +608,19 @@ fn a_24_fps_source_under_fps_source_keeps_its_grid_and_the_bound() {
         ),
     )
     .unwrap();
-    let out = dir.path().join("k24-out.gltf");
+    let out = dir.join(format!("k24-{amp}-out.gltf"));
     let stderr = bake(&input, &out, &["--fps", "source", "--reduce"]);
+    (stderr, input, out)
+}
+
+#[test]
+fn a_24_fps_source_under_fps_source_keeps_its_grid_and_the_bound() {
+    let dir = tempfile::tempdir().unwrap();
+    // Amplitude 0.5: every chord of neighbouring 24 fps keys is within 0.001 of the curve
+    // (about h²/8 · |x''| = 0.0005), so the bound can hold everywhere.
+    let (stderr, input, out) = bake_24_fps_source(dir.path(), 0.5);
     assert!(!stderr.contains("NO_REGULAR_KEY_RATE"), "{stderr}");
+    assert!(!stderr.contains("REDUCE_BOUND_UNMET"), "{stderr}");
     let o = Out::read(&out);
     for s in o.doc["animations"][0]["samplers"].as_array().unwrap() {
         let (t, _) = o.floats(s["input"].as_u64().unwrap());
@@ -630,6 +637,26 @@ fn a_24_fps_source_under_fps_source_keeps_its_grid_and_the_bound() {
     }
     let worst = assert_within(&input, &out, &SplineOptions::default(), 1.0);
     assert_eq!(worst.len(), 2, "{worst:?}");
+}
+
+/// Where the source's own rate is too coarse for the bound (amplitude 1: chords of
+/// neighbouring keys stray up to about 0.0013 from the curve), the bake says so, names the
+/// sampler, and keeps those spans as they are; the rotation, slow enough, gets no warning.
+#[test]
+fn a_24_fps_source_too_coarse_for_the_bound_is_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let (stderr, _, out) = bake_24_fps_source(dir.path(), 1.0);
+    let unmet: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.contains("REDUCE_BOUND_UNMET"))
+        .collect();
+    assert_eq!(unmet.len(), 1, "{stderr}");
+    assert!(unmet[0].contains("/animations/0/samplers/0"), "{stderr}");
+    assert!(unmet[0].contains("raise --fps"), "{stderr}");
+    let o = Out::read(&out);
+    let s = &o.doc["animations"][0]["samplers"][0];
+    let (t, _) = o.floats(s["input"].as_u64().unwrap());
+    assert!(t.len() < 49, "{} samples", t.len());
 }
 
 #[test]
