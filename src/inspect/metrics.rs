@@ -13,9 +13,8 @@ mod search;
 mod source;
 mod vector;
 
-use super::cubic::Piecewise;
+use super::curves::Curves;
 use crate::options::SplineOptions;
-use crate::spline::curve;
 use crate::spline::quat::{self, Quat};
 use crate::track::pointer::{lookup, Lookup};
 use crate::track::{Interpolation, TargetPath, Track};
@@ -224,6 +223,18 @@ pub fn measure(
     baked: bool,
     opts: &MetricOptions,
 ) -> ChannelMetrics {
+    measure_with(&Curves::new(track, &opts.spline), anim_range, baked, opts)
+}
+
+/// [`measure`] on the curves of `curves` (built under `opts.spline`), which other readers of
+/// the same channel may share.
+pub fn measure_with(
+    curves: &Curves,
+    anim_range: (f64, f64),
+    baked: bool,
+    opts: &MetricOptions,
+) -> ChannelMetrics {
+    let track = curves.track();
     let n = track.len();
     let w = track.width;
     let time_range = (
@@ -254,22 +265,22 @@ pub fn measure(
         (None, None)
     } else if rotation {
         // One curve for both: the one the bake builds.
-        match curve(track, &opts.spline) {
-            Ok((c, _)) => {
-                let smooth = rotation_smooth(c.as_ref(), track);
+        match curves.curve() {
+            Some(c) => {
+                let smooth = rotation_smooth(c, track);
                 let bake = baked
-                    .then(|| rotation_bake(c.as_ref(), track, anim_range, opts))
+                    .then(|| rotation_bake(c, track, anim_range, opts))
                     .flatten();
                 (Some(smooth), bake)
             }
-            Err(_) => (None, None),
+            None => (None, None),
         }
     } else {
-        match Piecewise::of_track(track, &opts.spline) {
+        match curves.piecewise() {
             Some(pw) => {
-                let sm = vector_smooth(&pw, kind, &value_min, &value_max);
+                let sm = vector_smooth(pw, kind, &value_min, &value_max);
                 let bake = baked
-                    .then(|| vector_bake(&pw, kind, anim_range, opts))
+                    .then(|| vector_bake(pw, kind, anim_range, opts))
                     .flatten();
                 (Some(sm), bake)
             }

@@ -10,6 +10,7 @@ pub mod angle;
 pub mod clip;
 #[doc(hidden)]
 pub mod cubic;
+pub mod curves;
 pub mod metrics;
 pub mod report;
 pub mod seam;
@@ -27,7 +28,8 @@ use crate::options::{BakeOptions, Fps, SplineOptions};
 use crate::track::is_baked;
 use crate::track::{Animation, AnimationSet, Interpolation, TargetPath, Track};
 use clip::{clip_reports, ClipReport};
-use metrics::{measure, ChannelMetrics, Kind, MetricOptions};
+use curves::Curves;
+use metrics::{measure_with, ChannelMetrics, Kind, MetricOptions};
 use seam::Seam;
 
 /// A value per [`Kind`] (thresholds and tolerances): `None` means "not set".
@@ -542,11 +544,12 @@ pub fn inspect_set(
                 fps,
                 tolerance: tol,
             };
-            r.metrics = measure(track, range, r.baked, &mo);
+            let curves = Curves::new(track, &opts.spline);
+            r.metrics = measure_with(&curves, range, r.baked, &mo);
             if let (Some(f), Some(b)) = (opts.kept_samples, r.metrics.bake.as_mut()) {
                 b.reduce_kept = f(track, &opts.spline, &opts.tolerance, fps, range);
             }
-            r.seam = seam::measure(track, range, &opts.spline);
+            r.seam = seam::measure_with(&curves, range);
             r.exceeded = check_gates(r.kind, &r.metrics, r.seam.as_ref(), &opts.gates);
             r
         })

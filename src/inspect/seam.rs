@@ -16,9 +16,9 @@
 //! within their tolerance of where they start.
 
 use super::cubic::Piecewise;
+use super::curves::Curves;
 use super::metrics::{angular_velocity, norm, Kind};
 use crate::options::SplineOptions;
-use crate::spline::curve;
 use crate::spline::quat::{self, Quat};
 use crate::track::{Interpolation, Track};
 
@@ -40,6 +40,12 @@ fn short_of(t: f64, limit: f64) -> bool {
 /// `track`'s seam over its animation's range `anim_range`; `None` with fewer than two keys
 /// (nothing moves, nothing to wrap).
 pub fn measure(track: &Track, anim_range: (f64, f64), spline: &SplineOptions) -> Option<Seam> {
+    measure_with(&Curves::new(track, spline), anim_range)
+}
+
+/// [`measure`] on the curves of `curves`, which other readers of the channel may share.
+pub fn measure_with(curves: &Curves, anim_range: (f64, f64)) -> Option<Seam> {
+    let track = curves.track();
     let n = track.len();
     if n < 2 {
         return None;
@@ -59,7 +65,7 @@ pub fn measure(track: &Track, anim_range: (f64, f64), spline: &SplineOptions) ->
         let velocity_jump = if track.interpolation == Interpolation::Step {
             None
         } else {
-            rotation_velocity_jump(track, spline, held_start, held_end)
+            rotation_velocity_jump(curves, held_start, held_end)
         };
         return Some(Seam {
             value_jump,
@@ -79,8 +85,9 @@ pub fn measure(track: &Track, anim_range: (f64, f64), spline: &SplineOptions) ->
         1.0
     };
     let value_jump = norm(&diff) / scale;
-    let velocity_jump = Piecewise::of_track(track, spline)
-        .and_then(|pw| vector_velocity_jump(&pw, held_start, held_end))
+    let velocity_jump = curves
+        .piecewise()
+        .and_then(|pw| vector_velocity_jump(pw, held_start, held_end))
         .map(|v| v / scale);
     Some(Seam {
         value_jump,
@@ -128,13 +135,9 @@ fn vector_velocity_jump(pw: &Piecewise, held_start: bool, held_end: bool) -> Opt
 /// `|ω(T1) - ω(T0)|` of the rotation curve, in degrees/s: the angular velocity over a step
 /// of a thousandth of the end segment (one-sided, inside the curve), zero where the track
 /// holds.
-fn rotation_velocity_jump(
-    track: &Track,
-    spline: &SplineOptions,
-    held_start: bool,
-    held_end: bool,
-) -> Option<f64> {
-    let (c, _) = curve(track, spline).ok()?;
+fn rotation_velocity_jump(curves: &Curves, held_start: bool, held_end: bool) -> Option<f64> {
+    let track = curves.track();
+    let c = curves.curve()?;
     let n = track.times.len();
     let (t0, t1) = (*track.times.first()?, *track.times.last()?);
     let h0 = (track.times.get(1)? - t0) * 1e-3;

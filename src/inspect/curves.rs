@@ -1,0 +1,54 @@
+//! The curves one channel is measured on, each built at most once: the channel's metrics
+//! ([`super::metrics`]) and its loop seam ([`super::seam`]) read the same rotation curve or
+//! piecewise cubic, so a track's spline is built once per inspection, not once per reader.
+
+use std::cell::OnceCell;
+
+use super::cubic::Piecewise;
+use crate::options::SplineOptions;
+use crate::spline::{curve, Curve};
+use crate::track::Track;
+
+/// A track's curves under one set of spline options, built on first use.
+pub struct Curves<'a> {
+    track: &'a Track,
+    spline: &'a SplineOptions,
+    rotation: OnceCell<Option<Box<dyn Curve>>>,
+    piecewise: OnceCell<Option<Piecewise>>,
+}
+
+impl<'a> Curves<'a> {
+    /// The curves of `track` under `spline` (nothing is built yet).
+    pub fn new(track: &'a Track, spline: &'a SplineOptions) -> Self {
+        Curves {
+            track,
+            spline,
+            rotation: OnceCell::new(),
+            piecewise: OnceCell::new(),
+        }
+    }
+
+    /// The track.
+    pub fn track(&self) -> &'a Track {
+        self.track
+    }
+
+    /// The spline options.
+    pub fn spline(&self) -> &'a SplineOptions {
+        self.spline
+    }
+
+    /// The curve the bake builds ([`curve`]); `None` where it cannot be built.
+    pub fn curve(&self) -> Option<&dyn Curve> {
+        self.rotation
+            .get_or_init(|| curve(self.track, self.spline).ok().map(|(c, _)| c))
+            .as_deref()
+    }
+
+    /// The piecewise cubic of a vector track ([`Piecewise::of_track`]).
+    pub fn piecewise(&self) -> Option<&Piecewise> {
+        self.piecewise
+            .get_or_init(|| Piecewise::of_track(self.track, self.spline))
+            .as_ref()
+    }
+}
