@@ -10,9 +10,11 @@
 #
 #   benches/inspect.sh                                  # the table, -j 1 and -j 2
 #   OLD=/path/to/old/gltf-resample RUNS=3 benches/inspect.sh
+#   IN=/work/bi-base/assets/ref-joint.gltf OLD=... JOBS_LIST=2 benches/inspect.sh  # a given file
 #
 # Environment: JOINTS (500) KEYS (4800) SEED (1) INPUTS (channel|joint, default channel)
 #   RUNS (3) JOBS_LIST ("1 2") OLD (none) INSPECT_ARGS (extra arguments, e.g. "--fps 24")
+#   IN (an existing .gltf/.glb to time instead of the generated asset; nothing is generated)
 #
 # The answers of two builds are compared by scripts/inspect-compare, not here.
 # Exit status: 0 with a table; 1 if an inspect fails (its stderr is shown); 2 on a setup
@@ -58,10 +60,16 @@ NEW=$ROOT/target/release/gltf-resample
 GEN=$ROOT/target/release/examples/gen_asset
 
 ASSETS=$ROOT/target/bench-assets
-mkdir -p "$ASSETS"
 stem="j${JOINTS}-k${KEYS}-s${SEED}-${INPUTS}"
-IN=$ASSETS/$stem.gltf
-if [[ ! -e $IN || $GEN -nt $IN || ! -e $ASSETS/$stem.bin ]]; then
+if [[ -n ${IN:-} ]]; then
+	[[ -f $IN ]] || die "IN=$IN is not a file"
+	stem=$(basename "$IN")
+	stem=${stem%.*}
+else
+	mkdir -p "$ASSETS"
+	IN=$ASSETS/$stem.gltf
+fi
+if [[ $IN == "$ASSETS/$stem.gltf" ]] && [[ ! -e $IN || $GEN -nt $IN || ! -e $ASSETS/$stem.bin ]]; then
 	echo "inspect.sh: generating $IN" >&2
 	tmp="$ASSETS/.gen.$$"
 	rm -rf "$tmp" && mkdir -p "$tmp"
@@ -109,7 +117,7 @@ for jobs in $JOBS_LIST; do
 	done
 done
 
-echo "inspect --json of $stem.gltf ($(nproc) cores, median of $RUNS; load at start: $(cut -d' ' -f1-3 /proc/loadavg))"
+echo "inspect --json of $(basename "$IN") ($(nproc) cores, median of $RUNS; load at start: $(cut -d' ' -f1-3 /proc/loadavg))"
 echo
 echo "| build | -j | wall s | user s | sys s | peak RSS MB |"
 echo "|---|---:|---:|---:|---:|---:|"
