@@ -341,13 +341,19 @@ impl PlannedBake<'_, '_> {
     }
 
     /// Bake every sampler into its run (`runs[j]`: `lens()[j]` floats), in parallel on the
-    /// current rayon pool: the warnings in document order, or the first error.
-    pub(crate) fn run(&self, runs: Vec<&mut [f32]>) -> Result<Vec<Warning>> {
+    /// current rayon pool, handing each run to `written` once its values are in it: the
+    /// warnings in document order, or the first error.
+    pub(crate) fn run(
+        &self,
+        runs: Vec<&mut [f32]>,
+        written: &(dyn Fn(&mut [f32]) + Sync),
+    ) -> Result<Vec<Warning>> {
         let (decoded, opts) = (self.decoded, self.opts);
         run_jobs(
             &self.plan,
             &|ai, ti, g, out| sample_decoded(decoded, opts, ai, ti, g, out),
             runs,
+            written,
         )
     }
 
@@ -528,7 +534,7 @@ fn bake_plan(anims: &[AnimMeta], plan: &Plan<'_>, sample: &SampleFn<'_>) -> Resu
     // Every job's values in one block, its memory mapped before the workers start
     // (src/samples.rs).
     let mut block = Block::new(plan.lens.clone());
-    let run = run_jobs(plan, sample, block.runs());
+    let run = run_jobs(plan, sample, block.runs(), &|_| {});
     let mut baked = skeleton(anims, plan, block.into_samples());
     baked.warnings.extend(run?);
     Ok(baked)
@@ -686,7 +692,12 @@ fn plan_core<'m>(
 /// Sample every job of `plan` into its run (`runs[j]` has `plan.lens[j]` floats), in
 /// parallel on the current rayon pool. Returns the jobs' warnings in document order, or
 /// the first job's error in document order.
-fn run_jobs(plan: &Plan<'_>, sample: &SampleFn<'_>, runs: Vec<&mut [f32]>) -> Result<Vec<Warning>> {
+fn run_jobs(
+    plan: &Plan<'_>,
+    sample: &SampleFn<'_>,
+    runs: Vec<&mut [f32]>,
+    written: &(dyn Fn(&mut [f32]) + Sync),
+) -> Result<Vec<Warning>> {
     if runs.len() != plan.jobs.len() {
         return Err(crate::error::Error::new(
             Code::Internal,
@@ -700,7 +711,9 @@ fn run_jobs(plan: &Plan<'_>, sample: &SampleFn<'_>, runs: Vec<&mut [f32]>) -> Re
         .zip(runs)
         .map(|(&(ai, ti, track), run)| {
             let g = plan.grid(ai, track)?;
-            sample(ai, ti, g, run)
+            let warnings = sample(ai, ti, g, run)?;
+            written(run);
+            Ok(warnings)
         })
         .collect();
     let mut warnings = Vec::new();

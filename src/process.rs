@@ -15,7 +15,7 @@ use crate::error::{Code, Error, Result, Warning};
 use crate::io::source::{read_asset, Asset};
 use crate::io::write::{
     create_output_dir, deliver, encode_with, same_file, write_filling, Content, Encoded, Filled,
-    OutputFormat, Sink, Values,
+    OutputFormat, Sink, Values, Written,
 };
 use crate::options::BakeOptions;
 use crate::samples::placeholders;
@@ -275,7 +275,7 @@ impl Stage<'_> {
         timings.encode = t.elapsed();
         let t = Instant::now();
         let runs = planned.lens().len();
-        let mut fill = |runs: Vec<&mut [f32]>| planned.run(runs);
+        let mut fill = |runs: Vec<&mut [f32]>, written: &Written<'_>| planned.run(runs, written);
         let (fill_warnings, fill_time) = match write_filling(&encoded, &marker, runs, &mut fill)? {
             Filled::Done { warnings, fill } => (warnings, fill),
             Filled::Unavailable => return Ok(None),
@@ -493,7 +493,10 @@ mod tests {
                 .unwrap();
             file.set_len(8192).unwrap();
             let map = crate::kernels::memory::map_own_temporary(&file, 0, 8192);
-            let ok = map.is_ok_and(|m| m.advise(memmap2::Advice::PopulateWrite).is_ok());
+            let ok = map.is_ok_and(|m| {
+                m.advise_range(memmap2::Advice::PopulateWrite, 0, 8192)
+                    .is_ok()
+            });
             drop(file);
             std::fs::remove_file(&path).unwrap();
             ok

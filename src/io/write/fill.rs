@@ -5,7 +5,9 @@
 //! fresh memory for the bake (page faults, or populating it), then a copy into the page
 //! cache by `write`, then the memory freed. Mapping the output's own pages instead costs one
 //! populate of page-cache pages (in parallel pieces here) and nothing after: the bytes are in
-//! the file when the bake ends.
+//! the file when the bake ends. Each piece leaves the process's memory as soon as every run
+//! in it is written (the bytes stay in the page cache, written back as before), so the
+//! bake's peak memory does not hold the whole output on top of the input.
 //!
 //! The caller encodes the files first from a bake's shape (`samples::placeholders`: the
 //! layout does not depend on the values), then hands [`write_filling`] the bake itself.
@@ -36,8 +38,14 @@ pub(crate) enum Filled {
 }
 
 /// The job a caller hands [`write_filling`]: fill runs of floats (in block order) with the
-/// bake's values, returning its warnings.
-pub(crate) type Fill<'f> = dyn FnMut(Vec<&mut [f32]>) -> Result<Vec<Warning>> + 'f;
+/// bake's values, returning its warnings, and hand each run to [`Written`] once its values
+/// are written.
+pub(crate) type Fill<'f> = dyn FnMut(Vec<&mut [f32]>, &Written<'_>) -> Result<Vec<Warning>> + 'f;
+
+/// What a [`Fill`] calls with each run it has finished writing (and does not read again):
+/// here, the run's whole pages are taken out of the process's memory, their bytes kept in
+/// the file, so the bake never holds the whole output at once.
+pub(crate) type Written<'w> = dyn Fn(&mut [f32]) + Sync + 'w;
 
 /// Write `encoded` as [`super::write_atomic`] does (temporary files, renamed when all are
 /// complete, the main file last), except for its pieces that are runs of `marker`'s block:
@@ -113,9 +121,10 @@ mod linux {
     use rayon::prelude::*;
     use std::fs;
     use std::path::{Path, PathBuf};
+    use std::sync::atomic::{AtomicUsize, Ordering};
 
     /// The span populated per task (4 MiB).
-    const POPULATE_PIECE: usize = 4 << 20;
+    pub(super) const POPULATE_PIECE: usize = 4 << 20;
 
     pub(super) fn write_filling(
         encoded: &Encoded,
@@ -226,6 +235,8 @@ mod linux {
         if !populated {
             return Ok(None);
         }
+        let releaser = map.releaser();
+        let base = map.as_ptr() as usize;
         let Some(mut rest) = map.get_mut(lo - start..) else {
             return Ok(None);
         };
@@ -254,12 +265,87 @@ mod linux {
             }
         }
         let t = std::time::Instant::now();
-        let warnings = fill(runs)?;
+        let pieces = WrittenPieces::new(base, hi - start, &runs);
+        let warnings = fill(runs, &|run: &mut [f32]| {
+            if let Some((off, len)) = pieces.written(run) {
+                releaser.release(off, len, page);
+            }
+        })?;
         let took = t.elapsed();
         drop(map);
         w.seek(SeekFrom::Start(hi as u64)).map_err(io)?;
         write_pieces(&mut w, layout.iter().filter(|(off, _)| *off >= hi)).map_err(io)?;
         Ok(Some((warnings, took)))
+    }
+
+    /// The mapped span in pieces of [`POPULATE_PIECE`] bytes, each counting the runs that
+    /// overlap it and not yet written: a piece whose last run is written is done (its other
+    /// bytes were copied before the fill), and its pages can leave the process's memory in
+    /// one call, where a call per run would cost more than it frees.
+    pub(super) struct WrittenPieces {
+        /// The address of the map's first byte.
+        base: usize,
+        /// The map's length.
+        len: usize,
+        /// Per piece, the runs overlapping it that are not written yet.
+        left: Vec<AtomicUsize>,
+    }
+
+    impl WrittenPieces {
+        /// The pieces of a map at address `base`, `len` bytes long, holding `runs`.
+        pub(super) fn new(base: usize, len: usize, runs: &[&mut [f32]]) -> Self {
+            let mut me = WrittenPieces {
+                base,
+                len,
+                left: (0..len.div_ceil(POPULATE_PIECE))
+                    .map(|_| AtomicUsize::new(0))
+                    .collect(),
+            };
+            for run in runs {
+                if let Some((a, b)) = me.span(run) {
+                    for left in me.left.get_mut(a..=b).into_iter().flatten() {
+                        *left.get_mut() += 1;
+                    }
+                }
+            }
+            me
+        }
+
+        /// The first and last piece `run` overlaps; `None` for an empty run or one outside
+        /// the map.
+        fn span(&self, run: &[f32]) -> Option<(usize, usize)> {
+            let off = (run.as_ptr() as usize).checked_sub(self.base)?;
+            let n = std::mem::size_of_val(run);
+            if n == 0 || off.checked_add(n)? > self.len {
+                return None;
+            }
+            Some((off / POPULATE_PIECE, (off + n - 1) / POPULATE_PIECE))
+        }
+
+        /// Count `run` written: the pieces that are done now, as one range `(offset, len)`
+        /// of the map (the pieces strictly inside the run's are its alone, so what is done
+        /// is always one range), or `None`.
+        pub(super) fn written(&self, run: &[f32]) -> Option<(usize, usize)> {
+            let (a, b) = self.span(run)?;
+            let done = |p: usize| {
+                self.left
+                    .get(p)
+                    .is_some_and(|l| l.fetch_sub(1, Ordering::AcqRel) == 1)
+            };
+            let (first, last) = (done(a), a != b && done(b));
+            let lo = if first { a } else { a + 1 };
+            let hi = if a == b {
+                a + usize::from(first)
+            } else if last {
+                b + 1
+            } else {
+                b
+            };
+            (hi > lo).then(|| {
+                let off = lo * POPULATE_PIECE;
+                (off, (hi * POPULATE_PIECE).min(self.len) - off)
+            })
+        }
     }
 
     /// Write the bytes of `pieces` at the file's position.
@@ -318,5 +404,58 @@ mod tests {
         // No run of this block at all.
         let other = placeholders(&[3]);
         assert_eq!(run_span(&c.layout(), &other[0], 1), None);
+    }
+
+    /// Every piece of the map is released once, and only after each run overlapping it is
+    /// written, whatever order the runs finish in.
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    #[test]
+    fn a_piece_is_released_once_when_its_last_run_is_written() {
+        use linux::{WrittenPieces, POPULATE_PIECE};
+        let floats = POPULATE_PIECE / 4;
+        // Runs of uneven lengths over 3.5 pieces: some inside one piece, some across two
+        // or three.
+        let lens = [10, floats - 10, floats / 3, 2 * floats, floats / 2 + 5, 7];
+        let total: usize = lens.iter().sum();
+        let mut block = vec![0f32; total];
+        let base = block.as_ptr() as usize;
+        let len = total * 4;
+        let mut runs: Vec<&mut [f32]> = Vec::new();
+        let mut rest = &mut block[..];
+        for n in lens {
+            let (a, b) = std::mem::take(&mut rest).split_at_mut(n);
+            runs.push(a);
+            rest = b;
+        }
+        let pieces = WrittenPieces::new(base, len, &runs);
+        let bounds: Vec<(usize, usize)> = runs
+            .iter()
+            .map(|r| {
+                let off = r.as_ptr() as usize - base;
+                (off, off + r.len() * 4)
+            })
+            .collect();
+        for order in [[0, 1, 2, 3, 4, 5], [5, 3, 1, 0, 4, 2], [2, 4, 0, 5, 1, 3]] {
+            let pieces = WrittenPieces::new(base, len, &runs);
+            let mut written = vec![false; runs.len()];
+            let mut released = vec![0u32; len.div_ceil(POPULATE_PIECE)];
+            for k in order {
+                written[k] = true;
+                if let Some((off, n)) = pieces.written(runs[k]) {
+                    assert_eq!(off % POPULATE_PIECE, 0);
+                    for p in off / POPULATE_PIECE..(off + n).div_ceil(POPULATE_PIECE) {
+                        released[p] += 1;
+                        let (lo, hi) = (p * POPULATE_PIECE, (p + 1) * POPULATE_PIECE);
+                        for (j, &(a, b)) in bounds.iter().enumerate() {
+                            if a < hi && b > lo {
+                                assert!(written[j], "piece {p} released before run {j}");
+                            }
+                        }
+                    }
+                }
+            }
+            assert!(released.iter().all(|&r| r == 1), "{order:?}: {released:?}");
+        }
+        drop(pieces);
     }
 }
