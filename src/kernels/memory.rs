@@ -31,16 +31,11 @@ pub fn page_size() -> Option<usize> {
 pub fn populate_write<T>(piece: &mut [T], page: usize) {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     {
-        if page == 0 {
-            return;
-        }
         let range = piece.as_mut_ptr_range();
-        let (start, end) = (range.start as usize, range.end as usize);
-        let first = start.div_ceil(page) * page;
-        let last = end / page * page;
-        if last <= first {
+        let Some((first, last)) = whole_pages(range.start as usize, range.end as usize, page)
+        else {
             return;
-        }
+        };
         // SAFETY: [first, last) lies within `piece`, which this call borrows mutably, and is
         // page-aligned as madvise requires. MADV_POPULATE_WRITE maps the pages as a write
         // would, without changing a byte. An error only means the pages fault in later.
@@ -54,6 +49,18 @@ pub fn populate_write<T>(piece: &mut [T], page: usize) {
     }
     #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
     let _ = (piece, page);
+}
+
+/// The whole pages of size `page` inside the addresses `[start, end)`, as `[first, last)`;
+/// `None` where there is none.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn whole_pages(start: usize, end: usize, page: usize) -> Option<(usize, usize)> {
+    if page == 0 {
+        return None;
+    }
+    let first = start.div_ceil(page) * page;
+    let last = end / page * page;
+    (last > first).then_some((first, last))
 }
 
 /// The first `len` bytes of `file`, mapped read-only; `Err` where the file system cannot map
@@ -149,14 +156,9 @@ impl Releaser {
         {
             let start = self.start.saturating_add(offset);
             let end = start.saturating_add(len).min(self.end);
-            if page == 0 || start >= end {
+            let Some((first, last)) = whole_pages(start, end, page) else {
                 return;
-            }
-            let first = start.div_ceil(page) * page;
-            let last = end / page * page;
-            if last <= first {
-                return;
-            }
+            };
             // SAFETY: [first, last) is page-aligned and lies within an `OwnMap`, a MAP_SHARED
             // map of a file that lives as long as the slices of it do. For such a map
             // MADV_DONTNEED only unmaps the pages from this process: their contents stay in

@@ -443,8 +443,9 @@ mod tests {
                 written[k] = true;
                 if let Some((off, n)) = pieces.written(runs[k]) {
                     assert_eq!(off % POPULATE_PIECE, 0);
-                    for p in off / POPULATE_PIECE..(off + n).div_ceil(POPULATE_PIECE) {
-                        released[p] += 1;
+                    let (a, b) = (off / POPULATE_PIECE, (off + n).div_ceil(POPULATE_PIECE));
+                    for (p, count) in released.iter_mut().enumerate().take(b).skip(a) {
+                        *count += 1;
                         let (lo, hi) = (p * POPULATE_PIECE, (p + 1) * POPULATE_PIECE);
                         for (j, &(a, b)) in bounds.iter().enumerate() {
                             if a < hi && b > lo {
