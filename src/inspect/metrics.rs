@@ -315,11 +315,50 @@ pub(super) fn quat_at(values: &[f64], i: usize) -> Quat {
 
 /// The angular velocity (rad/s, full angle) from `a` to `b` over `dt`.
 pub(super) fn angular_velocity(a: &Quat, b: &Quat, dt: f64) -> [f64; 3] {
-    let mut rel = quat::mul(b, &quat::conj(a));
+    let rel = relative(a, b);
+    velocity_of(quat::log(&rel), dt)
+}
+
+/// `b a⁻¹` in the hemisphere of `w >= 0`: the step of [`angular_velocity`] before its log.
+#[inline(always)]
+fn relative(a: &Quat, b: &Quat) -> Quat {
+    let rel = quat::mul(b, &quat::conj(a));
     if rel[3] < 0.0 {
-        rel = rel.map(|x| -x);
+        rel.map(|x| -x)
+    } else {
+        rel
     }
-    quat::log(&rel).map(|x| 2.0 * x / dt)
+}
+
+/// The step of [`angular_velocity`] after the log `log` of the relative rotation.
+#[inline(always)]
+fn velocity_of(log: [f64; 3], dt: f64) -> [f64; 3] {
+    log.map(|x| 2.0 * x / dt)
+}
+
+/// [`angular_velocity`] of each neighbouring pair of `q` over `dt`, into `out`, in passes a
+/// vectorizer can take (the standard library's `atan2`, a call, in a pass of its own);
+/// `rel` and `sin` are scratch. The same operations per pair, so the same bits.
+pub(super) fn angular_velocities(
+    q: &[Quat],
+    dt: f64,
+    rel: &mut Vec<Quat>,
+    sin: &mut Vec<(f64, f64)>,
+    out: &mut Vec<[f64; 3]>,
+) {
+    rel.clear();
+    rel.extend(q.windows(2).map(|p| relative(&p[0], &p[1])));
+    sin.clear();
+    sin.extend(rel.iter().map(|r| (quat::log_sin(r), r[3])));
+    for s in sin.iter_mut() {
+        s.1 = s.0.atan2(s.1);
+    }
+    out.clear();
+    out.extend(
+        rel.iter()
+            .zip(sin.iter())
+            .map(|(r, &(sn, angle))| velocity_of(quat::log_from(r, sn, angle), dt)),
+    );
 }
 
 /// The bake's metrics at `opts.fps` of the error `e` on the grids of `anim`, and the lowest

@@ -83,11 +83,23 @@ impl Trig for Std {
 /// `A`'s `atan2` held.
 #[inline(always)]
 pub(crate) fn log_by<A: Trig>(q: &Quat) -> ([f64; 3], bool) {
-    let sn = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
+    let sn = log_sin(q);
     let (angle, ok) = A::atan2_pos(sn, q[3]);
+    (log_from(q, sn, angle), ok)
+}
+
+/// The first step of [`log_by`]: `sinθ = |(x, y, z)|`.
+#[inline(always)]
+pub(crate) fn log_sin(q: &Quat) -> f64 {
+    (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt()
+}
+
+/// The last step of [`log_by`]: `v θ` from `q`, its [`log_sin`] `sn` and `angle = atan2(sn, w)`.
+#[inline(always)]
+pub(crate) fn log_from(q: &Quat, sn: f64, angle: f64) -> [f64; 3] {
     let k = angle / sn;
     let v = [q[0] * k, q[1] * k, q[2] * k];
-    (kernels::select(sn == 0.0, [0.0; 3], v), ok)
+    kernels::select(sn == 0.0, [0.0; 3], v)
 }
 
 /// The half-angle rotation vector `v θ` of a unit `(v sinθ, cosθ)`, `θ` by the standard

@@ -4,7 +4,8 @@
 
 use super::search::IntervalError;
 use super::{
-    angular_velocity, bake_metrics, norm, BakeMetrics, MetricOptions, SmoothMetrics, ROTATION_STEPS,
+    angular_velocities, bake_metrics, norm, BakeMetrics, MetricOptions, SmoothMetrics,
+    ROTATION_STEPS,
 };
 use crate::kernels::{self, Scalar, Trig};
 use crate::spline::quat::{self, Quat};
@@ -74,6 +75,7 @@ pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
     let mut raw: Vec<f64> = Vec::new();
     let mut q: Vec<Quat> = Vec::with_capacity(steps + 1);
     let mut vel: Vec<[f64; 3]> = Vec::with_capacity(steps);
+    let (mut rel, mut sin) = (Vec::with_capacity(steps), Vec::with_capacity(steps));
     let mut acc: Vec<[f64; 3]> = Vec::with_capacity(steps);
     for chunk in (0..n_seg).step_by(SEGMENTS) {
         let segs = chunk..(chunk + SEGMENTS).min(n_seg);
@@ -101,8 +103,7 @@ pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
                 seg.chunks_exact(4)
                     .map(|v| quat::normalized(&[v[0], v[1], v[2], v[3]]).unwrap_or(quat::IDENTITY)),
             );
-            vel.clear();
-            vel.extend(q.windows(2).map(|p| angular_velocity(&p[0], &p[1], h)));
+            angular_velocities(&q, h, &mut rel, &mut sin, &mut vel);
             acc.clear();
             acc.extend(vel.windows(2).map(|p| {
                 [
