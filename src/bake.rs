@@ -12,7 +12,6 @@ use crate::options::{BakeOptions, PointerMode, Tolerance};
 use crate::reduce::{reduce_track, Reduced};
 use crate::samples::{Block, Samples};
 use crate::spline::sample_grid_into;
-use crate::track::pointer::{self, Lookup};
 use crate::track::{is_baked_with, AnimationSet, TargetPath, Track};
 
 /// Counts of one bake, for the summary line and JSON reports.
@@ -420,13 +419,10 @@ fn sample_track(
 /// never leaves it: each sample outside is moved onto the bound, and a warning counts the
 /// samples so moved. With `--overshoot clamp` and keys within the range nothing moves.
 fn clamp_to_range(track: &Track, values: &mut [f32], width: usize) -> Option<Warning> {
+    let range = track.value_range()?;
     let TargetPath::Pointer(p) = &track.path else {
         return None;
     };
-    let Lookup::Known(prop) = pointer::lookup(p) else {
-        return None;
-    };
-    let range = prop.range?;
     let moved = range.clamp_samples(values, width);
     let total = values.len() / width.max(1);
     (moved > 0).then(|| {

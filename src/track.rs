@@ -136,6 +136,21 @@ impl Track {
         self.values.get(range).unwrap_or(&[])
     }
 
+    /// The range the bake holds this track's written values in: the Object Model range of
+    /// a pointer property that has one (colors and factors in [0, 1], intensities >= 0,
+    /// `yfov` > 0, ...), `None` for every other track. The curve the bake writes is the
+    /// smooth curve with each component moved into this range ([`pointer::Range::clamp`]);
+    /// `bake`, `bake --reduce`, `inspect` and `plot` all take the rule from here.
+    pub fn value_range(&self) -> Option<pointer::Range> {
+        let TargetPath::Pointer(p) = &self.path else {
+            return None;
+        };
+        match pointer::lookup(p) {
+            Lookup::Known(prop) => prop.range,
+            _ => None,
+        }
+    }
+
     /// `document`-style location of this track's sampler, for messages.
     pub fn place(&self) -> String {
         format!("animations[{}].samplers[{}]", self.animation, self.sampler)

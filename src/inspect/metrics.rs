@@ -13,7 +13,7 @@ mod search;
 mod source;
 mod vector;
 
-use super::cubic::Piecewise;
+use super::written::{written, written_key, Written};
 use crate::options::SplineOptions;
 use crate::spline::curve;
 use crate::spline::quat::{self, Quat};
@@ -143,6 +143,10 @@ pub struct SmoothMetrics {
     pub max_c2_jump: f64,
     /// `∫ |p'''(t)|² dt` over the curve (units²/s⁵; degrees²/s⁵ for rotations, sampled).
     pub jerk_integral: f64,
+    /// A pointer property held in its range ([`crate::track::Track::value_range`]): `None`
+    /// when the range clamp never moves the curve; otherwise the largest jump of the written
+    /// curve's velocity (units/s) where a component comes onto its bound or leaves it.
+    pub range_kink: Option<f64>,
 }
 
 /// The bake at one fps.
@@ -247,6 +251,12 @@ pub fn measure(
             }
         }
     }
+    // The keys as written: a pointer property's held in its range (the clamp is monotone,
+    // so the clamped extremes are the extremes of the clamped keys).
+    let (value_min, value_max) = (
+        written_key(track, &value_min),
+        written_key(track, &value_max),
+    );
     let rotation = track.is_rotation();
     let source = source_metrics(track, rotation);
     let kind = Kind::of(track);
@@ -265,9 +275,14 @@ pub fn measure(
             Err(_) => (None, None),
         }
     } else {
-        match Piecewise::of_track(track, &opts.spline) {
-            Some(pw) => {
-                let sm = vector_smooth(&pw, kind, &value_min, &value_max);
+        // The curve the bake writes: the smooth curve, held in a pointer property's range.
+        match written(track, &opts.spline) {
+            Some(Written {
+                curve: pw,
+                range_kink,
+            }) => {
+                let mut sm = vector_smooth(&pw, kind, &value_min, &value_max);
+                sm.range_kink = range_kink;
                 let bake = baked
                     .then(|| vector_bake(&pw, kind, anim_range, opts))
                     .flatten();

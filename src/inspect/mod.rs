@@ -13,6 +13,7 @@ pub mod cubic;
 pub mod metrics;
 pub mod report;
 pub mod seam;
+pub mod written;
 
 use std::path::Path;
 

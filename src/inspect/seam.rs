@@ -17,6 +17,7 @@
 
 use super::cubic::Piecewise;
 use super::metrics::{angular_velocity, norm, Kind};
+use super::written::{written, written_key};
 use crate::options::SplineOptions;
 use crate::spline::curve;
 use crate::spline::quat::{self, Quat};
@@ -45,8 +46,9 @@ pub fn measure(track: &Track, anim_range: (f64, f64), spline: &SplineOptions) ->
         return None;
     }
     let kind = Kind::of(track);
-    let first = track.key(0);
-    let last = track.key(n - 1);
+    // The keys as written (a pointer property's held in its range).
+    let first = &written_key(track, track.key(0))[..];
+    let last = &written_key(track, track.key(n - 1))[..];
     if first.len() != track.width || last.len() != track.width {
         return None;
     }
@@ -79,8 +81,8 @@ pub fn measure(track: &Track, anim_range: (f64, f64), spline: &SplineOptions) ->
         1.0
     };
     let value_jump = norm(&diff) / scale;
-    let velocity_jump = Piecewise::of_track(track, spline)
-        .and_then(|pw| vector_velocity_jump(&pw, held_start, held_end))
+    let velocity_jump = written(track, spline)
+        .and_then(|w| vector_velocity_jump(&w.curve, held_start, held_end))
         .map(|v| v / scale);
     Some(Seam {
         value_jump,

@@ -19,7 +19,7 @@ use crate::inspect::{
 use crate::io::animation::read_animations;
 use crate::io::source::read_asset;
 use crate::options::{Fps, LinearMode, SplineOptions};
-use crate::spline::{curve, Curve};
+use crate::spline::{curve, written_curve, Curve};
 use crate::track::{AnimationSet, Track};
 
 /// What to draw.
@@ -140,7 +140,8 @@ fn draw(
     r: &ChannelReport,
     opts: &InspectOptions,
 ) -> Result<Drawn> {
-    let (smooth, _) = curve(track, &opts.spline)?;
+    // The curve the bake writes (a pointer property held in its range), and its samples.
+    let (smooth, _) = written_curve(track, &opts.spline)?;
     // As an engine plays the source: LINEAR as straight segments, the rest as stored.
     let keep = SplineOptions {
         linear: LinearMode::Keep,

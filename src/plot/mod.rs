@@ -54,7 +54,8 @@ pub struct ChannelChart<'a> {
     pub title: &'a str,
     /// The source track: its keys are drawn as dots.
     pub track: &'a Track,
-    /// The smooth curve the bake samples (what `spline::curve` builds).
+    /// The curve the bake writes: the smooth curve (what `spline::curve` builds), held in a
+    /// pointer property's range (`spline::written_curve`).
     pub smooth: &'a dyn Curve,
     /// The source as an engine plays it: straight segments (slerp for rotations) for
     /// LINEAR, held keys for STEP, the stored Hermite for CUBICSPLINE.

@@ -13,8 +13,7 @@
 //! quantized, pointer values clamped to their property's range).
 
 use crate::spline::quat::{self, Quat};
-use crate::track::pointer::{lookup, Lookup};
-use crate::track::{TargetPath, Track};
+use crate::track::Track;
 
 use super::quantized;
 use super::rotation::quat_of;
@@ -71,12 +70,8 @@ impl Candidates {
                 }
             }
         }
-        if let TargetPath::Pointer(p) = &track.path {
-            if let Lookup::Known(prop) = lookup(p) {
-                if let Some(range) = prop.range {
-                    range.clamp_samples(&mut values, w);
-                }
-            }
+        if let Some(range) = track.value_range() {
+            range.clamp_samples(&mut values, w);
         }
         Candidates { values, w }
     }

@@ -11,12 +11,14 @@
 //! `quat.rs` (quaternion math), `log_segment.rs` (the log rotation spline's rules, one
 //! segment), `rotation.rs` (rotation curves), `log_grid.rs` (bulk sampling of the log
 //! rotation spline), `cubic.rs` (CUBICSPLINE), `linear.rs` (lerp, hold), `locate.rs`
-//! (segment search). What exists only for speed (blocks of lanes, polynomial
+//! (segment search), `in_range.rs` (the curve held in a pointer property's range, as the
+//! bake writes it: [`written_curve`]). What exists only for speed (blocks of lanes, polynomial
 //! trigonometry, the choice of vector instructions) is `crate::kernels`'s, and no code here
 //! is `unsafe`.
 
 pub mod cubic;
 pub mod hermite;
+mod in_range;
 pub mod linear;
 mod locate;
 mod log_grid;
@@ -30,6 +32,7 @@ mod walk;
 
 use std::borrow::Cow;
 
+pub use in_range::written_curve;
 pub use rotation::{componentwise_spline, is_cyclic_rotation, RotationSpline};
 pub use vector::{is_cyclic, VectorSpline};
 

@@ -98,15 +98,23 @@ impl Range {
         max: f64::INFINITY,
     };
 
-    /// `x` moved into the range (unchanged when it is in it): an excluded lower bound
-    /// becomes the smallest f32 above it.
-    pub fn clamp(&self, x: f32) -> f32 {
+    /// The range as the written f32 values hold it: `(lo, hi)`, an excluded lower bound
+    /// as the smallest f32 above it, an upper bound rounded to f32 (infinite when there is
+    /// none). [`Range::clamp`] moves values onto these, and `inspect` clamps its f64 curve
+    /// to them, so both hold the same numbers.
+    pub fn bounds(&self) -> (f32, f32) {
         let lo = if self.min_exclusive {
             next_up(self.min as f32)
         } else {
             self.min as f32
         };
-        let hi = self.max as f32;
+        (lo, self.max as f32)
+    }
+
+    /// `x` moved into the range (unchanged when it is in it): an excluded lower bound
+    /// becomes the smallest f32 above it.
+    pub fn clamp(&self, x: f32) -> f32 {
+        let (lo, hi) = self.bounds();
         if x < lo || (self.min_exclusive && x <= self.min as f32) {
             lo
         } else if x > hi {

@@ -5,7 +5,7 @@
 
 use serde_json::{json, Map, Value};
 
-use super::super::metrics::Kind;
+use super::super::metrics::{Kind, SmoothMetrics};
 use super::super::{ChannelReport, FileInspection, InspectOptions, PerKind};
 use super::{ends_name, linear_name, over_tolerance, overshoot_name, rotation_name, show_seams};
 use crate::options::Fps;
@@ -100,15 +100,7 @@ pub fn channel_json(r: &ChannelReport) -> Value {
             "constant": s.constant,
             "close_keys": s.close_keys,
         },
-        "smooth": m.smooth.as_ref().map(|sm| json!({
-            "overshoot": opt(sm.overshoot),
-            "overshoot_share": opt(sm.overshoot_share),
-            "crosses_zero": sm.crosses_zero,
-            "leaves_unit_interval": sm.leaves_unit_interval,
-            "peak_acceleration": jnum(sm.peak_acceleration),
-            "max_c2_jump": jnum(sm.max_c2_jump),
-            "jerk_integral": jnum(sm.jerk_integral),
-        })),
+        "smooth": m.smooth.as_ref().map(smooth_json),
         "bake": m.bake.as_ref().map(|b| json!({
             "fps": jnum(b.fps),
             "samples": b.samples,
@@ -127,6 +119,24 @@ pub fn channel_json(r: &ChannelReport) -> Value {
         "over_tolerance": r.over_tolerance(),
         "exceeded": r.exceeded,
     })
+}
+
+/// The smoothed curve's object; `range_kink` only where the range clamp moves the curve
+/// (so every other channel's object is as it was before the field existed).
+fn smooth_json(sm: &SmoothMetrics) -> Value {
+    let mut v = json!({
+        "overshoot": opt(sm.overshoot),
+        "overshoot_share": opt(sm.overshoot_share),
+        "crosses_zero": sm.crosses_zero,
+        "leaves_unit_interval": sm.leaves_unit_interval,
+        "peak_acceleration": jnum(sm.peak_acceleration),
+        "max_c2_jump": jnum(sm.max_c2_jump),
+        "jerk_integral": jnum(sm.jerk_integral),
+    });
+    if let (Some(k), Some(o)) = (sm.range_kink, v.as_object_mut()) {
+        o.insert("range_kink".into(), jnum(k));
+    }
+    v
 }
 
 /// The channels over their tolerance at `--fps`: the count, per kind, and the worst channel

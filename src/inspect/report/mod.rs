@@ -155,6 +155,9 @@ pub fn flags(r: &ChannelReport) -> Vec<String> {
         if sm.leaves_unit_interval {
             f.push("weights-leave-[0,1]".into());
         }
+        if sm.range_kink.is_some() {
+            f.push("range-clamped".into());
+        }
     }
     f
 }
