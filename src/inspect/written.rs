@@ -73,7 +73,7 @@ fn leaves(co: &[f64; 4], lo: f64, hi: f64) -> bool {
 }
 
 /// `pw` with every component held in `[lo, hi]`.
-fn clamped(pw: Piecewise, lo: f64, hi: f64) -> Written {
+pub(crate) fn clamped(pw: Piecewise, lo: f64, hi: f64) -> Written {
     let w = pw.width;
     let segs = pw.segments();
     let touched = (0..segs).any(|i| {

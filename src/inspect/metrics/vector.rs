@@ -411,9 +411,9 @@ mod tests {
         }
     }
 
-    /// Curves with every shape the bound must cover: smooth Catmull-Rom, CUBICSPLINE with
-    /// broken tangents, straight pieces with kinks (`--linear keep`), a scale near zero; the
-    /// grid running past both ends of the keys (the clamped curve stops there).
+    /// Curves with every shape the bound must cover: smooth Catmull-Rom (and held in a range),
+    /// CUBICSPLINE with broken tangents, straight pieces with kinks (`--linear keep`), a scale
+    /// near zero; the grid running past both ends of the keys (the clamped curve stops there).
     fn cases() -> Vec<(Piecewise, Kind)> {
         let times = [0.3, 0.5, 0.55, 1.1, 1.7, 1.75, 2.6];
         let wave = |k: usize, c: usize| ((k * 7 + c * 3) as f64 * 0.9).sin() * (1.0 + c as f64);
@@ -436,7 +436,16 @@ mod tests {
             ..SplineOptions::default()
         };
         let lin = |p| track(p, Interpolation::Linear, &times, linear.clone());
+        // The smooth curve held in a range it leaves often, as a ranged pointer is written:
+        // kinks where it meets a bound, flat between.
+        let held = crate::inspect::written::clamped(
+            Piecewise::of_track(&lin(TargetPath::Translation), &smooth).unwrap(),
+            -0.6,
+            0.8,
+        );
+        assert!(held.range_kink.is_some_and(|k| k > 0.0));
         vec![
+            (held.curve, Kind::Translation),
             (
                 Piecewise::of_track(&lin(TargetPath::Translation), &smooth).unwrap(),
                 Kind::Translation,
