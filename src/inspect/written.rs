@@ -8,8 +8,9 @@
 //! cubic's monotone pieces by bisection to the last bit), and gives each piece the cubic
 //! re-expanded on it, or the bound as a constant, per component: every closed form of
 //! [`cubic`](super::cubic) (extremes, derivatives, the chord error of the bake) then holds on
-//! the written curve unchanged. A track whose curve stays inside its range (and every track
-//! without one) is returned as [`Piecewise::of_track`] builds it, to the bit.
+//! the written curve unchanged. A track whose curve stays inside its range, or leaves it by
+//! rounding only (within 1e-12 of a bound of magnitude at most 1), and every track without a
+//! range, is returned as [`Piecewise::of_track`] builds it, to the bit.
 
 use super::cubic::{quadratic_roots_in, range_on, Piecewise};
 use crate::options::SplineOptions;
@@ -66,10 +67,18 @@ fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
     }
 }
 
-/// Whether component `co` of a segment leaves `[lo, hi]` on `s ∈ [0, 1]`.
+/// Whether component `co` of a segment leaves `[lo, hi]` on `s ∈ [0, 1]` by more than
+/// rounding: an excursion within `1e-12 · max(1, |lo|, |hi|)` of a bound (a curve whose keys
+/// sit on the bound dipping by 1e-19 through the sums of its coefficients) is measured as it
+/// is, unclamped; it differs from the written curve by less than any figure shows.
 fn leaves(co: &[f64; 4], lo: f64, hi: f64) -> bool {
+    let scale = [1.0, lo.abs(), hi.abs()]
+        .into_iter()
+        .filter(|x| x.is_finite())
+        .fold(1.0, f64::max);
+    let eps = 1e-12 * scale;
     let (mn, mx) = range_on(co, 0.0, 1.0);
-    mn < lo || mx > hi
+    mn < lo - eps || mx > hi + eps
 }
 
 /// `pw` with every component held in `[lo, hi]`.
@@ -77,8 +86,10 @@ pub(crate) fn clamped(pw: Piecewise, lo: f64, hi: f64) -> Written {
     let w = pw.width;
     let segs = pw.segments();
     let touched = (0..segs).any(|i| {
-        pw.segment(i)
-            .is_some_and(|seg| seg.iter().any(|co| leaves(co, lo, hi)))
+        pw.dt(i) > 0.0
+            && pw
+                .segment(i)
+                .is_some_and(|seg| seg.iter().any(|co| leaves(co, lo, hi)))
     });
     if !touched || w == 0 {
         return Written {
@@ -91,6 +102,8 @@ pub(crate) fn clamped(pw: Piecewise, lo: f64, hi: f64) -> Written {
     // Per piece and component: whether the component is held on a bound there.
     let mut held: Vec<bool> = Vec::with_capacity(pw.coeffs.len() + 8 * w);
     let mut cuts = Vec::new();
+    // Per component of the segment: whether it leaves the range (and is clamped).
+    let mut out: Vec<bool> = Vec::with_capacity(w);
     for i in 0..segs {
         let (Some(seg), Some(&t0)) = (pw.segment(i), pw.times.get(i)) else {
             continue;
@@ -98,12 +111,10 @@ pub(crate) fn clamped(pw: Piecewise, lo: f64, hi: f64) -> Written {
         let dt = pw.dt(i);
         cuts.clear();
         cuts.push(0.0);
-        if dt > 0.0 {
-            for co in seg {
-                if leaves(co, lo, hi) {
-                    crossings(co, lo, hi, &mut cuts);
-                }
-            }
+        out.clear();
+        out.extend(seg.iter().map(|co| dt > 0.0 && leaves(co, lo, hi)));
+        for (co, _) in seg.iter().zip(&out).filter(|(_, o)| **o) {
+            crossings(co, lo, hi, &mut cuts);
         }
         cuts.push(1.0);
         cuts.sort_by(f64::total_cmp);
@@ -112,9 +123,9 @@ pub(crate) fn clamped(pw: Piecewise, lo: f64, hi: f64) -> Written {
             let (a, b) = (p[0], p[1]);
             times.push(t0 + a * dt);
             let mid = 0.5 * (a + b);
-            for co in seg {
+            for (co, &clamp) in seg.iter().zip(&out) {
                 let m = eval(co, mid);
-                if m > hi || m < lo {
+                if clamp && (m > hi || m < lo) {
                     coeffs.push([if m > hi { hi } else { lo }, 0.0, 0.0, 0.0]);
                     held.push(true);
                 } else if a == 0.0 && b == 1.0 {
@@ -273,6 +284,19 @@ mod tests {
                 assert!((got - want).abs() < 1e-12, "t {t} c {c}: {got} vs {want}");
             }
         }
+    }
+
+    #[test]
+    fn a_dip_of_rounding_below_a_bound_is_not_clamped() {
+        // Keys on 0 at both ends, a dip of 1e-19 between: rounding, not an overshoot.
+        let pw = Piecewise {
+            times: vec![0.0, 1.0],
+            width: 1,
+            coeffs: vec![[0.0, -4e-19, 4e-19, 0.0]],
+        };
+        let w = clamped(pw.clone(), 0.0, 1.0);
+        assert_eq!(w.curve, pw);
+        assert_eq!(w.range_kink, None);
     }
 
     #[test]
