@@ -1,10 +1,10 @@
 //! The curves one channel is measured on, each built at most once: the channel's metrics
 //! ([`super::metrics`]) and its loop seam ([`super::seam`]) read the same rotation curve or
-//! piecewise cubic, so a track's spline is built once per inspection, not once per reader.
+//! written vector curve, so a track's spline is built once per inspection, not once per reader.
 
 use std::cell::OnceCell;
 
-use super::cubic::Piecewise;
+use super::written::{written, Written};
 use crate::options::SplineOptions;
 use crate::spline::{curve, Curve};
 use crate::track::Track;
@@ -14,7 +14,7 @@ pub struct Curves<'a> {
     track: &'a Track,
     spline: &'a SplineOptions,
     rotation: OnceCell<Option<Box<dyn Curve>>>,
-    piecewise: OnceCell<Option<Piecewise>>,
+    written: OnceCell<Option<Written>>,
 }
 
 impl<'a> Curves<'a> {
@@ -24,7 +24,7 @@ impl<'a> Curves<'a> {
             track,
             spline,
             rotation: OnceCell::new(),
-            piecewise: OnceCell::new(),
+            written: OnceCell::new(),
         }
     }
 
@@ -45,10 +45,10 @@ impl<'a> Curves<'a> {
             .as_deref()
     }
 
-    /// The piecewise cubic of a vector track ([`Piecewise::of_track`]).
-    pub fn piecewise(&self) -> Option<&Piecewise> {
-        self.piecewise
-            .get_or_init(|| Piecewise::of_track(self.track, self.spline))
+    /// The curve the bake writes for a vector track ([`written`]).
+    pub fn written(&self) -> Option<&Written> {
+        self.written
+            .get_or_init(|| written(self.track, self.spline))
             .as_ref()
     }
 }

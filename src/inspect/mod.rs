@@ -14,6 +14,7 @@ pub mod curves;
 pub mod metrics;
 pub mod report;
 pub mod seam;
+pub mod written;
 
 use std::path::Path;
 

@@ -18,6 +18,7 @@
 use super::cubic::Piecewise;
 use super::curves::Curves;
 use super::metrics::{angular_velocity, norm, Kind};
+use super::written::written_key;
 use crate::options::SplineOptions;
 use crate::spline::quat::{self, Quat};
 use crate::track::{Interpolation, Track};
@@ -51,8 +52,9 @@ pub fn measure_with(curves: &Curves, anim_range: (f64, f64)) -> Option<Seam> {
         return None;
     }
     let kind = Kind::of(track);
-    let first = track.key(0);
-    let last = track.key(n - 1);
+    // The keys as written (a pointer property's held in its range).
+    let first = &written_key(track, track.key(0))[..];
+    let last = &written_key(track, track.key(n - 1))[..];
     if first.len() != track.width || last.len() != track.width {
         return None;
     }
@@ -86,8 +88,8 @@ pub fn measure_with(curves: &Curves, anim_range: (f64, f64)) -> Option<Seam> {
     };
     let value_jump = norm(&diff) / scale;
     let velocity_jump = curves
-        .piecewise()
-        .and_then(|pw| vector_velocity_jump(pw, held_start, held_end))
+        .written()
+        .and_then(|w| vector_velocity_jump(&w.curve, held_start, held_end))
         .map(|v| v / scale);
     Some(Seam {
         value_jump,
