@@ -82,7 +82,8 @@ pub const LEGEND: [(&str, &str); 27] = [
          (N fps is within) where a lower rate holds it (the error does not always fall as the \
          rate rises); kept (not baked), constant, \
          sign-flips, non-unit keys, keys<1ms apart, tangent-breaks, scale-crosses-0, \
-         weights-leave-[0,1]",
+         weights-leave-[0,1], range-clamped (a pointer property's curve held in its range, \
+         as the bake writes it)",
     ),
     ("ANIMATION", "one row per animation"),
     ("DURATION s", "from its first key to its last, seconds"),
