@@ -166,8 +166,15 @@ pub fn reduce_track(
             .map(|&x| f64::from(x))
             .collect()
     };
-    let unit =
-        |k: usize| -> Quat { quat::normalized(&quat_of(&value(k))).unwrap_or(quat::IDENTITY) };
+    // The samples as unit quaternions, once per track (rotations only).
+    let units: Vec<Quat> = if track.is_rotation() {
+        (0..n)
+            .map(|k| quat::normalized(&quat_of(&value(k))).unwrap_or(quat::IDENTITY))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let unit = |k: usize| -> Quat { units.get(k).copied().unwrap_or(quat::IDENTITY) };
     if n <= 2 {
         return Ok(Reduced {
             times: times.to_vec(),
@@ -254,18 +261,38 @@ pub fn reduce_track(
         }
         Bound::Rotation(_) => Candidates::rotation(dense, tol.rotation.to_radians(), quantize),
     };
-    let cand = |k: usize, a: usize| -> Vec<f64> {
-        cands.get(k, a).iter().map(|&x| f64::from(x)).collect()
+    // Every candidate in f64 (and as a unit quaternion for rotations), once per track:
+    // the search tests each many times.
+    let wide: Vec<f64> = (0..n)
+        .flat_map(|k| (0..levels).map(move |a| (k, a)))
+        .flat_map(|(k, a)| cands.get(k, a).iter().map(|&x| f64::from(x)))
+        .collect();
+    let cand = |k: usize, a: usize| -> &[f64] {
+        let at = (k * levels + a) * w;
+        wide.get(at..at + w).unwrap_or_default()
     };
-    let cand_unit =
-        |k: usize, a: usize| quat::normalized(&quat_of(&cand(k, a))).unwrap_or(quat::IDENTITY);
+    let cand_units: Vec<Quat> = if track.is_rotation() {
+        (0..n * levels)
+            .map(|ka| {
+                quat::normalized(&quat_of(cand(ka / levels, ka % levels))).unwrap_or(quat::IDENTITY)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let cand_unit = |k: usize, a: usize| -> Quat {
+        cand_units
+            .get(k * levels + a)
+            .copied()
+            .unwrap_or(quat::IDENTITY)
+    };
     let (path, unmet) = match &bound {
         Bound::Vector(b) => {
             let mut ok = |i: usize, a: usize, j: usize, c: usize| {
-                b.within(t(i), &cand(i, a), t(j), &cand(j, c))
+                b.within(t(i), cand(i, a), t(j), cand(j, c))
             };
             let mut ok2 = |i: usize, a: usize, j: usize, c: usize| {
-                b.within(t(i), &cand(i, a), t(j), &cand(j, c))
+                b.within(t(i), cand(i, a), t(j), cand(j, c))
             };
             path::shortest(n, levels, &mut ok, &mut ok2)
         }

@@ -33,7 +33,9 @@
 //! Before a screening test is worth a proof, [`RotationBound::screen`] compares the chord
 //! with the dense samples (the curve at the grid's times) only: a necessary condition,
 //! cheap, used while searching; the proof ([`RotationBound::within`]) is made for the spans
-//! that are kept.
+//! that are kept. A proof first looks for a disproof: the error at a few times of the span
+//! (its middle, quarters, ...); one at the bound is a time the walk could never step past,
+//! so the span fails there at once instead of after the walk's whole budget of steps.
 
 use crate::error::Result;
 use crate::inspect::cubic::{range_on, Piecewise};
@@ -238,12 +240,21 @@ impl RotationBound {
             return false;
         }
         let tol = self.tol * (1.0 - 1e-9);
+        let error = |t: f64| {
+            let played = quat::slerp(va, &vb, (t - ta) / (tb - ta));
+            let played = quat::normalized(&played).unwrap_or(*va);
+            rotation_angle(&self.at(t), &played)
+        };
+        // The disproof first: a time of the span where the error reaches the bound is one
+        // the walk below cannot pass (each of its steps ends where the error is below the
+        // bound), so the walk would fail there, but only after crawling up to it.
+        if disproved(ta, tb, samples, |t| error(t) >= tol) {
+            return false;
+        }
         let mut t = ta;
         let steps = BASE_STEPS.saturating_add(STEPS_PER_SAMPLE.saturating_mul(samples));
         for _ in 0..steps {
-            let played = quat::slerp(va, &vb, (t - ta) / (tb - ta));
-            let played = quat::normalized(&played).unwrap_or(*va);
-            let e = rotation_angle(&self.at(t), &played);
+            let e = error(t);
             let room = tol - e;
             if room <= 0.0 {
                 return false;
@@ -279,6 +290,32 @@ impl RotationBound {
         }
         true
     }
+}
+
+/// The probes of the disproof per dense sample a span covers (at most [`MAX_PROBES`]).
+const PROBES_PER_SAMPLE: usize = 4;
+
+/// See [`PROBES_PER_SAMPLE`].
+const MAX_PROBES: usize = 64;
+
+/// Whether `over` holds at one of a few times strictly inside `[ta, tb]`: the middle first,
+/// then the quarters, the eighths, ... (where a chord's error peaks, most likely first),
+/// about [`PROBES_PER_SAMPLE`] per dense sample of the span.
+fn disproved(ta: f64, tb: f64, samples: usize, mut over: impl FnMut(f64) -> bool) -> bool {
+    let probes = PROBES_PER_SAMPLE
+        .saturating_mul(samples.max(1))
+        .min(MAX_PROBES);
+    let (mut made, mut parts) = (0usize, 2usize);
+    while made < probes {
+        for j in (1..parts).step_by(2) {
+            if over(ta + (tb - ta) * (j as f64 / parts as f64)) {
+                return true;
+            }
+            made += 1;
+        }
+        parts = parts.saturating_mul(2);
+    }
+    false
 }
 
 /// `b` or `-b`, whichever is nearer `a` (the slerp glTF plays takes the shortest path).
