@@ -8,8 +8,12 @@
 //! `|e(t) - e(t')| <= (M + ω) |t - t'|`, with `ω` the slerp's constant angular speed and `M`
 //! a bound of the curve's angular speed on `[t, t']`. From a time `t` with error `e(t)`,
 //! nothing in the next `(tol - e(t)) / (M + ω)` seconds can exceed `tol`: the check walks
-//! `[ta, tb]` in such steps and fails where the room runs out. That is a proof, not a
-//! sampling: the chord is accepted only when every time of it is covered.
+//! `[ta, tb]` in such steps and fails where the room runs out. A step first tries further,
+//! to a time `u`: with `e` known at both ends, no time of `[t, u]` exceeds the tent
+//! `(e(t) + e(u) + (M + ω)(u - t)) / 2` (the meeting of the two ends' Lipschitz cones),
+//! which reaches past the cone of `t` alone wherever `e` changes slower than `M + ω` allows
+//! (most of the time: the slerp turns with the curve). That is a proof, not a sampling:
+//! the chord is accepted only when every time of it is covered.
 //!
 //! `M` per key segment, in rotation-angle radians per second (twice the speed on the unit
 //! sphere of quaternions):
@@ -251,10 +255,12 @@ impl RotationBound {
         if disproved(ta, tb, samples, |t| error(t) >= tol) {
             return false;
         }
-        let mut t = ta;
         let steps = BASE_STEPS.saturating_add(STEPS_PER_SAMPLE.saturating_mul(samples));
-        for _ in 0..steps {
-            let e = error(t);
+        let (mut t, mut e) = (ta, error(ta));
+        // Whether the next step first tries the tent's longer reach (see below).
+        let mut ahead = true;
+        let mut spent = 1usize;
+        while spent < steps {
             let room = tol - e;
             if room <= 0.0 {
                 return false;
@@ -262,10 +268,36 @@ impl RotationBound {
             if lip == 0.0 {
                 return true;
             }
-            t += room / lip;
-            if t >= tb {
+            let h = room / lip;
+            if t + h >= tb {
                 return true;
             }
+            if ahead {
+                // The tent: with the error known at `t` and `u`, no time of `[t, u]` is
+                // above `(e(t) + e(u) + lip (u - t)) / 2` (each end's Lipschitz cone).
+                // The curve turns with the slerp, so `e` changes far slower than `lip`
+                // allows and the tent usually reaches well past the cone of `t` alone.
+                let u = (t + TENT_REACH * h).min(tb);
+                let eu = error(u);
+                spent += 1;
+                if eu >= tol {
+                    return false;
+                }
+                if e + eu + lip * (u - t) < 2.0 * tol {
+                    if u >= tb {
+                        return true;
+                    }
+                    (t, e) = (u, eu);
+                    continue;
+                }
+                // The error rises here: plain steps for a while.
+                ahead = false;
+            } else {
+                ahead = true;
+            }
+            t += h;
+            e = error(t);
+            spent += 1;
         }
         false
     }
@@ -291,6 +323,11 @@ impl RotationBound {
         true
     }
 }
+
+/// How far a step of [`RotationBound::within`] first tries to reach past `t`, in multiples
+/// of the room `(tol - e(t)) / lip` that the cone of `t` alone covers: the tent of `t` and
+/// the far end covers it when the error rises by less than `2 - TENT_REACH` of the room.
+const TENT_REACH: f64 = 1.6;
 
 /// The probes of the disproof per dense sample a span covers (at most [`MAX_PROBES`]).
 const PROBES_PER_SAMPLE: usize = 4;
