@@ -8,8 +8,12 @@
 //! `|e(t) - e(t')| <= (M + ω) |t - t'|`, with `ω` the slerp's constant angular speed and `M`
 //! a bound of the curve's angular speed on `[t, t']`. From a time `t` with error `e(t)`,
 //! nothing in the next `(tol - e(t)) / (M + ω)` seconds can exceed `tol`: the check walks
-//! `[ta, tb]` in such steps and fails where the room runs out. That is a proof, not a
-//! sampling: the chord is accepted only when every time of it is covered.
+//! `[ta, tb]` in such steps and fails where the room runs out. A step first tries further,
+//! to a time `u`: with `e` known at both ends, no time of `[t, u]` exceeds the tent
+//! `(e(t) + e(u) + (M + ω)(u - t)) / 2` (the meeting of the two ends' Lipschitz cones),
+//! which reaches past the cone of `t` alone wherever `e` changes slower than `M + ω` allows
+//! (most of the time: the slerp turns with the curve). That is a proof, not a sampling:
+//! the chord is accepted only when every time of it is covered.
 //!
 //! `M` per key segment, in rotation-angle radians per second (twice the speed on the unit
 //! sphere of quaternions):
@@ -33,7 +37,9 @@
 //! Before a screening test is worth a proof, [`RotationBound::screen`] compares the chord
 //! with the dense samples (the curve at the grid's times) only: a necessary condition,
 //! cheap, used while searching; the proof ([`RotationBound::within`]) is made for the spans
-//! that are kept.
+//! that are kept. A proof first looks for a disproof: the error at a few times of the span
+//! (its middle, quarters, ...); one at the bound is a time the walk could never step past,
+//! so the span fails there at once instead of after the walk's whole budget of steps.
 
 use crate::error::Result;
 use crate::inspect::cubic::{range_on, Piecewise};
@@ -238,12 +244,23 @@ impl RotationBound {
             return false;
         }
         let tol = self.tol * (1.0 - 1e-9);
-        let mut t = ta;
-        let steps = BASE_STEPS.saturating_add(STEPS_PER_SAMPLE.saturating_mul(samples));
-        for _ in 0..steps {
+        let error = |t: f64| {
             let played = quat::slerp(va, &vb, (t - ta) / (tb - ta));
             let played = quat::normalized(&played).unwrap_or(*va);
-            let e = rotation_angle(&self.at(t), &played);
+            rotation_angle(&self.at(t), &played)
+        };
+        // The disproof first: a time of the span where the error reaches the bound is one
+        // the walk below cannot pass (each of its steps ends where the error is below the
+        // bound), so the walk would fail there, but only after crawling up to it.
+        if disproved(ta, tb, samples, |t| error(t) >= tol) {
+            return false;
+        }
+        let steps = BASE_STEPS.saturating_add(STEPS_PER_SAMPLE.saturating_mul(samples));
+        let (mut t, mut e) = (ta, error(ta));
+        // Whether the next step first tries the tent's longer reach (see below).
+        let mut ahead = true;
+        let mut spent = 1usize;
+        while spent < steps {
             let room = tol - e;
             if room <= 0.0 {
                 return false;
@@ -251,10 +268,36 @@ impl RotationBound {
             if lip == 0.0 {
                 return true;
             }
-            t += room / lip;
-            if t >= tb {
+            let h = room / lip;
+            if t + h >= tb {
                 return true;
             }
+            if ahead {
+                // The tent: with the error known at `t` and `u`, no time of `[t, u]` is
+                // above `(e(t) + e(u) + lip (u - t)) / 2` (each end's Lipschitz cone).
+                // The curve turns with the slerp, so `e` changes far slower than `lip`
+                // allows and the tent usually reaches well past the cone of `t` alone.
+                let u = (t + TENT_REACH * h).min(tb);
+                let eu = error(u);
+                spent += 1;
+                if eu >= tol {
+                    return false;
+                }
+                if e + eu + lip * (u - t) < 2.0 * tol {
+                    if u >= tb {
+                        return true;
+                    }
+                    (t, e) = (u, eu);
+                    continue;
+                }
+                // The error rises here: plain steps for a while.
+                ahead = false;
+            } else {
+                ahead = true;
+            }
+            t += h;
+            e = error(t);
+            spent += 1;
         }
         false
     }
@@ -279,6 +322,37 @@ impl RotationBound {
         }
         true
     }
+}
+
+/// How far a step of [`RotationBound::within`] first tries to reach past `t`, in multiples
+/// of the room `(tol - e(t)) / lip` that the cone of `t` alone covers: the tent of `t` and
+/// the far end covers it when the error rises by less than `2 - TENT_REACH` of the room.
+const TENT_REACH: f64 = 1.6;
+
+/// The probes of the disproof per dense sample a span covers (at most [`MAX_PROBES`]).
+const PROBES_PER_SAMPLE: usize = 4;
+
+/// See [`PROBES_PER_SAMPLE`].
+const MAX_PROBES: usize = 64;
+
+/// Whether `over` holds at one of a few times strictly inside `[ta, tb]`: the middle first,
+/// then the quarters, the eighths, ... (where a chord's error peaks, most likely first),
+/// about [`PROBES_PER_SAMPLE`] per dense sample of the span.
+fn disproved(ta: f64, tb: f64, samples: usize, mut over: impl FnMut(f64) -> bool) -> bool {
+    let probes = PROBES_PER_SAMPLE
+        .saturating_mul(samples.max(1))
+        .min(MAX_PROBES);
+    let (mut made, mut parts) = (0usize, 2usize);
+    while made < probes {
+        for j in (1..parts).step_by(2) {
+            if over(ta + (tb - ta) * (j as f64 / parts as f64)) {
+                return true;
+            }
+            made += 1;
+        }
+        parts = parts.saturating_mul(2);
+    }
+    false
 }
 
 /// `b` or `-b`, whichever is nearer `a` (the slerp glTF plays takes the shortest path).
