@@ -4,15 +4,20 @@ use rayon::prelude::*;
 
 use crate::baked::{BakedAnimation, BakedSampler};
 use crate::error::{Code, Result, Warning};
-use crate::grid::{animation_rate, grid, grid_len, snap_to_keys, Grid, GridRate};
+use crate::grid::{Grid, GridRate};
 use crate::io::animation::{check_track_times, decode_track, plan_animations, PlanItem, TrackPlan};
 use crate::io::bytes::Bytes;
 use crate::io::source::Asset;
-use crate::options::{BakeOptions, PointerMode, Tolerance};
-use crate::reduce::{reduce_track, Reduced};
+use crate::options::{BakeOptions, PointerMode};
 use crate::samples::{Block, Samples};
 use crate::spline::sample_grid_into;
 use crate::track::{is_baked_with, AnimationSet, TargetPath, Track};
+
+mod plan;
+mod reduced;
+
+use plan::{plan_core, Plan};
+use reduced::{bake_reduced, reduce_sampled};
 
 /// Counts of one bake, for the summary line and JSON reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -443,85 +448,6 @@ fn clamp_to_range(track: &Track, values: &mut [f32], width: usize) -> Option<War
     })
 }
 
-/// Track `track` sampled on `g` into memory of its own, then reduced within `tol`; the
-/// sampling's warnings, and one when some span of the grid itself exceeds the bound.
-fn reduce_sampled(
-    track: &Track,
-    g: &Grid,
-    opts: &BakeOptions,
-    tol: &Tolerance,
-) -> Result<(Reduced, Vec<Warning>)> {
-    let width = crate::spline::grid_width(track);
-    let mut dense = vec![0f32; g.eval.len().saturating_mul(width)];
-    let mut warnings = sample_track(track, g, opts, &mut dense)?;
-    let quantize = crate::reduce::quantizes(track, &opts.quantize);
-    let r = reduce_track(track, &opts.spline, tol, &g.times, &dense, quantize)?;
-    if r.unmet > 0 {
-        warnings.push(Warning::new(
-            Code::ReduceBoundUnmet,
-            track.place(),
-            format!(
-                "--reduce: {} of {} spans between neighbouring samples at {} fps stray further \
-                 than the bound ({}) from the curve and are kept as they are; raise --fps",
-                r.unmet,
-                g.times.len().saturating_sub(1),
-                opts.fps,
-                crate::reduce::bound_for(track, tol)
-            ),
-        ));
-    }
-    Ok((r, warnings))
-}
-
-/// Reduces track `ti` of animation `ai` on a grid.
-type ReduceFn<'s> = dyn Fn(usize, usize, &Grid) -> Result<(Reduced, Vec<Warning>)> + Sync + 's;
-
-/// Bake `plan` of `anims` with `--reduce`: each job sampled and reduced by `reduce`, in
-/// parallel on the current rayon pool, the result assembled in document order. A constant
-/// track is one key where its animation has a track that is not constant (which spans the
-/// clip), else two, at the clip's ends.
-fn bake_reduced(anims: &[AnimMeta], plan: &Plan<'_>, reduce: &ReduceFn<'_>) -> Result<Baked> {
-    let results: Vec<Result<(Reduced, Vec<Warning>)>> = plan
-        .jobs
-        .par_iter()
-        .map(|&(ai, ti, track)| {
-            let g = plan.grid(ai, track)?;
-            reduce(ai, ti, g)
-        })
-        .collect();
-    let mut reduced = Vec::with_capacity(results.len());
-    let mut warnings = Vec::new();
-    for r in results {
-        let (r, w) = r?;
-        warnings.extend(w);
-        reduced.push(r);
-    }
-    let values: Vec<Samples> = reduced
-        .iter_mut()
-        .map(|r| Samples::from(std::mem::take(&mut r.values)))
-        .collect();
-    let mut baked = skeleton(anims, plan, values);
-    baked.warnings.extend(warnings);
-    let mut reduced = reduced.into_iter();
-    let mut kept = 0usize;
-    for anim in &mut baked.animations {
-        let mine: Vec<Reduced> = reduced.by_ref().take(anim.samplers.len()).collect();
-        let spans = mine.iter().any(|r| !r.constant);
-        for (s, r) in anim.samplers.iter_mut().zip(mine) {
-            let mut times = r.times;
-            if r.constant && spans {
-                times.truncate(1);
-                s.values = Samples::from(s.values.get(..s.width).unwrap_or_default().to_vec());
-            }
-            kept += times.len();
-            s.times = Some(times);
-            s.quantized = r.quantized;
-        }
-    }
-    baked.stats.reduced = Some(kept);
-    Ok(baked)
-}
-
 /// Samples track `ti` of animation `ai` on a grid into the given run of floats.
 type SampleFn<'s> = dyn Fn(usize, usize, &Grid, &mut [f32]) -> Result<Vec<Warning>> + Sync + 's;
 
@@ -534,155 +460,6 @@ fn bake_plan(anims: &[AnimMeta], plan: &Plan<'_>, sample: &SampleFn<'_>) -> Resu
     let mut baked = skeleton(anims, plan, block.into_samples());
     baked.warnings.extend(run?);
     Ok(baked)
-}
-
-/// What a bake will do before any sample is computed: one grid per animation, the
-/// tracks to bake in document order, and the floats each will write.
-struct Plan<'m> {
-    grids: Vec<Option<Grid>>,
-    /// Each animation's grid rate.
-    rates: Vec<GridRate>,
-    /// `(animation, track, meta)` of every baked track, in document order.
-    jobs: Vec<(usize, usize, &'m TrackMeta)>,
-    /// `grid × width` floats per job.
-    lens: Vec<usize>,
-    /// The grids' warnings.
-    warnings: Vec<Warning>,
-}
-
-impl Plan<'_> {
-    /// The grid of animation `ai`, which every baked track of it has (an internal error
-    /// naming `track`'s sampler if not).
-    fn grid(&self, ai: usize, track: &TrackMeta) -> Result<&Grid> {
-        self.grids.get(ai).and_then(Option::as_ref).ok_or_else(|| {
-            crate::error::Error::new(
-                Code::Internal,
-                format!(
-                    "animations[{}].samplers[{}]",
-                    track.animation, track.sampler
-                ),
-                "internal: no grid for this animation",
-            )
-        })
-    }
-}
-
-/// The key times of animation `ai`'s baked tracks (what `--fps source` must put on the grid).
-type TimesFn<'s> = dyn Fn(usize) -> Result<Vec<f64>> + 's;
-
-/// The [`Plan`] of baking `anims`: the grids, with every size check made; `times_of` is
-/// asked for an animation's key times only with `--fps source`.
-fn plan_core<'m>(
-    anims: &'m [AnimMeta],
-    opts: &BakeOptions,
-    times_of: &TimesFn<'_>,
-) -> Result<Plan<'m>> {
-    // The time range of every animation that has anything to bake.
-    let ranges: Vec<Option<(f64, f64)>> = anims
-        .iter()
-        .map(|anim| {
-            if !anim.tracks.iter().any(|t| t.baked) {
-                return None;
-            }
-            let (mut t0, mut t1) = (f64::INFINITY, f64::NEG_INFINITY);
-            for t in &anim.tracks {
-                if let (Some(first), Some(last)) = (t.first, t.last) {
-                    t0 = t0.min(first);
-                    t1 = t1.max(last);
-                }
-            }
-            Some((t0, t1))
-        })
-        .collect();
-
-    // Each animation's rate: --fps, or with --fps source its keys' own (and the key times,
-    // which its grid then takes as they are: grid::snap_to_keys).
-    let mut warnings = Vec::new();
-    let mut rates: Vec<GridRate> = Vec::with_capacity(anims.len());
-    let mut keys: Vec<Vec<f64>> = Vec::with_capacity(anims.len());
-    for (ai, (anim, range)) in anims.iter().zip(&ranges).enumerate() {
-        let (rate, w, times) = if let Some((t0, _)) = *range {
-            animation_rate(opts.fps, t0, || times_of(ai))?
-        } else {
-            (GridRate::default(), None, Vec::new())
-        };
-        warnings.extend(w.map(|w| w.at(&format!("animations[{}]", anim.index))));
-        rates.push(rate);
-        keys.push(times);
-    }
-
-    // Refuse before any grid is allocated or sample computed: the output must stay a sane
-    // size. Grid lengths are upper bounds (collisions after f32 rounding only drop times).
-    let mut out_bytes: u64 = 0;
-    for ((anim, range), rate) in anims.iter().zip(&ranges).zip(&rates) {
-        let Some((t0, t1)) = *range else { continue };
-        let n =
-            grid_len(t0, t1, rate.fps).map_err(|e| e.at(&format!("animations[{}]", anim.index)))?;
-        let width: u64 = anim
-            .tracks
-            .iter()
-            .filter(|t| t.baked)
-            .map(|t| t.width as u64)
-            .fold(0, u64::saturating_add);
-        out_bytes = out_bytes.saturating_add((n as u64).saturating_mul(width.saturating_mul(4)));
-    }
-    if out_bytes > MAX_BAKED_BYTES {
-        return Err(crate::error::Error::new(Code::TooManySamples,
-            "animations",
-            format!(
-                "the bake at {} fps would write {out_bytes} bytes of samples, over the limit of {MAX_BAKED_BYTES} (4 GiB); lower --fps",
-                opts.fps
-            ),
-        ));
-    }
-
-    // One grid per animation that has anything to bake.
-    let mut grids: Vec<Option<Grid>> = Vec::with_capacity(anims.len());
-    for (((anim, range), rate), keys) in anims.iter().zip(&ranges).zip(&rates).zip(&keys) {
-        let Some((t0, t1)) = *range else {
-            grids.push(None);
-            continue;
-        };
-        let mut g =
-            grid(t0, t1, rate.fps).map_err(|e| e.at(&format!("animations[{}]", anim.index)))?;
-        snap_to_keys(&mut g, t0, keys);
-        for w in &g.warnings {
-            warnings.push(w.clone().at(&format!("animations[{}]", anim.index)));
-        }
-        grids.push(Some(g));
-    }
-
-    // Every (animation, track) to bake, flattened so the pool balances across animations.
-    let jobs: Vec<(usize, usize, &TrackMeta)> = anims
-        .iter()
-        .enumerate()
-        .filter(|(ai, _)| grids.get(*ai).is_some_and(Option::is_some))
-        .flat_map(|(ai, a)| {
-            a.tracks
-                .iter()
-                .enumerate()
-                .filter(|(_, t)| t.baked)
-                .map(move |(ti, t)| (ai, ti, t))
-        })
-        .collect();
-
-    let lens: Vec<usize> = jobs
-        .iter()
-        .map(|&(ai, _, t)| {
-            let n = grids
-                .get(ai)
-                .and_then(Option::as_ref)
-                .map_or(0, |g| g.eval.len());
-            n.saturating_mul(t.width)
-        })
-        .collect();
-    Ok(Plan {
-        grids,
-        rates,
-        jobs,
-        lens,
-        warnings,
-    })
 }
 
 /// Sample every job of `plan` into its run (`runs[j]` has `plan.lens[j]` floats), in
