@@ -120,6 +120,11 @@ pub fn bake_job(job: &Job, opts: &BakeOptions, sink: Sink) -> Result<BakedFile> 
 
         let t = Instant::now();
         let planned = plan_decoded(&decoded, opts)?;
+        // The checks have read every key time: those pages go until the bake reads them
+        // again, so the input does not sit in memory whole while the output is filled.
+        for b in &asset.buffers {
+            b.release_pages();
+        }
         timings.bake = t.elapsed();
         let file = Stage {
             job,

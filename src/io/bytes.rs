@@ -27,7 +27,7 @@ enum Repr {
     /// `map[range]`; `range` is within the mapping.
     #[cfg(unix)]
     Mapped {
-        map: Arc<memmap2::Mmap>,
+        map: Arc<crate::kernels::memory::ReadMap>,
         range: Range<usize>,
     },
 }
@@ -44,6 +44,19 @@ impl Bytes {
             Repr::Owned(v) => v,
             #[cfg(unix)]
             Repr::Mapped { map, range } => map.get(range.clone()).unwrap_or_default(),
+        }
+    }
+
+    /// Let the pages of these bytes leave the process's memory where they are a file
+    /// mapping, until they are next read (then they are mapped again from the page cache,
+    /// with the same bytes); owned bytes stay as they are. A bake calls it once its checks
+    /// have read every key time, so the input does not sit in memory beside the output.
+    pub fn release_pages(&self) {
+        #[cfg(unix)]
+        if let Repr::Mapped { map, range } = &self.0 {
+            if let Some(page) = crate::kernels::memory::page_size() {
+                map.release(range.clone(), page);
+            }
         }
     }
 

@@ -32,17 +32,14 @@ pub fn populate_write<T>(piece: &mut [T], page: usize) {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     {
         let range = piece.as_mut_ptr_range();
-        let Some((first, last)) = whole_pages(range.start as usize, range.end as usize, page)
-        else {
-            return;
-        };
-        // SAFETY: [first, last) lies within `piece`, which this call borrows mutably, and is
-        // page-aligned as madvise requires. MADV_POPULATE_WRITE maps the pages as a write
-        // would, without changing a byte. An error only means the pages fault in later.
-        let _ = unsafe {
-            libc::madvise(
-                first as *mut libc::c_void,
-                last - first,
+        // SAFETY: the range is `piece`, which this call borrows mutably. MADV_POPULATE_WRITE
+        // maps the pages as a write would, without changing a byte. An error only means the
+        // pages fault in later.
+        unsafe {
+            advise_whole_pages(
+                range.start as usize,
+                range.end as usize,
+                page,
                 libc::MADV_POPULATE_WRITE,
             )
         };
@@ -51,16 +48,24 @@ pub fn populate_write<T>(piece: &mut [T], page: usize) {
     let _ = (piece, page);
 }
 
-/// The whole pages of size `page` inside the addresses `[start, end)`, as `[first, last)`;
-/// `None` where there is none.
+/// `madvise(advice)` on the whole pages of size `page` inside the addresses `[start, end)`
+/// (none where there is no whole page); the error, if any, is only the advice refused.
+///
+/// # Safety
+/// `[start, end)` lies within one mapping of this process, and `advice` changes no byte
+/// that any reference into it can see (each caller says why).
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
-fn whole_pages(start: usize, end: usize, page: usize) -> Option<(usize, usize)> {
+unsafe fn advise_whole_pages(start: usize, end: usize, page: usize, advice: libc::c_int) {
     if page == 0 {
-        return None;
+        return;
     }
     let first = start.div_ceil(page) * page;
     let last = end / page * page;
-    (last > first).then_some((first, last))
+    if last > first {
+        // SAFETY: page-aligned as madvise requires, within the mapping the caller vouches
+        // for, with an advice the caller has shown to keep every byte.
+        let _ = unsafe { libc::madvise(first as *mut libc::c_void, last - first, advice) };
+    }
 }
 
 /// The first `len` bytes of `file`, mapped read-only; `Err` where the file system cannot map
@@ -71,10 +76,58 @@ fn whole_pages(start: usize, end: usize, page: usize) -> Option<(usize, usize)> 
 /// change under the slice, or a touch past the new end raises SIGBUS. The tool documents it
 /// (inputs must not be rewritten during a bake) rather than copy every input.
 #[cfg(unix)]
-pub fn map_read(file: &File, len: usize) -> std::io::Result<memmap2::Mmap> {
+pub fn map_read(file: &File, len: usize) -> std::io::Result<ReadMap> {
     // SAFETY: read-only and private to this process; the outside change the map cannot
     // exclude is documented above and in the README.
-    unsafe { memmap2::MmapOptions::new().len(len).map(file) }
+    let map = unsafe { memmap2::MmapOptions::new().len(len).map(file) }?;
+    Ok(ReadMap(map))
+}
+
+/// A read-only map of a file ([`map_read`]'s): its bytes are the file's page-cache pages, so
+/// the pages can leave the process ([`ReadMap::release`]) and come back unchanged.
+#[cfg(unix)]
+pub struct ReadMap(memmap2::Mmap);
+
+#[cfg(unix)]
+impl ReadMap {
+    /// Advice for the whole map (`MADV_WILLNEED` to start reading a cold file in); an
+    /// error is only the advice refused.
+    pub fn advise(&self, advice: memmap2::Advice) -> std::io::Result<()> {
+        self.0.advise(advice)
+    }
+
+    /// Take the whole pages of `range` of the map out of this process's memory
+    /// (`MADV_DONTNEED`), where they are not needed for a while: the next touch maps them
+    /// again from the page cache with the same bytes (the file is only read, never written
+    /// through the map). Pages the range covers in part are left alone. A no-op off Linux
+    /// with glibc.
+    pub fn release(&self, range: std::ops::Range<usize>, page: usize) {
+        #[cfg(all(target_os = "linux", target_env = "gnu"))]
+        {
+            let Some(bytes) = self.0.get(range) else {
+                return;
+            };
+            let r = bytes.as_ptr_range();
+            // SAFETY: the range lies within this map, a read-only
+            // shared map of a file: MADV_DONTNEED only unmaps its pages from this process,
+            // and the next touch maps the file's page-cache pages again, with the same
+            // bytes (the change by another process that a map cannot exclude is the one
+            // `map_read` documents, not made any wider by this).
+            unsafe {
+                advise_whole_pages(r.start as usize, r.end as usize, page, libc::MADV_DONTNEED)
+            };
+        }
+        #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+        let _ = (range, page);
+    }
+}
+
+#[cfg(unix)]
+impl std::ops::Deref for ReadMap {
+    type Target = [u8];
+    fn deref(&self) -> &[u8] {
+        &self.0
+    }
 }
 
 /// `len` bytes of `file` from `offset`, mapped for writing, for a file that is this process's
@@ -156,21 +209,15 @@ impl Releaser {
         {
             let start = self.start.saturating_add(offset);
             let end = start.saturating_add(len).min(self.end);
-            let Some((first, last)) = whole_pages(start, end, page) else {
+            if start >= end {
                 return;
-            };
-            // SAFETY: [first, last) is page-aligned and lies within an `OwnMap`, a MAP_SHARED
+            }
+            // SAFETY: [start, end) lies within an `OwnMap`, a MAP_SHARED
             // map of a file that lives as long as the slices of it do. For such a map
             // MADV_DONTNEED only unmaps the pages from this process: their contents stay in
             // the kernel's page cache and the next touch maps them again, so no byte seen
             // through any slice of the map changes.
-            let _ = unsafe {
-                libc::madvise(
-                    first as *mut libc::c_void,
-                    last - first,
-                    libc::MADV_DONTNEED,
-                )
-            };
+            unsafe { advise_whole_pages(start, end, page, libc::MADV_DONTNEED) };
         }
         #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
         let _ = (offset, len, page, self.start, self.end);
@@ -262,5 +309,22 @@ mod tests {
         }
         let read = std::fs::read(&path).expect("read back");
         assert!(read.iter().enumerate().all(|(i, &b)| b == pattern(i)));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn released_pages_of_a_read_map_read_back_the_same() {
+        let page = page_size().unwrap_or(4096);
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("r");
+        let bytes: Vec<u8> = (0..5 * page + 123).map(|i| (i % 253) as u8).collect();
+        std::fs::write(&path, &bytes).expect("write");
+        let file = std::fs::File::open(&path).expect("open");
+        let map = map_read(&file, bytes.len()).expect("map");
+        assert_eq!(&map[..], &bytes[..]);
+        map.release(page / 3..4 * page + 9, page);
+        map.release(0..bytes.len(), page);
+        map.release(bytes.len()..bytes.len() + 10, page);
+        assert_eq!(&map[..], &bytes[..]);
     }
 }
