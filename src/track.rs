@@ -202,6 +202,31 @@ pub struct Animation {
     pub tracks: Vec<Track>,
 }
 
+/// A track of animation 0, channel 0, sampler 0 on node 0 with the given keys: what unit
+/// tests across the crate build their curves from.
+#[cfg(test)]
+impl Track {
+    pub(crate) fn keyed(
+        path: TargetPath,
+        interpolation: Interpolation,
+        width: usize,
+        times: Vec<f64>,
+        values: Vec<f64>,
+    ) -> Track {
+        Track {
+            animation: 0,
+            channel: 0,
+            sampler: 0,
+            node: Some(0),
+            path,
+            interpolation,
+            times,
+            width,
+            values,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

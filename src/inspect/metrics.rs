@@ -410,17 +410,7 @@ mod tests {
         width: usize,
         values: &[f64],
     ) -> Track {
-        Track {
-            animation: 0,
-            channel: 0,
-            sampler: 0,
-            node: Some(0),
-            path,
-            interpolation: interp,
-            times: times.to_vec(),
-            width,
-            values: values.to_vec(),
-        }
+        Track::keyed(path, interp, width, times.to_vec(), values.to_vec())
     }
 
     fn opts(overshoot: Overshoot, fps: f64) -> MetricOptions {

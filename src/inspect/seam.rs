@@ -192,17 +192,7 @@ mod tests {
     use crate::track::TargetPath;
 
     fn track(path: TargetPath, width: usize, times: Vec<f64>, values: Vec<f64>) -> Track {
-        Track {
-            animation: 0,
-            channel: 0,
-            sampler: 0,
-            node: Some(0),
-            path,
-            interpolation: Interpolation::Linear,
-            times,
-            width,
-            values,
-        }
+        Track::keyed(path, Interpolation::Linear, width, times, values)
     }
 
     #[test]

@@ -516,17 +516,7 @@ pub(crate) mod test_curves {
 
     /// A track with the given keys.
     pub fn track(path: TargetPath, width: usize, times: Vec<f64>, values: Vec<f64>) -> Track {
-        Track {
-            animation: 0,
-            channel: 0,
-            sampler: 0,
-            node: Some(0),
-            path,
-            interpolation: Interpolation::Linear,
-            times,
-            width,
-            values,
-        }
+        Track::keyed(path, Interpolation::Linear, width, times, values)
     }
 
     /// The baked samples of `curve` at `fps` over its domain.

@@ -244,17 +244,13 @@ mod tests {
     use crate::track::{Interpolation, TargetPath};
 
     fn track(times: &[f64], values: &[f64], width: usize, path: TargetPath) -> Track {
-        Track {
-            animation: 0,
-            channel: 0,
-            sampler: 0,
-            node: Some(0),
+        Track::keyed(
             path,
-            interpolation: Interpolation::Linear,
-            times: times.to_vec(),
+            Interpolation::Linear,
             width,
-            values: values.to_vec(),
-        }
+            times.to_vec(),
+            values.to_vec(),
+        )
     }
 
     #[test]

@@ -398,17 +398,7 @@ mod tests {
             3
         };
         assert_eq!(values.len(), times.len() * per_key);
-        Track {
-            animation: 0,
-            channel: 0,
-            sampler: 0,
-            node: Some(0),
-            path,
-            interpolation: interp,
-            times: times.to_vec(),
-            width: 3,
-            values,
-        }
+        Track::keyed(path, interp, 3, times.to_vec(), values)
     }
 
     /// Curves with every shape the bound must cover: smooth Catmull-Rom (and held in a range),
