@@ -276,7 +276,8 @@ fn f32_ulp(x: f64) -> f64 {
 pub fn source_rate(t0: f64, times: &[f64]) -> SourceRate {
     let mut ts: Vec<f64> = times.iter().copied().filter(|t| t.is_finite()).collect();
     ts.push(t0);
-    ts.sort_by(f64::total_cmp);
+    // Equal under `total_cmp` is equal bits: an unstable sort gives the same list.
+    ts.sort_unstable_by(f64::total_cmp);
     ts.dedup();
     let gap = ts
         .windows(2)

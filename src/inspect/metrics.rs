@@ -15,6 +15,7 @@ mod vector;
 
 use super::curves::Curves;
 use super::written::{written_key, Written};
+use crate::kernels;
 use crate::options::SplineOptions;
 use crate::spline::quat::{self, Quat};
 use crate::track::pointer::{lookup, Lookup};
@@ -352,29 +353,60 @@ fn velocity_of(log: [f64; 3], dt: f64) -> [f64; 3] {
     log.map(|x| 2.0 * x / dt)
 }
 
-/// [`angular_velocity`] of each neighbouring pair of `q` over `dt`, into `out`, in passes a
-/// vectorizer can take (the standard library's `atan2`, a call, in a pass of its own);
-/// `rel` and `sin` are scratch. The same operations per pair, so the same bits.
+/// [`angular_velocity`] of each neighbouring pair within each run of `q`: `q` holds runs
+/// of `steps + 1` samples, run `r` spaced `hs[r]` apart, and `out` gets `steps` velocities
+/// per run. In passes a vectorizer can take (the standard library's `atan2`, a call, in a
+/// pass of its own); `rel` and `sin` are scratch. The same operations per pair, so the same
+/// bits.
 pub(super) fn angular_velocities(
     q: &[Quat],
-    dt: f64,
+    steps: usize,
+    hs: &[f64],
     rel: &mut Vec<Quat>,
     sin: &mut Vec<(f64, f64)>,
     out: &mut Vec<[f64; 3]>,
 ) {
+    let pairs = hs.len() * steps;
     rel.clear();
-    rel.extend(q.windows(2).map(|p| relative(&p[0], &p[1])));
+    rel.resize(pairs, [0.0; 4]);
     sin.clear();
-    sin.extend(rel.iter().map(|r| (quat::log_sin(r), r[3])));
+    sin.resize(pairs, (0.0, 0.0));
+    relatives(q, steps, rel, sin);
     for s in sin.iter_mut() {
         s.1 = s.0.atan2(s.1);
     }
     out.clear();
-    out.extend(
-        rel.iter()
-            .zip(sin.iter())
-            .map(|(r, &(sn, angle))| velocity_of(quat::log_from(r, sn, angle), dt)),
-    );
+    out.resize(pairs, [0.0; 3]);
+    velocities(rel, sin, steps, hs, out);
+}
+
+kernels::wide_vectors! {
+    /// The relative rotation of each pair within each run of `steps + 1` samples of `q`
+    /// into `rel`, and its [`quat::log_sin`] and `w` into `sin`.
+    fn relatives(q: &[Quat], steps: usize, rel: &mut [Quat], sin: &mut [(f64, f64)]) {
+        let runs = q.chunks_exact(steps + 1).zip(rel.chunks_exact_mut(steps));
+        for (run, out) in runs {
+            for (p, o) in run.windows(2).zip(out.iter_mut()) {
+                *o = relative(&p[0], &p[1]);
+            }
+        }
+        for (r, s) in rel.iter().zip(sin.iter_mut()) {
+            *s = (quat::log_sin(r), r[3]);
+        }
+    }
+}
+
+kernels::wide_vectors! {
+    /// The velocities of the relative rotations `rel` (with their sines and angles `sin`),
+    /// `steps` a run, run `r` over `hs[r]`, into `out`.
+    fn velocities(rel: &[Quat], sin: &[(f64, f64)], steps: usize, hs: &[f64], out: &mut [[f64; 3]]) {
+        let runs = rel.chunks_exact(steps).zip(sin.chunks_exact(steps));
+        for ((r, s), (&h, o)) in runs.zip(hs.iter().zip(out.chunks_exact_mut(steps))) {
+            for ((r, &(sn, angle)), o) in r.iter().zip(s).zip(o.iter_mut()) {
+                *o = velocity_of(quat::log_from(r, sn, angle), h);
+            }
+        }
+    }
 }
 
 /// The bake's metrics at `opts.fps` of the error `e` on the grids of `anim`, and the lowest

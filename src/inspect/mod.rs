@@ -497,18 +497,10 @@ pub fn inspect_set(
 ) -> FileInspection {
     let mut rows: Vec<(ChannelReport, &Track, (f64, f64), f64)> = Vec::new();
     let mut warnings = warnings;
-    let mut key_rates = Vec::new();
     for anim in &set.animations {
         let range = animation_range(anim);
         let (rate, w, _) = animation_fps(anim, opts.fps);
         warnings.extend(w);
-        if anim.tracks.iter().any(is_baked) {
-            let own = match source_rate(range.0, &baked_key_times(anim)) {
-                SourceRate::Regular(r) => Some(r),
-                SourceRate::Single | SourceRate::Irregular => None,
-            };
-            key_rates.push((anim.index, own));
-        }
         for track in &anim.tracks {
             let pointer = match &track.path {
                 TargetPath::Pointer(p) => Some(p.clone()),
@@ -536,25 +528,41 @@ pub fn inspect_set(
             }
         }
     }
-    let mut channels: Vec<ChannelReport> = rows
-        .into_par_iter()
-        .map(|(mut r, track, range, fps)| {
-            let tol = opts.tolerance.get(r.kind).unwrap_or(1e-3);
-            let mo = MetricOptions {
-                spline: opts.spline,
-                fps,
-                tolerance: tol,
-            };
-            let curves = Curves::new(track, &opts.spline);
-            r.metrics = measure_with(&curves, range, r.baked, &mo);
-            if let (Some(f), Some(b)) = (opts.kept_samples, r.metrics.bake.as_mut()) {
-                b.reduce_kept = f(track, &opts.spline, &opts.tolerance, fps, range);
-            }
-            r.seam = seam::measure_with(&curves, range);
-            r.exceeded = check_gates(r.kind, &r.metrics, r.seam.as_ref(), &opts.gates);
-            r
-        })
-        .collect();
+    // The keys' own rates (a sort of every key time of an animation) alongside the channels.
+    let key_rates = || -> Vec<(usize, Option<f64>)> {
+        set.animations
+            .iter()
+            .filter(|anim| anim.tracks.iter().any(is_baked))
+            .map(|anim| {
+                let own = match source_rate(animation_range(anim).0, &baked_key_times(anim)) {
+                    SourceRate::Regular(r) => Some(r),
+                    SourceRate::Single | SourceRate::Irregular => None,
+                };
+                (anim.index, own)
+            })
+            .collect()
+    };
+    let measure = || -> Vec<ChannelReport> {
+        rows.into_par_iter()
+            .map(|(mut r, track, range, fps)| {
+                let tol = opts.tolerance.get(r.kind).unwrap_or(1e-3);
+                let mo = MetricOptions {
+                    spline: opts.spline,
+                    fps,
+                    tolerance: tol,
+                };
+                let curves = Curves::new(track, &opts.spline);
+                r.metrics = measure_with(&curves, range, r.baked, &mo);
+                if let (Some(f), Some(b)) = (opts.kept_samples, r.metrics.bake.as_mut()) {
+                    b.reduce_kept = f(track, &opts.spline, &opts.tolerance, fps, range);
+                }
+                r.seam = seam::measure_with(&curves, range);
+                r.exceeded = check_gates(r.kind, &r.metrics, r.seam.as_ref(), &opts.gates);
+                r
+            })
+            .collect()
+    };
+    let (key_rates, mut channels) = rayon::join(key_rates, measure);
     // Stable: equal severities keep document order.
     channels.sort_by(|a, b| b.severity().total_cmp(&a.severity()));
     let clips = clip_reports(set, json, &channels, opts);

@@ -179,6 +179,14 @@ kernels::wide_vectors! {
 /// `2 atan2(|a - b|, |a + b|)` after aligning `b` with `a` (the 4-D angle; the rotation
 /// angle is twice it).
 pub fn angle_between(a: &Quat, b: &Quat) -> f64 {
+    let (y, x) = angle_parts(a, b);
+    angle_of_parts(y, x)
+}
+
+/// [`angle_between`] before its `atan2`: `(|a - b|, |a + b|)` after aligning `b` with `a`,
+/// for loops that take the `atan2` in a pass of their own.
+#[inline(always)]
+pub(crate) fn angle_parts(a: &Quat, b: &Quat) -> (f64, f64) {
     let b = if dot(a, b) < 0.0 { b.map(|x| -x) } else { *b };
     let mut d = 0.0;
     let mut s = 0.0;
@@ -186,7 +194,13 @@ pub fn angle_between(a: &Quat, b: &Quat) -> f64 {
         d += (a[c] - b[c]) * (a[c] - b[c]);
         s += (a[c] + b[c]) * (a[c] + b[c]);
     }
-    2.0 * d.sqrt().atan2(s.sqrt())
+    (d.sqrt(), s.sqrt())
+}
+
+/// [`angle_between`] from its [`angle_parts`].
+#[inline(always)]
+pub(crate) fn angle_of_parts(y: f64, x: f64) -> f64 {
+    2.0 * y.atan2(x)
 }
 
 /// The great-circle arc from unit `p` to unit `q`, precomputed so that a point on it costs
