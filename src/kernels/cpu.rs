@@ -65,15 +65,15 @@ pub(crate) const ISAS: [Isa; 3] = [Isa::Portable, Isa::Avx2, Isa::Avx512];
 /// for the widest [`Isa`] the CPU has (x86-64) and as built otherwise. The `unsafe` of
 /// calling a function compiled for an instruction set is here, behind the detection.
 macro_rules! wide_vectors {
-    ($(#[$doc:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),*) $body:block) => {
+    ($(#[$doc:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),*) $(-> $ret:ty)? $body:block) => {
         $(#[$doc])*
-        $vis fn $name($($arg: $ty),*) {
+        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
             #[cfg(target_arch = "x86_64")]
             {
                 #[target_feature(enable = "avx2")]
-                fn avx2($($arg: $ty),*) $body
+                fn avx2($($arg: $ty),*) $(-> $ret)? $body
                 #[target_feature(enable = "avx512f")]
-                fn avx512($($arg: $ty),*) $body
+                fn avx512($($arg: $ty),*) $(-> $ret)? $body
                 #[allow(unsafe_code)]
                 match $crate::kernels::isa() {
                     // SAFETY: the CPU supports AVX-512F (`isa` checked it), the only

@@ -182,11 +182,14 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
     let (keys, kr) = (&rates.keys, &rates.key_rates);
     let mut walk = Walk::new(times);
     let mut level = [[[0.0; BLOCK]; 4]; 3];
+    // Each lane's keys and key rates. A lane without a segment keeps the previous
+    // block's numbers: its result is replaced in `finish_block`, and the arrays are not
+    // cleared per block (a block's worth of copies).
+    let (mut c0, mut c3) = ([[0.0; BLOCK]; 4], [[0.0; BLOCK]; 4]);
+    let (mut w0, mut w1) = ([[0.0; BLOCK]; 3], [[0.0; BLOCK]; 3]);
     for (tc, oc) in grid.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
         let mut idx = [usize::MAX; BLOCK];
         let (mut s, mut dt) = ([0.0; BLOCK], [0.0; BLOCK]);
-        let (mut c0, mut c3) = ([[0.0; BLOCK]; 4], [[0.0; BLOCK]; 4]);
-        let (mut w0, mut w1) = ([[0.0; BLOCK]; 3], [[0.0; BLOCK]; 3]);
         let mut inside = 0;
         for (l, &t) in tc.iter().enumerate().take(BLOCK) {
             let At::Segment(i) = walk.at(t) else { continue };

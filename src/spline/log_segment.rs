@@ -223,6 +223,9 @@ impl LogRates {
 #[inline(always)]
 fn rate_blocks(times: &[f64], keys: &[f64], rates: &mut [f64]) {
     let segs = times.len().saturating_sub(1);
+    // Each lane's keys. The lanes past a short last block keep the previous block's keys
+    // (their rates are not stored), so the arrays are not cleared per block.
+    let (mut q0, mut q1) = ([[0.0; 4]; BLOCK], [[0.0; 4]; BLOCK]);
     for (b, rc) in (0..segs).step_by(BLOCK).zip(rates.chunks_mut(3 * BLOCK)) {
         let count = BLOCK.min(segs - b);
         let ts = times.get(b..b + count + 1).unwrap_or_default();
@@ -231,7 +234,6 @@ fn rate_blocks(times: &[f64], keys: &[f64], rates: &mut [f64]) {
         for (d, t) in dt.iter_mut().zip(ts.windows(2)) {
             *d = t[1] - t[0];
         }
-        let (mut q0, mut q1) = ([[0.0; 4]; BLOCK], [[0.0; 4]; BLOCK]);
         for ((a, b), (k0, k1)) in q0
             .iter_mut()
             .zip(&mut q1)
