@@ -62,7 +62,9 @@ fn inspect_prints_a_table_worst_first_and_exits_0() {
         "{text}"
     );
     assert!(
-        lines[13].starts_with("remedy: bake with --fps 57"),
+        lines[13].starts_with(
+            "remedy: bake with --reduce (within the tolerance at every time), or with --fps 57"
+        ),
         "{text}"
     );
     assert!(lines[14].contains("inspect --explain"), "{text}");

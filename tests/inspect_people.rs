@@ -51,8 +51,9 @@ fn without_gates_the_summary_says_so_and_counts_the_channels_that_need_more_than
     assert!(
         text.contains(
             "\nno gates set\n1 translation channel needs more than 30 fps for 0.001 m \
-             (worst: walk / root translation, 57 fps)\nremedy: bake with --fps 57 (what the \
-             worst channel needs), or a looser --tolerance\n"
+             (worst: walk / root translation, 57 fps)\nremedy: bake with --reduce (within the \
+             tolerance at every time), or with --fps 57 (what the worst channel needs), or a \
+             looser --tolerance\n"
         ),
         "{text}"
     );
@@ -94,6 +95,47 @@ fn without_gates_the_summary_says_so_and_counts_the_channels_that_need_more_than
     let o = run(&["inspect", &fixture("walk.gltf"), "--max-bake-error", "1"]);
     assert_eq!(code(&o), 0);
     assert!(stdout(&o).contains("\nall within the gates\n1 translation channel needs"));
+}
+
+/// With a tolerance of its own, the remedy names `--reduce` with every kind's tolerance, and
+/// that flag, pasted into `bake`, bakes (that a `--reduce` bake stays within its tolerance is
+/// `tests/reduce.rs`'s).
+#[test]
+fn the_remedy_names_a_reduce_flag_that_bakes_within_the_tolerance() {
+    let tol = "translation=0.0005";
+    let o = run(&[
+        "inspect",
+        &fixture("walk.gltf"),
+        "--width",
+        "0",
+        "--tolerance",
+        tol,
+    ]);
+    let text = stdout(&o);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("remedy: "))
+        .unwrap_or_else(|| panic!("{text}"));
+    let spec = "translation=0.0005,rotation=0.1,scale=0.001,weights=0.001,other=0.001";
+    assert!(
+        line.starts_with(&format!(
+            "remedy: bake with --reduce {spec} (within the tolerance"
+        )),
+        "{line}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("walk.gltf");
+    let o = run(&[
+        "bake",
+        &fixture("walk.gltf"),
+        "-o",
+        out.to_str().unwrap(),
+        "--reduce",
+        spec,
+        "-q",
+    ]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.exists());
 }
 
 /// A minimal RFC 4180 reader: fields split on commas outside quotes, `""` an escaped quote.

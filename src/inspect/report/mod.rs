@@ -331,20 +331,48 @@ pub fn verdict_lines(channels: &[ChannelReport], opts: &InspectOptions) -> Vec<S
             fps_needed(o.worst)
         ));
     }
-    parts.push(remedy(&over));
+    parts.push(remedy(&over, opts));
     parts
 }
 
-/// The remedy for the channels over their tolerance: the `--fps` the worst of them needs,
-/// or a looser `--tolerance` when no rate up to 1000 fps is enough.
-fn remedy(over: &[OverTolerance<'_>]) -> String {
+/// The remedy for the channels over their tolerance: `bake --reduce` with these tolerances
+/// (which keeps every played value within them at every time), or the `--fps` the worst
+/// channel needs (a rate measured for that channel, not for every other one), or a looser
+/// `--tolerance` when no rate up to 1000 fps is enough.
+fn remedy(over: &[OverTolerance<'_>], opts: &InspectOptions) -> String {
+    let reduce = reduce_flag(&opts.tolerance);
     let worst = over.iter().map(|o| fps_rank(o.worst)).max().unwrap_or(0);
     if worst <= super::metrics::MAX_FPS {
-        format!("remedy: bake with --fps {worst} (what the worst channel needs), or a looser --tolerance")
+        format!(
+            "remedy: bake with {reduce} (within the tolerance at every time), or with --fps \
+             {worst} (what the worst channel needs), or a looser --tolerance"
+        )
     } else {
-        "remedy: no rate up to 1000 fps is enough for the worst channel: a looser --tolerance"
-            .to_string()
+        format!(
+            "remedy: bake with {reduce} (within the tolerance at every time); no rate up to \
+             1000 fps is enough for the worst channel"
+        )
     }
+}
+
+/// `--reduce` when `tolerance` is the default one (what `--reduce` takes without a SPEC),
+/// else `--reduce SPEC` with every kind's tolerance.
+fn reduce_flag(tolerance: &super::PerKind) -> String {
+    let defaults = super::PerKind::default_tolerance();
+    if Kind::ALL
+        .into_iter()
+        .all(|k| tolerance.get(k).or(defaults.get(k)) == defaults.get(k))
+    {
+        return "--reduce".to_string();
+    }
+    let spec: Vec<String> = Kind::ALL
+        .into_iter()
+        .filter_map(|k| {
+            let v = tolerance.get(k).or(defaults.get(k))?;
+            Some(format!("{}={v}", k.name()))
+        })
+        .collect();
+    format!("--reduce {}", spec.join(","))
 }
 
 /// [`verdict_lines`] on one line, `; ` between the findings.
