@@ -15,7 +15,7 @@ mod vector;
 
 use super::curves::Curves;
 use super::written::{written_key, Written};
-use crate::kernels::{self, Lane, Scalar};
+use crate::kernels;
 use crate::options::SplineOptions;
 use crate::spline::quat::{self, Quat};
 use crate::track::pointer::{lookup, Lookup};
@@ -330,11 +330,10 @@ pub(super) fn quat_at(values: &[f64], i: usize) -> Quat {
     q
 }
 
-/// The angular velocity (rad/s, full angle) from `a` to `b` over `dt`, the log by the
-/// kernels' polynomial `atan2` ([`Scalar`]; [`angular_velocities`] runs its lane form).
+/// The angular velocity (rad/s, full angle) from `a` to `b` over `dt`.
 pub(super) fn angular_velocity(a: &Quat, b: &Quat, dt: f64) -> [f64; 3] {
     let rel = relative(a, b);
-    velocity_of(quat::log_by::<Scalar>(&rel).0, dt)
+    velocity_of(quat::log(&rel), dt)
 }
 
 /// `b a⁻¹` in the hemisphere of `w >= 0`: the step of [`angular_velocity`] before its log.
@@ -356,33 +355,55 @@ fn velocity_of(log: [f64; 3], dt: f64) -> [f64; 3] {
 
 /// [`angular_velocity`] of each neighbouring pair within each run of `q`: `q` holds runs
 /// of `steps + 1` samples, run `r` spaced `hs[r]` apart, and `out` gets `steps` velocities
-/// per run. Each pair's log by [`Lane`]'s `atan2` in a loop a vectorizer takes, and the
-/// few pairs it does not cover (no rotation between them) by [`Scalar`]'s: the same bits as
-/// [`angular_velocity`].
-pub(super) fn angular_velocities(q: &[Quat], steps: usize, hs: &[f64], out: &mut Vec<[f64; 3]>) {
+/// per run. In passes a vectorizer can take (the standard library's `atan2`, a call, in a
+/// pass of its own); `rel` and `sin` are scratch. The same operations per pair, so the same
+/// bits.
+pub(super) fn angular_velocities(
+    q: &[Quat],
+    steps: usize,
+    hs: &[f64],
+    rel: &mut Vec<Quat>,
+    sin: &mut Vec<(f64, f64)>,
+    out: &mut Vec<[f64; 3]>,
+) {
+    let pairs = hs.len() * steps;
+    rel.clear();
+    rel.resize(pairs, [0.0; 4]);
+    sin.clear();
+    sin.resize(pairs, (0.0, 0.0));
+    relatives(q, steps, rel, sin);
+    for s in sin.iter_mut() {
+        s.1 = s.0.atan2(s.1);
+    }
     out.clear();
-    out.resize(hs.len() * steps, [0.0; 3]);
-    velocities(q, steps, hs, out);
+    out.resize(pairs, [0.0; 3]);
+    velocities(rel, sin, steps, hs, out);
 }
 
 kernels::wide_vectors! {
-    /// The body of [`angular_velocities`].
-    fn velocities(q: &[Quat], steps: usize, hs: &[f64], out: &mut [[f64; 3]]) {
-        let runs = q.chunks_exact(steps + 1).zip(out.chunks_exact_mut(steps));
-        for ((run, o), &h) in runs.zip(hs) {
-            let mut all = true;
-            for (p, o) in run.windows(2).zip(o.iter_mut()) {
-                let (log, ok) = quat::log_by::<Lane>(&relative(&p[0], &p[1]));
-                *o = velocity_of(log, h);
-                all &= ok;
+    /// The relative rotation of each pair within each run of `steps + 1` samples of `q`
+    /// into `rel`, and its [`quat::log_sin`] and `w` into `sin`.
+    fn relatives(q: &[Quat], steps: usize, rel: &mut [Quat], sin: &mut [(f64, f64)]) {
+        let runs = q.chunks_exact(steps + 1).zip(rel.chunks_exact_mut(steps));
+        for (run, out) in runs {
+            for (p, o) in run.windows(2).zip(out.iter_mut()) {
+                *o = relative(&p[0], &p[1]);
             }
-            if !all {
-                for (p, o) in run.windows(2).zip(o.iter_mut()) {
-                    let rel = relative(&p[0], &p[1]);
-                    if !kernels::atan2_pos_covers(quat::log_sin(&rel), rel[3]) {
-                        *o = angular_velocity(&p[0], &p[1], h);
-                    }
-                }
+        }
+        for (r, s) in rel.iter().zip(sin.iter_mut()) {
+            *s = (quat::log_sin(r), r[3]);
+        }
+    }
+}
+
+kernels::wide_vectors! {
+    /// The velocities of the relative rotations `rel` (with their sines and angles `sin`),
+    /// `steps` a run, run `r` over `hs[r]`, into `out`.
+    fn velocities(rel: &[Quat], sin: &[(f64, f64)], steps: usize, hs: &[f64], out: &mut [[f64; 3]]) {
+        let runs = rel.chunks_exact(steps).zip(sin.chunks_exact(steps));
+        for ((r, s), (&h, o)) in runs.zip(hs.iter().zip(out.chunks_exact_mut(steps))) {
+            for ((r, &(sn, angle)), o) in r.iter().zip(s).zip(o.iter_mut()) {
+                *o = velocity_of(quat::log_from(r, sn, angle), h);
             }
         }
     }
@@ -433,47 +454,6 @@ mod tests {
             },
             fps,
             tolerance: 1e-3,
-        }
-    }
-
-    /// The bulk velocities in every copy the CPU runs, against [`angular_velocity`] pair by
-    /// pair, bit for bit: with a held pair (no rotation, which the lane `atan2` leaves to the
-    /// scalar form), a half turn (`w = 0`) and runs of different spacing.
-    #[test]
-    fn bulk_angular_velocities_give_the_bits_of_the_scalar_form() {
-        let steps = 5;
-        let mut q: Vec<Quat> = Vec::new();
-        for r in 0..3 {
-            for k in 0..=steps {
-                let v = match (r, k) {
-                    (1, 2 | 3) => [0.1, 0.2, 0.3],
-                    (2, 4) => [0.0, 0.0, std::f64::consts::FRAC_PI_2],
-                    (2, 5) => [0.0, 0.0, std::f64::consts::PI],
-                    _ => [
-                        0.05 * k as f64,
-                        -0.3 + 0.01 * r as f64,
-                        0.02 * (k * k) as f64,
-                    ],
-                };
-                q.push(quat::exp(&v));
-            }
-        }
-        let hs = [0.01, 0.5, 1.0 / 3.0];
-        let mut want = Vec::new();
-        for (run, &h) in q.chunks_exact(steps + 1).zip(&hs) {
-            for p in run.windows(2) {
-                want.push(angular_velocity(&p[0], &p[1], h));
-            }
-        }
-        let bits = |v: &[[f64; 3]]| {
-            v.iter()
-                .flat_map(|x| x.map(f64::to_bits))
-                .collect::<Vec<_>>()
-        };
-        for isa in kernels::ISAS {
-            let mut got = Vec::new();
-            kernels::forcing(isa, || angular_velocities(&q, steps, &hs, &mut got));
-            assert_eq!(bits(&got), bits(&want), "{isa:?}");
         }
     }
 

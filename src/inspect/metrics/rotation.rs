@@ -75,6 +75,7 @@ pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
     let mut raw: Vec<f64> = Vec::new();
     let mut q: Vec<Quat> = Vec::new();
     let mut vel: Vec<[f64; 3]> = Vec::new();
+    let (mut rel, mut sin) = (Vec::new(), Vec::new());
     let (mut acc, mut acc_deg, mut jerk) = (Vec::new(), Vec::new(), Vec::new());
     for chunk in (0..n_seg).step_by(SEGMENTS) {
         let segs = chunk..(chunk + SEGMENTS).min(n_seg);
@@ -94,7 +95,7 @@ pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
         q.clear();
         q.resize(times.len(), quat::IDENTITY);
         unit_samples(&raw, &mut q);
-        angular_velocities(&q, steps, &hs, &mut vel);
+        angular_velocities(&q, steps, &hs, &mut rel, &mut sin, &mut vel);
         let n_acc = hs.len() * (steps - 1);
         acc.clear();
         acc.resize(n_acc, [0.0; 3]);
