@@ -189,7 +189,7 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
     let (mut w0, mut w1) = ([[0.0; BLOCK]; 3], [[0.0; BLOCK]; 3]);
     for (tc, oc) in grid.chunks(BLOCK).zip(out.chunks_mut(4 * BLOCK)) {
         let mut idx = [usize::MAX; BLOCK];
-        let (mut s, mut dt) = ([0.0; BLOCK], [0.0; BLOCK]);
+        let (mut s, mut dt) = ([0.0; BLOCK], [1.0; BLOCK]);
         let mut inside = 0;
         for (l, &t) in tc.iter().enumerate().take(BLOCK) {
             let At::Segment(i) = walk.at(t) else { continue };
@@ -207,7 +207,7 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
             };
             idx[l] = i;
             dt[l] = t1 - t0;
-            s[l] = (t - t0) * (1.0 / dt[l]);
+            s[l] = t - t0;
             for c in 0..4 {
                 c0[c][l] = q0[c];
                 c3[c][l] = q1[c];
@@ -216,6 +216,11 @@ fn build_blocks(times: &[f64], rates: &LogRates, grid: &[f64], out: &mut [f32]) 
                 w0[c][l] = r0[c];
                 w1[c][l] = r1[c];
             }
+        }
+        // The fractions, `(t - t0) / Δ` as `(t - t0) * (1 / Δ)`, in one loop: the divisions
+        // of a block in vectors, not one by one in the walk (a lane without a segment: 0).
+        for l in 0..BLOCK {
+            s[l] *= 1.0 / dt[l];
         }
         let mut ok = [false; BLOCK];
         for l in 0..BLOCK {
