@@ -491,6 +491,18 @@ pub fn read_accessor(doc: &Value, buffers: &[Bytes], index: usize, user: &str) -
     Ok(Accessor { info, values })
 }
 
+crate::kernels::wide_vectors! {
+    /// Append the little-endian float32 numbers of `bytes` to `out` as f64 (exact), in the
+    /// widest vectors the CPU runs.
+    fn widen_f32(bytes: &[u8], out: &mut Vec<f64>) {
+        out.extend(
+            bytes
+                .chunks_exact(4)
+                .map(|b| f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]]))),
+        )
+    }
+}
+
 /// Decode `info.count` elements starting at `bytes[0]`, `stride` apart. Bounds were checked
 /// by the caller; a failed check here returns `None` instead of panicking.
 fn decode_strided(
@@ -511,11 +523,7 @@ fn decode_strided(
     {
         let bytes = bytes.get(..total.checked_mul(4)?)?;
         let mut out = Vec::with_capacity(total);
-        out.extend(
-            bytes
-                .chunks_exact(4)
-                .map(|b| f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]]))),
-        );
+        widen_f32(bytes, &mut out);
         return Some(out);
     }
     let mut out = Vec::with_capacity(total);
