@@ -558,6 +558,27 @@ mod tests {
         v.iter().flat_map(|x| x.to_le_bytes()).collect()
     }
 
+    /// Every copy of the float32 widening gives each number exactly, at lengths around the
+    /// vector widths, with the special values kept (NaN as NaN).
+    #[test]
+    fn float32_widening_is_exact_in_every_copy() {
+        let mut v: Vec<f32> = (0..37).map(|i| i as f32 * 0.37 - 5.0).collect();
+        v.extend([f32::MIN_POSITIVE / 4.0, -0.0, f32::INFINITY, f32::MAX]);
+        for len in [0, 1, 3, 4, 7, 8, 9, 16, 17, v.len()] {
+            let bytes = f32s(&v[..len]);
+            for isa in crate::kernels::ISAS {
+                let mut out = Vec::new();
+                crate::kernels::forcing(isa, || widen_f32(&bytes, &mut out));
+                let want: Vec<u64> = v[..len].iter().map(|&x| f64::from(x).to_bits()).collect();
+                let got: Vec<u64> = out.iter().map(|x| x.to_bits()).collect();
+                assert_eq!(got, want, "{isa:?} {len}");
+            }
+        }
+        let mut out = Vec::new();
+        widen_f32(&f32s(&[f32::NAN]), &mut out);
+        assert!(out.len() == 1 && out[0].is_nan());
+    }
+
     #[test]
     fn floats_with_offsets_and_stride() {
         let buf = f32s(&[9.0, 1.0, 2.0, 9.0, 3.0, 4.0, 9.0]);
