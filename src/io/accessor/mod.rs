@@ -491,6 +491,18 @@ pub fn read_accessor(doc: &Value, buffers: &[Bytes], index: usize, user: &str) -
     Ok(Accessor { info, values })
 }
 
+crate::kernels::wide_vectors! {
+    /// Append the little-endian float32 numbers of `bytes` to `out` as f64 (exact), in the
+    /// widest vectors the CPU runs.
+    fn widen_f32(bytes: &[u8], out: &mut Vec<f64>) {
+        out.extend(
+            bytes
+                .chunks_exact(4)
+                .map(|b| f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]]))),
+        )
+    }
+}
+
 /// Decode `info.count` elements starting at `bytes[0]`, `stride` apart. Bounds were checked
 /// by the caller; a failed check here returns `None` instead of panicking.
 fn decode_strided(
@@ -511,11 +523,7 @@ fn decode_strided(
     {
         let bytes = bytes.get(..total.checked_mul(4)?)?;
         let mut out = Vec::with_capacity(total);
-        out.extend(
-            bytes
-                .chunks_exact(4)
-                .map(|b| f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]]))),
-        );
+        widen_f32(bytes, &mut out);
         return Some(out);
     }
     let mut out = Vec::with_capacity(total);
@@ -548,6 +556,27 @@ mod tests {
 
     fn f32s(v: &[f32]) -> Vec<u8> {
         v.iter().flat_map(|x| x.to_le_bytes()).collect()
+    }
+
+    /// Every copy of the float32 widening gives each number exactly, at lengths around the
+    /// vector widths, with the special values kept (NaN as NaN).
+    #[test]
+    fn float32_widening_is_exact_in_every_copy() {
+        let mut v: Vec<f32> = (0..37).map(|i| i as f32 * 0.37 - 5.0).collect();
+        v.extend([f32::MIN_POSITIVE / 4.0, -0.0, f32::INFINITY, f32::MAX]);
+        for len in [0, 1, 3, 4, 7, 8, 9, 16, 17, v.len()] {
+            let bytes = f32s(&v[..len]);
+            for isa in crate::kernels::ISAS {
+                let mut out = Vec::new();
+                crate::kernels::forcing(isa, || widen_f32(&bytes, &mut out));
+                let want: Vec<u64> = v[..len].iter().map(|&x| f64::from(x).to_bits()).collect();
+                let got: Vec<u64> = out.iter().map(|x| x.to_bits()).collect();
+                assert_eq!(got, want, "{isa:?} {len}");
+            }
+        }
+        let mut out = Vec::new();
+        widen_f32(&f32s(&[f32::NAN]), &mut out);
+        assert!(out.len() == 1 && out[0].is_nan());
     }
 
     #[test]
