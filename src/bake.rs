@@ -381,6 +381,14 @@ impl PlannedBake<'_, '_> {
                         crate::error::Error::new(Code::Internal, "", "internal: no such track")
                     })?;
                 let (track, mut warnings) = decode_track(decoded.doc, decoded.buffers, plan)?;
+                // The track is decoded: the input's pages it read may go. A reduction takes
+                // far longer than a decode, so without this the whole input would come back
+                // into memory over the bake and sit there beside the reduced tracks (the
+                // plain bake's workers are done with the input far sooner). Another worker
+                // that still reads maps its pages again, the same bytes.
+                for b in decoded.buffers {
+                    b.release_pages();
+                }
                 let (r, w) = reduce_sampled(&track, g, opts, tol)?;
                 warnings.extend(w);
                 Ok((r, warnings))

@@ -14,8 +14,12 @@
 //! What "within" means is per kind, in `inspect --tolerance`'s units ([`Tolerance`]):
 //! - vector tracks (translation, scale relative, weights, pointer floats): the exact
 //!   chord error in continuous time, from the closed forms `inspect` has (`vector`);
-//! - rotations, in degrees: a check that walks each span in steps no peak can hide in,
-//!   bounded by a proven limit of how fast the curve turns (`rotation`).
+//! - rotations, in degrees: a check that walks each span in pieces no peak can hide in,
+//!   bounded by a proven limit of how fast the curve bends (`second_order`) or turns
+//!   (`rotation`).
+//!
+//! Spans are searched with a cheap necessary condition (the chord at the dense samples
+//! only, with room for their rounding) and proven with the bound.
 //!
 //! Where even two adjacent grid samples stray further than the bound (the grid is too
 //! coarse for the curve), that span is kept as it is and counted ([`Reduced::unmet`]); the
@@ -27,6 +31,7 @@
 mod candidates;
 mod path;
 mod rotation;
+mod second_order;
 mod vector;
 
 use crate::error::{Code, Error, Result};
@@ -105,6 +110,14 @@ pub fn bound_for(track: &Track, tol: &Tolerance) -> f64 {
         Kind::Other => tol.other,
     }
 }
+
+/// The proofs per dense sample the shortest path's search forward may make for a vector
+/// track (`path::shortest`): the exact chord error is cheap enough that the search keeps
+/// only proven reaches nearly always.
+const VECTOR_PROOFS: usize = 1000;
+
+/// The same for a rotation, whose proof evaluates the curve many times per sample.
+const ROTATION_PROOFS: usize = 4;
 
 /// The bound of one track, by kind.
 enum Bound {
@@ -288,13 +301,21 @@ pub fn reduce_track(
     };
     let (path, unmet) = match &bound {
         Bound::Vector(b) => {
-            let mut ok = |i: usize, a: usize, j: usize, c: usize| {
+            let mut screen = |i: usize, a: usize, j: usize, c: usize| {
+                b.screen(
+                    t(i),
+                    cand(i, a),
+                    t(j),
+                    cand(j, c),
+                    quantize,
+                    middle_first(i, j)
+                        .map(|k| (t(k), dense.get(k * w..(k + 1) * w).unwrap_or_default())),
+                )
+            };
+            let mut prove = |i: usize, a: usize, j: usize, c: usize| {
                 b.within(t(i), cand(i, a), t(j), cand(j, c))
             };
-            let mut ok2 = |i: usize, a: usize, j: usize, c: usize| {
-                b.within(t(i), cand(i, a), t(j), cand(j, c))
-            };
-            path::shortest(n, levels, &mut ok, &mut ok2)
+            path::shortest(n, levels, VECTOR_PROOFS, &mut screen, &mut prove)
         }
         Bound::Rotation(b) => {
             let mut screen = |i: usize, a: usize, j: usize, c: usize| {
@@ -304,13 +325,26 @@ pub fn reduce_track(
                     &cand_unit(i, a),
                     tb,
                     &cand_unit(j, c),
-                    (i + 1..j).map(|k| (t(k), unit(k))),
+                    middle_first(i, j).map(|k| (t(k), unit(k))),
                 )
             };
+            // The curve at the grid's times, once: every proof starts and ends at two.
+            let on_grid: Vec<Quat> = (0..n).map(|k| b.at(t(k))).collect();
+            // A span's proof, once: the read-back proves again spans the search proved.
+            let mut proven = std::collections::HashMap::new();
             let mut prove = |i: usize, a: usize, j: usize, c: usize| {
-                b.within(t(i), &cand_unit(i, a), t(j), &cand_unit(j, c), j - i)
+                *proven.entry((i, a, j, c)).or_insert_with(|| {
+                    b.within_known(
+                        (on_grid.get(i), on_grid.get(j)),
+                        t(i),
+                        &cand_unit(i, a),
+                        t(j),
+                        &cand_unit(j, c),
+                        j - i,
+                    )
+                })
             };
-            path::shortest(n, levels, &mut screen, &mut prove)
+            path::shortest(n, levels, ROTATION_PROOFS, &mut screen, &mut prove)
         }
     };
     let mut kept_times = Vec::with_capacity(path.len());
@@ -326,6 +360,16 @@ pub fn reduce_track(
         unmet,
         quantized: quantize,
     })
+}
+
+/// The samples strictly between `i` and `j`, the middle one first (where a chord strays
+/// most, so a screen that fails usually fails at once).
+fn middle_first(i: usize, j: usize) -> impl Iterator<Item = usize> {
+    let mid = i + (j - i) / 2;
+    let first = (mid > i && mid < j).then_some(mid);
+    first
+        .into_iter()
+        .chain((i + 1..j).filter(move |&k| Some(k) != first))
 }
 
 /// How many samples a `--reduce` bake at `fps` would keep of `track` (baked on the grid of

@@ -31,10 +31,12 @@ struct Reach {
 
 /// The kept `(sample, level)` nodes (first sample `0`, last `n - 1`, ascending) and how many
 /// kept spans failed `prove` (spans of adjacent samples at level 0, kept anyway).
-/// `screen` is a necessary condition of `prove`; `levels >= 1`.
+/// `screen` is a necessary condition of `prove`; `levels >= 1`; the search forward makes
+/// at most `proofs_per_sample` proofs per sample (see below).
 pub(super) fn shortest(
     n: usize,
     levels: usize,
+    proofs_per_sample: usize,
     screen: &mut SpanTest<'_>,
     prove: &mut SpanTest<'_>,
 ) -> (Vec<(usize, usize)>, usize) {
@@ -48,10 +50,10 @@ pub(super) fn shortest(
     let mut layers: Vec<Vec<(usize, usize)>> = vec![vec![(0, 0); levels]];
     let mut searched: Vec<Vec<Reach>> = Vec::new();
     let mut best: Vec<usize> = vec![0; levels];
-    // Proofs the search forward may spend, about as many as the read-back needs per sample
-    // and level; past them it keeps the screened reach (the read-back proves it, or falls
+    // Proofs the search forward may spend (for a costly proof about as many as the
+    // read-back needs per sample and level); past them it keeps the screened reach (the read-back proves it, or falls
     // back to the greedy walk), so a track whose every span fails costs no more than that.
-    let mut budget = FORWARD_PROOFS_PER_SAMPLE.saturating_mul(n);
+    let mut budget = proofs_per_sample.saturating_mul(n);
     let mut done = false;
     while !done {
         let Some(front) = layers.last().cloned() else {
@@ -143,9 +145,6 @@ fn farthest(
     }
     good
 }
-
-/// The proofs per dense sample the search forward may make (see [`shortest`]).
-const FORWARD_PROOFS_PER_SAMPLE: usize = 4;
 
 /// The farthest `j` in `from..=reach` whose span from `(i, a)` to `(j, b)` `prove`s, by
 /// bisection (`reach` first): `None` where not even `from` does. The search forward keeps
@@ -263,7 +262,7 @@ mod tests {
     fn run(n: usize, len: &dyn Fn(usize) -> usize) -> Vec<usize> {
         let mut ok = |i: usize, _: usize, j: usize, _: usize| j - i <= len(i);
         let mut ok2 = |i: usize, _: usize, j: usize, _: usize| j - i <= len(i);
-        shortest(n, 1, &mut ok, &mut ok2)
+        shortest(n, 1, 4, &mut ok, &mut ok2)
             .0
             .into_iter()
             .map(|(k, _)| k)
@@ -304,7 +303,7 @@ mod tests {
         let len = |a: usize, b: usize| if a == 1 && b == 1 { 10 } else { 2 };
         let mut ok = |i: usize, a: usize, j: usize, b: usize| j - i <= len(a, b);
         let mut ok2 = |i: usize, a: usize, j: usize, b: usize| j - i <= len(a, b);
-        let (p, unmet) = shortest(31, 2, &mut ok, &mut ok2);
+        let (p, unmet) = shortest(31, 2, 4, &mut ok, &mut ok2);
         assert_eq!(unmet, 0);
         assert_eq!(p, vec![(0, 1), (10, 1), (20, 1), (30, 1)]);
     }

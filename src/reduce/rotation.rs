@@ -1,6 +1,11 @@
 //! The chord bound of a rotation track: how far the slerp between two kept samples strays
 //! from the smooth curve, checked densely enough that no peak can be missed.
 //!
+//! Where every key segment of a span has a bound of the curve's acceleration (the log
+//! spline, `--linear keep`), the proof is second order ([`second_order`]): pieces as long
+//! as the square root of the room under the bound, far fewer evaluations than the walk
+//! below, which stays for the componentwise spline and CUBICSPLINE sources.
+//!
 //! Rotation curves have no closed form for this, so the check samples the error
 //! `e(t)` = the rotation angle between the curve and the slerp (shortest path, as glTF
 //! plays it), and steps by a proven bound on how fast `e` can change. Both are unit
@@ -44,8 +49,10 @@
 use crate::error::Result;
 use crate::inspect::cubic::{range_on, Piecewise};
 use crate::options::{LinearMode, SplineOptions};
-use crate::spline::quat::{self, Quat};
-use crate::spline::{curve, smooth, Curve, Spline};
+use crate::spline::quat::{self, Arc, Quat};
+use crate::spline::{curve, smooth, Curve, RotationSpline, Spline};
+
+use super::second_order::{self, bezier_accel};
 use crate::track::{Interpolation, Track};
 
 /// The error evaluations one proof may take before it gives up (and fails): this many, plus
@@ -65,13 +72,16 @@ pub(super) struct RotationBound {
     /// Per key segment, the bound `M` of the curve's angular speed (rad/s; infinite where
     /// none is claimed).
     speed: Vec<f64>,
+    /// Per key segment, the bound of the curve's acceleration in R⁴ (1/s²; infinite where
+    /// none is claimed), for the second-order proof (`second_order`).
+    accel: Vec<f64>,
     /// The bound, radians of rotation angle.
     tol: f64,
 }
 
 /// The angle of the arc from unit `a` to unit `b` on the unit sphere, without a sign flip
 /// (the long way when `a · b < 0`), in radians.
-fn arc(a: &Quat, b: &Quat) -> f64 {
+pub(super) fn arc(a: &Quat, b: &Quat) -> f64 {
     let (mut d, mut s) = (0.0, 0.0);
     for c in 0..4 {
         d += (a[c] - b[c]) * (a[c] - b[c]);
@@ -96,6 +106,21 @@ fn bezier_speed(c: &[Quat; 4]) -> f64 {
     }
     let sec = 1.0 / (theta / 2.0).cos();
     theta * (1.0 + sec + sec * sec)
+}
+
+/// Segment `i`'s largest control arc `Θ` (sphere radians) of the log spline `r`: the outer
+/// arcs as the key rates make them (`|ω| Δ / 3`) or as their ends are apart, whichever is
+/// longer, the middle one between its ends.
+fn control_arc(r: &RotationSpline, dts: &[f64], i: usize) -> Option<f64> {
+    let c = r.control_points(i)?;
+    let dt = *dts.get(i)?;
+    let rate = |k: usize| -> Option<f64> {
+        let w = r.key_rates().get(3 * k..3 * k + 3)?;
+        Some((w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt() * dt.abs() / 3.0)
+    };
+    let first = arc(&c[0], &c[1]).max(rate(i)?);
+    let last = arc(&c[2], &c[3]).max(rate(i + 1)?);
+    Some(first.max(arc(&c[1], &c[2])).max(last))
 }
 
 /// `p / |p|`'s speed bound per unit of the parameter for a cubic `p` (four components),
@@ -136,26 +161,40 @@ impl RotationBound {
     pub(super) fn new(track: &Track, opts: &SplineOptions, tol_deg: f64) -> Result<Self> {
         let times = track.times.clone();
         let dts: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
-        let per_second = |per_s: Vec<f64>| -> Vec<f64> {
+        // Per unit of a segment's parameter to per second: divided by `Δ^power`, times 2
+        // for speeds (rotation angle is twice the sphere's).
+        let per = |per_s: Vec<f64>, factor: f64, power: i32| -> Vec<f64> {
             per_s
                 .iter()
                 .zip(&dts)
                 .map(|(v, dt)| {
                     if *dt > 0.0 {
-                        2.0 * v / dt
+                        factor * v / dt.powi(power)
                     } else {
                         f64::INFINITY
                     }
                 })
                 .collect()
         };
+        let per_second = |per_s: Vec<f64>| per(per_s, 2.0, 1);
+        let per_second_sq = |per_s: Vec<f64>| per(per_s, 1.0, 2);
+        let mut accel = vec![f64::INFINITY; dts.len()];
         let (curve, speed): (Box<dyn Curve>, Vec<f64>) = match (track.interpolation, opts.linear) {
             (Interpolation::Linear, LinearMode::Smooth) => {
                 let (s, _) = smooth(track, opts)?;
                 let per_s: Vec<f64> = match &s {
-                    Spline::Rotation(r) => (0..dts.len())
-                        .map(|i| r.control_points(i).map_or(f64::INFINITY, bezier_speed))
-                        .collect(),
+                    Spline::Rotation(r) => {
+                        accel = per_second_sq(
+                            (0..dts.len())
+                                .map(|i| {
+                                    control_arc(r, &dts, i).map_or(f64::INFINITY, bezier_accel)
+                                })
+                                .collect(),
+                        );
+                        (0..dts.len())
+                            .map(|i| r.control_points(i).map_or(f64::INFINITY, bezier_speed))
+                            .collect()
+                    }
                     Spline::Componentwise(v) | Spline::Vector(v) => (0..dts.len())
                         .map(|i| {
                             v.segment_coefficients(i)
@@ -177,7 +216,9 @@ impl RotationBound {
                             _ => f64::INFINITY,
                         },
                     )
-                    .collect();
+                    .collect::<Vec<f64>>();
+                // A slerp at constant speed `θ / Δ` accelerates at its square.
+                accel = per_second_sq(per_s.iter().map(|th| th * th).collect());
                 (curve(track, opts)?.0, per_second(per_s))
             }
             _ => {
@@ -196,6 +237,7 @@ impl RotationBound {
             curve,
             times,
             speed,
+            accel,
             tol: tol_deg.to_radians(),
         })
     }
@@ -223,8 +265,41 @@ impl RotationBound {
         m
     }
 
+    /// The pieces of `[ta, tb]` for [`second_order::prove`]: the acceleration bound at
+    /// `ta` (returned), and into `breaks` each key time inside `(ta, tb)` with the bound of
+    /// the segment that starts there (0 past the last key, where the curve holds). `None`
+    /// where some segment of the span has no bound.
+    fn pieces(&self, ta: f64, tb: f64, breaks: &mut Vec<(f64, f64)>) -> Option<f64> {
+        let n = self.times.len();
+        let seg = |k: usize| -> f64 {
+            if k + 1 < n {
+                self.accel.get(k).copied().unwrap_or(f64::INFINITY)
+            } else {
+                0.0
+            }
+        };
+        let idx = self.times.partition_point(|&x| x <= ta);
+        let first = if idx == 0 { 0.0 } else { seg(idx - 1) };
+        if !first.is_finite() {
+            return None;
+        }
+        breaks.clear();
+        for k in idx..n {
+            let Some(&t) = self.times.get(k) else { break };
+            if t >= tb {
+                break;
+            }
+            let a = seg(k);
+            if !a.is_finite() {
+                return None;
+            }
+            breaks.push((t, a));
+        }
+        Some(first)
+    }
+
     /// The curve at `t`, normalized.
-    fn at(&self, t: f64) -> Quat {
+    pub(super) fn at(&self, t: f64) -> Quat {
         let mut out = [0.0; 4];
         self.curve.sample_clamped(t, &mut out);
         quat::normalized(&out).unwrap_or(quat::IDENTITY)
@@ -234,10 +309,37 @@ impl RotationBound {
     /// `samples` dense samples, stays within the bound at every time of `[ta, tb]`: the
     /// proof of the module doc.
     pub(super) fn within(&self, ta: f64, va: &Quat, tb: f64, vb: &Quat, samples: usize) -> bool {
+        self.within_known((None, None), ta, va, tb, vb, samples)
+    }
+
+    /// [`RotationBound::within`] with the curve's values at `ta` and `tb` where the caller
+    /// has them ([`RotationBound::at`] of those times).
+    pub(super) fn within_known(
+        &self,
+        ends: (Option<&Quat>, Option<&Quat>),
+        ta: f64,
+        va: &Quat,
+        tb: f64,
+        vb: &Quat,
+        samples: usize,
+    ) -> bool {
         if tb.partial_cmp(&ta) != Some(std::cmp::Ordering::Greater) {
             return false;
         }
         let vb = aligned(va, vb);
+        let mut breaks = Vec::new();
+        if let Some(first) = self.pieces(ta, tb, &mut breaks) {
+            // The middle first: where a chord's error peaks, most likely.
+            let mid = 0.5 * (ta + tb);
+            let played = quat::normalized(&quat::slerp(va, &vb, 0.5)).unwrap_or(*va);
+            if rotation_angle(&self.at(mid), &played) >= self.tol {
+                return false;
+            }
+            let at = |t: f64| self.at(t);
+            return second_order::prove(
+                &at, ends, ta, va, tb, &vb, self.tol, first, &breaks, samples,
+            );
+        }
         let omega = rotation_angle(va, &vb) / (tb - ta);
         let lip = self.speed_over(ta, tb) + omega;
         if !lip.is_finite() {
@@ -302,8 +404,11 @@ impl RotationBound {
         false
     }
 
-    /// A necessary condition for [`RotationBound::within`]: the slerp within the bound at
-    /// the dense samples `(times[k], values[k])` strictly between its ends.
+    /// A necessary condition for [`RotationBound::within`] (up to rounding): the slerp
+    /// within the bound at the dense samples `(times[k], values[k])` strictly between its
+    /// ends, the rotation angle compared by its cosine (`|q · p| >= cos(tol / 2)`). The
+    /// caller passes the middle sample first, where a chord strays most, so that most
+    /// spans that fail cost one comparison.
     pub(super) fn screen(
         &self,
         ta: f64,
@@ -313,10 +418,11 @@ impl RotationBound {
         inside: impl Iterator<Item = (f64, Quat)>,
     ) -> bool {
         let vb = aligned(va, vb);
+        let arc = Arc::new(va, &vb);
+        let cos_half = (self.tol / 2.0).cos();
         for (t, q) in inside {
-            let played = quat::slerp(va, &vb, (t - ta) / (tb - ta));
-            let played = quat::normalized(&played).unwrap_or(*va);
-            if rotation_angle(&q, &played) > self.tol {
+            let played = quat::normalized(&arc.at((t - ta) / (tb - ta))).unwrap_or(*va);
+            if quat::dot(&q, &played).abs() < cos_half {
                 return false;
             }
         }

@@ -80,6 +80,55 @@ impl VectorBound {
         self.error(ta, va, tb, vb) <= self.tol
     }
 
+    /// A necessary condition for [`VectorBound::within`], cheap: the line from `(ta, va)`
+    /// to `(tb, vb)` within the bound at the dense samples `(times[k], values[k])` strictly
+    /// between its ends, as stored (f32, or normalized int16 steps when `quantized`), with
+    /// room for that rounding: a stored value is within half an f32 ulp per component of
+    /// the curve at its time (or half a step, `1 / 65534`), so where the line is within the
+    /// bound of the curve at every time it passes this test too.
+    pub(super) fn screen<'a>(
+        &self,
+        ta: f64,
+        va: &[f64],
+        tb: f64,
+        vb: &[f64],
+        quantized: bool,
+        inside: impl Iterator<Item = (f64, &'a [f32])>,
+    ) -> bool {
+        let w = self.pw.width;
+        let span = tb - ta;
+        if span.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+            || va.len() != w
+            || vb.len() != w
+        {
+            return false;
+        }
+        let step = if quantized { 1.0 / 65534.0 } else { 0.0 };
+        for (t, v) in inside {
+            let u = (t - ta) / span;
+            let (mut d, mut len, mut big) = (0.0, 0.0, 0.0f64);
+            for (c, &x) in v.iter().enumerate().take(w) {
+                let x = f64::from(x);
+                let e = x - (va[c] + (vb[c] - va[c]) * u);
+                d += e * e;
+                len += x * x;
+                big = big.max(x.abs());
+            }
+            // Each component within `big · 2⁻²⁴ + step` of the curve; the room a few times
+            // that, all components together.
+            let slack = 4.0 * (w as f64).sqrt() * (big * f64::from(f32::EPSILON) + step) + 1e-12;
+            let room = if self.relative {
+                self.tol * (len.sqrt().max(MIN_SCALE) + slack) + slack
+            } else {
+                self.tol + slack
+            };
+            if d > room * room {
+                return false;
+            }
+        }
+        true
+    }
+
     /// The largest error (an upper bound for several components) of the line from
     /// `(ta, va)` to `(tb, vb)` against the curve on `[ta, tb]`.
     pub(super) fn error(&self, ta: f64, va: &[f64], tb: f64, vb: &[f64]) -> f64 {
