@@ -72,6 +72,8 @@ pub(super) struct RotationBound {
     /// Per key segment, the bound `M` of the curve's angular speed (rad/s; infinite where
     /// none is claimed).
     speed: Vec<f64>,
+    /// The log spline itself, when it is the curve (its segments evaluated directly).
+    log: Option<RotationSpline>,
     /// Per key segment, the bound of the curve's acceleration in R⁴ (1/s²; infinite where
     /// none is claimed), for the second-order proof (`second_order`).
     accel: Vec<f64>,
@@ -179,11 +181,13 @@ impl RotationBound {
         let per_second = |per_s: Vec<f64>| per(per_s, 2.0, 1);
         let per_second_sq = |per_s: Vec<f64>| per(per_s, 1.0, 2);
         let mut accel = vec![f64::INFINITY; dts.len()];
+        let mut log = None;
         let (curve, speed): (Box<dyn Curve>, Vec<f64>) = match (track.interpolation, opts.linear) {
             (Interpolation::Linear, LinearMode::Smooth) => {
                 let (s, _) = smooth(track, opts)?;
                 let per_s: Vec<f64> = match &s {
                     Spline::Rotation(r) => {
+                        log = Some(r.clone());
                         accel = per_second_sq(
                             (0..dts.len())
                                 .map(|i| {
@@ -237,6 +241,7 @@ impl RotationBound {
             curve,
             times,
             speed,
+            log,
             accel,
             tol: tol_deg.to_radians(),
         })
@@ -269,7 +274,9 @@ impl RotationBound {
     /// `ta` (returned), and into `breaks` each key time inside `(ta, tb)` with the bound of
     /// the segment that starts there (0 past the last key, where the curve holds). `None`
     /// where some segment of the span has no bound.
-    fn pieces(&self, ta: f64, tb: f64, breaks: &mut Vec<(f64, f64)>) -> Option<f64> {
+    /// Also the segment of the first piece (`None` before the first key or after the
+    /// last): the `k`-th piece's is `k` after it.
+    fn pieces(&self, ta: f64, tb: f64, breaks: &mut Vec<(f64, f64)>) -> Option<(f64, usize)> {
         let n = self.times.len();
         let seg = |k: usize| -> f64 {
             if k + 1 < n {
@@ -295,7 +302,18 @@ impl RotationBound {
             }
             breaks.push((t, a));
         }
-        Some(first)
+        Some((first, idx))
+    }
+
+    /// The curve at `t` in key segment `k - 1` (`k` keys at or before `t`), by the log
+    /// spline's segment itself where there is one, else [`RotationBound::at`].
+    fn at_after(&self, keys_before: usize, t: f64) -> Quat {
+        match (&self.log, keys_before.checked_sub(1)) {
+            (Some(r), Some(i)) if keys_before < self.times.len() => {
+                quat::normalized(&r.sample_on_segment(i, t)).unwrap_or(quat::IDENTITY)
+            }
+            _ => self.at(t),
+        }
     }
 
     /// The curve at `t`, normalized.
@@ -328,14 +346,14 @@ impl RotationBound {
         }
         let vb = aligned(va, vb);
         let mut breaks = Vec::new();
-        if let Some(first) = self.pieces(ta, tb, &mut breaks) {
+        if let Some((first, keys_before)) = self.pieces(ta, tb, &mut breaks) {
             // The middle first: where a chord's error peaks, most likely.
             let mid = 0.5 * (ta + tb);
             let played = quat::normalized(&quat::slerp(va, &vb, 0.5)).unwrap_or(*va);
             if rotation_angle(&self.at(mid), &played) >= self.tol {
                 return false;
             }
-            let at = |t: f64| self.at(t);
+            let at = |t: f64, piece: usize| self.at_after(keys_before + piece, t);
             return second_order::prove(
                 &at, ends, ta, va, tb, &vb, self.tol, first, &breaks, samples,
             );

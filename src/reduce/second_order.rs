@@ -12,7 +12,9 @@
 //! with `φ(u) = φ(v) = 0` and `|φ''| <= S`, so `|g(t)| = φ(t) <= (t - u)(v - t) S / 2`
 //! (the error of linear interpolation). `|L|` is largest at an end, so
 //!
-//! `|f(t)| <= max(|f(u)|, |f(v)|) + (v - u)² S / 8` on the whole piece.
+//! `|f(t)| <= max(|f(u)|, |f(v)|) + (v - u)² S / 8` on the whole piece (or, tighter, at the
+//! fraction `λ` of the piece, `(1 - λ)|f(u)| + λ|f(v)| + λ (1 - λ)(v - u)² S / 2`: `|L|` is at
+//! most the convex combination of its ends, [`piece_bound`]).
 //!
 //! Two unit vectors at chord distance `|q - s| <= c = 2 sin(tol / 4)` have
 //! `q · s = 1 - |q - s|² / 2 >= cos(tol / 2) > 0`, so the rotation angle between them,
@@ -88,8 +90,30 @@ pub(super) fn bezier_accel(theta: f64) -> f64 {
     moving_slerp(d1, d2, theta).1
 }
 
-/// The first of the walk's pieces that a proof may spend per dense sample it spans (plus a
-/// base), before it gives up.
+/// The part of the room under the bound that a piece's bend may take: the rest is for the
+/// error's change between its ends.
+const FILL: f64 = 0.8;
+
+/// The bound of `|f|` on a piece whose ends have `|f| = fu, fv` and whose `|f''| <= S`, with
+/// `bend = (v - u)² S / 2`: at the fraction `λ` of the piece, `|f| <= (1 - λ) fu + λ fv +
+/// λ (1 - λ) bend` (the line between the ends, a convex combination, plus the module
+/// doc's `(t - u)(v - t) S / 2`), whose largest value is this.
+fn piece_bound(fu: f64, fv: f64, bend: f64) -> f64 {
+    if bend <= 0.0 {
+        return fu.max(fv);
+    }
+    let lambda = (fv - fu + bend) / (2.0 * bend);
+    if lambda <= 0.0 {
+        fu
+    } else if lambda >= 1.0 {
+        fv
+    } else {
+        fu + (fv - fu + bend).powi(2) / (4.0 * bend)
+    }
+}
+
+/// The pieces a proof may spend per dense sample it spans (plus a base) before it gives
+/// up.
 const STEPS_PER_SAMPLE: usize = 64;
 
 /// See [`STEPS_PER_SAMPLE`].
@@ -101,11 +125,12 @@ const BASE_STEPS: usize = 64;
 /// each with the acceleration bound of the segment that starts there; `first` the bound
 /// of the piece before the first break. Spends at most a budget of evaluations scaled by
 /// `samples`, the dense samples the span covers.
-/// `ends` are the curve's values at `ta` and `tb` where the caller has them (else they are
-/// evaluated).
+/// `curve(t, k)` is the curve at `t` in the `k`-th piece (0 before the first break, `k`
+/// after the `k`-th), so that it need not look up the segment; `ends` are its values at
+/// `ta` and `tb` where the caller has them (else they are evaluated).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn prove(
-    curve: &dyn Fn(f64) -> Quat,
+    curve: &dyn Fn(f64, usize) -> Quat,
     ends: (Option<&Quat>, Option<&Quat>),
     ta: f64,
     va: &Quat,
@@ -122,22 +147,22 @@ pub(super) fn prove(
     }
     let sigma = arc(va, vb) / span;
     let c = 2.0 * (tol / 4.0).sin() * (1.0 - 1e-9);
-    let at = |t: f64| -> Quat {
+    let at = |t: f64, piece: usize| -> Quat {
         match ends {
             (Some(q), _) if t == ta => *q,
             (_, Some(q)) if t == tb => *q,
-            _ => curve(t),
+            _ => curve(t, piece),
         }
     };
-    let sign = if quat::dot(&at(ta), va) < 0.0 {
+    let sign = if quat::dot(&at(ta, 0), va) < 0.0 {
         -1.0
     } else {
         1.0
     };
     let played_arc = Arc::new(va, vb);
     // `|f(t)|`: the chord distance between the curve (one sign) and the played slerp.
-    let chord = |t: f64| -> f64 {
-        let q = at(t);
+    let chord = |t: f64, piece: usize| -> f64 {
+        let q = at(t, piece);
         let played = played_arc.at(((t - ta) / span).clamp(0.0, 1.0));
         let played = quat::normalized(&played).unwrap_or(*va);
         let mut d = 0.0;
@@ -147,7 +172,7 @@ pub(super) fn prove(
         d.sqrt()
     };
     let mut budget = BASE_STEPS.saturating_add(STEPS_PER_SAMPLE.saturating_mul(samples));
-    let (mut u, mut fu) = (ta, chord(ta));
+    let (mut u, mut fu) = (ta, chord(ta, 0));
     if fu > c {
         return false;
     }
@@ -164,7 +189,9 @@ pub(super) fn prove(
         }
         // Walk `[u, end]`, one segment of the curve.
         while u < end {
-            let mut room = c - fu;
+            // A piece whose bend takes most of the room, so that a far end a little above
+            // `|f(u)|` still fits.
+            let mut room = FILL * (c - fu);
             loop {
                 if budget == 0 || room <= 0.0 {
                     return false;
@@ -175,18 +202,17 @@ pub(super) fn prove(
                     f64::INFINITY
                 };
                 let v = if u + h >= end { end } else { u + h };
-                let fv = chord(v);
+                let fv = chord(v, next_break);
                 budget -= 1;
                 if fv > c {
                     return false;
                 }
-                let worst = fu.max(fv);
-                if worst + (v - u) * (v - u) * s / 8.0 <= c {
+                if piece_bound(fu, fv, (v - u) * (v - u) * s / 2.0) <= c {
                     (u, fu) = (v, fv);
                     break;
                 }
                 // The far end leaves less room: a shorter piece.
-                room = (c - worst) * 0.9;
+                room = FILL * (c - fu.max(fv));
             }
         }
         match after {
@@ -285,30 +311,32 @@ mod tests {
         let spin = |t: f64| quat::exp(&[0.0, 0.0, 1.5 * t]);
         let (va, vb) = (spin(0.0), spin(0.4));
         let tol = 0.1f64.to_radians();
-        assert!(prove(
-            &spin,
-            (None, None),
-            0.0,
-            &va,
-            0.4,
-            &vb,
-            tol,
-            0.0,
-            &[],
-            12
-        ));
-        // A bump of 0.2° (rotation angle) at t = 0.3, 0.01 s wide: the bound (a bump that
-        // narrow accelerates at ~ 0.2° / 0.01² s) is given, and the proof finds it; a bump of
-        // 0.08° is within the bound, proven with the same acceleration bound.
         let accel = 0.2f64.to_radians() / 1e-4 * 4.0;
-        let holds = |half_deg: f64| {
+        // A bump of `half_deg` half-angle degrees (0: none) at t = 0.3, 0.01 s wide, on the spin;
+        // the proof under `accel`.
+        let holds = |half_deg: f64, accel: f64| {
             let bump = move |t: f64| {
                 let b = half_deg.to_radians() * (-((t - 0.3) / 0.01).powi(2)).exp();
                 quat::mul(&quat::exp(&[b, 0.0, 0.0]), &spin(t))
             };
-            prove(&bump, (None, None), 0.0, &va, 0.4, &vb, tol, accel, &[], 12)
+            prove(
+                &|t, _| bump(t),
+                (None, None),
+                0.0,
+                &va,
+                0.4,
+                &vb,
+                tol,
+                accel,
+                &[],
+                12,
+            )
         };
-        assert!(!holds(0.1));
-        assert!(holds(0.04));
+        assert!(holds(0.0, 0.0));
+        // A bump of 0.2° (rotation angle): the bound (a bump that narrow accelerates at
+        // ~ 0.2° / 0.01² s) is given, and the proof finds it; a bump of 0.08° is within
+        // the bound, proven with the same acceleration bound.
+        assert!(!holds(0.1, accel));
+        assert!(holds(0.04, accel));
     }
 }

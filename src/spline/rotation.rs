@@ -103,6 +103,13 @@ impl RotationSpline {
         self.ends
     }
 
+    /// The value at `t` by segment `i`'s own formula (for `t` inside the segment; the
+    /// first key where there is no segment `i`), not normalized: [`Curve::sample_clamped`]
+    /// without looking the segment up.
+    pub fn sample_on_segment(&self, i: usize, t: f64) -> Quat {
+        self.eval(At::Segment(i), t)
+    }
+
     #[inline(always)]
     fn eval(&self, at: At, t: f64) -> Quat {
         match at {
