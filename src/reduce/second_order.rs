@@ -92,7 +92,7 @@ pub(super) fn bezier_accel(theta: f64) -> f64 {
 
 /// The part of the room under the bound that a piece's bend may take: the rest is for the
 /// error's change between its ends.
-const FILL: f64 = 0.8;
+const FILL: f64 = 0.7;
 
 /// The bound of `|f|` on a piece whose ends have `|f| = fu, fv` and whose `|f''| <= S`, with
 /// `bend = (v - u)² S / 2`: at the fraction `λ` of the piece, `|f| <= (1 - λ) fu + λ fv +
