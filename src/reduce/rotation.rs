@@ -52,7 +52,7 @@ use crate::options::{LinearMode, SplineOptions};
 use crate::spline::quat::{self, Arc, Quat};
 use crate::spline::{curve, smooth, Curve, RotationSpline, Spline};
 
-use super::second_order::{self, bezier_accel};
+use super::second_order::{self, arc, bezier_accel};
 use crate::track::{Interpolation, Track};
 
 /// The error evaluations one proof may take before it gives up (and fails): this many, plus
@@ -79,17 +79,6 @@ pub(super) struct RotationBound {
     accel: Vec<f64>,
     /// The bound, radians of rotation angle.
     tol: f64,
-}
-
-/// The angle of the arc from unit `a` to unit `b` on the unit sphere, without a sign flip
-/// (the long way when `a · b < 0`), in radians.
-pub(super) fn arc(a: &Quat, b: &Quat) -> f64 {
-    let (mut d, mut s) = (0.0, 0.0);
-    for c in 0..4 {
-        d += (a[c] - b[c]) * (a[c] - b[c]);
-        s += (a[c] + b[c]) * (a[c] + b[c]);
-    }
-    2.0 * d.sqrt().atan2(s.sqrt())
 }
 
 /// The rotation angle between two unit quaternions (radians, `0..π`).

@@ -61,8 +61,6 @@
 
 use crate::spline::quat::{self, Arc, Quat};
 
-use super::rotation::arc;
-
 /// The largest arc `Θ` (sphere radians) for which [`bezier_accel`] claims a bound.
 const MAX_ARC: f64 = std::f64::consts::FRAC_PI_4;
 
@@ -224,6 +222,17 @@ pub(super) fn prove(
         }
     }
     true
+}
+
+/// The angle of the arc from unit `a` to unit `b` on the unit sphere, without a sign flip
+/// (the long way when `a · b < 0`), in radians.
+pub(super) fn arc(a: &Quat, b: &Quat) -> f64 {
+    let (mut d, mut s) = (0.0, 0.0);
+    for c in 0..4 {
+        d += (a[c] - b[c]) * (a[c] - b[c]);
+        s += (a[c] + b[c]) * (a[c] + b[c]);
+    }
+    2.0 * d.sqrt().atan2(s.sqrt())
 }
 
 #[cfg(test)]
