@@ -247,6 +247,18 @@ struct Keys {
 }
 
 impl Keys {
+    /// The keys of `[ta, tb]`, found by binary search: what [`Keys::walk`] from the first
+    /// key gives (the key times are strictly increasing), without walking every key
+    /// before `ta`, so a run that starts late in a long track costs no more than one that
+    /// starts early.
+    fn at(times: &[f64], ta: f64, tb: f64) -> Self {
+        Keys {
+            le_ta: times.partition_point(|&x| x <= ta),
+            lt_tb: times.partition_point(|&x| x < tb),
+            le_tb: times.partition_point(|&x| x <= tb),
+        }
+    }
+
     /// The keys of `[ta, tb]`, walked forward from `self` (an earlier interval's).
     fn walk(mut self, times: &[f64], ta: f64, tb: f64) -> Self {
         self.le_ta = advance(times, self.le_ta, |x| x <= ta);
@@ -300,7 +312,7 @@ impl IntervalError for VectorError<'_> {
         let mut p = vec![0.0; w];
         let (mut worst, mut at) = worst;
         let first = *times.first()?;
-        let mut keys = Keys::default().walk(&pw.times, first, first);
+        let mut keys = Keys::at(&pw.times, first, first);
         for j in 0..times.len() {
             let tb = times[j];
             let ta = if j > 0 { times[j - 1] } else { tb };
@@ -486,6 +498,32 @@ mod tests {
                     assert!(
                         exact <= bound,
                         "{kind:?} at {fps} fps on {p:?}: {exact} > bound {bound}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// A run's start found by binary search is the walk from the first key, for times
+    /// before, on, between and after the keys.
+    #[test]
+    fn the_keys_of_an_interval_by_search_are_the_walks() {
+        for (pw, _) in cases() {
+            let mut probes: Vec<f64> = vec![-1.0, 0.0, 2.6, 3.0, 9.0];
+            for w in pw.times.windows(2) {
+                probes.extend([w[0], 0.5 * (w[0] + w[1]), w[1] - 1e-12]);
+            }
+            probes.sort_by(f64::total_cmp);
+            for (k, &ta) in probes.iter().enumerate() {
+                for &tb in &probes[k..] {
+                    let (a, b) = (
+                        Keys::at(&pw.times, ta, tb),
+                        Keys::default().walk(&pw.times, ta, tb),
+                    );
+                    assert_eq!(
+                        (a.le_ta, a.lt_tb, a.le_tb),
+                        (b.le_ta, b.lt_tb, b.le_tb),
+                        "{ta} {tb}"
                     );
                 }
             }
