@@ -236,9 +236,10 @@ impl IntervalError for RotationError<'_> {
                 k += 1;
             }
             // The quarters and the key times inside, merged in order (a quarter first on a
-            // tie).
+            // tie). The keys inside are counted from `k` on (rarely more than one): a
+            // binary search over every later key cost more than the merge.
             let inside = key_times.get(k..).unwrap_or_default();
-            let inside = &inside[..inside.partition_point(|&x| x < tb)];
+            let inside = &inside[..inside.iter().take_while(|&&x| x < tb).count()];
             let (mut q, mut kk) = (quarters.iter().peekable(), inside.iter().peekable());
             loop {
                 let next = match (q.peek(), kk.peek()) {
