@@ -12,9 +12,16 @@
 #   OLD=/path/to/old/gltf-resample RUNS=3 benches/inspect.sh
 #   IN=/work/bi-base/assets/ref-joint.gltf OLD=... JOBS_LIST=2 benches/inspect.sh  # a given file
 #
+# With INSTRUCTIONS=1, each build instead runs once at -j 1 under valgrind's cachegrind
+# (--cache-sim=no) and the table gives its instruction count: the same on a loaded machine
+# as on a quiet one, but ~50 times slower, so for a small asset (e.g. JOINTS=20).
+#
+#   JOINTS=20 INPUTS=joint INSTRUCTIONS=1 OLD=/path/to/old benches/inspect.sh
+#
 # Environment: JOINTS (500) KEYS (4800) SEED (1) INPUTS (channel|joint, default channel)
 #   RUNS (3) JOBS_LIST ("1 2") OLD (none) INSPECT_ARGS (extra arguments, e.g. "--fps 24")
 #   IN (an existing .gltf/.glb to time instead of the generated asset; nothing is generated)
+#   INSTRUCTIONS (0; 1: instruction counts instead of times)
 #
 # The answers of two builds are compared by scripts/inspect-compare, not here.
 # Exit status: 0 with a table; 1 if an inspect fails (its stderr is shown); 2 on a setup
@@ -104,6 +111,26 @@ run() {
 names=(new)
 [[ -n ${OLD:-} ]] && names=(old new)
 declare -A bin_of=([new]=$NEW [old]=${OLD:-})
+
+if [[ ${INSTRUCTIONS:-0} == 1 ]]; then
+	command -v valgrind >/dev/null || die "INSTRUCTIONS=1 needs valgrind (apt-get install valgrind)"
+	echo "inspect --json -j 1 of $(basename "$IN"): instructions (valgrind --tool=cachegrind --cache-sim=no)"
+	echo
+	echo "| build | instructions |"
+	echo "|---|---:|"
+	for name in "${names[@]}"; do
+		echo "inspect.sh: $name under cachegrind" >&2
+		if ! valgrind --tool=cachegrind --cache-sim=no --cachegrind-out-file=/dev/null \
+			"${bin_of[$name]}" inspect "$IN" --json -j 1 "${EXTRA[@]}" >/dev/null 2>"$LOG/err"; then
+			echo "inspect.sh: ${bin_of[$name]} inspect failed:" >&2
+			cat "$LOG/err" >&2
+			exit 1
+		fi
+		refs=$(sed -n 's/.*I *refs: *//p' "$LOG/err" | tr -d ,)
+		echo "| $name | $refs |"
+	done
+	exit 0
+fi
 
 for jobs in $JOBS_LIST; do
 	[[ $jobs =~ ^[1-9][0-9]*$ ]] || die "JOBS_LIST entries must be positive integers"
