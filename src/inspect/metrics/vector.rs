@@ -213,16 +213,16 @@ impl<'a> VectorError<'a> {
         let e = h * h * a / 8.0 + h * kinks / 4.0 + rounding;
         match self.kind {
             Kind::Scale => {
-                // |p| >= (distance from 0 to the chord) - e.
-                let d: Vec<f64> = cur.iter().zip(prev).map(|(x, y)| x - y).collect();
-                let dd: f64 = d.iter().map(|x| x * x).sum();
+                // |p| >= (distance from 0 to the chord) - e. The chord's direction `d` is
+                // recomputed per use instead of stored: no allocation per interval.
+                let d = || cur.iter().zip(prev).map(|(x, y)| x - y);
+                let dd: f64 = d().map(|x| x * x).sum();
                 let u = if dd > 0.0 {
-                    (-prev.iter().zip(&d).map(|(p, q)| p * q).sum::<f64>() / dd).clamp(0.0, 1.0)
+                    (-prev.iter().zip(d()).map(|(p, q)| p * q).sum::<f64>() / dd).clamp(0.0, 1.0)
                 } else {
                     0.0
                 };
-                let closest: Vec<f64> = prev.iter().zip(&d).map(|(p, q)| p + u * q).collect();
-                let low = norm(&closest) - e;
+                let low = norm_of(prev.iter().zip(d()).map(|(p, q)| p + u * q)) - e;
                 if low > 1e-6 {
                     e / low
                 } else {
