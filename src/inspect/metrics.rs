@@ -318,7 +318,12 @@ pub fn measure_with(
 
 /// `|v|`.
 pub(super) fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+    norm_of(v.iter().copied())
+}
+
+/// `|v|` of the components `v` (the sum in their order), for a vector not stored.
+pub(super) fn norm_of(v: impl Iterator<Item = f64>) -> f64 {
+    v.map(|x| x * x).sum::<f64>().sqrt()
 }
 
 /// Key `i` of 4-wide `values` (zeros past the end).

@@ -2,7 +2,7 @@
 //! (slope jumps for vectors, angular-velocity jumps and turns for rotations), CUBICSPLINE
 //! tangent breaks, hemisphere flips, non-unit and close keys, constancy.
 
-use super::{angular_velocity, norm, quat_at, SourceMetrics, CLOSE_KEYS, UNIT_TOLERANCE};
+use super::{angular_velocity, norm, norm_of, quat_at, SourceMetrics, CLOSE_KEYS, UNIT_TOLERANCE};
 use crate::spline::cubic::{cubic_part, Part};
 use crate::spline::quat;
 use crate::spline::tangents::slope;
@@ -81,23 +81,23 @@ pub(super) fn source_metrics(track: &Track, rotation: bool) -> SourceMetrics {
                 m.max_speed_jump = Some(jump);
             } else {
                 let (mut kink, mut at) = (0.0f64, 1);
-                let mut prev: Option<Vec<f64>> = None;
+                // Each segment's slope, and the one before: two buffers for the whole track.
+                let (mut s, mut prev) = (vec![0.0; w], vec![0.0; w]);
                 for i in 0..n - 1 {
                     let dt = track.times.get(i + 1).copied().unwrap_or(1.0)
                         - track.times.get(i).copied().unwrap_or(0.0);
                     let val = |k: usize| keys.get(k).copied().unwrap_or(0.0);
-                    let s: Vec<f64> = (0..w)
-                        .map(|c| slope(val(i * w + c), val((i + 1) * w + c), dt))
-                        .collect();
-                    if let Some(p) = &prev {
-                        let d: Vec<f64> = s.iter().zip(p).map(|(a, b)| a - b).collect();
-                        let k = norm(&d);
+                    for (c, o) in s.iter_mut().enumerate() {
+                        *o = slope(val(i * w + c), val((i + 1) * w + c), dt);
+                    }
+                    if i > 0 {
+                        let k = norm_of(s.iter().zip(&prev).map(|(a, b)| a - b));
                         if k > kink {
                             kink = k;
                             at = i;
                         }
                     }
-                    prev = Some(s);
+                    std::mem::swap(&mut s, &mut prev);
                 }
                 m.max_kink = Some(kink);
                 m.max_kink_key = Some(at);
@@ -111,8 +111,7 @@ pub(super) fn source_metrics(track: &Track, rotation: bool) -> SourceMetrics {
                 let a = cubic_part(&track.values, w, k, Part::In);
                 let b = cubic_part(&track.values, w, k, Part::Out);
                 if let (Some(a), Some(b)) = (a, b) {
-                    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
-                    let gap = norm(&d);
+                    let gap = norm_of(a.iter().zip(b).map(|(x, y)| x - y));
                     let scale = norm(a).max(norm(b)).max(1e-12);
                     // Interior keys only: the end keys' outer tangents are never used.
                     if k > 0 && k + 1 < n && gap > 1e-6 * scale {

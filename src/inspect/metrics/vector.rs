@@ -3,7 +3,7 @@
 //! exact chord error of the baked samples (the roots of each piece's error derivative).
 
 use super::search::IntervalError;
-use super::{bake_metrics, norm, BakeMetrics, Kind, MetricOptions, SmoothMetrics};
+use super::{bake_metrics, norm, norm_of, BakeMetrics, Kind, MetricOptions, SmoothMetrics};
 use crate::inspect::cubic::{quadratic_roots_in, range_on, Piecewise};
 use crate::spline::hermite::eval;
 
@@ -281,11 +281,6 @@ impl Keys {
             .saturating_sub(1)
             .min(pw.segments().saturating_sub(1))
     }
-}
-
-/// `|v|` of the components `v`.
-fn norm_of(v: impl Iterator<Item = f64>) -> f64 {
-    v.map(|x| x * x).sum::<f64>().sqrt()
 }
 
 /// The first index from `k` on whose time is not `below` (a `partition_point` from a start
