@@ -372,15 +372,13 @@ pub(super) fn angular_velocities(
     out: &mut Vec<[f64; 3]>,
 ) {
     let pairs = hs.len() * steps;
-    rel.clear();
+    // Resized, not cleared: every element is written, so the old contents need no zeroing.
     rel.resize(pairs, [0.0; 4]);
-    sin.clear();
     sin.resize(pairs, (0.0, 0.0));
     relatives(q, steps, rel, sin);
     for s in sin.iter_mut() {
         s.1 = s.0.atan2(s.1);
     }
-    out.clear();
     out.resize(pairs, [0.0; 3]);
     velocities(rel, sin, steps, hs, out);
 }

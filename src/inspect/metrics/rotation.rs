@@ -89,19 +89,16 @@ pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
             hs.push(h);
             times.extend((0..=steps).map(|k| t0 + h * k as f64));
         }
-        raw.clear();
+        // Buffers resized, not cleared: every element is written below, so the old
+        // contents need no zeroing.
         raw.resize(times.len() * 4, 0.0);
         c.sample_many(&times, &mut raw);
-        q.clear();
         q.resize(times.len(), quat::IDENTITY);
         unit_samples(&raw, &mut q);
         angular_velocities(&q, steps, &hs, &mut rel, &mut sin, &mut vel);
         let n_acc = hs.len() * (steps - 1);
-        acc.clear();
         acc.resize(n_acc, [0.0; 3]);
-        acc_deg.clear();
         acc_deg.resize(n_acc, 0.0);
-        jerk.clear();
         jerk.resize(hs.len() * (steps - 2), 0.0);
         differences(&vel, steps, &hs, &mut acc, &mut acc_deg, &mut jerk);
         for &a in &acc_deg {
@@ -259,7 +256,7 @@ impl IntervalError for RotationError<'_> {
             sc.grid.push(sc.times.len());
             sc.times.push(last);
         }
-        sc.samples.clear();
+        // Every sample is written by `sample_grid`: resized, not zeroed.
         sc.samples.resize(sc.times.len() * 4, 0.0);
         c.sample_grid(&sc.times, &mut sc.samples);
         // The slerp of each interval's baked pair, in order.
