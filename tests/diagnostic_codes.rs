@@ -1,4 +1,4 @@
-//! The diagnostic codes cannot drift: the README's list is the code table of
+//! The diagnostic codes cannot drift: docs/diagnostics.md lists the code table of
 //! `src/error/code.rs` (every code, its severity and meaning, in table order), every code in
 //! the table is raised somewhere in `src/`, and no error in `src/` falls back to the generic
 //! `INVALID_INPUT` (`Error::input`, kept for code that has not chosen its code yet).
@@ -11,7 +11,7 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The README table as the code table renders it.
+/// The table of docs/diagnostics.md as the code table renders it.
 fn expected_table() -> String {
     let mut s = String::from("| code | severity | meaning |\n|---|---|---|\n");
     for &c in Code::ALL {
@@ -29,19 +29,20 @@ fn expected_table() -> String {
 }
 
 #[test]
-fn readme_lists_every_code_with_its_severity_and_meaning() {
-    let readme = std::fs::read_to_string(root().join("README.md")).expect("read README.md");
-    let start = readme
+fn the_code_list_gives_every_code_with_its_severity_and_meaning() {
+    let doc = std::fs::read_to_string(root().join("docs/diagnostics.md"))
+        .expect("read docs/diagnostics.md");
+    let start = doc
         .find("| code | severity | meaning |\n")
-        .expect("README has the table of codes");
-    let end = readme[start..]
+        .expect("docs/diagnostics.md has the table of codes");
+    let end = doc[start..]
         .find("\n\n")
-        .map_or(readme.len(), |e| start + e + 1);
-    let got = &readme[start..end];
+        .map_or(doc.len(), |e| start + e + 1);
+    let got = &doc[start..end];
     let want = expected_table();
     assert!(
         got == want,
-        "README.md's table of codes differs from src/error/code.rs; replace it with:\n\n{want}"
+        "docs/diagnostics.md's table of codes differs from src/error/code.rs; replace it with:\n\n{want}"
     );
 }
 

@@ -3,8 +3,8 @@
 //! one-line meaning.
 //!
 //! A code names a condition, not a wording: a message may change, its code does not. The
-//! README's list of codes is checked against [`Code::ALL`] by a test, so the two cannot
-//! drift; adding a condition means adding a row here and a line there.
+//! list of codes in docs/diagnostics.md is checked against [`Code::ALL`] by a test, so the
+//! two cannot drift; adding a condition means adding a row here and a line there.
 
 use super::ErrorKind;
 
