@@ -19,7 +19,9 @@
 //!   (`rotation`).
 //!
 //! Spans are searched with a cheap necessary condition (the chord at the dense samples
-//! only, with room for their rounding) and proven with the bound.
+//! only, with room for their rounding) and proven with the bound, grid interval by grid
+//! interval: a cheap sufficient test through the dense polyline first, the exact bound on
+//! the intervals it leaves (`triangle`).
 //!
 //! Where even two adjacent grid samples stray further than the bound (the grid is too
 //! coarse for the curve), that span is kept as it is and counted ([`Reduced::unmet`]); the
@@ -32,6 +34,7 @@ mod candidates;
 mod path;
 mod rotation;
 mod second_order;
+mod triangle;
 mod vector;
 
 use crate::error::{Code, Error, Result};
@@ -44,6 +47,7 @@ use crate::spline::{grid_width, sample_grid_into};
 use crate::track::Track;
 use candidates::{Candidates, SHIFT};
 use rotation::{quat_of, RotationBound};
+use triangle::{RotationGaps, VectorGaps};
 use vector::VectorBound;
 
 /// One reduced track: its kept sample times and values.
@@ -312,8 +316,13 @@ pub fn reduce_track(
                         .map(|k| (t(k), dense.get(k * w..(k + 1) * w).unwrap_or_default())),
                 )
             };
+            // Interval by interval: the cheap test of `triangle`, the exact error where it
+            // fails.
+            let dense64: Vec<f64> = dense.iter().map(|&x| f64::from(x)).collect();
+            let relative = Kind::of(track) == Kind::Scale;
+            let gaps = VectorGaps::new(b, &t, &dense64, w, bound_for(track, tol), relative);
             let mut prove = |i: usize, a: usize, j: usize, c: usize| {
-                b.within(t(i), cand(i, a), t(j), cand(j, c))
+                gaps.proves(b, &t, &dense64, i, cand(i, a), j, cand(j, c))
             };
             path::shortest(n, levels, VECTOR_PROOFS, &mut screen, &mut prove)
         }
@@ -332,16 +341,25 @@ pub fn reduce_track(
             let on_grid: Vec<Quat> = (0..n).map(|k| b.at(t(k))).collect();
             // A span's proof, once: the read-back proves again spans the search proved.
             let mut proven = std::collections::HashMap::new();
+            // Interval by interval: the cheap test of `triangle`, the exact proof where it
+            // fails (the whole span at once where the curve has no acceleration bound).
+            let gaps = RotationGaps::new(b, &t, &on_grid, &units, tol.rotation.to_radians());
+            let bounded = gaps.bounded();
             let mut prove = |i: usize, a: usize, j: usize, c: usize| {
                 *proven.entry((i, a, j, c)).or_insert_with(|| {
-                    b.within_known(
-                        (on_grid.get(i), on_grid.get(j)),
-                        t(i),
-                        &cand_unit(i, a),
-                        t(j),
-                        &cand_unit(j, c),
-                        j - i,
-                    )
+                    let (va, vb) = (cand_unit(i, a), cand_unit(j, c));
+                    if bounded {
+                        gaps.proves(b, &on_grid, &t, &units, i, &va, j, &vb)
+                    } else {
+                        b.within_known(
+                            (on_grid.get(i), on_grid.get(j)),
+                            t(i),
+                            &va,
+                            t(j),
+                            &vb,
+                            j - i,
+                        )
+                    }
                 })
             };
             path::shortest(n, levels, ROTATION_PROOFS, &mut screen, &mut prove)

@@ -411,6 +411,62 @@ impl RotationBound {
         false
     }
 
+    /// The second-order proof alone ([`second_order::prove`]) of the slerp from `(ta, va)`
+    /// to `(tb, vb)` (unit, aligned), one grid interval of a span, with the curve's values
+    /// at both ends known; false where a segment has no acceleration bound.
+    pub(super) fn within_interval(
+        &self,
+        ends: (&Quat, &Quat),
+        ta: f64,
+        va: &Quat,
+        tb: f64,
+        vb: &Quat,
+    ) -> bool {
+        let mut breaks = Vec::new();
+        match self.pieces(ta, tb, &mut breaks) {
+            Some((first, keys_before)) => {
+                let at = |t: f64, piece: usize| self.at_after(keys_before + piece, t);
+                second_order::prove(
+                    &at,
+                    (Some(ends.0), Some(ends.1)),
+                    ta,
+                    va,
+                    tb,
+                    vb,
+                    self.tol,
+                    first,
+                    &breaks,
+                    1,
+                )
+            }
+            None => false,
+        }
+    }
+
+    /// The curve on the fixed subdivision of grid interval `[ta, tb]` that
+    /// [`second_order::sub_grid`] makes (`qb` the curve at `tb`, `sigma` a typical slerp
+    /// speed there, `c` the chord bound), pushed to `out`; false where some segment of the
+    /// interval has no acceleration bound (the componentwise spline, CUBICSPLINE sources).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn sub_grid(
+        &self,
+        ta: f64,
+        tb: f64,
+        qb: &Quat,
+        sigma: f64,
+        c: f64,
+        out: &mut Vec<(f64, Quat, f64)>,
+    ) -> bool {
+        let mut breaks = Vec::new();
+        match self.pieces(ta, tb, &mut breaks) {
+            Some((first, keys_before)) => {
+                let at = |t: f64, piece: usize| self.at_after(keys_before + piece, t);
+                second_order::sub_grid(&at, qb, ta, tb, sigma, c, first, &breaks, out)
+            }
+            None => false,
+        }
+    }
+
     /// A necessary condition for [`RotationBound::within`] (up to rounding): the slerp
     /// within the bound at the dense samples `(times[k], values[k])` strictly between its
     /// ends, the rotation angle compared by its cosine (`|q · p| >= cos(tol / 2)`). The
@@ -469,7 +525,7 @@ fn disproved(ta: f64, tb: f64, samples: usize, mut over: impl FnMut(f64) -> bool
 }
 
 /// `b` or `-b`, whichever is nearer `a` (the slerp glTF plays takes the shortest path).
-fn aligned(a: &Quat, b: &Quat) -> Quat {
+pub(super) fn aligned(a: &Quat, b: &Quat) -> Quat {
     if quat::dot(a, b) < 0.0 {
         b.map(|x| -x)
     } else {

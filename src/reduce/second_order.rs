@@ -96,7 +96,7 @@ const FILL: f64 = 0.7;
 /// `bend = (v - u)² S / 2`: at the fraction `λ` of the piece, `|f| <= (1 - λ) fu + λ fv +
 /// λ (1 - λ) bend` (the line between the ends, a convex combination, plus the module
 /// doc's `(t - u)(v - t) S / 2`), whose largest value is this.
-fn piece_bound(fu: f64, fv: f64, bend: f64) -> f64 {
+pub(super) fn piece_bound(fu: f64, fv: f64, bend: f64) -> f64 {
     if bend <= 0.0 {
         return fu.max(fv);
     }
@@ -222,6 +222,98 @@ pub(super) fn prove(
         }
     }
     true
+}
+
+/// The share of the chord bound `c` that a piece's bend may add in [`sub_grid`]: pieces as
+/// long as `sqrt(8 SUB_BEND c / S)` (at most [`SUB_PIECES`] per segment of the interval).
+const SUB_BEND: f64 = 0.08;
+
+/// See [`SUB_BEND`].
+const SUB_PIECES: usize = 12;
+
+/// The curve on a fixed subdivision of `[ta, tb]` (one grid interval): split at `breaks`
+/// (as for [`prove`]) and each part into pieces short enough that, under the acceleration
+/// bound `S = A + σ²` (`A` the segment's, `σ` a typical speed of the slerps to be measured
+/// against it), a piece's bend adds at most a small share of the chord bound `c`. Pushes to
+/// `out`, for each point after `ta` up to `tb`, its time, the curve there (`tb`'s is
+/// `at_end`, known) and the bound `A` of the piece that ends there; false where a segment
+/// has no acceleration bound. [`pieces_bound`] then bounds a chord's distance from the
+/// curve on the whole interval from these values alone.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn sub_grid(
+    curve: &dyn Fn(f64, usize) -> Quat,
+    at_end: &Quat,
+    ta: f64,
+    tb: f64,
+    sigma: f64,
+    c: f64,
+    first: f64,
+    breaks: &[(f64, f64)],
+    out: &mut Vec<(f64, Quat, f64)>,
+) -> bool {
+    if tb.partial_cmp(&ta) != Some(std::cmp::Ordering::Greater) || !first.is_finite() {
+        return false;
+    }
+    let mut u = ta;
+    let mut accel = first;
+    let mut next_break = 0usize;
+    loop {
+        let (end, after) = match breaks.get(next_break) {
+            Some(&(t, a)) if t < tb => (t, Some(a)),
+            _ => (tb, None),
+        };
+        let s = accel + sigma * sigma;
+        if !s.is_finite() {
+            return false;
+        }
+        let len = end - u;
+        let pieces = if s > 0.0 && len > 0.0 {
+            let h = (8.0 * SUB_BEND * c / s).sqrt();
+            ((len / h).ceil() as usize).clamp(1, SUB_PIECES)
+        } else {
+            1
+        };
+        for p in 1..=pieces {
+            let v = if p == pieces {
+                end
+            } else {
+                u + len * (p as f64 / pieces as f64)
+            };
+            let q = if v >= tb {
+                *at_end
+            } else {
+                curve(v, next_break)
+            };
+            out.push((v, q, accel));
+        }
+        u = end;
+        match after {
+            Some(a) => {
+                accel = a;
+                next_break += 1;
+            }
+            None => break,
+        }
+    }
+    true
+}
+
+/// The bound of `|f|` on an interval covered by pieces, `f` the difference of the curve and
+/// a great-circle arc at constant speed `σ` (`sigma_sq = σ²`): `points` are, from the
+/// interval's start, each piece end's time, `|f|` there and the curve's acceleration bound
+/// `A` on the piece that ends there (the start's is not used); each piece's bound is
+/// [`piece_bound`] with `S = A + σ²`, the module doc's.
+pub(super) fn pieces_bound(points: impl Iterator<Item = (f64, f64, f64)>, sigma_sq: f64) -> f64 {
+    let mut worst = 0.0f64;
+    let mut prev: Option<(f64, f64)> = None;
+    for (t, f, a) in points {
+        worst = worst.max(match prev {
+            Some((u, fu)) => piece_bound(fu, f, (t - u) * (t - u) * (a + sigma_sq) / 2.0),
+            None => f,
+        });
+        prev = Some((t, f));
+    }
+    worst
 }
 
 /// The angle of the arc from unit `a` to unit `b` on the unit sphere, without a sign flip

@@ -32,7 +32,7 @@ pub(super) struct VectorBound {
 }
 
 /// The length below which a scale is treated as this length, as `inspect` does.
-const MIN_SCALE: f64 = 1e-6;
+pub(super) const MIN_SCALE: f64 = 1e-6;
 
 impl VectorBound {
     /// The bound of `track`'s curve under `opts`; `None` for a track without a curve
