@@ -349,7 +349,7 @@ pub fn reduce_track(
                 *proven.entry((i, a, j, c)).or_insert_with(|| {
                     let (va, vb) = (cand_unit(i, a), cand_unit(j, c));
                     if bounded {
-                        gaps.proves(b, &on_grid, &t, &units, i, &va, j, &vb)
+                        gaps.proves(b, &t, &units, i, &va, j, &vb)
                     } else {
                         b.within_known(
                             (on_grid.get(i), on_grid.get(j)),

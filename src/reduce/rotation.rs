@@ -412,35 +412,31 @@ impl RotationBound {
     }
 
     /// The second-order proof alone ([`second_order::prove`]) of the slerp from `(ta, va)`
-    /// to `(tb, vb)` (unit, aligned), one grid interval of a span, with the curve's values
-    /// at both ends known; false where a segment has no acceleration bound.
-    pub(super) fn within_interval(
+    /// to `(tb, vb)` (unit, aligned) on a piece inside one key segment (or before the first
+    /// key or after the last), whose acceleration bound is `accel`, with the curve's values
+    /// at both ends known.
+    pub(super) fn within_piece(
         &self,
         ends: (&Quat, &Quat),
         ta: f64,
         va: &Quat,
         tb: f64,
         vb: &Quat,
+        accel: f64,
     ) -> bool {
-        let mut breaks = Vec::new();
-        match self.pieces(ta, tb, &mut breaks) {
-            Some((first, keys_before)) => {
-                let at = |t: f64, piece: usize| self.at_after(keys_before + piece, t);
-                second_order::prove(
-                    &at,
-                    (Some(ends.0), Some(ends.1)),
-                    ta,
-                    va,
-                    tb,
-                    vb,
-                    self.tol,
-                    first,
-                    &breaks,
-                    1,
-                )
-            }
-            None => false,
-        }
+        let at = |t: f64, _: usize| self.at(t);
+        second_order::prove(
+            &at,
+            (Some(ends.0), Some(ends.1)),
+            ta,
+            va,
+            tb,
+            vb,
+            self.tol,
+            accel,
+            &[],
+            0,
+        )
     }
 
     /// The curve on the fixed subdivision of grid interval `[ta, tb]` that

@@ -35,9 +35,10 @@
 //! an exact test: for vectors the closed-form error of the played line on that interval
 //! (`vector`); for rotations first the same piece bound of the curve against the played
 //! slerp itself on the interval's fixed subdivision, whose curve values are stored once
-//! per track with `g_k`'s (so only the slerp is evaluated), then, where that is not enough,
-//! the adaptive second-order proof of the interval (`second_order::prove`). A subdivision
-//! point farther than the bound from the slerp (with either sign) fails the span at once.
+//! per track with `g_k`'s (so only the slerp is evaluated), then, on a piece of the
+//! subdivision where that is not enough, the adaptive second-order proof of that piece alone
+//! (`second_order::prove`, its ends known). A subdivision point farther than the bound from
+//! the slerp (with either sign) fails the span at once.
 //! The played line or slerp restricted to an interval is the line or slerp between its
 //! own values at the interval's ends, so intervals proven one by one prove the span.
 
@@ -291,10 +292,9 @@ impl RotationGaps {
     /// Whether the slerp from `(t(i), va)` to `(t(j), vb)` (unit quaternions) is within the
     /// bound at every time of its span, per grid interval: by the test of the module doc
     /// where it holds; else by the piece bound of the curve against the slerp itself on the
-    /// interval's subdivision (the curve's values there stored, so only the slerp is
-    /// evaluated); else by the exact proof of that interval alone
-    /// ([`RotationBound::within_interval`], the curve at the grid times `on_grid`). The
-    /// intervals nearest the span's middle go first (where a chord strays most). The played
+    /// pieces of the interval's subdivision (the curve's values there stored, so only the
+    /// slerp is evaluated); else by the adaptive proof of that piece alone
+    /// ([`RotationBound::within_piece`]). The intervals nearest the span's middle go first (where a chord strays most). The played
     /// slerp on an interval is the slerp between its own values at the interval's ends (an
     /// arc at constant speed, restricted), so proofs of the intervals together are a proof
     /// of the span; those values are computed to within rounding far below the room the
@@ -303,7 +303,6 @@ impl RotationGaps {
     pub(super) fn proves(
         &self,
         b: &RotationBound,
-        on_grid: &[Quat],
         t: &dyn Fn(usize) -> f64,
         units: &[Quat],
         i: usize,
@@ -311,9 +310,9 @@ impl RotationGaps {
         j: usize,
         vb: &Quat,
     ) -> bool {
-        let mut exact: Vec<(usize, Quat, Quat)> = Vec::new();
-        if !self.walk(t, units, i, va, j, vb, &mut |k, sl, sr| {
-            exact.push((k, *sl, *sr));
+        let mut exact: Vec<(usize, Quat)> = Vec::new();
+        if !self.walk(t, units, i, va, j, vb, &mut |k, sl, _| {
+            exact.push((k, *sl));
             true
         }) {
             return false;
@@ -323,38 +322,34 @@ impl RotationGaps {
         let played = Arc::new(va, &vb);
         let sigma_s = arc(va, &vb) / (tb - ta);
         let mid = i + (j - i) / 2;
-        exact.sort_by_key(|&(k, _, _)| k.abs_diff(mid));
-        exact.iter().all(|(k, sl, sr)| {
+        exact.sort_by_key(|&(k, _)| k.abs_diff(mid));
+        exact.iter().all(|(k, sl)| {
             let (Some(&from), Some(&to)) = (self.start.get(*k), self.start.get(*k + 1)) else {
                 return false;
             };
             let points = self.sub.get(from..=to).unwrap_or_default();
             let sign = points.first().map_or(1.0, |(_, q, _)| sign_to(q, sl));
-            // A point of the subdivision farther than the bound, with either sign, is a
-            // time the played slerp strays too far: the span fails there.
-            let mut over = false;
-            let direct = pieces_bound(
-                points.iter().map(|(u, q, a)| {
-                    let s = quat::normalized(&played.at(((u - ta) / (tb - ta)).clamp(0.0, 1.0)))
-                        .unwrap_or(*va);
-                    let d = dist(sign, q, &s);
-                    over |= d.min(dist(-sign, q, &s)) > self.c;
-                    (*u, d, *a)
-                }),
-                sigma_s * sigma_s,
-            );
-            if over {
-                return false;
-            }
-            if direct * (1.0 + 1e-9) + 1e-12 <= self.c * ROUNDING {
-                return true;
-            }
-            match (on_grid.get(*k), on_grid.get(*k + 1)) {
-                (Some(qa), Some(qb)) => {
-                    b.within_interval((qa, qb), t(*k), sl, t(*k + 1), &aligned(sl, sr))
+            // The played slerp and its distance from the curve at each point; a point
+            // farther than the bound, with either sign, is a time the played slerp strays
+            // too far: the span fails there.
+            let mut at_points: Vec<(f64, Quat, f64, Quat, f64)> = Vec::with_capacity(points.len());
+            for &(u, q, a) in points {
+                let s = quat::normalized(&played.at(((u - ta) / (tb - ta)).clamp(0.0, 1.0)))
+                    .unwrap_or(*va);
+                let d = dist(sign, &q, &s);
+                if d.min(dist(-sign, &q, &s)) > self.c {
+                    return false;
                 }
-                _ => false,
+                at_points.push((u, q, a, s, d));
             }
+            // Each piece by the piece bound, or where that is not enough by the adaptive
+            // proof of that piece alone (inside one key segment, its ends known).
+            at_points.windows(2).all(|w| {
+                let ((u, qu, _, su, du), (v, qv, a, sv, dv)) = (w[0], w[1]);
+                let bend = (v - u) * (v - u) * (a + sigma_s * sigma_s) / 2.0;
+                piece_bound(du, dv, bend) * (1.0 + 1e-9) + 1e-12 <= self.c * ROUNDING
+                    || b.within_piece((&qu, &qv), u, &su, v, &aligned(&su, &sv), a)
+            })
         })
     }
 
@@ -473,7 +468,7 @@ mod tests {
                     break;
                 }
                 let (va, vb) = (units[i], aligned(&units[i], &units[j]));
-                if !gaps.proves(&b, &on_grid, &t, &units, i, &va, j, &vb) {
+                if !gaps.proves(&b, &t, &units, i, &va, j, &vb) {
                     no += 1;
                     continue;
                 }
