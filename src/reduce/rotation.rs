@@ -424,7 +424,10 @@ impl RotationBound {
         vb: &Quat,
         accel: f64,
     ) -> bool {
-        let at = |t: f64, _: usize| self.at(t);
+        // The piece lies inside one segment: the one that starts at the last key at or
+        // before `ta`, evaluated without a lookup per time.
+        let keys_before = self.times.partition_point(|&x| x <= ta);
+        let at = |t: f64, _: usize| self.at_after(keys_before, t);
         second_order::prove(
             &at,
             (Some(ends.0), Some(ends.1)),
