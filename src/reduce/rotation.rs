@@ -411,6 +411,61 @@ impl RotationBound {
         false
     }
 
+    /// The second-order proof alone ([`second_order::prove`]) of the slerp from `(ta, va)`
+    /// to `(tb, vb)` (unit, aligned) on a piece inside one key segment (or before the first
+    /// key or after the last), whose acceleration bound is `accel`, with the curve's values
+    /// at both ends known.
+    pub(super) fn within_piece(
+        &self,
+        ends: (&Quat, &Quat),
+        ta: f64,
+        va: &Quat,
+        tb: f64,
+        vb: &Quat,
+        accel: f64,
+    ) -> bool {
+        // The piece lies inside one segment: the one that starts at the last key at or
+        // before `ta`, evaluated without a lookup per time.
+        let keys_before = self.times.partition_point(|&x| x <= ta);
+        let at = |t: f64, _: usize| self.at_after(keys_before, t);
+        second_order::prove(
+            &at,
+            (Some(ends.0), Some(ends.1)),
+            ta,
+            va,
+            tb,
+            vb,
+            self.tol,
+            accel,
+            &[],
+            0,
+        )
+    }
+
+    /// The curve on the fixed subdivision of grid interval `[ta, tb]` that
+    /// [`second_order::sub_grid`] makes (`qb` the curve at `tb`, `sigma` a typical slerp
+    /// speed there, `c` the chord bound), pushed to `out`; false where some segment of the
+    /// interval has no acceleration bound (the componentwise spline, CUBICSPLINE sources).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn sub_grid(
+        &self,
+        ta: f64,
+        tb: f64,
+        qb: &Quat,
+        sigma: f64,
+        c: f64,
+        out: &mut Vec<(f64, Quat, f64)>,
+    ) -> bool {
+        let mut breaks = Vec::new();
+        match self.pieces(ta, tb, &mut breaks) {
+            Some((first, keys_before)) => {
+                let at = |t: f64, piece: usize| self.at_after(keys_before + piece, t);
+                second_order::sub_grid(&at, qb, ta, tb, sigma, c, first, &breaks, out)
+            }
+            None => false,
+        }
+    }
+
     /// A necessary condition for [`RotationBound::within`] (up to rounding): the slerp
     /// within the bound at the dense samples `(times[k], values[k])` strictly between its
     /// ends, the rotation angle compared by its cosine (`|q · p| >= cos(tol / 2)`). The
@@ -469,7 +524,7 @@ fn disproved(ta: f64, tb: f64, samples: usize, mut over: impl FnMut(f64) -> bool
 }
 
 /// `b` or `-b`, whichever is nearer `a` (the slerp glTF plays takes the shortest path).
-fn aligned(a: &Quat, b: &Quat) -> Quat {
+pub(super) fn aligned(a: &Quat, b: &Quat) -> Quat {
     if quat::dot(a, b) < 0.0 {
         b.map(|x| -x)
     } else {
