@@ -9,7 +9,7 @@ use crate::io::animation::{check_track_times, decode_track, plan_animations, Pla
 use crate::io::bytes::Bytes;
 use crate::io::source::Asset;
 use crate::options::{BakeOptions, PointerMode};
-use crate::samples::{Block, Samples};
+use crate::samples::{Block, Runs, Samples};
 use crate::spline::sample_grid_into;
 use crate::track::{is_baked_with, AnimationSet, TargetPath, Track};
 
@@ -344,20 +344,15 @@ impl PlannedBake<'_, '_> {
         skeleton(&self.decoded.metas, &self.plan, values)
     }
 
-    /// Bake every sampler into its run (`runs[j]`: `lens()[j]` floats), in parallel on the
-    /// current rayon pool, handing each run to `written` once its values are in it: the
-    /// warnings in document order, or the first error.
-    pub(crate) fn run(
-        &self,
-        runs: Vec<&mut [f32]>,
-        written: &(dyn Fn(&mut [f32]) + Sync),
-    ) -> Result<Vec<Warning>> {
+    /// Bake every sampler into its run of `runs` (the j-th: `lens()[j]` floats), in
+    /// parallel on the current rayon pool: the warnings in document order, or the first
+    /// error.
+    pub(crate) fn run(&self, runs: &dyn Runs) -> Result<Vec<Warning>> {
         let (decoded, opts) = (self.decoded, self.opts);
         run_jobs(
             &self.plan,
             &|ai, ti, g, out| sample_decoded(decoded, opts, ai, ti, g, out),
             runs,
-            written,
         )
     }
 
@@ -464,22 +459,17 @@ fn bake_plan(anims: &[AnimMeta], plan: &Plan<'_>, sample: &SampleFn<'_>) -> Resu
     // Every job's values in one block, its memory mapped before the workers start
     // (src/samples.rs).
     let mut block = Block::new(plan.lens.clone());
-    let run = run_jobs(plan, sample, block.runs(), &|_| {});
+    let run = run_jobs(plan, sample, &block.sink());
     let mut baked = skeleton(anims, plan, block.into_samples());
     baked.warnings.extend(run?);
     Ok(baked)
 }
 
-/// Sample every job of `plan` into its run (`runs[j]` has `plan.lens[j]` floats), in
-/// parallel on the current rayon pool. Returns the jobs' warnings in document order, or
+/// Sample every job of `plan` into its run of `runs` (the j-th has `plan.lens[j]` floats),
+/// in parallel on the current rayon pool. Returns the jobs' warnings in document order, or
 /// the first job's error in document order.
-fn run_jobs(
-    plan: &Plan<'_>,
-    sample: &SampleFn<'_>,
-    runs: Vec<&mut [f32]>,
-    written: &(dyn Fn(&mut [f32]) + Sync),
-) -> Result<Vec<Warning>> {
-    if runs.len() != plan.jobs.len() {
+fn run_jobs(plan: &Plan<'_>, sample: &SampleFn<'_>, runs: &dyn Runs) -> Result<Vec<Warning>> {
+    if runs.count() != plan.jobs.len() {
         return Err(crate::error::Error::new(
             Code::Internal,
             "animations",
@@ -489,12 +479,10 @@ fn run_jobs(
     let results: Vec<Result<Vec<Warning>>> = plan
         .jobs
         .par_iter()
-        .zip(runs)
-        .map(|(&(ai, ti, track), run)| {
+        .enumerate()
+        .map(|(j, &(ai, ti, track))| {
             let g = plan.grid(ai, track)?;
-            let warnings = sample(ai, ti, g, run)?;
-            written(run);
-            Ok(warnings)
+            runs.fill(j, &mut |run| sample(ai, ti, g, run))
         })
         .collect();
     let mut warnings = Vec::new();

@@ -15,10 +15,10 @@ use crate::error::{Code, Error, Result, Warning};
 use crate::io::source::{read_asset, Asset};
 use crate::io::write::{
     create_output_dir, deliver, encode_with, same_file, write_filling, Content, Encoded, Filled,
-    OutputFormat, Sink, Values, Written,
+    OutputFormat, Sink, Values,
 };
 use crate::options::BakeOptions;
-use crate::samples::placeholders;
+use crate::samples::{placeholders, Runs};
 
 /// Wall time spent in each phase of one file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -280,7 +280,7 @@ impl Stage<'_> {
         timings.encode = t.elapsed();
         let t = Instant::now();
         let runs = planned.lens().len();
-        let mut fill = |runs: Vec<&mut [f32]>, written: &Written<'_>| planned.run(runs, written);
+        let mut fill = |runs: &dyn Runs| planned.run(runs);
         let (fill_warnings, fill_time) = match write_filling(&encoded, &marker, runs, &mut fill)? {
             Filled::Done { warnings, fill } => (warnings, fill),
             Filled::Unavailable => return Ok(None),
@@ -480,37 +480,10 @@ mod tests {
         (v, baked.report)
     }
 
-    /// Whether files in `dir` can be filled in place here: Linux with glibc, a kernel with
-    /// `MADV_POPULATE_WRITE` (5.14) and a file system that maps files for writing. Where
-    /// not, the writer falls back to the in-memory bake, and the tests expect that.
-    fn can_fill(dir: &Path) -> bool {
-        if !cfg!(all(target_os = "linux", target_env = "gnu")) {
-            return false;
-        }
-        #[cfg(target_os = "linux")]
-        {
-            let path = dir.join("probe");
-            let file = std::fs::OpenOptions::new()
-                .read(true)
-                .write(true)
-                .create_new(true)
-                .open(&path)
-                .unwrap();
-            file.set_len(8192).unwrap();
-            let map = crate::kernels::memory::map_own_temporary(&file, 0, 8192);
-            let ok = map.is_ok_and(|m| {
-                m.advise_range(memmap2::Advice::PopulateWrite, 0, 8192)
-                    .is_ok()
-            });
-            drop(file);
-            std::fs::remove_file(&path).unwrap();
-            ok
-        }
-        #[cfg(not(target_os = "linux"))]
-        {
-            let _ = dir;
-            false
-        }
+    /// Whether files in `dir` can be filled in place here: on Unix (by positioned writes).
+    /// Where not, the writer falls back to the in-memory bake, and the tests expect that.
+    fn can_fill(_dir: &Path) -> bool {
+        cfg!(unix)
     }
 
     /// [`Stage::fill_in_place`] of `job` from the start: read, decode, plan, then the bake into

@@ -11,7 +11,9 @@
 
 use std::fmt;
 use std::ops::{Deref, Range};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
+
+use crate::error::{Code, Error, Result, Warning};
 
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 use rayon::prelude::*;
@@ -162,9 +164,59 @@ impl Block {
         runs
     }
 
+    /// The runs as a [`Runs`] destination, for the workers to fill.
+    pub(crate) fn sink(&mut self) -> BlockRuns<'_> {
+        BlockRuns {
+            runs: self.runs().into_iter().map(Mutex::new).collect(),
+        }
+    }
+
     /// The filled runs as [`Samples`] sharing this block, in order.
     pub(crate) fn into_samples(self) -> Vec<Samples> {
         runs_of(Arc::new(self.floats), &self.lens)
+    }
+}
+
+/// Where a bake's runs go, one per baked sampler, filled by the workers in any order: the
+/// runs of a [`Block`] in memory ([`BlockRuns`]), or the output file's own bytes
+/// (`io::write::fill`). The bake only samples into the floats it is handed; the
+/// destination decides where they live and when they are stored.
+pub(crate) trait Runs: Sync {
+    /// How many runs there are.
+    fn count(&self) -> usize;
+
+    /// Run `bake` on run `j`'s floats (zeroed, as long as the run), then keep what it
+    /// wrote: its warnings, or its error (or the destination's).
+    fn fill(
+        &self,
+        j: usize,
+        bake: &mut dyn FnMut(&mut [f32]) -> Result<Vec<Warning>>,
+    ) -> Result<Vec<Warning>>;
+}
+
+/// The runs of a [`Block`], as a [`Runs`] destination: each worker writes its run in place.
+pub(crate) struct BlockRuns<'b> {
+    runs: Vec<Mutex<&'b mut [f32]>>,
+}
+
+impl Runs for BlockRuns<'_> {
+    fn count(&self) -> usize {
+        self.runs.len()
+    }
+
+    fn fill(
+        &self,
+        j: usize,
+        bake: &mut dyn FnMut(&mut [f32]) -> Result<Vec<Warning>>,
+    ) -> Result<Vec<Warning>> {
+        let run = self
+            .runs
+            .get(j)
+            .ok_or_else(|| Error::new(Code::Internal, "animations", "internal: no such run"))?;
+        // Each run is filled once, by one worker: the lock is never contended, and a
+        // poisoned one (a worker that panicked) still holds the floats.
+        let mut run = run.lock().unwrap_or_else(|p| p.into_inner());
+        bake(&mut run)
     }
 }
 

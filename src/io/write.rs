@@ -75,7 +75,7 @@ mod uri;
 
 pub use atomic::{write_atomic, FAULT_ENV};
 pub use content::Content;
-pub(crate) use fill::{write_filling, Filled, Written};
+pub(crate) use fill::{write_filling, Filled};
 pub use format::OutputFormat;
 pub use sink::Sink;
 pub(crate) use sink::{create_output_dir, deliver};

@@ -1,10 +1,9 @@
 //! Memory the operating system hands out, used for speed: read-only maps of input files,
-//! a writable map of the output file's own temporary, "map these pages now" advice, the page
-//! size, and the glibc allocator's thresholds.
+//! "map these pages now" advice, the page size, and the glibc allocator's thresholds.
 //!
 //! Every call here is a system interface whose contract the compiler cannot check, so the
 //! `unsafe` of them is kept in this one file, each with the reason it holds; the modules that
-//! use them (`io::bytes`, `io::write::fill`, `samples`, the binary's start) see safe functions.
+//! use them (`io::bytes`, `samples`, the binary's start) see safe functions.
 //! Each is an optimization with a plain fallback: a map that fails means reading or writing
 //! the bytes instead, advice that is refused means the pages fault in when first touched.
 
@@ -130,100 +129,6 @@ impl std::ops::Deref for ReadMap {
     }
 }
 
-/// `len` bytes of `file` from `offset`, mapped for writing, for a file that is this process's
-/// own new temporary: not yet visible under any name another program reads, its length
-/// already set to cover the range, and written only through this map until it is dropped.
-#[cfg(unix)]
-pub fn map_own_temporary(file: &File, offset: u64, len: usize) -> std::io::Result<OwnMap> {
-    // SAFETY: by the contract above, no other process or handle writes or truncates the file
-    // while the map lives, so the slice it gives is exclusively ours.
-    let map = unsafe {
-        memmap2::MmapOptions::new()
-            .offset(offset)
-            .len(len)
-            .map_mut(file)
-    }?;
-    Ok(OwnMap(map))
-}
-
-/// A writable shared map of a file ([`map_own_temporary`]'s): its bytes are the file's own
-/// page-cache pages, so letting go of a page of it ([`Releaser`]) keeps what was written.
-#[cfg(unix)]
-pub struct OwnMap(memmap2::MmapMut);
-
-#[cfg(unix)]
-impl OwnMap {
-    /// Advice for `len` bytes from `offset` of the map (`MADV_POPULATE_WRITE` to map the
-    /// pages now); an error is only the advice refused.
-    pub fn advise_range(
-        &self,
-        advice: memmap2::Advice,
-        offset: usize,
-        len: usize,
-    ) -> std::io::Result<()> {
-        self.0.advise_range(advice, offset, len)
-    }
-
-    /// What lets the bake hand back pages of this map it has finished writing.
-    pub fn releaser(&self) -> Releaser {
-        let r = self.0.as_ptr_range();
-        Releaser {
-            start: r.start as usize,
-            end: r.end as usize,
-        }
-    }
-}
-
-#[cfg(unix)]
-impl std::ops::Deref for OwnMap {
-    type Target = [u8];
-    fn deref(&self) -> &[u8] {
-        &self.0
-    }
-}
-
-#[cfg(unix)]
-impl std::ops::DerefMut for OwnMap {
-    fn deref_mut(&mut self) -> &mut [u8] {
-        &mut self.0
-    }
-}
-
-/// The address range of one [`OwnMap`]: the only memory [`Releaser::release`] lets go of.
-#[derive(Debug, Clone, Copy)]
-pub struct Releaser {
-    start: usize,
-    end: usize,
-}
-
-impl Releaser {
-    /// Take the whole pages of `len` bytes from `offset` of the map this came from out of
-    /// this process's memory (`MADV_DONTNEED`), so a bake's peak memory does not hold every
-    /// page of its output at once. No byte changes: the map is a shared map of a file, so its
-    /// pages are the file's page-cache pages, kept and written back as before, and mapped
-    /// again with the same bytes if touched (even by a write racing this call). Pages the
-    /// range covers in part, and anything outside the map, are left alone. A no-op off Linux
-    /// with glibc.
-    pub fn release(&self, offset: usize, len: usize, page: usize) {
-        #[cfg(all(target_os = "linux", target_env = "gnu"))]
-        {
-            let start = self.start.saturating_add(offset);
-            let end = start.saturating_add(len).min(self.end);
-            if start >= end {
-                return;
-            }
-            // SAFETY: [start, end) lies within an `OwnMap`, a MAP_SHARED
-            // map of a file that lives as long as the slices of it do. For such a map
-            // MADV_DONTNEED only unmaps the pages from this process: their contents stay in
-            // the kernel's page cache and the next touch maps them again, so no byte seen
-            // through any slice of the map changes.
-            unsafe { advise_whole_pages(start, end, page, libc::MADV_DONTNEED) };
-        }
-        #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-        let _ = (offset, len, page, self.start, self.end);
-    }
-}
-
 /// Keep freed memory for reuse instead of handing it back to the kernel (glibc only; a no-op
 /// elsewhere). Call it once, at the start of the process, before other threads exist.
 ///
@@ -256,59 +161,6 @@ mod tests {
         assert!(v.iter().enumerate().all(|(i, &x)| x as usize == i));
         populate_write::<u8>(&mut [], page);
         populate_write(&mut v, 0);
-    }
-
-    #[cfg(unix)]
-    #[test]
-    fn a_mapped_temporary_reads_back_what_was_written_through_it() {
-        let dir = tempfile::tempdir().expect("temp dir");
-        let path = dir.path().join("t");
-        let file = std::fs::OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create_new(true)
-            .open(&path)
-            .expect("new file");
-        file.set_len(8192).expect("set_len");
-        {
-            let mut map = map_own_temporary(&file, 4096, 4096).expect("map");
-            map[..5].copy_from_slice(b"hello");
-        }
-        let read = map_read(&file, 8192).expect("map read");
-        assert_eq!(&read[4096..4101], b"hello");
-        assert!(read[..4096].iter().all(|&b| b == 0));
-    }
-
-    #[cfg(unix)]
-    #[test]
-    fn released_pages_of_a_mapped_temporary_keep_their_bytes() {
-        let page = page_size().unwrap_or(4096);
-        let dir = tempfile::tempdir().expect("temp dir");
-        let path = dir.path().join("t");
-        let file = std::fs::OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create_new(true)
-            .open(&path)
-            .expect("new file");
-        let len = 4 * page;
-        file.set_len(len as u64).expect("set_len");
-        let pattern = |i: usize| (i % 251) as u8;
-        {
-            let mut map = map_own_temporary(&file, 0, len).expect("map");
-            let releaser = map.releaser();
-            for (i, b) in map.iter_mut().enumerate() {
-                *b = pattern(i);
-            }
-            // A range that starts and ends inside pages: its two whole pages go; one past
-            // the map's end is cut to it.
-            releaser.release(page / 2, 3 * page, page);
-            releaser.release(3 * page, 5 * page, page);
-            // Read through the map again: the same bytes.
-            assert!(map.iter().enumerate().all(|(i, &b)| b == pattern(i)));
-        }
-        let read = std::fs::read(&path).expect("read back");
-        assert!(read.iter().enumerate().all(|(i, &b)| b == pattern(i)));
     }
 
     #[cfg(unix)]
