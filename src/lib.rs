@@ -11,7 +11,7 @@
 //!
 //! [`process::bake_job`] runs that chain for one file, into a [`Sink`]: kept in memory,
 //! written atomically, or (what [`process::bake_file`] and the CLI use) with the baked values
-//! computed straight into the mapped output file. [`batch::plan`] and [`batch::run`] are
+//! written straight into the output file. [`batch::plan`] and [`batch::run`] are
 //! what the `gltf-resample bake` command does with its PATHs: find the inputs, decide each
 //! output, then bake them in parallel with at most a few files in memory, reporting each
 //! file in input order. Outputs are byte-identical whatever the thread count or input order.

@@ -1,6 +1,6 @@
 //! One file, end to end: read → decode tracks → plan → bake → encode → deliver. One
 //! pipeline whatever the destination ([`Sink`]): the output kept in memory, written
-//! atomically, or baked straight into the mapped output file. The function the CLI calls
+//! atomically, or baked straight into the output file. The function the CLI calls
 //! for every input, and the one a build script calls.
 
 #![warn(missing_docs)]
@@ -33,8 +33,8 @@ pub struct Timings {
     /// Building the output document and bytes.
     pub encode: Duration,
     /// Writing the files. When the bake goes straight into the output file
-    /// ([`Sink::Mapped`]), this is the writing around it: the bytes before and after the
-    /// baked values, mapping and populating their span, and the renames.
+    /// ([`Sink::Direct`]), this is the writing around it: the bytes before and after the
+    /// baked values, and the renames.
     pub write: Duration,
 }
 
@@ -134,7 +134,7 @@ pub fn bake_job(job: &Job, opts: &BakeOptions, sink: Sink) -> Result<BakedFile> 
             timings,
         };
         let mut doc = Some(doc);
-        if sink == Sink::Mapped && planned.fills_in_place() {
+        if sink == Sink::Direct && planned.fills_in_place() {
             if let Some(report) = file.fill_in_place(&planned, &mut doc)? {
                 return Ok(BakedFile {
                     report,
@@ -154,7 +154,7 @@ pub fn bake_job(job: &Job, opts: &BakeOptions, sink: Sink) -> Result<BakedFile> 
 }
 
 /// Bake `input` and write the result to `output` atomically (nothing is written on error):
-/// [`bake_job`] into [`Sink::Mapped`]. The output name decides the format (see
+/// [`bake_job`] into [`Sink::Direct`]. The output name decides the format (see
 /// [`OutputFormat::from_path`]).
 pub fn bake_file(input: &Path, output: &Path, opts: &BakeOptions) -> Result<FileReport> {
     let format = OutputFormat::from_path(output, false).map_err(|e| e.in_file(output))?;
@@ -164,7 +164,7 @@ pub fn bake_file(input: &Path, output: &Path, opts: &BakeOptions) -> Result<File
         format: Some(format),
         in_place: false,
     };
-    bake_job(&job, opts, Sink::Mapped).map(|b| b.report)
+    bake_job(&job, opts, Sink::Direct).map(|b| b.report)
 }
 
 /// The animation bytes each of `asset`'s animations would have after a bake with `opts`, in
@@ -238,10 +238,10 @@ impl Stage<'_> {
         Ok((encoded, report))
     }
 
-    /// The bake into the output file ([`Sink::Mapped`]): the output encoded from the bake's
+    /// The bake into the output file ([`Sink::Direct`]): the output encoded from the bake's
     /// shape, then its values computed in place. `None` when anything stands in the way
     /// before the bake starts (an encoding or folder error, an embedded output, a file that
-    /// cannot be mapped): then nothing was written, and [`Stage::in_memory`] gives the
+    /// cannot be filled so): then nothing was written, and [`Stage::in_memory`] gives the
     /// result and the error the user would have had, in their order.
     fn fill_in_place(
         &self,
@@ -578,7 +578,7 @@ mod tests {
                 assert_eq!(report.is_some(), filled, "{name} {format:?}");
                 let report = match report {
                     Some(r) => r,
-                    None => bake_job(&job, &opts, Sink::Mapped).unwrap().report,
+                    None => bake_job(&job, &opts, Sink::Direct).unwrap().report,
                 };
                 assert_eq!(files_in(dir.path()), want, "{name} {format:?}");
                 // The same report: counts, sizes and warnings, in their order.
@@ -625,7 +625,7 @@ mod tests {
                 assert_eq!(files_in(dir.path()), Vec::new(), "no output, no temporary");
             }
             let want = bake_job(&job, &opts, Sink::Memory).unwrap_err();
-            for sink in [Sink::Mapped, Sink::Files] {
+            for sink in [Sink::Direct, Sink::Files] {
                 let got = bake_job(&job, &opts, sink).unwrap_err();
                 assert_eq!(got.to_string(), want.to_string(), "{sink:?}");
                 assert!(got.message.contains("not finite"), "{got}");

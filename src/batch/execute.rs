@@ -78,7 +78,7 @@ pub fn run_one(
             Err(e) => (Err(e), None),
             Ok(baked) => (Ok(baked.report), Some(check_outputs(&baked.files))),
         },
-        Mode::Write => (bake_job(job, opts, Sink::Mapped).map(|b| b.report), None),
+        Mode::Write => (bake_job(job, opts, Sink::Direct).map(|b| b.report), None),
     }
 }
 

@@ -7,7 +7,7 @@
 //! output buffer: kept views, new animation data), `images`, `format` (the encodings and
 //! their file names), `glb` (the binary container), `content` (the bytes of a file as
 //! pieces, samples not copied). Where the files go: `sink` (memory or files), `atomic`
-//! (temporaries and renames), `fill` (the baked values computed in the mapped output file).
+//! (temporaries and renames), `fill` (the baked values written as they are computed).
 //!
 //! [`encode`] works on the input's JSON (key order preserved) and never round-trips through
 //! a typed model, so everything it does not touch — nodes, meshes, materials, names, extras

@@ -1,8 +1,8 @@
 //! Where an output goes: kept in memory, written atomically from memory, or written with the
-//! baked values computed straight into the mapped output file. The bake pipeline
+//! baked values computed as the output file is written. The bake pipeline
 //! (`process::bake_job`) takes the destination as a value and runs the same steps for each;
 //! this module names the three and delivers encoded files to the first two (the third is
-//! `fill`, with `atomic` when the file cannot be mapped).
+//! `fill`, with `atomic` where the file cannot be filled so).
 
 use std::path::{Path, PathBuf};
 
@@ -17,12 +17,12 @@ pub enum Sink {
     Memory,
     /// Written from memory, atomically ([`write_atomic`]), the output's folder created first.
     Files,
-    /// As [`Sink::Files`], except that the baked values are computed straight into the mapped
-    /// output file instead of into memory first, so they are never copied. Where that cannot
-    /// be done (not Linux with glibc, a file system that cannot map, an embedded output),
-    /// the output is written as [`Sink::Files`] writes it: the bytes are the same either way.
+    /// As [`Sink::Files`], except that the baked values go straight into the output file, a
+    /// run at a time from a worker's own small buffer, instead of into memory for the whole
+    /// bake first. Where that cannot be done (not Unix, an embedded output), the output is
+    /// written as [`Sink::Files`] writes it: the bytes are the same either way.
     #[default]
-    Mapped,
+    Direct,
 }
 
 /// The folder of `output`, created if missing.
@@ -38,7 +38,7 @@ pub(crate) fn create_output_dir(output: &Path) -> Result<()> {
 pub(crate) fn deliver(encoded: Encoded, sink: Sink) -> Result<Vec<(PathBuf, Content)>> {
     match sink {
         Sink::Memory => Ok(encoded.files),
-        Sink::Files | Sink::Mapped => {
+        Sink::Files | Sink::Direct => {
             if let Some((main, _)) = encoded.files.first() {
                 create_output_dir(main)?;
             }
