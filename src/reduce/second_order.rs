@@ -174,13 +174,7 @@ pub(super) fn prove(
     if fu > c {
         return false;
     }
-    let mut accel = first;
-    let mut next_break = 0usize;
-    while u < tb {
-        let (end, after) = match breaks.get(next_break) {
-            Some(&(t, a)) if t < tb => (t, Some(a)),
-            _ => (tb, None),
-        };
+    for (_, end, accel, piece) in parts(ta, tb, first, breaks) {
         let s = accel + sigma * sigma;
         if !s.is_finite() {
             return false;
@@ -200,7 +194,7 @@ pub(super) fn prove(
                     f64::INFINITY
                 };
                 let v = if u + h >= end { end } else { u + h };
-                let fv = chord(v, next_break);
+                let fv = chord(v, piece);
                 budget -= 1;
                 if fv > c {
                     return false;
@@ -213,15 +207,27 @@ pub(super) fn prove(
                 room = FILL * (c - fu.max(fv));
             }
         }
-        match after {
-            Some(a) => {
-                accel = a;
-                next_break += 1;
-            }
-            None => break,
-        }
     }
     true
+}
+
+/// The parts of `[ta, tb]` between the key times `breaks` inside it (ascending, each with
+/// the acceleration bound of the segment that starts there; `first` the bound before the
+/// first): per part its start, its end, its bound and its index (0 before the first break,
+/// `k` after the `k`-th), the pieces [`prove`] and [`sub_grid`] walk.
+fn parts(
+    ta: f64,
+    tb: f64,
+    first: f64,
+    breaks: &[(f64, f64)],
+) -> impl Iterator<Item = (f64, f64, f64, usize)> + '_ {
+    let inside = breaks.iter().take_while(move |&&(t, _)| t < tb);
+    let starts = std::iter::once((ta, first)).chain(inside.clone().copied());
+    let ends = inside.map(|&(t, _)| t).chain(std::iter::once(tb));
+    starts
+        .zip(ends)
+        .enumerate()
+        .map(|(k, ((start, accel), end))| (start, end, accel, k))
 }
 
 /// The share of the chord bound `c` that a piece's bend may add in [`sub_grid`]: pieces as
@@ -254,14 +260,7 @@ pub(super) fn sub_grid(
     if tb.partial_cmp(&ta) != Some(std::cmp::Ordering::Greater) || !first.is_finite() {
         return false;
     }
-    let mut u = ta;
-    let mut accel = first;
-    let mut next_break = 0usize;
-    loop {
-        let (end, after) = match breaks.get(next_break) {
-            Some(&(t, a)) if t < tb => (t, Some(a)),
-            _ => (tb, None),
-        };
+    for (u, end, accel, piece) in parts(ta, tb, first, breaks) {
         let s = accel + sigma * sigma;
         if !s.is_finite() {
             return false;
@@ -279,20 +278,8 @@ pub(super) fn sub_grid(
             } else {
                 u + len * (p as f64 / pieces as f64)
             };
-            let q = if v >= tb {
-                *at_end
-            } else {
-                curve(v, next_break)
-            };
+            let q = if v >= tb { *at_end } else { curve(v, piece) };
             out.push((v, q, accel));
-        }
-        u = end;
-        match after {
-            Some(a) => {
-                accel = a;
-                next_break += 1;
-            }
-            None => break,
         }
     }
     true
