@@ -66,6 +66,10 @@ pub struct Reduced {
     pub quantized: bool,
 }
 
+/// The widest rotation bound that means anything, in degrees: every rotation is within
+/// 180° of every other.
+const MAX_ROTATION_DEG: f64 = 180.0;
+
 /// The steps of a normalized int16: `k / 32767`.
 const STEPS: f64 = 32767.0;
 
@@ -140,6 +144,12 @@ pub fn reduce_track(
     dense: &[f32],
     quantize: bool,
 ) -> Result<Reduced> {
+    // No two rotations are more than 180° apart: a wider bound admits every rotation, and
+    // the chord and cosine forms of the bound are only monotonic up to it.
+    let tol = &Tolerance {
+        rotation: tol.rotation.min(MAX_ROTATION_DEG),
+        ..*tol
+    };
     let w = grid_width(track);
     // Quantized outputs: the candidates are the stored steps themselves, so every check
     // below measures what an engine decodes (weights outside [-1, 1] stay float).

@@ -1,1 +1,54 @@
-//! Tests of the reduction, against an independent evaluation.
+//! Tests of the reduction as a whole (`reduce_track`), on tracks built here; the played
+//! curve against an independent evaluation is in `tests/reduce.rs`.
+
+use super::*;
+use crate::track::{Interpolation, TargetPath};
+
+/// A rotation about z through `angles` (degrees) at one key a second, sampled on the
+/// 30 fps grid of its clip as the bake stores it.
+fn spinning(angles: &[f64]) -> (Track, Vec<f32>, Vec<f32>) {
+    let times: Vec<f64> = (0..angles.len()).map(|k| k as f64).collect();
+    let values: Vec<f64> = angles
+        .iter()
+        .flat_map(|a| {
+            let h = a.to_radians() / 2.0;
+            [0.0, 0.0, h.sin(), h.cos()]
+        })
+        .collect();
+    let track = Track::keyed(
+        TargetPath::Rotation,
+        Interpolation::Linear,
+        4,
+        times,
+        values,
+    );
+    let end = (angles.len() - 1) as f64;
+    let g = grid(0.0, end, 30.0).expect("a grid");
+    let mut dense = vec![0f32; g.eval.len() * 4];
+    sample_grid_into(&track, &SplineOptions::default(), &g.eval, &mut dense).expect("samples");
+    (track, g.times, dense)
+}
+
+#[test]
+fn a_rotation_bound_past_180_degrees_admits_every_rotation() {
+    // Turns of about 25° between keys: the whole curve lies within 180° of one value, so
+    // a bound of 180° or more folds the track to a constant; a bound wider than 720° once
+    // made the chord bound negative, so that no span passed and the search walked every
+    // pair of samples.
+    let (track, times, dense) = spinning(&[0.0, 30.0, 5.0, 25.0, 10.0]);
+    let reduced = |deg: f64| {
+        let mut tol = default_tolerance();
+        tol.rotation = deg;
+        let opts = SplineOptions::default();
+        reduce_track(&track, &opts, &tol, &times, &dense, false).expect("reduced")
+    };
+    for deg in [180.0, 400.0, 1000.0, 1e9] {
+        let r = reduced(deg);
+        assert!(r.constant, "{deg}°: {} samples kept", r.times.len());
+        assert_eq!(r.unmet, 0, "{deg}°");
+    }
+    // 1° keeps more than the keys and meets the bound on this 30 fps grid.
+    let r = reduced(1.0);
+    assert!(!r.constant && r.times.len() > 4, "{}", r.times.len());
+    assert_eq!(r.unmet, 0);
+}
