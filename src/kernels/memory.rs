@@ -77,7 +77,7 @@ unsafe fn advise_whole_pages(start: usize, end: usize, page: usize, advice: libc
 #[cfg(unix)]
 pub fn map_read(file: &File, len: usize) -> std::io::Result<ReadMap> {
     // SAFETY: read-only and private to this process; the outside change the map cannot
-    // exclude is documented above and in the README.
+    // exclude is documented above and in docs/bake.md ("Outputs").
     let map = unsafe { memmap2::MmapOptions::new().len(len).map(file) }?;
     Ok(ReadMap(map))
 }
