@@ -421,7 +421,7 @@ fn bake_metrics(
     anim: (f64, f64),
 ) -> Option<BakeMetrics> {
     let m = measure_at(e, anim, opts.fps)?;
-    let min_fps = lowest_fps(e, anim, opts.tolerance, m.hot);
+    let min_fps = lowest_fps(e, anim, opts.tolerance, m.hot, &m.profile);
     Some(BakeMetrics {
         fps: opts.fps,
         samples: m.samples,

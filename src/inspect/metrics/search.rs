@@ -9,8 +9,12 @@
 //!   interval's error is measured above the tolerance: first the intervals at the places
 //!   where earlier fps failed (their times are kept as hints; [`GridLaw`] finds the interval
 //!   of one fps containing a time without building the grid), then the whole grid run by run,
-//!   stopping at the first interval above. The first fps whose whole grid is within the
-//!   tolerance is the answer: every lower fps was shown to fail by a measured interval.
+//!   stopping at the first interval above. The runs are visited worst first by the error
+//!   profile of [`measure_at`] (the worst error of each of its runs, by time), so that a failing
+//!   fps meets its failing interval early; whether an fps passes does not depend on the
+//!   order, since every run is measured before it does. The first fps whose whole grid is
+//!   within the tolerance is the answer: every lower fps was shown to fail by a measured
+//!   interval.
 
 use crate::grid::{grid, grid_len};
 
@@ -44,52 +48,106 @@ pub(super) struct Measured {
     /// Where the worst runs' errors are, worst first (at most [`HINTS`]): where a finer grid
     /// most likely fails too.
     pub hot: Vec<f64>,
+    /// Every run's first time and worst error, in time order: where another grid's runs are
+    /// likely worst ([`lowest_fps`] visits them in this order).
+    pub profile: Vec<(f64, f64)>,
 }
 
 /// The bake error on the grid of `anim` at `fps`.
 pub(super) fn measure_at(e: &impl IntervalError, anim: (f64, f64), fps: f64) -> Option<Measured> {
     let g = grid(anim.0, anim.1, fps).ok()?;
     let mut runs = Vec::new();
-    let (max_error, at_time) = sweep(e, &g.eval, (0.0, anim.0), None, &mut runs)?;
+    let mut profile = Vec::new();
+    let (max_error, at_time) = sweep(e, &g.eval, (0.0, anim.0), &mut runs, &mut profile)?;
     runs.sort_by(|a, b| b.0.total_cmp(&a.0));
     Some(Measured {
         max_error,
         at_time,
         samples: g.eval.len(),
         hot: runs.iter().take(HINTS).map(|r| r.1).collect(),
+        profile,
     })
 }
 
+/// The first index of each run of `len` grid times: runs of [`RUN`] times, neighbours
+/// sharing their end time, the last one ending at the grid's end.
+fn run_starts(len: usize) -> impl Iterator<Item = usize> {
+    (0..len.saturating_sub(1)).step_by(RUN)
+}
+
+/// The run of `eval` starting at index `start` (see [`run_starts`]).
+fn run_at(eval: &[f64], start: usize) -> Option<&[f64]> {
+    let end = (start + RUN).min(eval.len().checked_sub(1)?);
+    eval.get(start..=end)
+}
+
 /// Every interval of `eval` (a grid's times) in runs of [`RUN`] times, folded into `worst`;
-/// each run's own worst (when above 0) pushed to `runs`. With `stop: Some(tol)`, returns at
-/// the end of the first run whose worst is above `tol`.
+/// each run's own worst (when above 0) pushed to `runs`, and each run's first time and own
+/// worst error to `profile`.
 fn sweep(
     e: &impl IntervalError,
     eval: &[f64],
     mut worst: (f64, f64),
-    stop: Option<f64>,
     runs: &mut Vec<(f64, f64)>,
+    profile: &mut Vec<(f64, f64)>,
 ) -> Option<(f64, f64)> {
-    let skip = stop.unwrap_or(0.0);
-    let mut start = 0;
-    while start + 1 < eval.len() {
-        let end = (start + RUN).min(eval.len() - 1);
-        let run = eval.get(start..=end)?;
+    for start in run_starts(eval.len()) {
+        let run = run_at(eval, start)?;
         // The run alone, leaving out what cannot beat the worst so far: the first interval
         // with the largest error stays the one reported, as in one pass.
-        let own = e.run(run, (0.0, f64::NAN), skip.max(worst.0))?;
+        let own = e.run(run, (0.0, f64::NAN), worst.0)?;
         if own.0 > 0.0 {
             runs.push(own);
         }
+        profile.push((run.first().copied().unwrap_or(f64::NAN), own.0));
         if own.0 > worst.0 {
             worst = own;
         }
-        if stop.is_some_and(|tol| worst.0 > tol) {
-            return Some(worst);
-        }
-        start = end;
     }
     Some(worst)
+}
+
+/// Whether every interval of `eval` (a grid's times) is within `tol`: `Ok(())` when it is,
+/// else `Err(at)` with where the worst interval measured is. The runs are visited worst
+/// first by `profile` (see [`Measured::profile`]; ties and an empty profile in time order)
+/// and the first run above `tol` ends the search. `None` when the curve cannot be measured.
+fn within(
+    e: &impl IntervalError,
+    eval: &[f64],
+    tol: f64,
+    profile: &[(f64, f64)],
+) -> Option<Result<(), f64>> {
+    // The profile's worst error over the span `[a, b]` of a run (0 for an empty profile).
+    let worst_over = |a: f64, b: f64| {
+        let first = profile.partition_point(|p| p.0 <= a).saturating_sub(1);
+        let last = profile.partition_point(|p| p.0 <= b);
+        profile
+            .get(first..last.max(first))
+            .unwrap_or_default()
+            .iter()
+            .fold(0.0f64, |m, p| m.max(p.1))
+    };
+    let mut order: Vec<(f64, usize)> = run_starts(eval.len())
+        .filter_map(|start| {
+            let run = run_at(eval, start)?;
+            let (&a, &b) = (run.first()?, run.last()?);
+            Some((worst_over(a, b), start))
+        })
+        .collect();
+    // Stable: equal priorities stay in time order.
+    order.sort_by(|x, y| y.0.total_cmp(&x.0));
+    let mut worst = (0.0, f64::NAN);
+    for (_, start) in order {
+        let run = run_at(eval, start)?;
+        let own = e.run(run, (0.0, f64::NAN), tol.max(worst.0))?;
+        if own.0 > worst.0 {
+            worst = own;
+        }
+        if worst.0 > tol {
+            return Some(Err(worst.1));
+        }
+    }
+    Some(Ok(()))
 }
 
 /// The grid's times at one fps computed one at a time, the way [`grid`] computes them:
@@ -152,7 +210,9 @@ impl GridLaw {
 
 /// The lowest whole fps in `1..=MAX_FPS` whose bake error on the grid of `anim` is within
 /// `tol`, or `None` (none is, or the curve cannot be measured). `hints`: times where the
-/// error is likely largest (e.g. where it is largest at `--fps`).
+/// error is likely largest (e.g. where it is largest at `--fps`); `profile`: the worst
+/// error of each run of another grid, by time ([`Measured::profile`]), the order in which
+/// the runs of a grid are measured.
 ///
 /// Every fps from 1 up is tried, so the answer is the lowest: each lower fps has a grid
 /// interval whose measured error is above `tol`. Only the answer's grid is measured whole; a
@@ -162,6 +222,7 @@ pub(super) fn lowest_fps(
     anim: (f64, f64),
     tol: f64,
     mut hints: Vec<f64>,
+    profile: &[(f64, f64)],
 ) -> Option<u32> {
     if tol.is_nan() || tol <= 0.0 {
         let m = measure_at(e, anim, 1.0)?;
@@ -182,10 +243,9 @@ pub(super) fn lowest_fps(
             }
         }
         let g = grid(anim.0, anim.1, fps).ok()?;
-        let (worst, at) = sweep(e, &g.eval, (0.0, anim.0), Some(tol), &mut Vec::new())?;
-        if worst <= tol {
+        let Err(at) = within(e, &g.eval, tol, profile)? else {
             return Some(f);
-        }
+        };
         if hints.len() == HINTS {
             hints.pop();
         }
@@ -253,18 +313,70 @@ mod tests {
         }
     }
 
+    /// An error above the tolerance only late in the grid (`t >= 16`) and only below 50
+    /// fps.
+    struct Late {
+        calls: std::cell::Cell<usize>,
+    }
+
+    impl IntervalError for Late {
+        fn run(&self, times: &[f64], worst: (f64, f64), _skip: f64) -> Option<(f64, f64)> {
+            self.calls
+                .set(self.calls.get() + times.len().saturating_sub(1));
+            let mut worst = worst;
+            for p in times.windows(2) {
+                let fps = (1.0 / (p[1] - p[0])).round();
+                let err = if p[0] >= 16.0 && fps < 50.0 { 1.0 } else { 0.0 };
+                if err > worst.0 {
+                    worst = (err, p[0]);
+                }
+            }
+            Some(worst)
+        }
+    }
+
+    #[test]
+    fn the_profile_orders_the_runs_not_the_answer() {
+        let tol = 0.5;
+        // The worst of each 2 s, worst late.
+        let profile: Vec<(f64, f64)> = (0..10)
+            .map(|k| (2.0 * k as f64, if k >= 8 { 1.0 } else { 0.1 }))
+            .collect();
+        for (fps, passes) in [(30.0, false), (49.0, false), (50.0, true), (60.0, true)] {
+            let g = grid(0.0, 20.0, fps).unwrap();
+            let (flat, hot) = (Late { calls: 0.into() }, Late { calls: 0.into() });
+            let a = within(&flat, &g.eval, tol, &[]).unwrap();
+            let b = within(&hot, &g.eval, tol, &profile).unwrap();
+            assert_eq!((a.is_ok(), b.is_ok()), (passes, passes), "{fps}");
+            if passes {
+                // Every run measured either way.
+                assert_eq!(hot.calls.get(), flat.calls.get());
+            } else {
+                // The late runs first: the failure in the first run, not after 16 s of them.
+                assert!(b.unwrap_err() >= 16.0);
+                assert!(hot.calls.get() <= RUN, "{fps}: {}", hot.calls.get());
+                assert!(flat.calls.get() > 4 * RUN, "{fps}: {}", flat.calls.get());
+            }
+        }
+        let late = Late { calls: 0.into() };
+        assert_eq!(
+            lowest_fps(&late, (0.0, 20.0), tol, vec![], &profile),
+            Some(50)
+        );
+    }
+
     #[test]
     fn the_lowest_passing_fps_is_found_even_between_failures() {
         let t = Table {
             pass: vec![71, 90],
             calls: 0.into(),
         };
-        assert_eq!(lowest_fps(&t, (0.0, 1.0), 0.5, vec![0.3]), Some(71));
+        assert_eq!(lowest_fps(&t, (0.0, 1.0), 0.5, vec![0.3], &[]), Some(71));
         let none = Table {
             pass: vec![],
             calls: 0.into(),
         };
-        assert_eq!(lowest_fps(&none, (0.0, 1.0), 0.5, vec![0.3]), None);
+        assert_eq!(lowest_fps(&none, (0.0, 1.0), 0.5, vec![0.3], &[]), None);
         // Every failing fps stopped at its hint: about one interval each, plus the
         // sweeps of the fps that passed... here none did.
         assert!(
