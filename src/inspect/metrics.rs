@@ -376,6 +376,8 @@ pub(super) fn angular_velocities(
     rel.resize(pairs, [0.0; 4]);
     sin.resize(pairs, (0.0, 0.0));
     relatives(q, steps, rel, sin);
+    // Not the polynomial of `kernels::atan2_pos_each`: its last bits move the near-zero
+    // accelerations of constant-rate turns (noise either way), which must stay the same.
     for s in sin.iter_mut() {
         s.1 = s.0.atan2(s.1);
     }

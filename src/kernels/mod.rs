@@ -18,7 +18,7 @@ mod trig;
 #[cfg(test)]
 pub(crate) use cpu::{forcing, ISAS};
 pub(crate) use cpu::{isa, wide_vectors, Isa};
-pub(crate) use trig::{acos, Lane, Scalar, Trig};
+pub(crate) use trig::{acos, atan2_pos_each, Lane, Scalar, Trig};
 
 /// Lanes per block of a loop over lanes. At 16 lanes the rotation bake's block stays in the
 /// instruction cache, and each loop's vectors are full in every copy of [`wide_vectors!`].

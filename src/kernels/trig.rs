@@ -272,9 +272,62 @@ impl Trig for Lane {
     }
 }
 
+/// Pairs per block of [`atan2_pos_each`]: a block whose pairs the polynomial all covers
+/// is taken in lanes, any other one pair by pair.
+const ATAN2_BLOCK: usize = 16;
+
+super::wide_vectors! {
+    /// Each pair `(y, x)` of `yx` (`y >= 0`) into `(y, atan2(y, x))`, by [`atan2_pos`]: in
+    /// blocks, each taken by the polynomial alone in lanes when it covers every pair of the
+    /// block, else pair by pair (the standard library's where it does not cover). The same
+    /// numbers as `atan2_pos` of each pair.
+    pub(crate) fn atan2_pos_each(yx: &mut [(f64, f64)]) {
+        for block in yx.chunks_mut(ATAN2_BLOCK) {
+            let mut out = [0.0; ATAN2_BLOCK];
+            let mut all = true;
+            for (o, &(y, x)) in out.iter_mut().zip(block.iter()) {
+                *o = atan2_pos_near(y, x);
+                all &= atan2_pos_covers(y, x);
+            }
+            if all {
+                for (p, o) in block.iter_mut().zip(out) {
+                    p.1 = o;
+                }
+            } else {
+                for p in block.iter_mut() {
+                    p.1 = atan2_pos(p.0, p.1);
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn atan2_pos_each_is_atan2_pos_of_each_pair() {
+        // Blocks covered whole, and blocks with a zero `y`, a zero `x` or a non-finite pair.
+        let mut pairs: Vec<(f64, f64)> = (0..100)
+            .map(|k| {
+                let a = k as f64 * 0.031;
+                (a.sin().abs(), a.cos())
+            })
+            .collect();
+        pairs[20] = (0.0, 1.0);
+        pairs[40] = (0.5, 0.0);
+        pairs[60] = (f64::INFINITY, 1.0);
+        pairs[61] = (1.0, f64::NAN);
+        for isa in super::super::ISAS {
+            let mut got = pairs.clone();
+            super::super::forcing(isa, || atan2_pos_each(&mut got));
+            for (&(y, x), &(gy, a)) in pairs.iter().zip(&got) {
+                assert_eq!(gy.to_bits(), y.to_bits());
+                assert_eq!(a.to_bits(), atan2_pos(y, x).to_bits(), "{isa:?} {y} {x}");
+            }
+        }
+    }
 
     #[test]
     fn a_lane_gives_the_bits_of_a_scalar_where_it_holds() {

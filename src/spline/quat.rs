@@ -200,7 +200,13 @@ pub(crate) fn angle_parts(a: &Quat, b: &Quat) -> (f64, f64) {
 /// [`angle_between`] from its [`angle_parts`].
 #[inline(always)]
 pub(crate) fn angle_of_parts(y: f64, x: f64) -> f64 {
-    2.0 * y.atan2(x)
+    angle_of_half(y.atan2(x))
+}
+
+/// [`angle_of_parts`] from the `atan2` of its parts (for loops that take it in lanes).
+#[inline(always)]
+pub(crate) fn angle_of_half(half: f64) -> f64 {
+    2.0 * half
 }
 
 /// The great-circle arc from unit `p` to unit `q`, precomputed so that a point on it costs

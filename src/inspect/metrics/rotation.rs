@@ -200,9 +200,10 @@ struct Scratch {
     slerps: Vec<Slerp>,
     slerp_of: Vec<usize>,
     /// Per probe, [`quat::angle_parts`] of the played and the true rotation, and whether the
-    /// true one had a usable length; then the angles.
+    /// true one had a usable length; then the parts and their `atan2`
+    /// ([`kernels::atan2_pos_each`]).
     parts: Vec<(f64, f64, bool)>,
-    angles: Vec<f64>,
+    angles: Vec<(f64, f64)>,
 }
 
 impl IntervalError for RotationError<'_> {
@@ -290,18 +291,18 @@ impl IntervalError for RotationError<'_> {
             &sc.samples,
             &mut sc.parts,
         );
-        // The standard library's `atan2`, a call, in a pass of its own.
+        // The `atan2` of `quat::angle_of_parts` in lanes, in a pass of its own.
         sc.angles.clear();
-        sc.angles
-            .extend(sc.parts.iter().map(|&(y, x, _)| quat::angle_of_parts(y, x)));
+        sc.angles.extend(sc.parts.iter().map(|&(y, x, _)| (y, x)));
+        kernels::atan2_pos_each(&mut sc.angles);
         let (mut worst, mut at) = worst;
-        for ((&(_, i, _), &(_, _, usable)), &angle) in
+        for ((&(_, i, _), &(_, _, usable)), &(_, half)) in
             sc.probes.iter().zip(&sc.parts).zip(&sc.angles)
         {
             if !usable {
                 continue;
             }
-            let err = (2.0 * angle).to_degrees();
+            let err = (2.0 * quat::angle_of_half(half)).to_degrees();
             if err > worst {
                 worst = err;
                 at = sc.times.get(i).copied().unwrap_or(at);
