@@ -376,6 +376,8 @@ pub(super) fn angular_velocities(
     rel.resize(pairs, [0.0; 4]);
     sin.resize(pairs, (0.0, 0.0));
     relatives(q, steps, rel, sin);
+    // Not the polynomial of `kernels::atan2_pos_each`: its last bits move the near-zero
+    // accelerations of constant-rate turns (noise either way), which must stay the same.
     for s in sin.iter_mut() {
         s.1 = s.0.atan2(s.1);
     }
@@ -421,7 +423,7 @@ fn bake_metrics(
     anim: (f64, f64),
 ) -> Option<BakeMetrics> {
     let m = measure_at(e, anim, opts.fps)?;
-    let min_fps = lowest_fps(e, anim, opts.tolerance, m.hot);
+    let min_fps = lowest_fps(e, anim, opts.tolerance, m.hot, &m.profile);
     Some(BakeMetrics {
         fps: opts.fps,
         samples: m.samples,
