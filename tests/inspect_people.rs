@@ -334,6 +334,81 @@ fn a_folder_is_walked_like_bake_walks_it() {
     assert!(!Path::new("-").exists(), "`-` is stdout, not a file");
 }
 
+#[test]
+fn a_folder_with_a_broken_file_is_drawn_and_the_file_reported() {
+    // As `bake` and `inspect` do: the unreadable file is an error line and exit 2, the rest
+    // is still drawn, and the page names what it leaves out.
+    let dir = tempfile::tempdir().unwrap();
+    let fx = common::fixtures_dir();
+    copy(&fx.join("walk.gltf"), &dir.path().join("walk.gltf"));
+    copy(&fx.join("walk.bin"), &dir.path().join("walk.bin"));
+    std::fs::write(dir.path().join("broken.gltf"), "{ not json").unwrap();
+    let d = dir.path().to_str().unwrap();
+    let page = dir.path().join("review.html");
+    let o = run(&["plot", d, "--html", page.to_str().unwrap()]);
+    assert_eq!(code(&o), 2);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let broken = dir.path().join("broken.gltf").display().to_string();
+    assert_eq!(
+        stderr.lines().filter(|l| l.starts_with("error: ")).count(),
+        1,
+        "{stderr}"
+    );
+    assert!(stderr.contains(&format!("error: {broken}: ")), "{stderr}");
+    let html = std::fs::read_to_string(&page).expect("the page is written");
+    let doc = parse_html(&html);
+    let listed: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("ul") && n.attribute("class") == Some("not-drawn"))
+        .flat_map(|n| n.children().filter(|c| c.has_tag_name("li")))
+        .map(|li| li.text().unwrap_or_default().to_string())
+        .collect();
+    assert_eq!(listed.len(), 1, "{listed:?}");
+    assert!(listed[0].starts_with(&format!("{broken}: ")), "{listed:?}");
+    // walk.gltf's 5 channels are all there.
+    let charts = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("section") && n.attribute("class") == Some("channel"))
+        .count();
+    assert_eq!(charts, 5);
+    // Nothing readable: no page, exit 2.
+    std::fs::remove_file(dir.path().join("walk.gltf")).unwrap();
+    std::fs::remove_file(&page).unwrap();
+    let o = run(&["plot", d, "--html", page.to_str().unwrap()]);
+    assert_eq!(code(&o), 2);
+    assert!(!page.exists(), "no page when nothing can be drawn");
+}
+
+#[test]
+fn a_reader_that_stops_early_is_not_an_error() {
+    // `plot --html - | head`: the closed pipe ends the write quietly, as `inspect`'s does.
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut child = Command::new(common::bin())
+        .args(["plot", &fixture("walk.gltf"), "--html", "-"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run gltf-resample");
+    let mut first = [0u8; 16];
+    child
+        .stdout
+        .take()
+        .expect("stdout")
+        .read_exact(&mut first)
+        .expect("the page starts");
+    // The read end is dropped here, before the page (155 kB, more than a pipe holds) is
+    // all written.
+    let o = child.wait_with_output().expect("wait");
+    assert_eq!(&first, b"<!DOCTYPE html>\n");
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
 fn parse_html(html: &str) -> roxmltree::Document<'_> {
     let opts = roxmltree::ParsingOptions {
         allow_dtd: true,

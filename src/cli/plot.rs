@@ -1,6 +1,7 @@
 //! `gltf-resample plot`: one channel's SVG or the HTML review page of every channel of the
-//! files and folders given (walked as `bake` walks them), drawn by the library and written
-//! atomically, or to stdout for `-`; the `--size` flag's parsing.
+//! files and folders given (walked as `bake` walks them; a file that cannot be read is
+//! reported and left out), drawn by the library and written atomically, or to stdout for
+//! `-`; the `--size` flag's parsing.
 
 use std::io::Write;
 use std::path::Path;
@@ -12,6 +13,7 @@ use gltf_resample::plot::{plot_file, plot_files, PlotKind, PlotOptions};
 
 use super::args::PlotArgs;
 use super::inspect::{inspect_options, is_stdout, walk};
+use super::{print_error, EXIT_ERROR};
 
 /// `--size WIDTHxHEIGHT` (`x` or `X`), each side 64 to 10000 pixels.
 fn parse_size(s: &str) -> Result<(u32, u32), Error> {
@@ -42,7 +44,7 @@ pub fn plot_command(args: &PlotArgs) -> Result<ExitCode, Error> {
     let mut options = PlotOptions::default()
         .with_inspect(opts)
         .with_filter(filter);
-    let (text, out) = match (&args.output, &args.html) {
+    let (text, out, failed) = match (&args.output, &args.html) {
         (Some(o), _) => {
             if args.filter.channel.is_none() {
                 return Err(Error::usage(
@@ -61,23 +63,38 @@ pub fn plot_command(args: &PlotArgs) -> Result<ExitCode, Error> {
                 }
             };
             options = options.with_kind(PlotKind::Svg(width, height));
-            (plot_file(file, &options)?, o)
+            (plot_file(file, &options)?, o, false)
         }
         (None, Some(h)) => {
             if let Some(size) = &args.size {
                 options = options.with_size(parse_size(size)?);
             }
+            // Every file found is drawn or reported, as `bake` and `inspect` do: an
+            // unreadable one (or a PATH that cannot be walked) is an error line, the page
+            // holds the rest and names it, and the exit code is 2.
             let mut files = Vec::new();
+            let mut errors = Vec::new();
             for found in walk(&args.inputs, None) {
-                files.push(found.map_err(|(path, e)| e.in_file(&path))?);
+                match found {
+                    Ok(f) => files.push(f),
+                    Err((path, e)) => errors.push(e.in_file(&path)),
+                }
             }
-            if files.is_empty() {
+            if files.is_empty() && errors.is_empty() {
                 return Err(Error::usage(
                     Code::NoInput,
                     "no .gltf or .glb file found in the PATHs given",
                 ));
             }
-            (plot_files(&files, &options.with_kind(PlotKind::Html))?, h)
+            let review = plot_files(&files, &options.with_kind(PlotKind::Html));
+            errors.extend(review.errors);
+            for e in &errors {
+                print_error(e);
+            }
+            match review.page {
+                Some(page) => (page, h, !errors.is_empty()),
+                None => return Ok(ExitCode::from(EXIT_ERROR)),
+            }
         }
         (None, None) => {
             return Err(Error::usage(
@@ -86,20 +103,29 @@ pub fn plot_command(args: &PlotArgs) -> Result<ExitCode, Error> {
             ))
         }
     };
+    let done = if failed {
+        ExitCode::from(EXIT_ERROR)
+    } else {
+        ExitCode::SUCCESS
+    };
     if is_stdout(out) {
         let mut stdout = std::io::stdout().lock();
-        stdout
+        return match stdout
             .write_all(text.as_bytes())
             .and_then(|()| stdout.flush())
-            .map_err(|e| Error::io(Path::new("-"), &e))?;
-        return Ok(ExitCode::SUCCESS);
+        {
+            // A reader that stops early (`| head`) is not an error of ours.
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(done),
+            Err(e) => Err(Error::io(Path::new("-"), &e)),
+            Ok(()) => Ok(done),
+        };
     }
     let encoded = Encoded {
         files: vec![(out.clone(), Content::from(text.into_bytes()))],
         warnings: Vec::new(),
     };
     write_atomic(&encoded)?;
-    Ok(ExitCode::SUCCESS)
+    Ok(done)
 }
 
 #[cfg(test)]

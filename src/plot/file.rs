@@ -1,6 +1,7 @@
 //! Files' channels as pictures: loads each asset, measures its channels (for the order and
 //! the figures), builds the three curves of each, and renders one SVG or the review page
-//! (of one file or many: [`plot_files`]).
+//! (of one file or many: [`plot_files`], which draws the files it can read and reports the
+//! others).
 
 use std::path::{Path, PathBuf};
 
@@ -302,14 +303,56 @@ fn review_channel<'a>(
     }
 }
 
+/// The review page of several files ([`plot_files`]) and the errors of those it could not
+/// read.
+#[derive(Debug)]
+pub struct Review {
+    /// The page of the files that could be read, listing the others in its header; `None`
+    /// when there is nothing to draw (`errors` says why).
+    pub page: Option<String>,
+    /// One error per file that could not be read, in the order of the paths (a batch
+    /// reports each and draws the rest, as `bake` and `inspect` do), then, when no file
+    /// has a channel that passes the filter, that.
+    pub errors: Vec<Error>,
+}
+
 /// The review page of `paths` (files, each with its channels that pass `options.filter`,
-/// worst first); an error when no file has a channel to draw.
-pub fn plot_files(paths: &[PathBuf], options: &PlotOptions) -> Result<String> {
+/// worst first), with the files that could not be read left out, named on the page and
+/// returned as errors ([`Review`]).
+pub fn plot_files(paths: &[PathBuf], options: &PlotOptions) -> Review {
     let (opts, filter) = (&options.inspect, &options.filter);
-    let loaded: Vec<Loaded> = paths
-        .iter()
-        .map(|p| load(p, opts, filter))
-        .collect::<Result<_>>()?;
+    let mut loaded: Vec<Loaded> = Vec::with_capacity(paths.len());
+    let mut errors = Vec::new();
+    for p in paths {
+        match load(p, opts, filter) {
+            Ok(l) => loaded.push(l),
+            Err(e) => errors.push(e),
+        }
+    }
+    if loaded.is_empty() && !errors.is_empty() {
+        return Review { page: None, errors };
+    }
+    match page_of(&loaded, paths, &errors, options) {
+        Ok(page) => Review {
+            page: Some(page),
+            errors,
+        },
+        Err(e) => {
+            errors.push(e);
+            Review { page: None, errors }
+        }
+    }
+}
+
+/// The page of the `loaded` files (found among `paths`), naming the files of `errors` as not
+/// drawn; an error when none of them has a channel to draw.
+fn page_of(
+    loaded: &[Loaded],
+    paths: &[PathBuf],
+    errors: &[Error],
+    options: &PlotOptions,
+) -> Result<String> {
+    let (opts, filter) = (&options.inspect, &options.filter);
     if loaded.iter().all(|l| l.inspection.channels.is_empty()) {
         let e = no_channel(filter);
         return Err(match paths {
@@ -338,7 +381,7 @@ pub fn plot_files(paths: &[PathBuf], options: &PlotOptions) -> Result<String> {
             }
         })
         .collect();
-    let title = match loaded.as_slice() {
+    let title = match loaded {
         [one] => one.file_name(),
         many => format!("{} files", many.len()),
     };
@@ -360,13 +403,21 @@ pub fn plot_files(paths: &[PathBuf], options: &PlotOptions) -> Result<String> {
         legend,
         size: options.size,
         groups,
+        not_drawn: errors.iter().map(|e| e.to_string()).collect(),
     }))
 }
 
 /// Render `path`'s channels that pass `options.filter` as `options.kind`.
 pub fn plot_file(path: &Path, options: &PlotOptions) -> Result<String> {
     match options.kind {
-        PlotKind::Html => plot_files(&[path.to_path_buf()], options),
+        PlotKind::Html => {
+            let review = plot_files(&[path.to_path_buf()], options);
+            match (review.page, review.errors.into_iter().next()) {
+                (_, Some(e)) => Err(e),
+                (Some(page), None) => Ok(page),
+                (None, None) => Err(no_channel(&options.filter).in_file(path)),
+            }
+        }
         PlotKind::Svg(w, h) => {
             let l = load(path, &options.inspect, &options.filter)?;
             let charts = l.charts();

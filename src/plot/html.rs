@@ -6,7 +6,7 @@
 //! the only URI in it is the SVG namespace of the inlined charts.
 //!
 //! [`review_page`] lays out a [`ReviewPage`]: a header with the options the figures were
-//! measured under, a table of contents (`<nav class="toc">`) with each channel's worst
+//! measured under (and the files it could not draw, with why), a table of contents (`<nav class="toc">`) with each channel's worst
 //! figure linking to its chart (`#channel-N`), then per file (a [`ReviewGroup`]) its
 //! summary and its channels, each chart with its figures beside it; figures over their
 //! tolerance or a gate carry `class="over"` (and a `▲`, for readers without colour), and
@@ -94,6 +94,9 @@ pub struct ReviewPage<'a> {
     pub size: (u32, u32),
     /// The files.
     pub groups: Vec<ReviewGroup<'a>>,
+    /// The files that could not be drawn, each as its error line (`FILE: where: what
+    /// [CODE]`): listed in the header, so the page says what it leaves out.
+    pub not_drawn: Vec<String>,
 }
 
 /// A value, with the `▲` mark when over.
@@ -135,6 +138,18 @@ pub fn review_page(page: &ReviewPage<'_>) -> String {
             );
         }
         s.push_str("</table>\n");
+    }
+    if !page.not_drawn.is_empty() {
+        let n = page.not_drawn.len();
+        let noun = if n == 1 { "file" } else { "files" };
+        let _ = writeln!(
+            s,
+            "<p class=\"over\">{n} {noun} not drawn (could not be read):</p>\n<ul class=\"not-drawn\">"
+        );
+        for line in &page.not_drawn {
+            let _ = writeln!(s, "<li>{}</li>", escape_xml(line));
+        }
+        s.push_str("</ul>\n");
     }
     s.push_str("</header>\n");
     // The table of contents: each channel's worst figure, linking to its chart.
@@ -228,6 +243,7 @@ pub fn review_html(title: &str, charts: &[(ChannelChart<'_>, Vec<(String, String
         options: Vec::new(),
         legend: Vec::new(),
         size: HTML_CHART_SIZE,
+        not_drawn: Vec::new(),
         groups: vec![ReviewGroup {
             name: String::new(),
             summary: String::new(),

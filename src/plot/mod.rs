@@ -33,7 +33,7 @@ mod file;
 mod html;
 mod svg;
 
-pub use file::{plot_file, plot_files, PlotKind, PlotOptions};
+pub use file::{plot_file, plot_files, PlotKind, PlotOptions, Review};
 pub use html::{
     review_html, review_page, Figure, ReviewChannel, ReviewGroup, ReviewPage, HTML_CHART_SIZE,
 };
