@@ -19,8 +19,10 @@ use super::quantized;
 use super::rotation::quat_of;
 
 /// The candidate values per sample: level 0 the sample, then moved by these fractions of the
-/// bound.
-pub(super) const SHIFT: [f64; 5] = [0.0, 0.95, -0.95, 0.5, -0.5];
+/// bound. One move each way: the search tests every pair of levels on a span, so its cost
+/// grows with the square of their number, and the moves by half the bound it once had as
+/// well found fewer samples, not more, within the same budget of proofs (benches/README.md).
+pub(super) const SHIFT: [f64; 3] = [0.0, 0.95, -0.95];
 
 /// Every sample's candidates: `n * SHIFT.len() * w` floats, sample-major then level.
 pub(super) struct Candidates {
