@@ -348,7 +348,8 @@ pub fn reduce_track(
                 )
             };
             // The curve at the grid's times, once: every proof starts and ends at two.
-            let on_grid: Vec<Quat> = (0..n).map(|k| b.at(t(k))).collect();
+            let grid: Vec<f64> = (0..n).map(t).collect();
+            let on_grid: Vec<Quat> = b.at_each(&grid);
             // A span's proof, once: the read-back proves again spans the search proved.
             let mut proven = std::collections::HashMap::new();
             // Interval by interval: the cheap test of `triangle`, the exact proof where it

@@ -442,28 +442,34 @@ impl RotationBound {
         )
     }
 
-    /// The curve on the fixed subdivision of grid interval `[ta, tb]` that
-    /// [`second_order::sub_grid`] makes (`qb` the curve at `tb`, `sigma` a typical slerp
-    /// speed there, `c` the chord bound), pushed to `out`; false where some segment of the
-    /// interval has no acceleration bound (the componentwise spline, CUBICSPLINE sources).
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn sub_grid(
+    /// The times of the fixed subdivision of grid interval `[ta, tb]` that
+    /// [`second_order::sub_times`] makes (`sigma` a typical slerp speed there, `c` the chord
+    /// bound), each with its piece's acceleration bound, pushed to `out`; false where some
+    /// segment of the interval has no acceleration bound (the componentwise spline,
+    /// CUBICSPLINE sources).
+    pub(super) fn sub_times(
         &self,
         ta: f64,
         tb: f64,
-        qb: &Quat,
         sigma: f64,
         c: f64,
-        out: &mut Vec<(f64, Quat, f64)>,
+        out: &mut Vec<(f64, f64)>,
     ) -> bool {
         let mut breaks = Vec::new();
         match self.pieces(ta, tb, &mut breaks) {
-            Some((first, keys_before)) => {
-                let at = |t: f64, piece: usize| self.at_after(keys_before + piece, t);
-                second_order::sub_grid(&at, qb, ta, tb, sigma, c, first, &breaks, out)
-            }
+            Some((first, _)) => second_order::sub_times(ta, tb, sigma, c, first, &breaks, out),
             None => false,
         }
+    }
+
+    /// [`RotationBound::at`] at each of `times` (ascending), in one bulk pass over the
+    /// curve.
+    pub(super) fn at_each(&self, times: &[f64]) -> Vec<Quat> {
+        let mut raw = vec![0.0; times.len() * 4];
+        self.curve.sample_many(times, &mut raw);
+        raw.chunks_exact(4)
+            .map(|v| quat::normalized(&[v[0], v[1], v[2], v[3]]).unwrap_or(quat::IDENTITY))
+            .collect()
     }
 
     /// A necessary condition for [`RotationBound::within`] (up to rounding): the slerp

@@ -214,7 +214,7 @@ pub(super) fn prove(
 /// The parts of `[ta, tb]` between the key times `breaks` inside it (ascending, each with
 /// the acceleration bound of the segment that starts there; `first` the bound before the
 /// first): per part its start, its end, its bound and its index (0 before the first break,
-/// `k` after the `k`-th), the pieces [`prove`] and [`sub_grid`] walk.
+/// `k` after the `k`-th), the pieces [`prove`] and [`sub_times`] walk.
 fn parts(
     ta: f64,
     tb: f64,
@@ -230,37 +230,34 @@ fn parts(
         .map(|(k, ((start, accel), end))| (start, end, accel, k))
 }
 
-/// The share of the chord bound `c` that a piece's bend may add in [`sub_grid`]: pieces as
+/// The share of the chord bound `c` that a piece's bend may add in [`sub_times`]: pieces as
 /// long as `sqrt(8 SUB_BEND c / S)` (at most [`SUB_PIECES`] per segment of the interval).
 const SUB_BEND: f64 = 0.08;
 
 /// See [`SUB_BEND`].
 const SUB_PIECES: usize = 12;
 
-/// The curve on a fixed subdivision of `[ta, tb]` (one grid interval): split at `breaks`
+/// The times of a fixed subdivision of `[ta, tb]` (one grid interval): split at `breaks`
 /// (as for [`prove`]) and each part into pieces short enough that, under the acceleration
 /// bound `S = A + σ²` (`A` the segment's, `σ` a typical speed of the slerps to be measured
 /// against it), a piece's bend adds at most a small share of the chord bound `c`. Pushes to
-/// `out`, for each point after `ta` up to `tb`, its time, the curve there (`tb`'s is
-/// `at_end`, known) and the bound `A` of the piece that ends there; false where a segment
-/// has no acceleration bound. [`pieces_bound`] then bounds a chord's distance from the
-/// curve on the whole interval from these values alone.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn sub_grid(
-    curve: &dyn Fn(f64, usize) -> Quat,
-    at_end: &Quat,
+/// `out`, for each point after `ta` up to `tb`, its time and the bound `A` of the piece that
+/// ends there; false where a segment has no acceleration bound. With the curve's values at
+/// these times, [`pieces_bound`] then bounds a chord's distance from the curve on the whole
+/// interval.
+pub(super) fn sub_times(
     ta: f64,
     tb: f64,
     sigma: f64,
     c: f64,
     first: f64,
     breaks: &[(f64, f64)],
-    out: &mut Vec<(f64, Quat, f64)>,
+    out: &mut Vec<(f64, f64)>,
 ) -> bool {
     if tb.partial_cmp(&ta) != Some(std::cmp::Ordering::Greater) || !first.is_finite() {
         return false;
     }
-    for (u, end, accel, piece) in parts(ta, tb, first, breaks) {
+    for (u, end, accel, _) in parts(ta, tb, first, breaks) {
         let s = accel + sigma * sigma;
         if !s.is_finite() {
             return false;
@@ -278,8 +275,7 @@ pub(super) fn sub_grid(
             } else {
                 u + len * (p as f64 / pieces as f64)
             };
-            let q = if v >= tb { *at_end } else { curve(v, piece) };
-            out.push((v, q, accel));
+            out.push((v, accel));
         }
     }
     true

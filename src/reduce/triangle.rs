@@ -24,7 +24,7 @@
 //! speeds `σ_p` and `σ_s`, so `f = ±p - s` (one sign on the interval) has
 //! `|f''| <= σ_p² + σ_s²`, and the module `second_order`'s piece bound gives `h_k =`
 //! [`piece_bound`]`(|f(t_k)|, |f(t_{k+1})|, Δ² (σ_p² + σ_s²) / 2)`. `g_k` is the same piece
-//! bound on the curve against `p` ([`RotationBound::sub_grid`], [`pieces_bound`]), the interval split at key
+//! bound on the curve against `p` ([`RotationBound::sub_times`], [`pieces_bound`]), the interval split at key
 //! times and into pieces short enough that their bend takes a small share of `c`. Chord `c`
 //! means rotation angle `tol`, so a span whose every interval has `g_k + h_k <= c` is within
 //! the bound (a sign per interval suffices: the rotation angle does not see the sign).
@@ -230,7 +230,8 @@ impl RotationGaps {
     /// The bounds of `b`'s curve, whose values at the grid times `t(k)` are `on_grid`,
     /// against the arcs between the stored samples `units` (normalized), for the bound `tol`
     /// radians of rotation angle: the curve on each interval's subdivision
-    /// ([`RotationBound::sub_grid`]), and from it `g_k` by [`pieces_bound`].
+    /// ([`RotationBound::sub_times`], the curve there in one bulk pass), and from it `g_k`
+    /// by [`pieces_bound`].
     pub(super) fn new(
         b: &RotationBound,
         t: &dyn Fn(usize) -> f64,
@@ -249,10 +250,11 @@ impl RotationGaps {
             c,
             bounded: n >= 1,
         };
-        if let Some(&q0) = on_grid.first() {
-            gaps.sub.push((t(0), q0, 0.0));
-            gaps.start.push(0);
-        }
+        // The subdivision's times first, then the curve at all of them in one bulk pass,
+        // then each interval's bound from its points.
+        let mut times: Vec<(f64, f64)> = Vec::with_capacity(8 * n);
+        let mut ends: Vec<usize> = Vec::with_capacity(n);
+        let mut sigmas: Vec<(f64, Quat, Quat)> = Vec::with_capacity(n);
         for k in 0..n.saturating_sub(1) {
             let (pa, pb) = (units[k], aligned(&units[k], &units[k + 1]));
             let (ta, tb) = (t(k), t(k + 1));
@@ -261,10 +263,33 @@ impl RotationGaps {
             } else {
                 0.0
             };
-            if !b.sub_grid(ta, tb, &on_grid[k + 1], sigma, c, &mut gaps.sub) {
+            if !b.sub_times(ta, tb, sigma, c, &mut times) {
                 gaps.bounded = false;
                 break;
             }
+            ends.push(times.len() - 1);
+            sigmas.push((sigma, pa, pb));
+        }
+        let inner: Vec<f64> = times.iter().map(|&(u, _)| u).collect();
+        let values = b.at_each(&inner);
+        if let Some(&q0) = on_grid.first() {
+            gaps.sub.push((t(0), q0, 0.0));
+            gaps.start.push(0);
+        }
+        let mut from = 0;
+        for (k, (&end, &(sigma, pa, pb))) in ends.iter().zip(&sigmas).enumerate() {
+            let (ta, tb) = (t(k), t(k + 1));
+            let points = times.get(from..=end).unwrap_or_default();
+            for (m, &(u, accel)) in points.iter().enumerate() {
+                // The interval's end is the grid's own value.
+                let q = if m + 1 == points.len() {
+                    on_grid.get(k + 1).copied()
+                } else {
+                    values.get(from + m).copied()
+                };
+                gaps.sub.push((u, q.unwrap_or(quat::IDENTITY), accel));
+            }
+            from = end + 1;
             gaps.start.push(gaps.sub.len() - 1);
             let line = Arc::new(&pa, &pb);
             let sign = sign_to(&on_grid[k], &pa);
