@@ -17,6 +17,11 @@
 //! curve in practice; where it does not, the read-back may find no proven span, and a
 //! greedy walk at level 0 (the farthest proven span from each kept sample) is the answer.
 
+/// The nodes of one level that a layer searches from, its last ones (nearest the samples
+/// not yet reached). A layer is as wide as the spans that reached it; where spans are long
+/// (a hold, a slow curve) testing every node costs the track's length times the span's.
+pub(super) const NODES_PER_LAYER: usize = 64;
+
 /// A test of the span from sample `i` at level `a` to sample `j` at level `b`.
 pub(super) type SpanTest<'a> = dyn FnMut(usize, usize, usize, usize) -> bool + 'a;
 
@@ -71,7 +76,10 @@ pub(super) fn shortest(
             if lo > hi {
                 continue;
             }
-            for i in (lo..=hi).rev() {
+            // The nearest nodes to the front's far end only: a node farther back needs a
+            // longer span to beat them, and each test costs a pass over its span, so on a
+            // long smooth stretch (wide layers) every node would make the search quadratic.
+            for i in (lo..=hi).rev().take(NODES_PER_LAYER) {
                 for (b, nb) in new_best.iter_mut().enumerate() {
                     let from = (*nb + 1).max(i + 1);
                     if from > last || !screen(i, a, from, b) {
@@ -283,6 +291,30 @@ mod tests {
         let mut ok2 = |i: usize, _: usize, j: usize, _: usize| j - i <= len(i);
         let (g, _) = greedy(9, &mut ok, &mut ok2);
         assert!(g.len() > 3, "{g:?}");
+    }
+
+    #[test]
+    fn the_work_grows_with_the_track_not_with_its_spans() {
+        // Spans of up to 2,000 samples over 40,000: a test's cost is its span's length (a
+        // screen or a proof passes over each sample between its ends). Every node of the
+        // wide layers tested once made that ~n × span (8e7 here); a few nodes per layer
+        // keep it a small multiple of the track.
+        let (n, span) = (40_000usize, 2_000usize);
+        let work = std::cell::Cell::new(0usize);
+        let mut screen = |i: usize, _: usize, j: usize, _: usize| {
+            work.set(work.get() + (j - i));
+            j - i <= span
+        };
+        let mut prove = |i: usize, _: usize, j: usize, _: usize| {
+            work.set(work.get() + (j - i));
+            j - i <= span
+        };
+        let (path, unmet) = shortest(n, 3, 4, &mut screen, &mut prove);
+        assert_eq!(unmet, 0);
+        assert_eq!(path.len(), n.div_ceil(span) + 1, "{:?}", &path[..4]);
+        let per_sample = work.get() / n;
+        // Measured: 562 per sample; testing every node, 24,339.
+        assert!(per_sample <= 2_000, "{per_sample} per sample");
     }
 
     #[test]
