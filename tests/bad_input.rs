@@ -410,6 +410,27 @@ fn check_case(file: &str) {
     );
 }
 
+/// `--reduce` has a limit of its own, per track (its working memory per sample): the file the
+/// table refuses at 1000 fps is under the bake's limits at 60 fps but over `--reduce`'s, and
+/// is refused before any work, naming the animation.
+#[test]
+fn reduce_refuses_a_track_over_its_limit() {
+    let out_dir = tempfile::tempdir().expect("tempdir");
+    let out = out_dir.path().join("out.gltf");
+    let mut args: Vec<OsString> = vec!["bake".into(), fixture("huge_baked_bytes.gltf").into()];
+    args.extend(["-o".into(), out.into_os_string()]);
+    args.extend(["--reduce", "--fps", "60"].map(OsString::from));
+    let run = run_bin(&args);
+    let line = assert_refused(&run);
+    assert!(
+        line.contains("huge_baked_bytes.gltf: /animations/0: --reduce at 60 fps")
+            && line.contains("over its limit of 4194304")
+            && line.ends_with(" [TOO_MANY_SAMPLES]"),
+        "{line}"
+    );
+    assert!(snapshot(out_dir.path()).is_empty(), "{}", run.describe());
+}
+
 // ---------------------------------------------------------------------------------------
 // The harness itself: the table, the fixtures and the README agree (these pass today).
 

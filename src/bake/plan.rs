@@ -98,6 +98,13 @@ pub(super) fn plan_core<'m>(
             .map(|t| t.width as u64)
             .fold(0, u64::saturating_add);
         out_bytes = out_bytes.saturating_add((n as u64).saturating_mul(width.saturating_mul(4)));
+        if opts.reduce.is_some() && width > 0 {
+            crate::reduce::check_grid_len(
+                n,
+                Some(rate.fps),
+                &format!("animations[{}]", anim.index),
+            )?;
+        }
     }
     if out_bytes > MAX_BAKED_BYTES {
         return Err(crate::error::Error::new(Code::TooManySamples,

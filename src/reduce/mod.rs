@@ -73,6 +73,30 @@ const MAX_ROTATION_DEG: f64 = 180.0;
 /// The steps of a normalized int16: `k / 32767`.
 const STEPS: f64 = 32767.0;
 
+/// The most samples a track's grid may have for `--reduce`. The search keeps several
+/// candidate values and bounds per sample (about 600 bytes a sample for a rotation, against
+/// the 16 its samples take), so a longer track is refused before it can exhaust memory:
+/// 2²² samples is 38 hours at 30 fps, 70 minutes at 1000 fps.
+pub const MAX_REDUCE_SAMPLES: usize = 1 << 22;
+
+/// `TOO_MANY_SAMPLES` at `place` where a grid of `n` samples (at `fps`, where known) is
+/// longer than [`MAX_REDUCE_SAMPLES`].
+pub fn check_grid_len(n: usize, fps: Option<f64>, place: &str) -> Result<()> {
+    if n <= MAX_REDUCE_SAMPLES {
+        return Ok(());
+    }
+    let at = fps.map(|f| format!(" at {f} fps")).unwrap_or_default();
+    Err(Error::new(
+        Code::TooManySamples,
+        place,
+        format!(
+            "--reduce{at} would search {n} samples a track, over its limit of \
+             {MAX_REDUCE_SAMPLES} (its working memory is about 600 bytes a sample); lower \
+             --fps, or bake without --reduce"
+        ),
+    ))
+}
+
 /// `v` rounded to the nearest normalized int16 value `k / 32767` (as f32), for `v` in
 /// [-1, 1]: the value an engine decodes from the stored `k`.
 pub fn quantized(v: f32) -> f32 {
@@ -162,6 +186,7 @@ pub fn reduce_track(
         dense
     };
     let n = times.len();
+    check_grid_len(n, None, &track.place())?;
     if w == 0 || dense.len() != n.saturating_mul(w) {
         return Err(Error::new(
             Code::Internal,
@@ -412,6 +437,11 @@ pub fn kept_samples(
     fps: f64,
     range: (f64, f64),
 ) -> Result<usize> {
+    check_grid_len(
+        crate::grid::grid_len(range.0, range.1, fps)?,
+        Some(fps),
+        &track.place(),
+    )?;
     let g = grid(range.0, range.1, fps)?;
     let w = grid_width(track);
     let mut dense = vec![0f32; g.eval.len() * w];
