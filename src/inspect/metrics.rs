@@ -4,8 +4,8 @@
 //! field) and [`measure`], which dispatches by track kind: the source metrics are in
 //! `source.rs`; vector tracks use the closed forms of [`cubic`](super::cubic) (exact
 //! extremes, exact chord error between samples, `vector.rs`); rotation curves have no
-//! closed form for these quantities and are measured by sampling each segment
-//! (`ROTATION_STEPS` per segment, angles from a well-conditioned `atan2` formula in f64,
+//! closed form for these quantities: each segment is sampled at a few points and
+//! differentiated through their interpolating polynomial ([`chebyshev`](super::chebyshev),
 //! `rotation.rs`), which the doc of each field says.
 
 mod rotation;
@@ -15,7 +15,6 @@ mod vector;
 
 use super::curves::Curves;
 use super::written::{written_key, Written};
-use crate::kernels;
 use crate::options::SplineOptions;
 use crate::spline::quat::{self, Quat};
 use crate::track::pointer::{lookup, Lookup};
@@ -25,8 +24,6 @@ use search::{lowest_fps, measure_at, IntervalError};
 use source::source_metrics;
 use vector::{vector_bake, vector_smooth};
 
-/// Samples per key segment where rotation metrics are measured numerically.
-pub const ROTATION_STEPS: usize = 32;
 /// Keys closer than this (seconds) are flagged.
 pub const CLOSE_KEYS: f64 = 1e-3;
 /// A rotation key whose length differs from 1 by more than this is "not unit".
@@ -137,12 +134,15 @@ pub struct SmoothMetrics {
     pub crosses_zero: bool,
     /// Weight keys are in [0, 1] but the curve leaves it.
     pub leaves_unit_interval: bool,
-    /// The largest |second derivative| (units/s², vectors exact; degrees/s² for rotations,
-    /// sampled).
+    /// The largest |second derivative| (units/s², vectors exact; for rotations the angular
+    /// acceleration in degrees/s², the largest at 33 evenly spaced points of each segment,
+    /// its ends included).
     pub peak_acceleration: f64,
-    /// The largest jump of the second derivative at a key (Catmull-Rom is C1, not C2).
+    /// The largest jump of the second derivative at a key (Catmull-Rom is C1, not C2;
+    /// rotations: of the angular acceleration, from each side's value at the key).
     pub max_c2_jump: f64,
-    /// `∫ |p'''(t)|² dt` over the curve (units²/s⁵; degrees²/s⁵ for rotations, sampled).
+    /// `∫ |p'''(t)|² dt` over the curve (units²/s⁵; degrees²/s⁵ for rotations, by Simpson's
+    /// rule on the 33 points of each segment).
     pub jerk_integral: f64,
     /// A pointer property held in its range ([`crate::track::Track::value_range`]): `None`
     /// when the range clamp never moves the curve; otherwise the largest jump of the written
@@ -356,62 +356,6 @@ fn relative(a: &Quat, b: &Quat) -> Quat {
 #[inline(always)]
 fn velocity_of(log: [f64; 3], dt: f64) -> [f64; 3] {
     log.map(|x| 2.0 * x / dt)
-}
-
-/// [`angular_velocity`] of each neighbouring pair within each run of `q`: `q` holds runs
-/// of `steps + 1` samples, run `r` spaced `hs[r]` apart, and `out` gets `steps` velocities
-/// per run. In passes a vectorizer can take (the standard library's `atan2`, a call, in a
-/// pass of its own); `rel` and `sin` are scratch. The same operations per pair, so the same
-/// bits.
-pub(super) fn angular_velocities(
-    q: &[Quat],
-    steps: usize,
-    hs: &[f64],
-    rel: &mut Vec<Quat>,
-    sin: &mut Vec<(f64, f64)>,
-    out: &mut Vec<[f64; 3]>,
-) {
-    let pairs = hs.len() * steps;
-    // Resized, not cleared: every element is written, so the old contents need no zeroing.
-    rel.resize(pairs, [0.0; 4]);
-    sin.resize(pairs, (0.0, 0.0));
-    relatives(q, steps, rel, sin);
-    // Not the polynomial of `kernels::atan2_pos_each`: its last bits move the near-zero
-    // accelerations of constant-rate turns (noise either way), which must stay the same.
-    for s in sin.iter_mut() {
-        s.1 = s.0.atan2(s.1);
-    }
-    out.resize(pairs, [0.0; 3]);
-    velocities(rel, sin, steps, hs, out);
-}
-
-kernels::wide_vectors! {
-    /// The relative rotation of each pair within each run of `steps + 1` samples of `q`
-    /// into `rel`, and its [`quat::log_sin`] and `w` into `sin`.
-    fn relatives(q: &[Quat], steps: usize, rel: &mut [Quat], sin: &mut [(f64, f64)]) {
-        let runs = q.chunks_exact(steps + 1).zip(rel.chunks_exact_mut(steps));
-        for (run, out) in runs {
-            for (p, o) in run.windows(2).zip(out.iter_mut()) {
-                *o = relative(&p[0], &p[1]);
-            }
-        }
-        for (r, s) in rel.iter().zip(sin.iter_mut()) {
-            *s = (quat::log_sin(r), r[3]);
-        }
-    }
-}
-
-kernels::wide_vectors! {
-    /// The velocities of the relative rotations `rel` (with their sines and angles `sin`),
-    /// `steps` a run, run `r` over `hs[r]`, into `out`.
-    fn velocities(rel: &[Quat], sin: &[(f64, f64)], steps: usize, hs: &[f64], out: &mut [[f64; 3]]) {
-        let runs = rel.chunks_exact(steps).zip(sin.chunks_exact(steps));
-        for ((r, s), (&h, o)) in runs.zip(hs.iter().zip(out.chunks_exact_mut(steps))) {
-            for ((r, &(sn, angle)), o) in r.iter().zip(s).zip(o.iter_mut()) {
-                *o = velocity_of(quat::log_from(r, sn, angle), h);
-            }
-        }
-    }
 }
 
 /// The bake's metrics at `opts.fps` of the error `e` on the grids of `anim`, and the lowest

@@ -7,6 +7,7 @@
 
 // The closed forms behind the metrics: internal.
 pub mod angle;
+pub mod chebyshev;
 pub mod clip;
 #[doc(hidden)]
 pub mod cubic;

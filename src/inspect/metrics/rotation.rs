@@ -1,12 +1,12 @@
-//! The smoothed curve and the bake of a rotation track, measured by sampling: rotation
-//! curves have no closed form for these quantities, so each key segment is sampled
-//! (`ROTATION_STEPS` per segment) and each grid interval probed where a chord strays most.
+//! The smoothed curve and the bake of a rotation track, measured numerically: rotation
+//! curves have no closed form for these quantities, so each key segment is sampled at a
+//! few points and differentiated through their interpolating polynomial
+//! ([`chebyshev`](crate::inspect::chebyshev)), and each grid interval is probed where a
+//! chord strays most.
 
 use super::search::IntervalError;
-use super::{
-    angular_velocities, bake_metrics, norm, BakeMetrics, MetricOptions, SmoothMetrics,
-    ROTATION_STEPS,
-};
+use super::{bake_metrics, norm, BakeMetrics, MetricOptions, SmoothMetrics};
+use crate::inspect::chebyshev::{Lobatto, LANES, NODES, ORDERS, POINTS};
 use std::cell::RefCell;
 
 use crate::kernels::{self, Lane, Trig};
@@ -56,67 +56,75 @@ impl Slerp {
     }
 }
 
-/// The smoothed curve's metrics of a rotation track (its curve `c`), sampled
-/// `ROTATION_STEPS` times per key segment.
+/// The smoothed curve's metrics of a rotation track (its curve `c`): each key segment
+/// sampled at the [`NODES`] Chebyshev–Lobatto points and differentiated through their
+/// interpolating polynomial ([`Lobatto`]), the acceleration and jerk evaluated at
+/// [`POINTS`] equally spaced points of the segment, its ends included.
 pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
+    let rule = Lobatto::get();
     let mut m = SmoothMetrics {
         overshoot: None,
         overshoot_share: None,
         ..Default::default()
     };
-    let steps = ROTATION_STEPS;
     let mut prev_end_acc: Option<[f64; 3]> = None;
-    // The samples of SEGMENTS segments at a time, in one bulk call, each pass over all of
-    // them; all buffers reused.
+    // The nodes of SEGMENTS segments at a time, sampled in one bulk call; buffers reused.
     const SEGMENTS: usize = 64;
     let n_seg = track.len().saturating_sub(1);
-    let mut times: Vec<f64> = Vec::with_capacity(SEGMENTS * (steps + 1));
-    let mut hs: Vec<f64> = Vec::with_capacity(SEGMENTS);
+    let mut times: Vec<f64> = Vec::with_capacity(SEGMENTS * NODES);
+    let mut dts: Vec<f64> = Vec::with_capacity(SEGMENTS);
     let mut raw: Vec<f64> = Vec::new();
     let mut q: Vec<Quat> = Vec::new();
-    let mut vel: Vec<[f64; 3]> = Vec::new();
-    let (mut rel, mut sin) = (Vec::new(), Vec::new());
-    let (mut acc, mut acc_deg, mut jerk) = (Vec::new(), Vec::new(), Vec::new());
+    let mut seg: Vec<SegmentMeasure> = Vec::new();
     for chunk in (0..n_seg).step_by(SEGMENTS) {
-        let segs = chunk..(chunk + SEGMENTS).min(n_seg);
         times.clear();
-        hs.clear();
-        for i in segs {
+        dts.clear();
+        for i in chunk..(chunk + SEGMENTS).min(n_seg) {
             let (Some(&t0), Some(&t1)) = (track.times.get(i), track.times.get(i + 1)) else {
                 break;
             };
-            let h = (t1 - t0) / steps as f64;
-            hs.push(h);
-            times.extend((0..=steps).map(|k| t0 + h * k as f64));
+            let dt = t1 - t0;
+            dts.push(dt);
+            // The last node at the key itself, not at `t0 + dt` rounded past it.
+            times.extend(rule.nodes[..NODES - 1].iter().map(|&s| t0 + dt * s));
+            times.push(t1);
         }
-        // Buffers resized, not cleared: every element is written below, so the old
-        // contents need no zeroing.
+        // Buffers resized, not cleared: every element is written below.
         raw.resize(times.len() * 4, 0.0);
         c.sample_many(&times, &mut raw);
         q.resize(times.len(), quat::IDENTITY);
         unit_samples(&raw, &mut q);
-        angular_velocities(&q, steps, &hs, &mut rel, &mut sin, &mut vel);
-        let n_acc = hs.len() * (steps - 1);
-        acc.resize(n_acc, [0.0; 3]);
-        acc_deg.resize(n_acc, 0.0);
-        jerk.resize(hs.len() * (steps - 2), 0.0);
-        differences(&vel, steps, &hs, &mut acc, &mut acc_deg, &mut jerk);
-        for &a in &acc_deg {
-            m.peak_acceleration = m.peak_acceleration.max(a);
-        }
+        seg.resize(dts.len(), SegmentMeasure::default());
+        segment_measures(rule, &q, &dts, &mut seg);
         // In segment order, as one pass adds them.
-        for &j in &jerk {
-            m.jerk_integral += j;
-        }
-        for seg in acc.chunks_exact(steps - 1) {
-            if let (Some(first), Some(prev)) = (seg.first(), prev_end_acc) {
-                let d = [first[0] - prev[0], first[1] - prev[1], first[2] - prev[2]];
+        for s in &seg {
+            m.peak_acceleration = m.peak_acceleration.max(s.peak_deg);
+            m.jerk_integral += s.jerk_integral;
+            if let Some(prev) = prev_end_acc {
+                let d = [
+                    s.first_acc[0] - prev[0],
+                    s.first_acc[1] - prev[1],
+                    s.first_acc[2] - prev[2],
+                ];
                 m.max_c2_jump = m.max_c2_jump.max(norm(&d).to_degrees());
             }
-            prev_end_acc = seg.last().copied();
+            prev_end_acc = Some(s.last_acc);
         }
     }
     m
+}
+
+/// What one key segment contributes to [`SmoothMetrics`].
+#[derive(Debug, Clone, Copy, Default)]
+struct SegmentMeasure {
+    /// The largest angular acceleration at the points (degrees/s²).
+    peak_deg: f64,
+    /// The angular acceleration at the segment's start (radians/s²).
+    first_acc: [f64; 3],
+    /// The angular acceleration at the segment's end (radians/s²).
+    last_acc: [f64; 3],
+    /// `∫ |jerk|² dt` over the segment (degrees²/s⁵).
+    jerk_integral: f64,
 }
 
 kernels::wide_vectors! {
@@ -133,40 +141,90 @@ kernels::wide_vectors! {
 }
 
 kernels::wide_vectors! {
-    /// From the velocities `vel` (`steps` per segment, segment `r` `hs[r]` apart): each
-    /// segment's accelerations by differences into `acc` (`steps - 1` per segment) with their
-    /// size in degrees into `acc_deg`, and each jerk's share of the jerk integral,
-    /// `|j|² h` in degrees, into `jerk` (`steps - 2` per segment).
-    fn differences(vel: &[[f64; 3]], steps: usize, hs: &[f64], acc: &mut [[f64; 3]], acc_deg: &mut [f64], jerk: &mut [f64]) {
-        let segs = vel.chunks_exact(steps).zip(acc.chunks_exact_mut(steps - 1));
-        for ((v, a), &h) in segs.zip(hs) {
-            for (p, o) in v.windows(2).zip(a.iter_mut()) {
-                *o = [
-                    (p[1][0] - p[0][0]) / h,
-                    (p[1][1] - p[0][1]) / h,
-                    (p[1][2] - p[0][2]) / h,
-                ];
-            }
-        }
-        for (a, o) in acc.iter().zip(acc_deg.iter_mut()) {
-            *o = norm3(a).to_degrees();
-        }
-        let segs = acc.chunks_exact(steps - 1).zip(jerk.chunks_exact_mut(steps - 2));
-        for ((a, o), &h) in segs.zip(hs) {
-            for (p, o) in a.windows(2).zip(o.iter_mut()) {
-                let j = [
-                    (p[1][0] - p[0][0]) / h,
-                    (p[1][1] - p[0][1]) / h,
-                    (p[1][2] - p[0][2]) / h,
-                ];
-                let jd = norm3(&j).to_degrees();
-                *o = jd * jd * h;
-            }
+    /// Per segment (`NODES` unit samples of `q` at the rule's nodes, `dts[r]` long): the
+    /// derivatives of the interpolating polynomial `p(s)` at the rule's points, and from
+    /// them, for a unit quaternion curve, the angular velocity `ω = 2 q' q̄`, the
+    /// acceleration `α = ω' = 2 vec(q'' q̄)` (`q' q̄'` is the scalar `|q'|²`) and the jerk
+    /// `α' = 2 vec(q''' q̄ + q'' q̄')`, a time derivative of order `k` being `p⁽ᵏ⁾ / Δᵏ`.
+    fn segment_measures(rule: &Lobatto, q: &[Quat], dts: &[f64], out: &mut [SegmentMeasure]) {
+        for ((nodes, &dt), o) in q.chunks_exact(NODES).zip(dts).zip(out.iter_mut()) {
+            *o = segment_measure(rule, nodes, dt);
         }
     }
 }
 
-/// [`norm`] of three numbers, the same sum in the same order.
+/// [`segment_measures`] of one segment: its `NODES` unit samples `nodes`, `dt` long.
+/// Component-major throughout (`p[k][c][m]`: derivative `k`, component `c`, point `m`), so
+/// the products and the per-point arithmetic run over the points in vectors.
+#[inline(always)]
+fn segment_measure(rule: &Lobatto, nodes: &[Quat], dt: f64) -> SegmentMeasure {
+    // One hemisphere along the segment: the curve is continuous, its samples' signs are
+    // not bound to be.
+    let mut v = [[0.0; 4]; NODES];
+    let mut prev = nodes.first().copied().unwrap_or(quat::IDENTITY);
+    for (x, n) in v.iter_mut().zip(nodes) {
+        *x = if quat::dot(&prev, n) < 0.0 {
+            n.map(|c| -c)
+        } else {
+            *n
+        };
+        prev = *x;
+    }
+    let mut p = [[[0.0; LANES]; 4]; ORDERS];
+    for (pk, dk) in p.iter_mut().zip(&rule.d) {
+        for (c, row) in pk.iter_mut().enumerate() {
+            let mut acc = [0.0; LANES];
+            for (wj, x) in dk.iter().zip(&v) {
+                let x = x[c];
+                for m in 0..LANES {
+                    acc[m] += wj[m] * x;
+                }
+            }
+            *row = acc;
+        }
+    }
+    // Per point: α = 2 vec(p'' p̄) / Δ², jerk = 2 vec(p''' p̄ + p'' p̄') / Δ³.
+    let inv2 = 2.0 / (dt * dt);
+    let inv3 = inv2 / dt;
+    let [q0, q1, q2, q3] = &p;
+    let mut acc = [[0.0; LANES]; 3];
+    let mut acc_deg = [0.0; LANES];
+    let mut jerk_deg2 = [0.0; LANES];
+    for m in 0..LANES {
+        let conj = [-q0[0][m], -q0[1][m], -q0[2][m], q0[3][m]];
+        let d1 = [-q1[0][m], -q1[1][m], -q1[2][m], q1[3][m]];
+        let at = |q: &[[f64; LANES]; 4]| [q[0][m], q[1][m], q[2][m], q[3][m]];
+        let (b2, b3) = (at(q2), at(q3));
+        let a = quat::mul(&b2, &conj);
+        let j3 = quat::mul(&b3, &conj);
+        let j2 = quat::mul(&b2, &d1);
+        let ac = [a[0] * inv2, a[1] * inv2, a[2] * inv2];
+        let j = [
+            (j3[0] + j2[0]) * inv3,
+            (j3[1] + j2[1]) * inv3,
+            (j3[2] + j2[2]) * inv3,
+        ];
+        for c in 0..3 {
+            acc[c][m] = ac[c];
+        }
+        acc_deg[m] = norm3(&ac).to_degrees();
+        let jd = norm3(&j).to_degrees();
+        jerk_deg2[m] = jd * jd;
+    }
+    let mut out = SegmentMeasure::default();
+    let mut jerk = 0.0;
+    for m in 0..POINTS {
+        out.peak_deg = out.peak_deg.max(acc_deg[m]);
+        jerk += rule.simpson[m] * jerk_deg2[m];
+    }
+    out.first_acc = [acc[0][0], acc[1][0], acc[2][0]];
+    let last = POINTS - 1;
+    out.last_acc = [acc[0][last], acc[1][last], acc[2][last]];
+    out.jerk_integral = jerk * dt;
+    out
+}
+
+/// `|v|` of three numbers.
 #[inline(always)]
 fn norm3(v: &[f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
@@ -353,4 +411,97 @@ pub(super) fn rotation_bake(
         scratch: RefCell::default(),
     };
     bake_metrics(opts, &e, anim)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `segment_measure` of the curve `q(t)` over `[0, dt]`, sampled at the rule's nodes.
+    fn measure_curve(q: impl Fn(f64) -> Quat, dt: f64) -> SegmentMeasure {
+        let rule = Lobatto::get();
+        let nodes: Vec<Quat> = rule.nodes.iter().map(|&s| q(s * dt)).collect();
+        segment_measure(rule, &nodes, dt)
+    }
+
+    /// `exp(θ(t) / 2 · axis)` for `θ = a t² + b t³` about a fixed axis: the angular
+    /// acceleration is `θ''(t) = 2a + 6bt` along the axis and the jerk `6b`, exactly.
+    #[test]
+    fn a_turn_about_a_fixed_axis_gives_its_closed_forms() {
+        let (a, b, dt) = (3.0, -40.0, 0.2);
+        let axis = [0.6, 0.0, 0.8];
+        let q = |t: f64| {
+            let h = 0.5 * (a * t * t + b * t * t * t);
+            quat::exp(&axis.map(|c| c * h))
+        };
+        let m = measure_curve(q, dt);
+        let acc = |t: f64| 2.0 * a + 6.0 * b * t;
+        let rel = |got: f64, want: f64| (got - want).abs() / want.abs().max(1e-300);
+        // The largest |θ''| over [0, dt] is at an end: |6 - 48| = 42 rad/s² at dt.
+        let peak = acc(0.0).abs().max(acc(dt).abs()).to_degrees();
+        assert!(rel(m.peak_deg, peak) < 1e-9, "{} vs {peak}", m.peak_deg);
+        for (got, t) in [(m.first_acc, 0.0), (m.last_acc, dt)] {
+            for c in 0..3 {
+                let want = axis[c] * acc(t);
+                assert!((got[c] - want).abs() < 1e-8 * 42.0, "{got:?} at {t}");
+            }
+        }
+        let jerk = (6.0 * b).to_degrees().powi(2) * dt;
+        assert!(
+            rel(m.jerk_integral, jerk) < 1e-9,
+            "{} vs {jerk}",
+            m.jerk_integral
+        );
+    }
+
+    /// A body tilted by `k t` about its x axis while the whole turns at `Ω` about z:
+    /// `q = exp(Ω t / 2 · z) exp(k t / 2 · x)`. Its angular velocity `Ω z + R_z(Ω t) k x`
+    /// changes direction at a constant rate: `|α| = Ω k` and `|jerk| = Ω² k` at every time,
+    /// which no fixed-axis shortcut gets right.
+    #[test]
+    fn a_coning_motion_gives_its_closed_forms() {
+        let (om, k, dt) = (7.0, 2.5, 0.3);
+        let q = |t: f64| {
+            quat::mul(
+                &quat::exp(&[0.0, 0.0, 0.5 * om * t]),
+                &quat::exp(&[0.5 * k * t, 0.0, 0.0]),
+            )
+        };
+        let m = measure_curve(q, dt);
+        let rel = |got: f64, want: f64| (got - want).abs() / want;
+        let peak = (om * k).to_degrees();
+        assert!(rel(m.peak_deg, peak) < 1e-9, "{} vs {peak}", m.peak_deg);
+        // α(0) = Ω k (z × x) = Ω k y.
+        let want = [0.0, om * k, 0.0];
+        for (got, want) in m.first_acc.iter().zip(want) {
+            assert!((got - want).abs() < 1e-8 * om * k, "{:?}", m.first_acc);
+        }
+        let jerk = (om * om * k).to_degrees().powi(2) * dt;
+        assert!(
+            rel(m.jerk_integral, jerk) < 1e-9,
+            "{} vs {jerk}",
+            m.jerk_integral
+        );
+    }
+
+    /// The samples' signs do not matter: a curve whose stored samples flip hemisphere
+    /// measures as the same curve.
+    #[test]
+    fn flipped_samples_measure_as_the_same_curve() {
+        let rule = Lobatto::get();
+        let dt = 0.25;
+        let q = |t: f64| quat::exp(&[0.3 * t * t, -t, 0.2 * t * t * t]);
+        let nodes: Vec<Quat> = rule.nodes.iter().map(|&s| q(s * dt)).collect();
+        let flipped: Vec<Quat> = nodes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| if i % 3 == 1 { n.map(|c| -c) } else { *n })
+            .collect();
+        let (a, b) = (
+            segment_measure(rule, &nodes, dt),
+            segment_measure(rule, &flipped, dt),
+        );
+        assert!((a.peak_deg - b.peak_deg).abs() <= 1e-12 * a.peak_deg);
+        assert!((a.jerk_integral - b.jerk_integral).abs() <= 1e-12 * a.jerk_integral);
+    }
 }
