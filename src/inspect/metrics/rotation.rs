@@ -147,17 +147,25 @@ kernels::wide_vectors! {
     /// acceleration `α = ω' = 2 vec(q'' q̄)` (`q' q̄'` is the scalar `|q'|²`) and the jerk
     /// `α' = 2 vec(q''' q̄ + q'' q̄')`, a time derivative of order `k` being `p⁽ᵏ⁾ / Δᵏ`.
     fn segment_measures(rule: &Lobatto, q: &[Quat], dts: &[f64], out: &mut [SegmentMeasure]) {
+        // The derivatives at the points, every row overwritten per segment: zeroed once.
+        let mut p = [[[0.0; LANES]; 4]; ORDERS];
         for ((nodes, &dt), o) in q.chunks_exact(NODES).zip(dts).zip(out.iter_mut()) {
-            *o = segment_measure(rule, nodes, dt);
+            *o = segment_measure(rule, nodes, dt, &mut p);
         }
     }
 }
 
-/// [`segment_measures`] of one segment: its `NODES` unit samples `nodes`, `dt` long.
+/// [`segment_measures`] of one segment: its `NODES` unit samples `nodes`, `dt` long (`p`:
+/// room for the derivatives at the points, every row written here).
 /// Component-major throughout (`p[k][c][m]`: derivative `k`, component `c`, point `m`), so
 /// the products and the per-point arithmetic run over the points in vectors.
 #[inline(always)]
-fn segment_measure(rule: &Lobatto, nodes: &[Quat], dt: f64) -> SegmentMeasure {
+fn segment_measure(
+    rule: &Lobatto,
+    nodes: &[Quat],
+    dt: f64,
+    p: &mut [[[f64; LANES]; 4]; ORDERS],
+) -> SegmentMeasure {
     // One hemisphere along the segment: the curve is continuous, its samples' signs are
     // not bound to be.
     let mut v = [[0.0; 4]; NODES];
@@ -170,7 +178,6 @@ fn segment_measure(rule: &Lobatto, nodes: &[Quat], dt: f64) -> SegmentMeasure {
         };
         prev = *x;
     }
-    let mut p = [[[0.0; LANES]; 4]; ORDERS];
     for (pk, dk) in p.iter_mut().zip(&rule.d) {
         for (c, row) in pk.iter_mut().enumerate() {
             let mut acc = [0.0; LANES];
@@ -186,7 +193,7 @@ fn segment_measure(rule: &Lobatto, nodes: &[Quat], dt: f64) -> SegmentMeasure {
     // Per point: α = 2 vec(p'' p̄) / Δ², jerk = 2 vec(p''' p̄ + p'' p̄') / Δ³.
     let inv2 = 2.0 / (dt * dt);
     let inv3 = inv2 / dt;
-    let [q0, q1, q2, q3] = &p;
+    let [q0, q1, q2, q3] = &*p;
     let mut acc = [[0.0; LANES]; 3];
     let mut acc_deg = [0.0; LANES];
     let mut jerk_deg2 = [0.0; LANES];
@@ -421,7 +428,7 @@ mod tests {
     fn measure_curve(q: impl Fn(f64) -> Quat, dt: f64) -> SegmentMeasure {
         let rule = Lobatto::get();
         let nodes: Vec<Quat> = rule.nodes.iter().map(|&s| q(s * dt)).collect();
-        segment_measure(rule, &nodes, dt)
+        segment_measure(rule, &nodes, dt, &mut [[[0.0; LANES]; 4]; ORDERS])
     }
 
     /// `exp(θ(t) / 2 · axis)` for `θ = a t² + b t³` about a fixed axis: the angular
@@ -498,8 +505,8 @@ mod tests {
             .map(|(i, n)| if i % 3 == 1 { n.map(|c| -c) } else { *n })
             .collect();
         let (a, b) = (
-            segment_measure(rule, &nodes, dt),
-            segment_measure(rule, &flipped, dt),
+            segment_measure(rule, &nodes, dt, &mut [[[0.0; LANES]; 4]; ORDERS]),
+            segment_measure(rule, &flipped, dt, &mut [[[0.0; LANES]; 4]; ORDERS]),
         );
         assert!((a.peak_deg - b.peak_deg).abs() <= 1e-12 * a.peak_deg);
         assert!((a.jerk_integral - b.jerk_integral).abs() <= 1e-12 * a.jerk_integral);
