@@ -7,10 +7,10 @@
 //! key segment of the rotation spline is, that polynomial and its derivatives converge to the
 //! curve's geometrically fast in the number of nodes (spectral accuracy), where differences of
 //! equally spaced samples converge only as a power of the spacing and cannot reach a segment's
-//! ends. [`Lobatto`] holds the matrices that map the node values to the polynomial's value and
-//! first three derivatives at [`POINTS`] equally spaced points of `[0, 1]` (ends included), so
-//! a segment's derivatives are a few small matrix products, and the weights of Simpson's rule
-//! over those points for integrals.
+//! ends. [`Lobatto`] holds the matrices that map the node values to the polynomial's first
+//! three derivatives at the nodes themselves, so a segment's derivatives are three small
+//! matrix products, and the Clenshaw–Curtis weights of the nodes for integrals (the integral
+//! of the interpolant, exact for polynomials of degree below `NODES`).
 //!
 //! The matrices are built once, in f64, from the Chebyshev coefficients of each Lagrange basis
 //! polynomial (the discrete orthogonality of `T_k` on the Lobatto points) and the three-term
@@ -18,31 +18,22 @@
 
 use std::sync::OnceLock;
 
-/// Interpolation nodes per segment.
+/// Interpolation nodes per segment (a multiple of 4: the products run in 4-wide vectors).
 pub const NODES: usize = 16;
 
-/// Equally spaced points per segment where the derivatives are evaluated: the ends and
-/// every 32nd of the segment between.
-pub const POINTS: usize = 33;
+/// The derivatives the matrices give: the first three.
+pub const ORDERS: usize = 3;
 
-/// The derivatives the matrices give: the value and the first three.
-pub const ORDERS: usize = 4;
-
-/// [`POINTS`] rounded up to a whole number of 4-wide vectors: the length of the matrices'
-/// rows (the padding's weights are 0).
-pub const LANES: usize = POINTS.div_ceil(4) * 4;
-
-/// The interpolation and evaluation rule on `[0, 1]`.
+/// The interpolation, differentiation and integration rule on `[0, 1]`.
 #[derive(Debug)]
 pub struct Lobatto {
     /// The nodes, ascending from 0 to 1.
     pub nodes: [f64; NODES],
-    /// `d[k][j][m]`: the weight of node `j`'s value in the `k`-th derivative (with respect
-    /// to the fraction `s` of the segment) at point `m / (POINTS - 1)`, `k = 0..ORDERS`
-    /// (`m < POINTS`; 0 beyond).
-    pub d: [[[f64; LANES]; NODES]; ORDERS],
-    /// Simpson's rule over the points: `∫₀¹ f ds ≈ Σ simpson[m] f(m / (POINTS - 1))`.
-    pub simpson: [f64; POINTS],
+    /// `d[k][j][m]`: the weight of node `j`'s value in the derivative of order `k + 1` (with
+    /// respect to the fraction `s` of the segment) at node `m`.
+    pub d: [[[f64; NODES]; NODES]; ORDERS],
+    /// `∫₀¹ f ds ≈ Σ weights[j] f(nodes[j])`: the integral of the interpolant.
+    pub weights: [f64; NODES],
 }
 
 impl Lobatto {
@@ -71,53 +62,41 @@ impl Lobatto {
                 *c = 2.0 / m * end(j) * end(k) * (k as f64 * theta[j]).cos();
             }
         }
-        let mut d = [[[0.0; LANES]; NODES]; ORDERS];
-        for p in 0..POINTS {
-            let x = 2.0 * p as f64 / (POINTS - 1) as f64 - 1.0;
-            let t = derivatives_of_t(x);
+        let mut d = [[[0.0; NODES]; NODES]; ORDERS];
+        for (p, &s) in nodes.iter().enumerate() {
+            let t = derivatives_of_t(2.0 * s - 1.0);
             for (k, dk) in d.iter_mut().enumerate() {
                 // d/ds = 2 d/dx.
-                let scale = f64::powi(2.0, k as i32);
-                for j in 0..NODES {
-                    dk[j][p] = scale * (0..NODES).map(|n| t[k][n] * coef[n][j]).sum::<f64>();
+                let scale = f64::powi(2.0, k as i32 + 1);
+                for (j, dj) in dk.iter_mut().enumerate() {
+                    dj[p] = scale * (0..NODES).map(|n| t[k + 1][n] * coef[n][j]).sum::<f64>();
                 }
             }
         }
-        let mut simpson = [0.0; POINTS];
-        let h = 1.0 / (POINTS - 1) as f64;
-        for (i, w) in simpson.iter_mut().enumerate() {
-            let f = if i == 0 || i == POINTS - 1 {
-                1.0
-            } else if i % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            *w = f * h / 3.0;
+        // ∫₀¹ T_n(2s - 1) ds = 1 / (1 - n²) for even n, 0 for odd.
+        let mut weights = [0.0; NODES];
+        for (j, w) in weights.iter_mut().enumerate() {
+            *w = (0..NODES)
+                .step_by(2)
+                .map(|n| coef[n][j] / (1.0 - (n * n) as f64))
+                .sum();
         }
-        Lobatto { nodes, d, simpson }
+        Lobatto { nodes, d, weights }
     }
 }
 
-/// `T_n^{(k)}(x)` for `n < NODES`, `k < ORDERS`, by the recurrence
+/// `T_n^{(k)}(x)` for `n < NODES`, `k <= ORDERS`, by the recurrence
 /// `T_{n+1}^{(k)} = 2x T_n^{(k)} + 2k T_n^{(k-1)} - T_{n-1}^{(k)}`.
-fn derivatives_of_t(x: f64) -> [[f64; NODES]; ORDERS] {
-    let mut t = [[0.0; NODES]; ORDERS];
-    for k in 0..ORDERS {
+fn derivatives_of_t(x: f64) -> [[f64; NODES]; ORDERS + 1] {
+    let mut t = [[0.0; NODES]; ORDERS + 1];
+    for k in 0..=ORDERS {
         for n in 0..NODES {
-            t[k][n] = match n {
-                0 => {
-                    if k == 0 {
-                        1.0
-                    } else {
-                        0.0
-                    }
-                }
-                1 => match k {
-                    0 => x,
-                    1 => 1.0,
-                    _ => 0.0,
-                },
+            t[k][n] = match (n, k) {
+                (0, 0) => 1.0,
+                (0, _) => 0.0,
+                (1, 0) => x,
+                (1, 1) => 1.0,
+                (1, _) => 0.0,
                 _ => {
                     let lower = if k > 0 { t[k - 1][n - 1] } else { 0.0 };
                     2.0 * x * t[k][n - 1] + 2.0 * k as f64 * lower - t[k][n - 2]
@@ -132,9 +111,9 @@ fn derivatives_of_t(x: f64) -> [[f64; NODES]; ORDERS] {
 mod tests {
     use super::*;
 
-    /// The value and derivatives at point `p` of `f` sampled at the nodes.
-    fn apply(r: &Lobatto, f: impl Fn(f64) -> f64, k: usize, p: usize) -> f64 {
-        (0..NODES).map(|j| r.d[k][j][p] * f(r.nodes[j])).sum()
+    /// Derivative `k + 1` at node `m` of `f` sampled at the nodes.
+    fn apply(r: &Lobatto, f: impl Fn(f64) -> f64, k: usize, m: usize) -> f64 {
+        (0..NODES).map(|j| r.d[k][j][m] * f(r.nodes[j])).sum()
     }
 
     #[test]
@@ -152,19 +131,17 @@ mod tests {
     #[test]
     fn a_polynomial_of_lower_degree_is_differentiated_exactly() {
         // s^9 - 3 s^4 + s: its derivatives in closed form, to 1e-9 (the matrices' rounding,
-        // amplified by the third derivative's ~NODES^6 / 2^3 growth).
+        // amplified by the third derivative's growth with the degree).
         let r = Lobatto::get();
         let f = |s: f64| s.powi(9) - 3.0 * s.powi(4) + s;
         let want = |k: usize, s: f64| match k {
-            0 => f(s),
-            1 => 9.0 * s.powi(8) - 12.0 * s.powi(3) + 1.0,
-            2 => 72.0 * s.powi(7) - 36.0 * s * s,
+            0 => 9.0 * s.powi(8) - 12.0 * s.powi(3) + 1.0,
+            1 => 72.0 * s.powi(7) - 36.0 * s * s,
             _ => 504.0 * s.powi(6) - 72.0 * s,
         };
         for k in 0..ORDERS {
-            for p in 0..POINTS {
-                let s = p as f64 / (POINTS - 1) as f64;
-                let (got, w) = (apply(r, f, k, p), want(k, s));
+            for (m, &s) in r.nodes.iter().enumerate() {
+                let (got, w) = (apply(r, f, k, m), want(k, s));
                 assert!((got - w).abs() < 1e-9, "k {k} s {s}: {got} vs {w}");
             }
         }
@@ -173,30 +150,34 @@ mod tests {
     #[test]
     fn an_analytic_curve_to_spectral_accuracy() {
         // sin(3 s + 0.2): a turn of 3 rad over the segment, the fastest a segment of the
-        // spline's reaches in practice; value and three derivatives to 1e-8 relative of the
-        // derivative's size (27).
+        // spline's reaches in practice; three derivatives to 1e-8 relative of the third's
+        // size (27).
         let r = Lobatto::get();
         let f = |s: f64| (3.0 * s + 0.2).sin();
-        for p in 0..POINTS {
-            let s = p as f64 / (POINTS - 1) as f64;
+        for (m, &s) in r.nodes.iter().enumerate() {
             let a = 3.0 * s + 0.2;
-            let want = [a.sin(), 3.0 * a.cos(), -9.0 * a.sin(), -27.0 * a.cos()];
+            let want = [3.0 * a.cos(), -9.0 * a.sin(), -27.0 * a.cos()];
             for (k, w) in want.iter().enumerate() {
-                let got = apply(r, f, k, p);
+                let got = apply(r, f, k, m);
                 assert!((got - w).abs() < 27.0 * 1e-8, "k {k} s {s}: {got} vs {w}");
             }
         }
     }
 
     #[test]
-    fn simpson_integrates_a_cubic_exactly() {
+    fn the_weights_integrate_the_interpolant() {
         let r = Lobatto::get();
-        let got: f64 = (0..POINTS)
-            .map(|m| {
-                let s = m as f64 / (POINTS - 1) as f64;
-                r.simpson[m] * (4.0 * s * s * s - s + 2.0)
-            })
-            .sum();
-        assert!((got - 2.5).abs() < 1e-14, "{got}");
+        let integral = |f: &dyn Fn(f64) -> f64| -> f64 {
+            r.weights.iter().zip(&r.nodes).map(|(w, &s)| w * f(s)).sum()
+        };
+        // A polynomial of degree NODES - 1 exactly; an analytic function to 1e-14.
+        let got = integral(&|s| s.powi(15) - 2.0 * s.powi(6) + 1.0);
+        assert!(
+            (got - (1.0 / 16.0 - 2.0 / 7.0 + 1.0)).abs() < 1e-14,
+            "{got}"
+        );
+        let got = integral(&|s| (3.0 * s).exp());
+        let want = ((3.0f64).exp() - 1.0) / 3.0;
+        assert!((got - want).abs() < 1e-13 * want, "{got} vs {want}");
     }
 }

@@ -135,14 +135,14 @@ pub struct SmoothMetrics {
     /// Weight keys are in [0, 1] but the curve leaves it.
     pub leaves_unit_interval: bool,
     /// The largest |second derivative| (units/s², vectors exact; for rotations the angular
-    /// acceleration in degrees/s², the largest at 33 evenly spaced points of each segment,
-    /// its ends included).
+    /// acceleration in degrees/s², the largest at each segment's 16 Chebyshev–Lobatto
+    /// nodes, its ends among them).
     pub peak_acceleration: f64,
     /// The largest jump of the second derivative at a key (Catmull-Rom is C1, not C2;
     /// rotations: of the angular acceleration, from each side's value at the key).
     pub max_c2_jump: f64,
-    /// `∫ |p'''(t)|² dt` over the curve (units²/s⁵; degrees²/s⁵ for rotations, by Simpson's
-    /// rule on the 33 points of each segment).
+    /// `∫ |p'''(t)|² dt` over the curve (units²/s⁵; degrees²/s⁵ for rotations, the integral
+    /// of each segment's interpolant by Clenshaw–Curtis on its nodes).
     pub jerk_integral: f64,
     /// A pointer property held in its range ([`crate::track::Track::value_range`]): `None`
     /// when the range clamp never moves the curve; otherwise the largest jump of the written

@@ -6,7 +6,7 @@
 
 use super::search::IntervalError;
 use super::{bake_metrics, norm, BakeMetrics, MetricOptions, SmoothMetrics};
-use crate::inspect::chebyshev::{Lobatto, LANES, NODES, ORDERS, POINTS};
+use crate::inspect::chebyshev::{Lobatto, NODES, ORDERS};
 use std::cell::RefCell;
 
 use crate::kernels::{self, Lane, Trig};
@@ -58,8 +58,8 @@ impl Slerp {
 
 /// The smoothed curve's metrics of a rotation track (its curve `c`): each key segment
 /// sampled at the [`NODES`] Chebyshev–Lobatto points and differentiated through their
-/// interpolating polynomial ([`Lobatto`]), the acceleration and jerk evaluated at
-/// [`POINTS`] equally spaced points of the segment, its ends included.
+/// interpolating polynomial ([`Lobatto`]), the acceleration and jerk evaluated at those
+/// nodes (the segment's ends among them).
 pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
     let rule = Lobatto::get();
     let mut m = SmoothMetrics {
@@ -117,7 +117,7 @@ pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
 /// What one key segment contributes to [`SmoothMetrics`].
 #[derive(Debug, Clone, Copy, Default)]
 struct SegmentMeasure {
-    /// The largest angular acceleration at the points (degrees/s²).
+    /// The largest angular acceleration at the nodes (degrees/s²).
     peak_deg: f64,
     /// The angular acceleration at the segment's start (radians/s²).
     first_acc: [f64; 3],
@@ -142,13 +142,13 @@ kernels::wide_vectors! {
 
 kernels::wide_vectors! {
     /// Per segment (`NODES` unit samples of `q` at the rule's nodes, `dts[r]` long): the
-    /// derivatives of the interpolating polynomial `p(s)` at the rule's points, and from
+    /// derivatives of the interpolating polynomial `p(s)` at the nodes, and from
     /// them, for a unit quaternion curve, the angular velocity `ω = 2 q' q̄`, the
     /// acceleration `α = ω' = 2 vec(q'' q̄)` (`q' q̄'` is the scalar `|q'|²`) and the jerk
     /// `α' = 2 vec(q''' q̄ + q'' q̄')`, a time derivative of order `k` being `p⁽ᵏ⁾ / Δᵏ`.
     fn segment_measures(rule: &Lobatto, q: &[Quat], dts: &[f64], out: &mut [SegmentMeasure]) {
-        // The derivatives at the points, every row overwritten per segment: zeroed once.
-        let mut p = [[[0.0; LANES]; 4]; ORDERS];
+        // The derivatives at the nodes, every row overwritten per segment: zeroed once.
+        let mut p = [[[0.0; NODES]; 4]; ORDERS + 1];
         for ((nodes, &dt), o) in q.chunks_exact(NODES).zip(dts).zip(out.iter_mut()) {
             *o = segment_measure(rule, nodes, dt, &mut p);
         }
@@ -156,15 +156,15 @@ kernels::wide_vectors! {
 }
 
 /// [`segment_measures`] of one segment: its `NODES` unit samples `nodes`, `dt` long (`p`:
-/// room for the derivatives at the points, every row written here).
-/// Component-major throughout (`p[k][c][m]`: derivative `k`, component `c`, point `m`), so
-/// the products and the per-point arithmetic run over the points in vectors.
+/// room for the derivatives at the nodes, every row written here).
+/// Component-major throughout (`p[k][c][m]`: derivative `k`, component `c`, node `m`), so
+/// the products and the per-node arithmetic run over the nodes in vectors.
 #[inline(always)]
 fn segment_measure(
     rule: &Lobatto,
     nodes: &[Quat],
     dt: f64,
-    p: &mut [[[f64; LANES]; 4]; ORDERS],
+    p: &mut [[[f64; NODES]; 4]; ORDERS + 1],
 ) -> SegmentMeasure {
     // One hemisphere along the segment: the curve is continuous, its samples' signs are
     // not bound to be.
@@ -178,12 +178,18 @@ fn segment_measure(
         };
         prev = *x;
     }
-    for (pk, dk) in p.iter_mut().zip(&rule.d) {
+    // The values (`p[0]`), then the derivatives.
+    for (c, row) in p[0].iter_mut().enumerate() {
+        for (o, x) in row.iter_mut().zip(&v) {
+            *o = x[c];
+        }
+    }
+    for (pk, dk) in p[1..].iter_mut().zip(&rule.d) {
         for (c, row) in pk.iter_mut().enumerate() {
-            let mut acc = [0.0; LANES];
+            let mut acc = [0.0; NODES];
             for (wj, x) in dk.iter().zip(&v) {
                 let x = x[c];
-                for m in 0..LANES {
+                for m in 0..NODES {
                     acc[m] += wj[m] * x;
                 }
             }
@@ -194,13 +200,13 @@ fn segment_measure(
     let inv2 = 2.0 / (dt * dt);
     let inv3 = inv2 / dt;
     let [q0, q1, q2, q3] = &*p;
-    let mut acc = [[0.0; LANES]; 3];
-    let mut acc_deg = [0.0; LANES];
-    let mut jerk_deg2 = [0.0; LANES];
-    for m in 0..LANES {
+    let mut acc = [[0.0; NODES]; 3];
+    let mut acc_deg = [0.0; NODES];
+    let mut jerk_deg2 = [0.0; NODES];
+    for m in 0..NODES {
         let conj = [-q0[0][m], -q0[1][m], -q0[2][m], q0[3][m]];
         let d1 = [-q1[0][m], -q1[1][m], -q1[2][m], q1[3][m]];
-        let at = |q: &[[f64; LANES]; 4]| [q[0][m], q[1][m], q[2][m], q[3][m]];
+        let at = |q: &[[f64; NODES]; 4]| [q[0][m], q[1][m], q[2][m], q[3][m]];
         let (b2, b3) = (at(q2), at(q3));
         let a = quat::mul(&b2, &conj);
         let j3 = quat::mul(&b3, &conj);
@@ -220,12 +226,12 @@ fn segment_measure(
     }
     let mut out = SegmentMeasure::default();
     let mut jerk = 0.0;
-    for m in 0..POINTS {
+    for m in 0..NODES {
         out.peak_deg = out.peak_deg.max(acc_deg[m]);
-        jerk += rule.simpson[m] * jerk_deg2[m];
+        jerk += rule.weights[m] * jerk_deg2[m];
     }
     out.first_acc = [acc[0][0], acc[1][0], acc[2][0]];
-    let last = POINTS - 1;
+    let last = NODES - 1;
     out.last_acc = [acc[0][last], acc[1][last], acc[2][last]];
     out.jerk_integral = jerk * dt;
     out
@@ -428,7 +434,7 @@ mod tests {
     fn measure_curve(q: impl Fn(f64) -> Quat, dt: f64) -> SegmentMeasure {
         let rule = Lobatto::get();
         let nodes: Vec<Quat> = rule.nodes.iter().map(|&s| q(s * dt)).collect();
-        segment_measure(rule, &nodes, dt, &mut [[[0.0; LANES]; 4]; ORDERS])
+        segment_measure(rule, &nodes, dt, &mut [[[0.0; NODES]; 4]; ORDERS + 1])
     }
 
     /// `exp(θ(t) / 2 · axis)` for `θ = a t² + b t³` about a fixed axis: the angular
@@ -505,8 +511,8 @@ mod tests {
             .map(|(i, n)| if i % 3 == 1 { n.map(|c| -c) } else { *n })
             .collect();
         let (a, b) = (
-            segment_measure(rule, &nodes, dt, &mut [[[0.0; LANES]; 4]; ORDERS]),
-            segment_measure(rule, &flipped, dt, &mut [[[0.0; LANES]; 4]; ORDERS]),
+            segment_measure(rule, &nodes, dt, &mut [[[0.0; NODES]; 4]; ORDERS + 1]),
+            segment_measure(rule, &flipped, dt, &mut [[[0.0; NODES]; 4]; ORDERS + 1]),
         );
         assert!((a.peak_deg - b.peak_deg).abs() <= 1e-12 * a.peak_deg);
         assert!((a.jerk_integral - b.jerk_integral).abs() <= 1e-12 * a.jerk_integral);
