@@ -34,6 +34,31 @@ pub struct Lobatto {
     pub d: [[[f64; NODES]; NODES]; ORDERS],
     /// `∫₀¹ f ds ≈ Σ weights[j] f(nodes[j])`: the integral of the interpolant.
     pub weights: [f64; NODES],
+    /// `by_node[j][k]`: the weight of node `j`'s value in the interpolant's coefficient of
+    /// `T_k(2s - 1)` ([`clenshaw`] evaluates them).
+    pub by_node: [[f64; NODES]; NODES],
+}
+
+/// The interpolant with Chebyshev coefficients `a` (`a[k]` of `T_k(2s - 1)`, four components
+/// each) at the fraction `s`, by Clenshaw's recurrence.
+#[inline(always)]
+pub fn clenshaw(a: &[[f64; 4]; NODES], s: f64) -> [f64; 4] {
+    let x2 = 2.0 * (2.0 * s - 1.0);
+    let (mut b1, mut b2) = ([0.0; 4], [0.0; 4]);
+    for ak in a[1..].iter().rev() {
+        let mut b0 = [0.0; 4];
+        for c in 0..4 {
+            b0[c] = ak[c] + x2 * b1[c] - b2[c];
+        }
+        b2 = b1;
+        b1 = b0;
+    }
+    let x = 2.0 * s - 1.0;
+    let mut v = [0.0; 4];
+    for c in 0..4 {
+        v[c] = a[0][c] + x * b1[c] - b2[c];
+    }
+    v
 }
 
 impl Lobatto {
@@ -81,7 +106,18 @@ impl Lobatto {
                 .map(|n| coef[n][j] / (1.0 - (n * n) as f64))
                 .sum();
         }
-        Lobatto { nodes, d, weights }
+        let mut by_node = [[0.0; NODES]; NODES];
+        for (k, row) in coef.iter().enumerate() {
+            for (j, &w) in row.iter().enumerate() {
+                by_node[j][k] = w;
+            }
+        }
+        Lobatto {
+            nodes,
+            d,
+            weights,
+            by_node,
+        }
     }
 }
 
@@ -160,6 +196,35 @@ mod tests {
             for (k, w) in want.iter().enumerate() {
                 let got = apply(r, f, k, m);
                 assert!((got - w).abs() < 27.0 * 1e-8, "k {k} s {s}: {got} vs {w}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_coefficients_reproduce_the_curve_between_the_nodes() {
+        // A turn of 3 rad over the segment, in four components: to 1e-13 between the nodes.
+        let r = Lobatto::get();
+        let f = |s: f64| {
+            let a = 3.0 * s + 0.2;
+            [a.sin(), a.cos(), (0.5 * a).sin(), s * s]
+        };
+        let mut a = [[0.0; 4]; NODES];
+        for (k, ak) in a.iter_mut().enumerate() {
+            for j in 0..NODES {
+                let v = f(r.nodes[j]);
+                for c in 0..4 {
+                    ak[c] += r.by_node[j][k] * v[c];
+                }
+            }
+        }
+        for i in 0..=100 {
+            let s = i as f64 / 100.0;
+            let (got, want) = (clenshaw(&a, s), f(s));
+            for c in 0..4 {
+                assert!(
+                    (got[c] - want[c]).abs() < 1e-13,
+                    "{s} {c}: {got:?} {want:?}"
+                );
             }
         }
     }

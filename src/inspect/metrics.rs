@@ -279,9 +279,9 @@ pub fn measure_with(
         // One curve for both: the one the bake builds.
         match curves.curve() {
             Some(c) => {
-                let smooth = rotation_smooth(c, track);
+                let (smooth, interp) = rotation_smooth(c, track);
                 let bake = baked
-                    .then(|| rotation_bake(c, track, anim_range, opts))
+                    .then(|| rotation_bake(c, track, &interp, anim_range, opts))
                     .flatten();
                 (Some(smooth), bake)
             }

@@ -6,7 +6,7 @@
 
 use super::search::IntervalError;
 use super::{bake_metrics, norm, BakeMetrics, MetricOptions, SmoothMetrics};
-use crate::inspect::chebyshev::{Lobatto, NODES, ORDERS};
+use crate::inspect::chebyshev::{clenshaw, Lobatto, NODES, ORDERS};
 use std::cell::RefCell;
 
 use crate::kernels::{self, Lane, Trig};
@@ -59,8 +59,9 @@ impl Slerp {
 /// The smoothed curve's metrics of a rotation track (its curve `c`): each key segment
 /// sampled at the [`NODES`] Chebyshev–Lobatto points and differentiated through their
 /// interpolating polynomial ([`Lobatto`]), the acceleration and jerk evaluated at those
-/// nodes (the segment's ends among them).
-pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
+/// nodes (the segment's ends among them). Also returns each segment's interpolant, for the
+/// bake error's probes.
+pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> (SmoothMetrics, Interpolants) {
     let rule = Lobatto::get();
     let mut m = SmoothMetrics {
         overshoot: None,
@@ -76,6 +77,10 @@ pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
     let mut raw: Vec<f64> = Vec::new();
     let mut q: Vec<Quat> = Vec::new();
     let mut seg: Vec<SegmentMeasure> = Vec::new();
+    let mut interp = Interpolants {
+        coef: Vec::with_capacity(n_seg),
+        resolved: Vec::with_capacity(n_seg),
+    };
     for chunk in (0..n_seg).step_by(SEGMENTS) {
         times.clear();
         dts.clear();
@@ -95,7 +100,7 @@ pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
         q.resize(times.len(), quat::IDENTITY);
         unit_samples(&raw, &mut q);
         seg.resize(dts.len(), SegmentMeasure::default());
-        segment_measures(rule, &q, &dts, &mut seg);
+        segment_measures(rule, &q, &dts, &mut seg, &mut interp);
         // In segment order, as one pass adds them.
         for s in &seg {
             m.peak_acceleration = m.peak_acceleration.max(s.peak_deg);
@@ -111,7 +116,25 @@ pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> SmoothMetrics {
             prev_end_acc = Some(s.last_acc);
         }
     }
-    m
+    (m, interp)
+}
+
+/// The largest size of an interpolant's last two Chebyshev coefficients (any component) for
+/// it to stand for the curve at the bake error's probes: its error is then of their order,
+/// some 10⁴ times below the f32 step of a unit quaternion's largest components, so the
+/// probes' values rounded to f32 are the curve's but where the curve lies that close to a
+/// rounding boundary.
+const RESOLVED: f64 = 1e-12;
+
+/// Each key segment's interpolant through its [`NODES`] samples ([`rotation_smooth`]), for
+/// the probes of the bake error: where its coefficients show it resolves the curve, a
+/// probe's value is the interpolant's (a few multiply-adds) instead of a new evaluation of
+/// the curve (three levels of slerp).
+pub(super) struct Interpolants {
+    /// Per segment, the Chebyshev coefficients ([`clenshaw`]).
+    coef: Vec<[[f64; 4]; NODES]>,
+    /// Per segment, whether the last two coefficients are within [`RESOLVED`].
+    resolved: Vec<bool>,
 }
 
 /// What one key segment contributes to [`SmoothMetrics`].
@@ -146,17 +169,22 @@ kernels::wide_vectors! {
     /// them, for a unit quaternion curve, the angular velocity `ω = 2 q' q̄`, the
     /// acceleration `α = ω' = 2 vec(q'' q̄)` (`q' q̄'` is the scalar `|q'|²`) and the jerk
     /// `α' = 2 vec(q''' q̄ + q'' q̄')`, a time derivative of order `k` being `p⁽ᵏ⁾ / Δᵏ`.
-    fn segment_measures(rule: &Lobatto, q: &[Quat], dts: &[f64], out: &mut [SegmentMeasure]) {
+    fn segment_measures(rule: &Lobatto, q: &[Quat], dts: &[f64], out: &mut [SegmentMeasure], interp: &mut Interpolants) {
         // The derivatives at the nodes, every row overwritten per segment: zeroed once.
         let mut p = [[[0.0; NODES]; 4]; ORDERS + 1];
         for ((nodes, &dt), o) in q.chunks_exact(NODES).zip(dts).zip(out.iter_mut()) {
-            *o = segment_measure(rule, nodes, dt, &mut p);
+            let a;
+            (*o, a) = segment_measure(rule, nodes, dt, &mut p);
+            let tail = a[NODES - 2].iter().chain(&a[NODES - 1]).fold(0.0f64, |m, x| m.max(x.abs()));
+            interp.coef.push(a);
+            interp.resolved.push(tail <= RESOLVED);
         }
     }
 }
 
 /// [`segment_measures`] of one segment: its `NODES` unit samples `nodes`, `dt` long (`p`:
-/// room for the derivatives at the nodes, every row written here).
+/// room for the derivatives at the nodes, every row written here); and its interpolant's
+/// Chebyshev coefficients.
 /// Component-major throughout (`p[k][c][m]`: derivative `k`, component `c`, node `m`), so
 /// the products and the per-node arithmetic run over the nodes in vectors.
 #[inline(always)]
@@ -165,7 +193,7 @@ fn segment_measure(
     nodes: &[Quat],
     dt: f64,
     p: &mut [[[f64; NODES]; 4]; ORDERS + 1],
-) -> SegmentMeasure {
+) -> (SegmentMeasure, [[f64; 4]; NODES]) {
     // One hemisphere along the segment: the curve is continuous, its samples' signs are
     // not bound to be.
     let mut v = [[0.0; 4]; NODES];
@@ -234,7 +262,22 @@ fn segment_measure(
     let last = NODES - 1;
     out.last_acc = [acc[0][last], acc[1][last], acc[2][last]];
     out.jerk_integral = jerk * dt;
-    out
+    // Component by component over the coefficients in vectors (`by_node[j][k]`), as the
+    // derivatives above; then as `clenshaw` reads them, four components a coefficient.
+    let mut coef = [[0.0; 4]; NODES];
+    for c in 0..4 {
+        let mut acc = [0.0; NODES];
+        for (w, x) in rule.by_node.iter().zip(&v) {
+            let x = x[c];
+            for k in 0..NODES {
+                acc[k] += w[k] * x;
+            }
+        }
+        for (a, x) in coef.iter_mut().zip(acc) {
+            a[c] = x;
+        }
+    }
+    (out, coef)
 }
 
 /// `|v|` of three numbers.
@@ -250,6 +293,8 @@ fn norm3(v: &[f64; 3]) -> f64 {
 struct RotationError<'a> {
     curve: &'a dyn Curve,
     key_times: &'a [f64],
+    /// The key segments' interpolants, for the probes.
+    interp: &'a Interpolants,
     /// Buffers of [`IntervalError::run`], reused from run to run.
     scratch: RefCell<Scratch>,
 }
@@ -257,16 +302,20 @@ struct RotationError<'a> {
 /// The buffers of one run of [`RotationError`].
 #[derive(Default)]
 struct Scratch {
-    /// The times sampled, ascending: each grid time, followed by the probes of the interval
-    /// it starts.
-    times: Vec<f64>,
-    /// The curve at `times` (f32, as baked).
-    samples: Vec<f32>,
-    /// Per grid time, its index in `times`.
-    grid: Vec<usize>,
-    /// Per probe: its interval (the index of the grid time ending it), its index in `times`,
-    /// and its fraction of the interval.
-    probes: Vec<(usize, usize, f64)>,
+    /// The run's grid times and the curve there (f32, as baked: the played slerps' ends).
+    grid: Vec<f64>,
+    grid_samples: Vec<f32>,
+    /// Per probe: its interval (the index of the grid time ending it), its time and its
+    /// fraction of the interval.
+    probes: Vec<(usize, f64, f64)>,
+    /// The curve at each probe (f32, as the curve's samples are stored).
+    probe_samples: Vec<f32>,
+    /// The probes from the interpolants: probe, key segment, fraction of the segment.
+    poly: Vec<(usize, usize, f64)>,
+    /// The probes no interpolant covers, sampled on the curve: time, probe, and samples.
+    exact: Vec<f64>,
+    exact_of: Vec<usize>,
+    exact_samples: Vec<f32>,
     /// Per interval with probes, the slerp of its baked pair; per probe the index of its own.
     slerps: Vec<Slerp>,
     slerp_of: Vec<usize>,
@@ -277,22 +326,63 @@ struct Scratch {
     angles: Vec<(f64, f64)>,
 }
 
+kernels::wide_vectors! {
+    /// Each probe of `poly` (probe, key segment, fraction of it) from its segment's
+    /// interpolant in `coef`, into `samples` as f32.
+    fn interpolate(coef: &[[[f64; 4]; NODES]], poly: &[(usize, usize, f64)], samples: &mut [f32]) {
+        for &(p, seg, s) in poly {
+            let (Some(a), Some(o)) = (coef.get(seg), samples.get_mut(4 * p..4 * p + 4)) else {
+                continue;
+            };
+            for (o, v) in o.iter_mut().zip(clenshaw(a, s)) {
+                *o = v as f32;
+            }
+        }
+    }
+}
+
+impl RotationError<'_> {
+    /// Probe `p` at time `t`, which lies in key segment `seg` (when the run's key cursor
+    /// says so; `None` before the first key): from the segment's interpolant where that
+    /// resolves the curve, otherwise listed to be sampled on the curve.
+    fn place_probe(&self, sc: &mut Scratch, p: usize, t: f64, seg: Option<usize>) {
+        let keys = self.key_times;
+        let seg = seg.map(|s| s.min(keys.len().saturating_sub(2)));
+        if let Some(seg) = seg {
+            if let (Some(&t0), Some(&t1), Some(true)) = (
+                keys.get(seg),
+                keys.get(seg + 1),
+                self.interp.resolved.get(seg).copied(),
+            ) {
+                if t >= t0 && t <= t1 {
+                    sc.poly
+                        .push((p, seg, ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)));
+                    return;
+                }
+            }
+        }
+        sc.exact.push(t);
+        sc.exact_of.push(p);
+    }
+}
+
 impl IntervalError for RotationError<'_> {
     fn run(&self, times: &[f64], worst: (f64, f64), _skip: f64) -> Option<(f64, f64)> {
         let c = self.curve;
         let key_times = self.key_times;
         let mut guard = self.scratch.borrow_mut();
         let sc = &mut *guard;
-        sc.times.clear();
         sc.grid.clear();
         sc.probes.clear();
+        sc.poly.clear();
+        sc.exact.clear();
+        sc.exact_of.clear();
         let (d0, d1) = c.domain();
-        // The grid times and the probe times, ascending, in one list sampled once.
+        // The probes of each interval, in order, each with its key segment.
         let mut k = key_times.partition_point(|&x| x <= times.first().copied().unwrap_or(d0));
         for (j, p) in times.windows(2).enumerate() {
             let (ta, tb) = (p[0], p[1]);
-            sc.grid.push(sc.times.len());
-            sc.times.push(ta);
+            sc.grid.push(ta);
             if tb <= d0 || ta >= d1 {
                 continue;
             }
@@ -306,42 +396,58 @@ impl IntervalError for RotationError<'_> {
             }
             // The quarters and the key times inside, merged in order (a quarter first on a
             // tie). The keys inside are counted from `k` on (rarely more than one): a
-            // binary search over every later key cost more than the merge.
+            // binary search over every later key cost more than the merge. A quarter after
+            // `e` of them lies in segment `k - 1 + e`; the key `k + e` starts segment `k + e`.
             let inside = key_times.get(k..).unwrap_or_default();
             let inside = &inside[..inside.iter().take_while(|&&x| x < tb).count()];
             let (mut q, mut kk) = (quarters.iter().peekable(), inside.iter().peekable());
+            let mut e = 0;
             loop {
-                let next = match (q.peek(), kk.peek()) {
-                    (Some(&&f), Some(&&kt)) if kt.total_cmp(&f).is_lt() => kk.next(),
-                    (Some(_), _) => q.next(),
-                    (None, Some(_)) => kk.next(),
+                let (t, seg) = match (q.peek(), kk.peek()) {
+                    (Some(&&f), Some(&&kt)) if kt.total_cmp(&f).is_lt() => {
+                        kk.next();
+                        e += 1;
+                        (kt, Some(k + e - 1))
+                    }
+                    (Some(&&f), _) => {
+                        q.next();
+                        (f, (k + e).checked_sub(1))
+                    }
+                    (None, Some(&&kt)) => {
+                        kk.next();
+                        e += 1;
+                        (kt, Some(k + e - 1))
+                    }
                     (None, None) => break,
                 };
-                if let Some(&t) = next {
-                    sc.probes
-                        .push((j + 1, sc.times.len(), (t - ta) / (tb - ta)));
-                    sc.times.push(t);
-                }
+                let n = sc.probes.len();
+                sc.probes.push((j + 1, t, (t - ta) / (tb - ta)));
+                self.place_probe(sc, n, t, seg);
             }
         }
         if let Some(&last) = times.last() {
-            sc.grid.push(sc.times.len());
-            sc.times.push(last);
+            sc.grid.push(last);
         }
-        // Every sample is written by `sample_grid`: resized, not zeroed.
-        sc.samples.resize(sc.times.len() * 4, 0.0);
-        c.sample_grid(&sc.times, &mut sc.samples);
+        // Every sample is written below: resized, not zeroed.
+        sc.grid_samples.resize(sc.grid.len() * 4, 0.0);
+        c.sample_grid(&sc.grid, &mut sc.grid_samples);
+        sc.probe_samples.resize(sc.probes.len() * 4, 0.0);
+        interpolate(&self.interp.coef, &sc.poly, &mut sc.probe_samples);
+        sc.exact_samples.resize(sc.exact.len() * 4, 0.0);
+        c.sample_grid(&sc.exact, &mut sc.exact_samples);
+        for (&p, v) in sc.exact_of.iter().zip(sc.exact_samples.chunks_exact(4)) {
+            if let Some(o) = sc.probe_samples.get_mut(4 * p..4 * p + 4) {
+                o.copy_from_slice(v);
+            }
+        }
         // The slerp of each interval's baked pair, in order.
         sc.slerps.clear();
         sc.slerp_of.clear();
         let mut pair: Option<usize> = None;
         for &(j, _, _) in &sc.probes {
             if pair != Some(j) {
-                let (Some(&a), Some(&b)) = (sc.grid.get(j - 1), sc.grid.get(j)) else {
-                    return None;
-                };
-                let qa = quat::normalized(&quat_at_f32(&sc.samples, a))?;
-                let qb = quat::normalized(&quat_at_f32(&sc.samples, b))?;
+                let qa = quat::normalized(&quat_at_f32(&sc.grid_samples, j - 1))?;
+                let qb = quat::normalized(&quat_at_f32(&sc.grid_samples, j))?;
                 // What an engine plays: slerp along the shortest path.
                 let qb = if quat::dot(&qa, &qb) < 0.0 {
                     qb.map(|x| -x)
@@ -359,7 +465,7 @@ impl IntervalError for RotationError<'_> {
             &sc.slerps,
             &sc.slerp_of,
             &sc.probes,
-            &sc.samples,
+            &sc.probe_samples,
             &mut sc.parts,
         );
         // The `atan2` of `quat::angle_of_parts` in lanes, in a pass of its own.
@@ -367,7 +473,7 @@ impl IntervalError for RotationError<'_> {
         sc.angles.extend(sc.parts.iter().map(|&(y, x, _)| (y, x)));
         kernels::atan2_pos_each(&mut sc.angles);
         let (mut worst, mut at) = worst;
-        for ((&(_, i, _), &(_, _, usable)), &(_, half)) in
+        for ((&(_, t, _), &(_, _, usable)), &(_, half)) in
             sc.probes.iter().zip(&sc.parts).zip(&sc.angles)
         {
             if !usable {
@@ -376,7 +482,7 @@ impl IntervalError for RotationError<'_> {
             let err = (2.0 * quat::angle_of_half(half)).to_degrees();
             if err > worst {
                 worst = err;
-                at = sc.times.get(i).copied().unwrap_or(at);
+                at = t;
             }
         }
         Some((worst, at))
@@ -387,12 +493,12 @@ kernels::wide_vectors! {
     /// Per probe, the played rotation (its interval's slerp at its fraction) against the
     /// curve's normalized sample: [`quat::angle_parts`] into `out`, with whether the sample
     /// had a usable length.
-    fn probe_parts(slerps: &[Slerp], slerp_of: &[usize], probes: &[(usize, usize, f64)], samples: &[f32], out: &mut [(f64, f64, bool)]) {
-        for ((&n, &(_, i, s)), o) in slerp_of.iter().zip(probes).zip(out.iter_mut()) {
+    fn probe_parts(slerps: &[Slerp], slerp_of: &[usize], probes: &[(usize, f64, f64)], samples: &[f32], out: &mut [(f64, f64, bool)]) {
+        for (p, ((&n, &(_, _, s)), o)) in slerp_of.iter().zip(probes).zip(out.iter_mut()).enumerate() {
             let Some(sl) = slerps.get(n) else { continue };
             // s φ is within [0, π]: the lane form is the scalar one's own.
             let played = sl.at_by::<Lane>(s);
-            let (q, usable) = quat::normalize(&quat_at_f32(samples, i));
+            let (q, usable) = quat::normalize(&quat_at_f32(samples, p));
             let (y, x) = quat::angle_parts(&played, &q);
             *o = (y, x, usable);
         }
@@ -415,12 +521,14 @@ fn quat_at_f32(v: &[f32], i: usize) -> Quat {
 pub(super) fn rotation_bake(
     c: &dyn Curve,
     track: &Track,
+    interp: &Interpolants,
     anim: (f64, f64),
     opts: &MetricOptions,
 ) -> Option<BakeMetrics> {
     let e = RotationError {
         curve: c,
         key_times: &track.times,
+        interp,
         scratch: RefCell::default(),
     };
     bake_metrics(opts, &e, anim)
@@ -434,7 +542,7 @@ mod tests {
     fn measure_curve(q: impl Fn(f64) -> Quat, dt: f64) -> SegmentMeasure {
         let rule = Lobatto::get();
         let nodes: Vec<Quat> = rule.nodes.iter().map(|&s| q(s * dt)).collect();
-        segment_measure(rule, &nodes, dt, &mut [[[0.0; NODES]; 4]; ORDERS + 1])
+        segment_measure(rule, &nodes, dt, &mut [[[0.0; NODES]; 4]; ORDERS + 1]).0
     }
 
     /// `exp(θ(t) / 2 · axis)` for `θ = a t² + b t³` about a fixed axis: the angular
@@ -511,10 +619,96 @@ mod tests {
             .map(|(i, n)| if i % 3 == 1 { n.map(|c| -c) } else { *n })
             .collect();
         let (a, b) = (
-            segment_measure(rule, &nodes, dt, &mut [[[0.0; NODES]; 4]; ORDERS + 1]),
-            segment_measure(rule, &flipped, dt, &mut [[[0.0; NODES]; 4]; ORDERS + 1]),
+            segment_measure(rule, &nodes, dt, &mut [[[0.0; NODES]; 4]; ORDERS + 1]).0,
+            segment_measure(rule, &flipped, dt, &mut [[[0.0; NODES]; 4]; ORDERS + 1]).0,
         );
         assert!((a.peak_deg - b.peak_deg).abs() <= 1e-12 * a.peak_deg);
         assert!((a.jerk_integral - b.jerk_integral).abs() <= 1e-12 * a.jerk_integral);
+    }
+    /// The bake error of `track` (under `--overshoot allow`) with the probes' values from
+    /// the interpolants and with every probe sampled on the curve, on every grid from 1 to
+    /// 240 fps; and how many of its segments the interpolants resolve.
+    fn both_ways(times: Vec<f64>, rotations: &[[f64; 3]]) -> (Vec<[(f64, f64); 2]>, usize) {
+        use crate::inspect::curves::Curves;
+        use crate::options::{Overshoot, SplineOptions};
+        use crate::track::{Interpolation, TargetPath};
+        let values: Vec<f64> = rotations.iter().flat_map(quat::exp).collect();
+        let track = Track::keyed(
+            TargetPath::Rotation,
+            Interpolation::Linear,
+            4,
+            times,
+            values,
+        );
+        let spline = SplineOptions {
+            overshoot: Overshoot::Allow,
+            ..Default::default()
+        };
+        let curves = Curves::new(&track, &spline);
+        let c = curves.curve().unwrap();
+        let (_, interp) = rotation_smooth(c, &track);
+        let used = interp.resolved.iter().filter(|&&ok| ok).count();
+        let exact = Interpolants {
+            coef: interp.coef.clone(),
+            resolved: vec![false; interp.resolved.len()],
+        };
+        let (t0, t1) = (track.times[0] - 0.1, track.times[track.len() - 1] + 0.1);
+        let error = |interp: &Interpolants, fps: f64| {
+            let e = RotationError {
+                curve: c,
+                key_times: &track.times,
+                interp,
+                scratch: RefCell::default(),
+            };
+            let g = crate::grid::grid(t0, t1, fps).unwrap();
+            e.run(&g.eval, (0.0, f64::NAN), 0.0).unwrap()
+        };
+        let runs = (1..=240)
+            .map(|fps| [error(&interp, fps as f64), error(&exact, fps as f64)])
+            .collect();
+        (runs, used)
+    }
+
+    /// The probes' values from the interpolants give the bake error that sampling the curve
+    /// at every probe gives: the same f32 samples but where the curve lies within the
+    /// interpolant's error (~1e-12) of a rounding boundary, so at most one f32 step of a unit
+    /// component (6e-8) apart, 1e-5° of angle; on these tracks to 1e-9 relative.
+    #[test]
+    fn interpolated_probes_give_the_curves_bake_error() {
+        // A walk-like track: 30 fps keys turning a few degrees each; every segment resolved.
+        let times: Vec<f64> = (0..40).map(|i| i as f64 / 30.0).collect();
+        let walk: Vec<[f64; 3]> = (0..40)
+            .map(|i| {
+                let t = i as f64 / 30.0;
+                [0.4 * (5.0 * t).sin(), 0.2 * (3.0 * t).cos(), 0.1 * t]
+            })
+            .collect();
+        // Uneven keys, a hold, reversals and turns of more than a radian in a segment: the
+        // interpolants of the widest turns do not resolve them, and the curve is sampled.
+        let wild = [
+            [0.0, 0.0, 0.0],
+            [0.2, 0.1, 0.0],
+            [0.2, 0.1, 1e-9],
+            [0.1, 0.5, -0.3],
+            [-0.4, 0.2, 0.9],
+            [0.1, 0.5, -0.3],
+            [0.0, 0.0, 0.0],
+            [1.5, 0.1, 0.2],
+            [1.2, -0.3, 0.4],
+        ];
+        let wild_times = vec![0.0, 0.3, 0.35, 0.9, 1.4, 2.0, 2.1, 2.13, 3.5];
+        for (times, keys, resolved) in [(times, &walk[..], 39), (wild_times.clone(), &wild[..], 2)]
+        {
+            let (runs, used) = both_ways(times, keys);
+            assert!(used >= resolved, "{used}");
+            for (fps, [a, b]) in runs.iter().enumerate() {
+                assert!((a.0 - b.0).abs() <= 1e-5, "{fps}: {a:?} {b:?}");
+                assert!((a.0 - b.0).abs() <= 1e-9 * a.0, "{fps}: {a:?} {b:?}");
+                assert_eq!(a.1, b.1, "{fps}: {a:?} {b:?}");
+            }
+        }
+        // Some of the wild track's segments are left to the curve.
+        let (_, used) = both_ways(wild_times, &wild);
+        assert!(used < wild.len() - 1, "{used}");
     }
 }
