@@ -135,8 +135,8 @@ pub struct SmoothMetrics {
     /// Weight keys are in [0, 1] but the curve leaves it.
     pub leaves_unit_interval: bool,
     /// The largest |second derivative| (units/s², vectors exact; for rotations the angular
-    /// acceleration in degrees/s², the largest at each segment's 16 Chebyshev–Lobatto
-    /// nodes, its ends among them).
+    /// acceleration in degrees/s², the largest at each segment's Chebyshev–Lobatto nodes,
+    /// its ends among them).
     pub peak_acceleration: f64,
     /// The largest jump of the second derivative at a key (Catmull-Rom is C1, not C2;
     /// rotations: of the angular acceleration, from each side's value at the key).

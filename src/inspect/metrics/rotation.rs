@@ -6,7 +6,7 @@
 
 use super::search::IntervalError;
 use super::{bake_metrics, norm, BakeMetrics, MetricOptions, SmoothMetrics};
-use crate::inspect::chebyshev::{clenshaw, Lobatto, NODES, ORDERS};
+use crate::inspect::chebyshev::{clenshaw, coarse, fine, Lobatto, FINE, NODES, ORDERS};
 use std::cell::RefCell;
 
 use crate::kernels::{self, Lane, Trig};
@@ -57,12 +57,14 @@ impl Slerp {
 }
 
 /// The smoothed curve's metrics of a rotation track (its curve `c`): each key segment
-/// sampled at the [`NODES`] Chebyshev–Lobatto points and differentiated through their
-/// interpolating polynomial ([`Lobatto`]), the acceleration and jerk evaluated at those
-/// nodes (the segment's ends among them). Also returns each segment's interpolant, for the
-/// bake error's probes.
+/// sampled at the [`NODES`] Chebyshev–Lobatto points of the [`coarse`] rule and
+/// differentiated through their interpolating polynomial ([`Lobatto`]), the acceleration
+/// and jerk evaluated at those nodes (the segment's ends among them); a segment the coarse
+/// interpolant does not resolve (its last coefficients above [`RESOLVED`]: a fast spin) again
+/// at the [`FINE`] nodes of the [`fine`] rule. Also returns each segment's coarse
+/// interpolant, for the bake error's probes.
 pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> (SmoothMetrics, Interpolants) {
-    let rule = Lobatto::get();
+    let (rule, fine_rule) = (coarse(), fine());
     let mut m = SmoothMetrics {
         overshoot: None,
         overshoot_share: None,
@@ -77,6 +79,8 @@ pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> (SmoothMetrics, I
     let mut raw: Vec<f64> = Vec::new();
     let mut q: Vec<Quat> = Vec::new();
     let mut seg: Vec<SegmentMeasure> = Vec::new();
+    let mut refine: Vec<usize> = Vec::new();
+    let mut fine_p = [[[0.0; FINE]; 4]; ORDERS + 1];
     let mut interp = Interpolants {
         coef: Vec::with_capacity(n_seg),
         resolved: Vec::with_capacity(n_seg),
@@ -88,19 +92,32 @@ pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> (SmoothMetrics, I
             let (Some(&t0), Some(&t1)) = (track.times.get(i), track.times.get(i + 1)) else {
                 break;
             };
-            let dt = t1 - t0;
-            dts.push(dt);
-            // The last node at the key itself, not at `t0 + dt` rounded past it.
-            times.extend(rule.nodes[..NODES - 1].iter().map(|&s| t0 + dt * s));
-            times.push(t1);
+            dts.push(t1 - t0);
+            node_times(&rule.nodes, t0, t1, &mut times);
         }
-        // Buffers resized, not cleared: every element is written below.
-        raw.resize(times.len() * 4, 0.0);
-        c.sample_many(&times, &mut raw);
-        q.resize(times.len(), quat::IDENTITY);
-        unit_samples(&raw, &mut q);
+        sample_units(c, &times, &mut raw, &mut q);
         seg.resize(dts.len(), SegmentMeasure::default());
         segment_measures(rule, &q, &dts, &mut seg, &mut interp);
+        // The segments the coarse rule does not resolve, again with the fine one.
+        refine.clear();
+        let flags = interp.resolved.get(chunk..).unwrap_or_default();
+        refine.extend(flags.iter().enumerate().filter(|f| !f.1).map(|f| f.0));
+        if !refine.is_empty() {
+            times.clear();
+            for &r in &refine {
+                if let (Some(&t0), Some(&t1)) =
+                    (track.times.get(chunk + r), track.times.get(chunk + r + 1))
+                {
+                    node_times(&fine_rule.nodes, t0, t1, &mut times);
+                }
+            }
+            sample_units(c, &times, &mut raw, &mut q);
+            for (&r, nodes) in refine.iter().zip(q.chunks_exact(FINE)) {
+                if let (Some(o), Some(&dt)) = (seg.get_mut(r), dts.get(r)) {
+                    *o = segment_measure(fine_rule, nodes, dt, &mut fine_p).0;
+                }
+            }
+        }
         // In segment order, as one pass adds them.
         for s in &seg {
             m.peak_acceleration = m.peak_acceleration.max(s.peak_deg);
@@ -117,6 +134,26 @@ pub(super) fn rotation_smooth(c: &dyn Curve, track: &Track) -> (SmoothMetrics, I
         }
     }
     (m, interp)
+}
+
+/// The times of `nodes` (fractions) on the segment `[t0, t1]`, appended to `times`; the last
+/// at the key itself, not at `t0 + (t1 - t0)` rounded past it.
+fn node_times(nodes: &[f64], t0: f64, t1: f64, times: &mut Vec<f64>) {
+    let dt = t1 - t0;
+    let inner = nodes
+        .get(..nodes.len().saturating_sub(1))
+        .unwrap_or_default();
+    times.extend(inner.iter().map(|&s| t0 + dt * s));
+    times.push(t1);
+}
+
+/// The curve `c` at `times`, normalized into `q` (`raw`: scratch).
+fn sample_units(c: &dyn Curve, times: &[f64], raw: &mut Vec<f64>, q: &mut Vec<Quat>) {
+    // Resized, not cleared: every element is written.
+    raw.resize(times.len() * 4, 0.0);
+    c.sample_many(times, raw);
+    q.resize(times.len(), quat::IDENTITY);
+    unit_samples(raw, q);
 }
 
 /// The largest size of an interpolant's last two Chebyshev coefficients (any component) for
@@ -169,7 +206,7 @@ kernels::wide_vectors! {
     /// them, for a unit quaternion curve, the angular velocity `ω = 2 q' q̄`, the
     /// acceleration `α = ω' = 2 vec(q'' q̄)` (`q' q̄'` is the scalar `|q'|²`) and the jerk
     /// `α' = 2 vec(q''' q̄ + q'' q̄')`, a time derivative of order `k` being `p⁽ᵏ⁾ / Δᵏ`.
-    fn segment_measures(rule: &Lobatto, q: &[Quat], dts: &[f64], out: &mut [SegmentMeasure], interp: &mut Interpolants) {
+    fn segment_measures(rule: &Lobatto<NODES>, q: &[Quat], dts: &[f64], out: &mut [SegmentMeasure], interp: &mut Interpolants) {
         // The derivatives at the nodes, every row overwritten per segment: zeroed once.
         let mut p = [[[0.0; NODES]; 4]; ORDERS + 1];
         for ((nodes, &dt), o) in q.chunks_exact(NODES).zip(dts).zip(out.iter_mut()) {
@@ -188,15 +225,15 @@ kernels::wide_vectors! {
 /// Component-major throughout (`p[k][c][m]`: derivative `k`, component `c`, node `m`), so
 /// the products and the per-node arithmetic run over the nodes in vectors.
 #[inline(always)]
-fn segment_measure(
-    rule: &Lobatto,
+fn segment_measure<const N: usize>(
+    rule: &Lobatto<N>,
     nodes: &[Quat],
     dt: f64,
-    p: &mut [[[f64; NODES]; 4]; ORDERS + 1],
-) -> (SegmentMeasure, [[f64; 4]; NODES]) {
+    p: &mut [[[f64; N]; 4]; ORDERS + 1],
+) -> (SegmentMeasure, [[f64; 4]; N]) {
     // One hemisphere along the segment: the curve is continuous, its samples' signs are
     // not bound to be.
-    let mut v = [[0.0; 4]; NODES];
+    let mut v = [[0.0; 4]; N];
     let mut prev = nodes.first().copied().unwrap_or(quat::IDENTITY);
     for (x, n) in v.iter_mut().zip(nodes) {
         *x = if quat::dot(&prev, n) < 0.0 {
@@ -214,10 +251,10 @@ fn segment_measure(
     }
     for (pk, dk) in p[1..].iter_mut().zip(&rule.d) {
         for (c, row) in pk.iter_mut().enumerate() {
-            let mut acc = [0.0; NODES];
+            let mut acc = [0.0; N];
             for (wj, x) in dk.iter().zip(&v) {
                 let x = x[c];
-                for m in 0..NODES {
+                for m in 0..N {
                     acc[m] += wj[m] * x;
                 }
             }
@@ -228,13 +265,13 @@ fn segment_measure(
     let inv2 = 2.0 / (dt * dt);
     let inv3 = inv2 / dt;
     let [q0, q1, q2, q3] = &*p;
-    let mut acc = [[0.0; NODES]; 3];
-    let mut acc_deg = [0.0; NODES];
-    let mut jerk_deg2 = [0.0; NODES];
-    for m in 0..NODES {
+    let mut acc = [[0.0; N]; 3];
+    let mut acc_deg = [0.0; N];
+    let mut jerk_deg2 = [0.0; N];
+    for m in 0..N {
         let conj = [-q0[0][m], -q0[1][m], -q0[2][m], q0[3][m]];
         let d1 = [-q1[0][m], -q1[1][m], -q1[2][m], q1[3][m]];
-        let at = |q: &[[f64; NODES]; 4]| [q[0][m], q[1][m], q[2][m], q[3][m]];
+        let at = |q: &[[f64; N]; 4]| [q[0][m], q[1][m], q[2][m], q[3][m]];
         let (b2, b3) = (at(q2), at(q3));
         let a = quat::mul(&b2, &conj);
         let j3 = quat::mul(&b3, &conj);
@@ -254,22 +291,22 @@ fn segment_measure(
     }
     let mut out = SegmentMeasure::default();
     let mut jerk = 0.0;
-    for m in 0..NODES {
+    for m in 0..N {
         out.peak_deg = out.peak_deg.max(acc_deg[m]);
         jerk += rule.weights[m] * jerk_deg2[m];
     }
     out.first_acc = [acc[0][0], acc[1][0], acc[2][0]];
-    let last = NODES - 1;
+    let last = N - 1;
     out.last_acc = [acc[0][last], acc[1][last], acc[2][last]];
     out.jerk_integral = jerk * dt;
     // Component by component over the coefficients in vectors (`by_node[j][k]`), as the
     // derivatives above; then as `clenshaw` reads them, four components a coefficient.
-    let mut coef = [[0.0; 4]; NODES];
+    let mut coef = [[0.0; 4]; N];
     for c in 0..4 {
-        let mut acc = [0.0; NODES];
+        let mut acc = [0.0; N];
         for (w, x) in rule.by_node.iter().zip(&v) {
             let x = x[c];
-            for k in 0..NODES {
+            for k in 0..N {
                 acc[k] += w[k] * x;
             }
         }
@@ -538,9 +575,11 @@ pub(super) fn rotation_bake(
 mod tests {
     use super::*;
 
-    /// `segment_measure` of the curve `q(t)` over `[0, dt]`, sampled at the rule's nodes.
+    /// `segment_measure` of the curve `q(t)` over `[0, dt]`, sampled at the coarse rule's
+    /// nodes (the closed forms below hold to 1e-6 relative; the corpus agrees with the fine
+    /// rule to 3e-6 at worst).
     fn measure_curve(q: impl Fn(f64) -> Quat, dt: f64) -> SegmentMeasure {
-        let rule = Lobatto::get();
+        let rule = coarse();
         let nodes: Vec<Quat> = rule.nodes.iter().map(|&s| q(s * dt)).collect();
         segment_measure(rule, &nodes, dt, &mut [[[0.0; NODES]; 4]; ORDERS + 1]).0
     }
@@ -560,16 +599,16 @@ mod tests {
         let rel = |got: f64, want: f64| (got - want).abs() / want.abs().max(1e-300);
         // The largest |θ''| over [0, dt] is at an end: |6 - 48| = 42 rad/s² at dt.
         let peak = acc(0.0).abs().max(acc(dt).abs()).to_degrees();
-        assert!(rel(m.peak_deg, peak) < 1e-9, "{} vs {peak}", m.peak_deg);
+        assert!(rel(m.peak_deg, peak) < 1e-6, "{} vs {peak}", m.peak_deg);
         for (got, t) in [(m.first_acc, 0.0), (m.last_acc, dt)] {
             for c in 0..3 {
                 let want = axis[c] * acc(t);
-                assert!((got[c] - want).abs() < 1e-8 * 42.0, "{got:?} at {t}");
+                assert!((got[c] - want).abs() < 1e-6 * 42.0, "{got:?} at {t}");
             }
         }
         let jerk = (6.0 * b).to_degrees().powi(2) * dt;
         assert!(
-            rel(m.jerk_integral, jerk) < 1e-9,
+            rel(m.jerk_integral, jerk) < 1e-6,
             "{} vs {jerk}",
             m.jerk_integral
         );
@@ -591,15 +630,50 @@ mod tests {
         let m = measure_curve(q, dt);
         let rel = |got: f64, want: f64| (got - want).abs() / want;
         let peak = (om * k).to_degrees();
-        assert!(rel(m.peak_deg, peak) < 1e-9, "{} vs {peak}", m.peak_deg);
+        assert!(rel(m.peak_deg, peak) < 1e-6, "{} vs {peak}", m.peak_deg);
         // α(0) = Ω k (z × x) = Ω k y.
         let want = [0.0, om * k, 0.0];
         for (got, want) in m.first_acc.iter().zip(want) {
-            assert!((got - want).abs() < 1e-8 * om * k, "{:?}", m.first_acc);
+            assert!((got - want).abs() < 1e-6 * om * k, "{:?}", m.first_acc);
         }
         let jerk = (om * om * k).to_degrees().powi(2) * dt;
         assert!(
-            rel(m.jerk_integral, jerk) < 1e-9,
+            rel(m.jerk_integral, jerk) < 1e-6,
+            "{} vs {jerk}",
+            m.jerk_integral
+        );
+    }
+
+    /// A fast coning spin (3 rad of turn in the segment): the coarse interpolant's last
+    /// coefficients show it does not resolve the curve, so `rotation_smooth` measures such a
+    /// segment with the fine rule, which meets the closed forms.
+    #[test]
+    fn a_fast_spin_is_left_to_the_fine_rule() {
+        let (om, k, dt) = (10.0, 4.0, 0.3);
+        let q = |t: f64| {
+            quat::mul(
+                &quat::exp(&[0.0, 0.0, 0.5 * om * t]),
+                &quat::exp(&[0.5 * k * t, 0.0, 0.0]),
+            )
+        };
+        let (c, f) = (coarse(), fine());
+        let at = |nodes: &[f64]| -> Vec<Quat> { nodes.iter().map(|&s| q(s * dt)).collect() };
+        let (_, a) = segment_measure(c, &at(&c.nodes), dt, &mut [[[0.0; NODES]; 4]; ORDERS + 1]);
+        let tail = a[NODES - 2]
+            .iter()
+            .chain(&a[NODES - 1])
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        assert!(tail > RESOLVED, "{tail}");
+        let (m, _) = segment_measure(f, &at(&f.nodes), dt, &mut [[[0.0; FINE]; 4]; ORDERS + 1]);
+        let peak = (om * k).to_degrees();
+        assert!(
+            (m.peak_deg - peak).abs() < 1e-6 * peak,
+            "{} vs {peak}",
+            m.peak_deg
+        );
+        let jerk = (om * om * k).to_degrees().powi(2) * dt;
+        assert!(
+            (m.jerk_integral - jerk).abs() < 1e-6 * jerk,
             "{} vs {jerk}",
             m.jerk_integral
         );
@@ -609,7 +683,7 @@ mod tests {
     /// measures as the same curve.
     #[test]
     fn flipped_samples_measure_as_the_same_curve() {
-        let rule = Lobatto::get();
+        let rule = coarse();
         let dt = 0.25;
         let q = |t: f64| quat::exp(&[0.3 * t * t, -t, 0.2 * t * t * t]);
         let nodes: Vec<Quat> = rule.nodes.iter().map(|&s| q(s * dt)).collect();
@@ -697,7 +771,7 @@ mod tests {
             [1.2, -0.3, 0.4],
         ];
         let wild_times = vec![0.0, 0.3, 0.35, 0.9, 1.4, 2.0, 2.1, 2.13, 3.5];
-        for (times, keys, resolved) in [(times, &walk[..], 39), (wild_times.clone(), &wild[..], 2)]
+        for (times, keys, resolved) in [(times, &walk[..], 39), (wild_times.clone(), &wild[..], 1)]
         {
             let (runs, used) = both_ways(times, keys);
             assert!(used >= resolved, "{used}");
