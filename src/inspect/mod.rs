@@ -464,13 +464,20 @@ pub fn animation_range(anim: &Animation) -> (f64, f64) {
     (t0, t1)
 }
 
-/// The key times `--fps source` puts on `anim`'s grid: its baked tracks'.
+/// The key times `--fps source` puts on `anim`'s grid: its baked tracks', a track sharing the
+/// previous one's times (the same sampler input) not repeated.
 fn baked_key_times(anim: &Animation) -> Vec<f64> {
-    anim.tracks
-        .iter()
-        .filter(|t| is_baked(t))
-        .flat_map(|t| t.times.iter().copied())
-        .collect()
+    let mut times = Vec::new();
+    let mut last: Option<&[f64]> = None;
+    for t in anim.tracks.iter().filter(|t| is_baked(t)) {
+        // Channels of one node often share their sampler input: its times once are enough
+        // (the rate depends on the set of times, not on how often each occurs).
+        if last != Some(&t.times[..]) {
+            times.extend_from_slice(&t.times);
+            last = Some(&t.times);
+        }
+    }
+    times
 }
 
 /// The grid rate of `anim` under `fps` (what `bake` uses), the warning of a `--fps source`
