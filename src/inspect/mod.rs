@@ -527,7 +527,8 @@ pub fn inspect_set(
                 interpolation: track.interpolation,
                 baked: is_baked(track),
                 metrics: ChannelMetrics::empty(),
-                angle_from_first: angle::angle_from_first(track),
+                // Measured with the rest, in parallel, once the filter has kept the row.
+                angle_from_first: None,
                 seam: None,
                 exceeded: Vec::new(),
             };
@@ -560,6 +561,7 @@ pub fn inspect_set(
                     tolerance: tol,
                 };
                 let curves = Curves::new(track, &opts.spline);
+                r.angle_from_first = angle::angle_from_first(track);
                 r.metrics = measure_with(&curves, range, r.baked, &mo);
                 if let (Some(f), Some(b)) = (opts.kept_samples, r.metrics.bake.as_mut()) {
                     b.reduce_kept = f(track, &opts.spline, &opts.tolerance, fps, range);
