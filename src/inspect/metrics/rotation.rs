@@ -156,11 +156,13 @@ fn sample_units(c: &dyn Curve, times: &[f64], raw: &mut Vec<f64>, q: &mut Vec<Qu
     unit_samples(raw, q);
 }
 
-/// The largest size of an interpolant's last two Chebyshev coefficients (any component) for
-/// it to stand for the curve at the bake error's probes: its error is then of their order,
-/// some 10⁴ times below the f32 step of a unit quaternion's largest components, so the
-/// probes' values rounded to f32 are the curve's but where the curve lies that close to a
-/// rounding boundary.
+/// The largest size of a coarse interpolant's last two Chebyshev coefficients (any
+/// component) for it to stand for the curve; its error is then of their order. For the
+/// smooth metrics: a segment beyond it is measured again with the fine rule. For the bake
+/// error's probes: that error is some 10⁴ times below the f32 step of a unit quaternion's
+/// largest components, so the probes' values rounded to f32 are the curve's but where the
+/// curve lies that close to a rounding boundary; a segment beyond it has its probes sampled
+/// on the curve.
 const RESOLVED: f64 = 1e-12;
 
 /// Each key segment's interpolant through its [`NODES`] samples ([`rotation_smooth`]), for
