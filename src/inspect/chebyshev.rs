@@ -45,6 +45,15 @@ pub struct Lobatto<const N: usize> {
     pub by_node: [[f64; N]; N],
 }
 
+/// The size of the interpolant's last two Chebyshev coefficients `a` (any component): the
+/// order of its error, where the coefficients decay as an analytic curve's do.
+pub fn tail<const N: usize>(a: &[[f64; 4]; N]) -> f64 {
+    a.iter()
+        .skip(N.saturating_sub(2))
+        .flatten()
+        .fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
 /// The interpolant with Chebyshev coefficients `a` (`a[k]` of `T_k(2s - 1)`, four components
 /// each) at the fraction `s`, by Clenshaw's recurrence.
 #[inline(always)]

@@ -6,7 +6,7 @@
 
 use super::search::IntervalError;
 use super::{bake_metrics, norm, BakeMetrics, MetricOptions, SmoothMetrics};
-use crate::inspect::chebyshev::{clenshaw, coarse, fine, Lobatto, FINE, NODES, ORDERS};
+use crate::inspect::chebyshev::{clenshaw, coarse, fine, tail, Lobatto, FINE, NODES, ORDERS};
 use std::cell::RefCell;
 
 use crate::kernels::{self, Lane, Trig};
@@ -214,9 +214,8 @@ kernels::wide_vectors! {
         for ((nodes, &dt), o) in q.chunks_exact(NODES).zip(dts).zip(out.iter_mut()) {
             let a;
             (*o, a) = segment_measure(rule, nodes, dt, &mut p);
-            let tail = a[NODES - 2].iter().chain(&a[NODES - 1]).fold(0.0f64, |m, x| m.max(x.abs()));
             interp.coef.push(a);
-            interp.resolved.push(tail <= RESOLVED);
+            interp.resolved.push(tail(&a) <= RESOLVED);
         }
     }
 }
@@ -661,11 +660,7 @@ mod tests {
         let (c, f) = (coarse(), fine());
         let at = |nodes: &[f64]| -> Vec<Quat> { nodes.iter().map(|&s| q(s * dt)).collect() };
         let (_, a) = segment_measure(c, &at(&c.nodes), dt, &mut [[[0.0; NODES]; 4]; ORDERS + 1]);
-        let tail = a[NODES - 2]
-            .iter()
-            .chain(&a[NODES - 1])
-            .fold(0.0f64, |m, x| m.max(x.abs()));
-        assert!(tail > RESOLVED, "{tail}");
+        assert!(tail(&a) > RESOLVED, "{}", tail(&a));
         let (m, _) = segment_measure(f, &at(&f.nodes), dt, &mut [[[0.0; FINE]; 4]; ORDERS + 1]);
         let peak = (om * k).to_degrees();
         assert!(
