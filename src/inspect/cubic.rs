@@ -94,36 +94,48 @@ impl Piecewise {
     }
 }
 
-/// Roots of `a + b s + c s²` strictly inside `(lo, hi)` (at most two), stable form.
+/// Roots of `a + b s + c s²` strictly inside `(lo, hi)` (at most two), stable form:
+/// [`quadratic_roots`] kept where they fall inside, in the same order.
 pub fn quadratic_roots_in(a: f64, b: f64, c: f64, lo: f64, hi: f64) -> ([f64; 2], usize) {
-    let mut out = [0.0; 2];
-    let mut k = 0;
-    let mut push = |r: f64| {
-        if r.is_finite() && r > lo && r < hi && k < 2 {
-            out[k] = r;
-            k += 1;
-        }
-    };
+    let (all, n) = quadratic_roots(a, b, c);
+    roots_inside(&all, n, lo, hi)
+}
+
+/// The real roots of `a + b s + c s²` (at most two, not sorted; none where all three are
+/// zero), stable form: for a caller that keeps the ones inside several intervals
+/// ([`roots_inside`]) without solving again.
+pub fn quadratic_roots(a: f64, b: f64, c: f64) -> ([f64; 2], usize) {
     let scale = a.abs().max(b.abs()).max(c.abs());
     if scale == 0.0 {
-        return (out, 0);
+        return ([0.0; 2], 0);
     }
     if c.abs() <= 1e-14 * scale {
         if b.abs() > 1e-14 * scale {
-            push(-a / b);
+            return ([-a / b, 0.0], 1);
         }
-        return (out, k);
+        return ([0.0; 2], 0);
     }
     let disc = b * b - 4.0 * a * c;
     if disc < 0.0 {
-        return (out, 0);
+        return ([0.0; 2], 0);
     }
     let q = -0.5 * (b + b.signum() * disc.sqrt());
     if q != 0.0 {
-        push(q / c);
-        push(a / q);
+        ([q / c, a / q], 2)
     } else {
-        push(0.0);
+        ([0.0; 2], 1)
+    }
+}
+
+/// The first `n` of `roots` that are finite and strictly inside `(lo, hi)`, in order.
+pub fn roots_inside(roots: &[f64; 2], n: usize, lo: f64, hi: f64) -> ([f64; 2], usize) {
+    let mut out = [0.0; 2];
+    let mut k = 0;
+    for &r in roots.iter().take(n) {
+        if r.is_finite() && r > lo && r < hi {
+            out[k] = r;
+            k += 1;
+        }
     }
     (out, k)
 }

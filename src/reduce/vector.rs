@@ -5,7 +5,7 @@
 //! bake samples); before its first key and after its last it holds the end value. On each
 //! piece of `[ta, tb]` (split at the keys) the error of one component, curve minus line, is
 //! a cubic in the piece's parameter, so its largest magnitude is at an end of the piece or
-//! at a root of its derivative, a quadratic ([`quadratic_roots_in`]): exact, not sampled.
+//! at a root of its derivative, a quadratic ([`quadratic_roots`]): exact, not sampled.
 //! The distance of all components together is bounded by the square root of the sum of each
 //! component's largest square, which is never below the true largest distance (and equal to
 //! it for one component); where that bound exceeds the tolerance but the exact distance at
@@ -13,7 +13,7 @@
 //! times), so components that peak at different times do not cost samples. Scale is relative: that distance over a lower bound of the
 //! curve's length on the piece (each component's smallest magnitude there, from its range).
 
-use crate::inspect::cubic::{quadratic_roots_in, range_on, Piecewise};
+use crate::inspect::cubic::{quadratic_roots, range_on, roots_inside, Piecewise};
 use crate::options::SplineOptions;
 use crate::spline::hermite::eval;
 use crate::track::Track;
@@ -175,19 +175,29 @@ impl VectorBound {
                 if dt > 0.0 && end > a {
                     let (s0, s1) = ((a - t_i) / dt, (end - t_i) / dt);
                     // Per component, the error curve minus line as a cubic in the piece's
-                    // parameter.
-                    let errs: Vec<[f64; 4]> = seg
-                        .iter()
-                        .enumerate()
-                        .map(|(c, co)| {
-                            let slope = (vb[c] - va[c]) / span;
-                            let alpha = va[c] + slope * (t_i - ta);
-                            let beta = slope * dt;
-                            [co[0] - alpha, co[1] - beta, co[2], co[3]]
-                        })
-                        .collect();
+                    // parameter, and the roots of its derivative (solved once: the halving
+                    // below keeps the ones inside each half). On the stack for up to
+                    // `STACK_WIDTH` components, as every translation and scale is.
+                    let mut stack = [Component::default(); STACK_WIDTH];
+                    let mut heap = Vec::new();
+                    let errs: &mut [Component] = if seg.len() <= STACK_WIDTH {
+                        stack.get_mut(..seg.len()).unwrap_or_default()
+                    } else {
+                        heap.resize(seg.len(), Component::default());
+                        &mut heap
+                    };
+                    for (c, (co, e)) in seg.iter().zip(errs.iter_mut()).enumerate() {
+                        let slope = (vb[c] - va[c]) / span;
+                        let alpha = va[c] + slope * (t_i - ta);
+                        let beta = slope * dt;
+                        let cubic = [co[0] - alpha, co[1] - beta, co[2], co[3]];
+                        *e = Component {
+                            cubic,
+                            roots: quadratic_roots(cubic[1], 2.0 * cubic[2], 3.0 * cubic[3]),
+                        };
+                    }
                     let rel = self.relative.then_some(seg);
-                    worst = worst.max(self.refined(&errs, rel, s0, s1, REFINE_DEPTH));
+                    worst = worst.max(self.refined(errs, rel, s0, s1, REFINE_DEPTH));
                 }
                 a = end;
                 i += 1;
@@ -205,7 +215,7 @@ impl VectorBound {
     /// the other way).
     fn refined(
         &self,
-        errs: &[[f64; 4]],
+        errs: &[Component],
         rel: Option<&[[f64; 4]]>,
         s0: f64,
         s1: f64,
@@ -216,12 +226,12 @@ impl VectorBound {
         let mut peaks = [s0; 2 + MAX_PEAK_COMPONENTS];
         peaks[1] = s1;
         let mut np = 2;
-        for e in errs {
+        for Component { cubic: e, roots } in errs {
             let (mut m, mut at) = (eval(e, s0).abs(), s0);
             if eval(e, s1).abs() > m {
                 (m, at) = (eval(e, s1).abs(), s1);
             }
-            let (roots, k) = quadratic_roots_in(e[1], 2.0 * e[2], 3.0 * e[3], s0, s1);
+            let (roots, k) = roots_inside(&roots.0, roots.1, s0, s1);
             for r in roots.iter().take(k) {
                 if eval(e, *r).abs() > m {
                     (m, at) = (eval(e, *r).abs(), *r);
@@ -253,7 +263,11 @@ impl VectorBound {
         }
         // The exact distance at the peaks, over the largest length there (for scale).
         let lower = peaks.iter().take(np).fold(0.0f64, |acc, &s| {
-            let d: f64 = errs.iter().map(|e| eval(e, s).powi(2)).sum::<f64>().sqrt();
+            let d: f64 = errs
+                .iter()
+                .map(|e| eval(&e.cubic, s).powi(2))
+                .sum::<f64>()
+                .sqrt();
             let l = rel.map_or(1.0, |curve| {
                 curve
                     .iter()
@@ -275,6 +289,17 @@ impl VectorBound {
         a.max(self.refined(errs, rel, mid, s1, depth - 1))
     }
 }
+
+/// One component of a piece's error (curve minus line): its cubic in the piece's
+/// parameter and the real roots of its derivative ([`quadratic_roots`]).
+#[derive(Debug, Clone, Copy, Default)]
+struct Component {
+    cubic: [f64; 4],
+    roots: ([f64; 2], usize),
+}
+
+/// The widest value whose piece errors [`VectorBound::error`] keeps on the stack.
+const STACK_WIDTH: usize = 4;
 
 /// How many times [`VectorBound`] halves a piece where its bound of several components is
 /// loose.
