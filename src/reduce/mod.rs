@@ -340,15 +340,20 @@ pub fn reduce_track(
     };
     let (path, unmet) = match &bound {
         Bound::Vector(b) => {
+            let rooms = b.rooms(dense, w, quantize);
             let mut screen = |i: usize, a: usize, j: usize, c: usize| {
                 b.screen(
                     t(i),
                     cand(i, a),
                     t(j),
                     cand(j, c),
-                    quantize,
-                    middle_first(i, j)
-                        .map(|k| (t(k), dense.get(k * w..(k + 1) * w).unwrap_or_default())),
+                    middle_first(i, j).map(|k| {
+                        (
+                            t(k),
+                            dense.get(k * w..(k + 1) * w).unwrap_or_default(),
+                            rooms.get(k).copied().unwrap_or(0.0),
+                        )
+                    }),
                 )
             };
             // Interval by interval: the cheap test of `triangle`, the exact error where it

@@ -82,18 +82,14 @@ impl VectorBound {
 
     /// A necessary condition for [`VectorBound::within`], cheap: the line from `(ta, va)`
     /// to `(tb, vb)` within the bound at the dense samples `(times[k], values[k])` strictly
-    /// between its ends, as stored (f32, or normalized int16 steps when `quantized`), with
-    /// room for that rounding: a stored value is within half an f32 ulp per component of
-    /// the curve at its time (or half a step, `1 / 65534`), so where the line is within the
-    /// bound of the curve at every time it passes this test too.
+    /// between its ends, each with its room squared ([`VectorBound::rooms`]).
     pub(super) fn screen<'a>(
         &self,
         ta: f64,
         va: &[f64],
         tb: f64,
         vb: &[f64],
-        quantized: bool,
-        inside: impl Iterator<Item = (f64, &'a [f32])>,
+        inside: impl Iterator<Item = (f64, &'a [f32], f64)>,
     ) -> bool {
         let w = self.pw.width;
         let span = tb - ta;
@@ -103,30 +99,50 @@ impl VectorBound {
         {
             return false;
         }
-        let step = if quantized { 1.0 / 65534.0 } else { 0.0 };
-        for (t, v) in inside {
+        for (t, v, room_sq) in inside {
             let u = (t - ta) / span;
-            let (mut d, mut len, mut big) = (0.0, 0.0, 0.0f64);
+            let mut d = 0.0;
             for (c, &x) in v.iter().enumerate().take(w) {
-                let x = f64::from(x);
-                let e = x - (va[c] + (vb[c] - va[c]) * u);
+                let e = f64::from(x) - (va[c] + (vb[c] - va[c]) * u);
                 d += e * e;
-                len += x * x;
-                big = big.max(x.abs());
             }
-            // Each component within `big · 2⁻²⁴ + step` of the curve; the room a few times
-            // that, all components together.
-            let slack = 4.0 * (w as f64).sqrt() * (big * f64::from(f32::EPSILON) + step) + 1e-12;
-            let room = if self.relative {
-                self.tol * (len.sqrt().max(MIN_SCALE) + slack) + slack
-            } else {
-                self.tol + slack
-            };
-            if d > room * room {
+            if d > room_sq {
                 return false;
             }
         }
         true
+    }
+
+    /// Per dense sample (`dense`, `w` stored values each, as f32 or normalized int16 steps
+    /// when `quantized`), the square of the distance [`VectorBound::screen`] allows a line
+    /// from it: the bound, with room for the sample's rounding. A stored value is within
+    /// half an f32 ulp per component of the curve at its time (or half a step, `1 /
+    /// 65534`), so where a line is within the bound of the curve at every time it is within
+    /// this of every sample. Per sample, not per span: the search screens each sample many
+    /// times.
+    pub(super) fn rooms(&self, dense: &[f32], w: usize, quantized: bool) -> Vec<f64> {
+        let step = if quantized { 1.0 / 65534.0 } else { 0.0 };
+        dense
+            .chunks_exact(w.max(1))
+            .map(|v| {
+                let (mut len, mut big) = (0.0, 0.0f64);
+                for &x in v {
+                    let x = f64::from(x);
+                    len += x * x;
+                    big = big.max(x.abs());
+                }
+                // Each component within `big · 2⁻²⁴ + step` of the curve; the room a few
+                // times that, all components together.
+                let slack =
+                    4.0 * (w as f64).sqrt() * (big * f64::from(f32::EPSILON) + step) + 1e-12;
+                let room = if self.relative {
+                    self.tol * (len.sqrt().max(MIN_SCALE) + slack) + slack
+                } else {
+                    self.tol + slack
+                };
+                room * room
+            })
+            .collect()
     }
 
     /// The largest error (an upper bound for several components) of the line from
