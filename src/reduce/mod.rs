@@ -384,7 +384,7 @@ pub fn reduce_track(
             let mut proven = std::collections::HashMap::new();
             // Interval by interval: the cheap test of `triangle`, the exact proof where it
             // fails (the whole span at once where the curve has no acceleration bound).
-            let gaps = RotationGaps::new(b, &t, &on_grid, &units, tol.rotation.to_radians());
+            let mut gaps = RotationGaps::new(b, &t, &on_grid, &units, tol.rotation.to_radians());
             let bounded = gaps.bounded();
             let mut prove = |i: usize, a: usize, j: usize, c: usize| {
                 *proven.entry((i, a, j, c)).or_insert_with(|| {

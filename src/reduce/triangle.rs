@@ -206,6 +206,10 @@ pub(super) struct RotationGaps {
     c: f64,
     /// Whether every segment of the curve has an acceleration bound.
     bounded: bool,
+    /// Buffers of [`RotationGaps::proves`], kept between calls: the intervals left to the
+    /// exact test, and one interval's points with the played slerp there.
+    exact: Vec<(usize, Quat)>,
+    points: Vec<(f64, Quat, f64, Quat, f64)>,
 }
 
 /// `|±p - s|` in R⁴.
@@ -249,6 +253,8 @@ impl RotationGaps {
             next: Vec::with_capacity(n),
             c,
             bounded: n >= 1,
+            exact: Vec::new(),
+            points: Vec::new(),
         };
         // The subdivision's times first, then the curve at all of them in one bulk pass,
         // then each interval's bound from its points.
@@ -326,7 +332,7 @@ impl RotationGaps {
     /// proofs leave (`1e-9` of the chord bound).
     #[allow(clippy::too_many_arguments)]
     pub(super) fn proves(
-        &self,
+        &mut self,
         b: &RotationBound,
         t: &dyn Fn(usize) -> f64,
         units: &[Quat],
@@ -335,13 +341,32 @@ impl RotationGaps {
         j: usize,
         vb: &Quat,
     ) -> bool {
-        let mut exact: Vec<(usize, Quat)> = Vec::new();
-        if !self.walk(t, units, i, va, j, vb, &mut |k, sl, _| {
+        let mut exact = std::mem::take(&mut self.exact);
+        let mut at_points = std::mem::take(&mut self.points);
+        exact.clear();
+        let holds = self.walk(t, units, i, va, j, vb, &mut |k, sl, _| {
             exact.push((k, *sl));
             true
-        }) {
-            return false;
-        }
+        }) && self.exact_holds(b, t, i, va, j, vb, &mut exact, &mut at_points);
+        self.exact = exact;
+        self.points = at_points;
+        holds
+    }
+
+    /// The exact test of [`RotationGaps::proves`] on the intervals `exact` that the cheap
+    /// test left, each with the played slerp's value at its start (`at_points` a buffer).
+    #[allow(clippy::too_many_arguments)]
+    fn exact_holds(
+        &self,
+        b: &RotationBound,
+        t: &dyn Fn(usize) -> f64,
+        i: usize,
+        va: &Quat,
+        j: usize,
+        vb: &Quat,
+        exact: &mut [(usize, Quat)],
+        at_points: &mut Vec<(f64, Quat, f64, Quat, f64)>,
+    ) -> bool {
         let (ta, tb) = (t(i), t(j));
         let vb = aligned(va, vb);
         let played = Arc::new(va, &vb);
@@ -357,7 +382,7 @@ impl RotationGaps {
             // The played slerp and its distance from the curve at each point; a point
             // farther than the bound, with either sign, is a time the played slerp strays
             // too far: the span fails there.
-            let mut at_points: Vec<(f64, Quat, f64, Quat, f64)> = Vec::with_capacity(points.len());
+            at_points.clear();
             for &(u, q, a) in points {
                 let s = quat::normalized(&played.at(((u - ta) / (tb - ta)).clamp(0.0, 1.0)))
                     .unwrap_or(*va);
