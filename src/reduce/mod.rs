@@ -31,6 +31,7 @@
 //! forms; the bake calls it per track; the writer sees only the kept samples.
 
 mod candidates;
+mod memo;
 mod path;
 mod rotation;
 mod second_order;
@@ -46,6 +47,7 @@ use crate::spline::quat::{self, Quat};
 use crate::spline::{grid_width, sample_grid_into};
 use crate::track::Track;
 use candidates::{Candidates, SHIFT};
+use memo::Memo;
 use rotation::{quat_of, RotationBound};
 use triangle::{RotationGaps, VectorGaps};
 use vector::VectorBound;
@@ -381,13 +383,13 @@ pub fn reduce_track(
             let grid: Vec<f64> = (0..n).map(t).collect();
             let on_grid: Vec<Quat> = b.at_each(&grid);
             // A span's proof, once: the read-back proves again spans the search proved.
-            let mut proven = std::collections::HashMap::new();
+            let mut proven = Memo::default();
             // Interval by interval: the cheap test of `triangle`, the exact proof where it
             // fails (the whole span at once where the curve has no acceleration bound).
             let mut gaps = RotationGaps::new(b, &t, &on_grid, &units, tol.rotation.to_radians());
             let bounded = gaps.bounded();
             let mut prove = |i: usize, a: usize, j: usize, c: usize| {
-                *proven.entry((i, a, j, c)).or_insert_with(|| {
+                proven.get_or((i, a, j, c), || {
                     let (va, vb) = (cand_unit(i, a), cand_unit(j, c));
                     if bounded {
                         gaps.proves(b, &t, &units, i, &va, j, &vb)

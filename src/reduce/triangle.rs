@@ -508,7 +508,7 @@ mod tests {
             .iter()
             .map(|q| quat::normalized(&q.map(|x| f64::from(x as f32))).unwrap())
             .collect();
-        let gaps = RotationGaps::new(&b, &t, &on_grid, &units, tol);
+        let mut gaps = RotationGaps::new(&b, &t, &on_grid, &units, tol);
         assert!(gaps.bounded());
         let (mut yes, mut no) = (0, 0);
         for i in (0..g.len() - 1).step_by(3) {
