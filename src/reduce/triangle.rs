@@ -52,6 +52,9 @@ use super::vector::{VectorBound, MIN_SCALE};
 /// values at its ends.
 type Fallback<'a, V> = dyn FnMut(usize, &V, &V) -> bool + 'a;
 
+/// The widest value whose played values [`VectorGaps::proves`] keeps on the stack.
+const STACK_WIDTH: usize = 4;
+
 /// The bound's share the sum must stay under, for the rounding of the sum itself.
 const ROUNDING: f64 = 1.0 - 1e-12;
 
@@ -172,14 +175,24 @@ impl VectorGaps {
             d.sqrt()
         };
         let bound = self.tol * ROUNDING;
-        let (mut sl, mut sr) = (vec![0.0; w], vec![0.0; w]);
-        let mut left = played(i, &mut sl);
+        // The played values at an interval's two ends, on the stack for up to
+        // `STACK_WIDTH` components (every translation and scale).
+        let mut stack = [0.0; 2 * STACK_WIDTH];
+        let mut heap = Vec::new();
+        let both: &mut [f64] = if w <= STACK_WIDTH {
+            stack.get_mut(..2 * w).unwrap_or_default()
+        } else {
+            heap.resize(2 * w, 0.0);
+            &mut heap
+        };
+        let (mut sl, mut sr) = both.split_at_mut(w);
+        let mut left = played(i, sl);
         for k in i..j {
-            let right = played(k + 1, &mut sr);
+            let right = played(k + 1, sr);
             let (Some(&g), Some(&f)) = (self.gap.get(k), self.factor.get(k)) else {
                 return false;
             };
-            if g + f * left.max(right) > bound && !fallback(k, &sl, &sr) {
+            if g + f * left.max(right) > bound && !fallback(k, sl, sr) {
                 return false;
             }
             left = right;
