@@ -144,6 +144,12 @@ impl Candidates {
         Candidates { values, w: 4 }
     }
 
+    /// Every candidate, sample by sample and level by level within a sample (the one of
+    /// sample `k` at level `a` from `(k * levels + a) * w`).
+    pub(super) fn all(&self) -> &[f32] {
+        &self.values
+    }
+
     /// The candidate of sample `k` at level `a`.
     pub(super) fn get(&self, k: usize, a: usize) -> &[f32] {
         let at = (k * SHIFT.len() + a) * self.w;

@@ -212,18 +212,19 @@ pub fn reduce_track(
         }
     };
     let t = |k: usize| times.get(k).map_or(0.0, |&x| f64::from(x));
-    let value = |k: usize| -> Vec<f64> {
-        dense
-            .get(k * w..(k + 1) * w)
-            .unwrap_or_default()
-            .iter()
-            .map(|&x| f64::from(x))
-            .collect()
-    };
     // The samples as unit quaternions, once per track (rotations only).
     let units: Vec<Quat> = if track.is_rotation() {
         (0..n)
-            .map(|k| quat::normalized(&quat_of(&value(k))).unwrap_or(quat::IDENTITY))
+            .map(|k| {
+                let mut q = [0.0; 4];
+                for (o, &x) in q
+                    .iter_mut()
+                    .zip(dense.get(k * w..(k + 1) * w).unwrap_or_default())
+                {
+                    *o = f64::from(x);
+                }
+                quat::normalized(&q).unwrap_or(quat::IDENTITY)
+            })
             .collect()
     } else {
         Vec::new()
@@ -317,10 +318,7 @@ pub fn reduce_track(
     };
     // Every candidate in f64 (and as a unit quaternion for rotations), once per track:
     // the search tests each many times.
-    let wide: Vec<f64> = (0..n)
-        .flat_map(|k| (0..levels).map(move |a| (k, a)))
-        .flat_map(|(k, a)| cands.get(k, a).iter().map(|&x| f64::from(x)))
-        .collect();
+    let wide: Vec<f64> = cands.all().iter().map(|&x| f64::from(x)).collect();
     let cand = |k: usize, a: usize| -> &[f64] {
         let at = (k * levels + a) * w;
         wide.get(at..at + w).unwrap_or_default()
