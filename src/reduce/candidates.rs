@@ -16,7 +16,6 @@ use crate::spline::quat::{self, Quat};
 use crate::track::Track;
 
 use super::quantized;
-use super::rotation::quat_of;
 
 /// The candidate values per sample: level 0 the sample, then moved by these fractions of the
 /// bound. One move each way: the search tests every pair of levels on a span, so its cost
@@ -83,13 +82,14 @@ impl Candidates {
     pub(super) fn rotation(dense: &[f32], tol: f64, quantize: bool) -> Self {
         let n = dense.len() / 4;
         let q = |k: usize| -> Quat {
-            let v: Vec<f64> = dense
-                .get(4 * k..4 * k + 4)
-                .unwrap_or_default()
-                .iter()
-                .map(|&x| f64::from(x))
-                .collect();
-            quat::normalized(&quat_of(&v)).unwrap_or(quat::IDENTITY)
+            let mut v = [0.0; 4];
+            for (o, &x) in v
+                .iter_mut()
+                .zip(dense.get(4 * k..4 * k + 4).unwrap_or_default())
+            {
+                *o = f64::from(x);
+            }
+            quat::normalized(&v).unwrap_or(quat::IDENTITY)
         };
         let step = |a: &Quat, b: &Quat| -> [f64; 3] {
             let b = if quat::dot(a, b) < 0.0 {

@@ -55,16 +55,18 @@ pub(super) fn shortest(
     let mut layers: Vec<Vec<(usize, usize)>> = vec![vec![(0, 0); levels]];
     let mut searched: Vec<Vec<Reach>> = Vec::new();
     let mut best: Vec<usize> = vec![0; levels];
+    let mut new_best: Vec<usize> = Vec::with_capacity(levels);
     // Proofs the search forward may spend (for a costly proof about as many as the
     // read-back needs per sample and level); past them it keeps the screened reach (the read-back proves it, or falls
     // back to the greedy walk), so a track whose every span fails costs no more than that.
     let mut budget = proofs_per_sample.saturating_mul(n);
     let mut done = false;
     while !done {
-        let Some(front) = layers.last().cloned() else {
+        let Some(front) = layers.last() else {
             break;
         };
-        let mut new_best = best.clone();
+        new_best.clear();
+        new_best.extend_from_slice(&best);
         let mut spans = Vec::new();
         // Adjacent samples at level 0: always a span.
         if let Some((lo0, hi0)) = front.first().copied() {
@@ -109,7 +111,9 @@ pub(super) fn shortest(
             break;
         }
         done = new_best.contains(&last);
-        best = best.iter().zip(&new_best).map(|(a, b)| *a.max(b)).collect();
+        for (a, b) in best.iter_mut().zip(&new_best) {
+            *a = (*a).max(*b);
+        }
         searched.push(spans);
         layers.push(layer);
     }
