@@ -225,6 +225,14 @@ pub(super) struct RotationGaps {
     points: Vec<(f64, Quat, f64, Quat, f64)>,
 }
 
+/// The slerp a rotation span plays: its arc, its constant speed `σ_s` (sphere radians per
+/// second) and its far end aligned with its start.
+struct Played {
+    arc: Arc,
+    sigma: f64,
+    end: Quat,
+}
+
 /// `|±p - s|` in R⁴.
 fn dist(sign: f64, p: &Quat, s: &Quat) -> f64 {
     let mut d = 0.0;
@@ -354,13 +362,25 @@ impl RotationGaps {
         j: usize,
         vb: &Quat,
     ) -> bool {
+        let (ta, tb) = (t(i), t(j));
+        if j <= i || (tb - ta).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return false;
+        }
+        // The played slerp, for the cheap test and the exact one.
+        let vb = aligned(va, vb);
+        let played = Played {
+            arc: Arc::new(va, &vb),
+            sigma: arc(va, &vb) / (tb - ta),
+            end: vb,
+        };
         let mut exact = std::mem::take(&mut self.exact);
         let mut at_points = std::mem::take(&mut self.points);
         exact.clear();
-        let holds = self.walk(t, units, i, va, j, vb, &mut |k, sl, _| {
+        let holds = self.walk(t, units, i, va, j, &played, &mut |k, sl, _| {
             exact.push((k, *sl));
             true
-        }) && self.exact_holds(b, t, i, va, j, vb, &mut exact, &mut at_points);
+        }) && (exact.is_empty()
+            || self.exact_holds(b, t, i, va, j, &played, &mut exact, &mut at_points));
         self.exact = exact;
         self.points = at_points;
         holds
@@ -376,14 +396,12 @@ impl RotationGaps {
         i: usize,
         va: &Quat,
         j: usize,
-        vb: &Quat,
+        slerp: &Played,
         exact: &mut [(usize, Quat)],
         at_points: &mut Vec<(f64, Quat, f64, Quat, f64)>,
     ) -> bool {
         let (ta, tb) = (t(i), t(j));
-        let vb = aligned(va, vb);
-        let played = Arc::new(va, &vb);
-        let sigma_s = arc(va, &vb) / (tb - ta);
+        let (played, sigma_s) = (&slerp.arc, slerp.sigma);
         let mid = i + (j - i) / 2;
         exact.sort_by_key(|&(k, _)| k.abs_diff(mid));
         exact.iter().all(|(k, sl)| {
@@ -426,7 +444,7 @@ impl RotationGaps {
         i: usize,
         va: &Quat,
         j: usize,
-        vb: &Quat,
+        slerp: &Played,
         fallback: &mut Fallback<'_, Quat>,
     ) -> bool {
         let (ta, tb) = (t(i), t(j));
@@ -434,9 +452,7 @@ impl RotationGaps {
         if j <= i || span.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return false;
         }
-        let vb = aligned(va, vb);
-        let played = Arc::new(va, &vb);
-        let sigma_s = arc(va, &vb) / span;
+        let (played, sigma_s, vb) = (&slerp.arc, slerp.sigma, slerp.end);
         let ss = sigma_s * sigma_s;
         let mut s_left = *va;
         for k in i..j {
