@@ -142,8 +142,14 @@ pub fn roots_inside(roots: &[f64; 2], n: usize, lo: f64, hi: f64) -> ([f64; 2], 
 
 /// The smallest and largest value of one component's cubic on `s ∈ [lo, hi]`.
 pub fn range_on(c: &[f64; 4], lo: f64, hi: f64) -> (f64, f64) {
+    range_with(c, &quadratic_roots(c[1], 2.0 * c[2], 3.0 * c[3]), lo, hi)
+}
+
+/// [`range_on`] with the real roots of the cubic's derivative already solved
+/// ([`quadratic_roots`]), for a caller that ranges one cubic over many intervals.
+pub fn range_with(c: &[f64; 4], roots: &([f64; 2], usize), lo: f64, hi: f64) -> (f64, f64) {
     let (mut mn, mut mx) = (eval(c, lo).min(eval(c, hi)), eval(c, lo).max(eval(c, hi)));
-    let (roots, k) = quadratic_roots_in(c[1], 2.0 * c[2], 3.0 * c[3], lo, hi);
+    let (roots, k) = roots_inside(&roots.0, roots.1, lo, hi);
     for r in roots.iter().take(k) {
         let v = eval(c, *r);
         mn = mn.min(v);

@@ -13,7 +13,7 @@
 //! times), so components that peak at different times do not cost samples. Scale is relative: that distance over a lower bound of the
 //! curve's length on the piece (each component's smallest magnitude there, from its range).
 
-use crate::inspect::cubic::{quadratic_roots, range_on, roots_inside, Piecewise};
+use crate::inspect::cubic::{quadratic_roots, range_on, range_with, roots_inside, Piecewise};
 use crate::options::SplineOptions;
 use crate::spline::hermite::eval;
 use crate::track::Track;
@@ -29,6 +29,10 @@ pub(super) struct VectorBound {
     relative: bool,
     /// The bound, in the track's units (relative for scale).
     tol: f64,
+    /// For scale, per key segment and component (`segment * width + component`), the real
+    /// roots of the curve's derivative ([`quadratic_roots`]): the curve's range on a piece,
+    /// for its length, is asked for again by every span over the segment.
+    curve_roots: Vec<([f64; 2], usize)>,
 }
 
 /// The length below which a scale is treated as this length, as `inspect` does.
@@ -60,12 +64,21 @@ impl VectorBound {
                 sl.iter().map(|c| eval(c, 1.0)).collect(),
             )
         };
+        let curve_roots = if relative {
+            pw.coeffs
+                .iter()
+                .map(|c| quadratic_roots(c[1], 2.0 * c[2], 3.0 * c[3]))
+                .collect()
+        } else {
+            Vec::new()
+        };
         Some(VectorBound {
             pw,
             first,
             last,
             relative,
             tol,
+            curve_roots,
         })
     }
 
@@ -212,7 +225,11 @@ impl VectorBound {
                             roots: quadratic_roots(cubic[1], 2.0 * cubic[2], 3.0 * cubic[3]),
                         };
                     }
-                    let rel = self.relative.then_some(seg);
+                    let roots = self
+                        .curve_roots
+                        .get(i * seg.len()..(i + 1) * seg.len())
+                        .unwrap_or_default();
+                    let rel = self.relative.then_some((seg, roots));
                     worst = worst.max(self.refined(errs, rel, s0, s1, REFINE_DEPTH));
                 }
                 a = end;
@@ -232,7 +249,7 @@ impl VectorBound {
     fn refined(
         &self,
         errs: &[Component],
-        rel: Option<&[[f64; 4]]>,
+        rel: Option<(&[[f64; 4]], &[([f64; 2], usize)])>,
         s0: f64,
         s1: f64,
         depth: u32,
@@ -260,10 +277,15 @@ impl VectorBound {
             }
         }
         let len = |lo: f64, hi: f64| -> f64 {
-            let Some(curve) = rel else { return 1.0 };
+            let Some((curve, roots)) = rel else {
+                return 1.0;
+            };
             let mut len_sq = 0.0;
-            for co in curve {
-                let (mn, mx) = range_on(co, lo, hi);
+            for (c, co) in curve.iter().enumerate() {
+                let (mn, mx) = match roots.get(c) {
+                    Some(r) => range_with(co, r, lo, hi),
+                    None => range_on(co, lo, hi),
+                };
                 let small = if mn <= 0.0 && mx >= 0.0 {
                     0.0
                 } else {
@@ -284,7 +306,7 @@ impl VectorBound {
                 .map(|e| eval(&e.cubic, s).powi(2))
                 .sum::<f64>()
                 .sqrt();
-            let l = rel.map_or(1.0, |curve| {
+            let l = rel.map_or(1.0, |(curve, _)| {
                 curve
                     .iter()
                     .map(|co| eval(co, s).powi(2))
