@@ -101,10 +101,13 @@ pub fn quadratic_roots_in(a: f64, b: f64, c: f64, lo: f64, hi: f64) -> ([f64; 2]
     roots_inside(&all, n, lo, hi)
 }
 
+/// Up to two roots and how many of them there are.
+pub type Roots = ([f64; 2], usize);
+
 /// The real roots of `a + b s + c s²` (at most two, not sorted; none where all three are
 /// zero), stable form: for a caller that keeps the ones inside several intervals
 /// ([`roots_inside`]) without solving again.
-pub fn quadratic_roots(a: f64, b: f64, c: f64) -> ([f64; 2], usize) {
+pub fn quadratic_roots(a: f64, b: f64, c: f64) -> Roots {
     let scale = a.abs().max(b.abs()).max(c.abs());
     if scale == 0.0 {
         return ([0.0; 2], 0);
@@ -128,7 +131,7 @@ pub fn quadratic_roots(a: f64, b: f64, c: f64) -> ([f64; 2], usize) {
 }
 
 /// The first `n` of `roots` that are finite and strictly inside `(lo, hi)`, in order.
-pub fn roots_inside(roots: &[f64; 2], n: usize, lo: f64, hi: f64) -> ([f64; 2], usize) {
+pub fn roots_inside(roots: &[f64; 2], n: usize, lo: f64, hi: f64) -> Roots {
     let mut out = [0.0; 2];
     let mut k = 0;
     for &r in roots.iter().take(n) {
@@ -147,7 +150,7 @@ pub fn range_on(c: &[f64; 4], lo: f64, hi: f64) -> (f64, f64) {
 
 /// [`range_on`] with the real roots of the cubic's derivative already solved
 /// ([`quadratic_roots`]), for a caller that ranges one cubic over many intervals.
-pub fn range_with(c: &[f64; 4], roots: &([f64; 2], usize), lo: f64, hi: f64) -> (f64, f64) {
+pub fn range_with(c: &[f64; 4], roots: &Roots, lo: f64, hi: f64) -> (f64, f64) {
     let (mut mn, mut mx) = (eval(c, lo).min(eval(c, hi)), eval(c, lo).max(eval(c, hi)));
     let (roots, k) = roots_inside(&roots.0, roots.1, lo, hi);
     for r in roots.iter().take(k) {

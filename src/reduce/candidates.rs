@@ -16,6 +16,7 @@ use crate::spline::quat::{self, Quat};
 use crate::track::Track;
 
 use super::quantized;
+use super::rotation::unit_of;
 
 /// The candidate values per sample: level 0 the sample, then moved by these fractions of the
 /// bound. One move each way: the search tests every pair of levels on a span, so its cost
@@ -81,16 +82,7 @@ impl Candidates {
     /// rotation whose bound is `tol` radians.
     pub(super) fn rotation(dense: &[f32], tol: f64, quantize: bool) -> Self {
         let n = dense.len() / 4;
-        let q = |k: usize| -> Quat {
-            let mut v = [0.0; 4];
-            for (o, &x) in v
-                .iter_mut()
-                .zip(dense.get(4 * k..4 * k + 4).unwrap_or_default())
-            {
-                *o = f64::from(x);
-            }
-            quat::normalized(&v).unwrap_or(quat::IDENTITY)
-        };
+        let q = |k: usize| -> Quat { unit_of(dense.get(4 * k..4 * k + 4).unwrap_or_default()) };
         let step = |a: &Quat, b: &Quat| -> [f64; 3] {
             let b = if quat::dot(a, b) < 0.0 {
                 b.map(|x| -x)

@@ -48,7 +48,7 @@ use crate::spline::{grid_width, sample_grid_into};
 use crate::track::Track;
 use candidates::{Candidates, SHIFT};
 use memo::Memo;
-use rotation::{quat_of, RotationBound};
+use rotation::{quat_of, unit_of, RotationBound};
 use triangle::{RotationGaps, VectorGaps};
 use vector::VectorBound;
 
@@ -215,16 +215,7 @@ pub fn reduce_track(
     // The samples as unit quaternions, once per track (rotations only).
     let units: Vec<Quat> = if track.is_rotation() {
         (0..n)
-            .map(|k| {
-                let mut q = [0.0; 4];
-                for (o, &x) in q
-                    .iter_mut()
-                    .zip(dense.get(k * w..(k + 1) * w).unwrap_or_default())
-                {
-                    *o = f64::from(x);
-                }
-                quat::normalized(&q).unwrap_or(quat::IDENTITY)
-            })
+            .map(|k| unit_of(dense.get(k * w..(k + 1) * w).unwrap_or_default()))
             .collect()
     } else {
         Vec::new()
@@ -419,6 +410,26 @@ pub fn reduce_track(
         unmet,
         quantized: quantize,
     })
+}
+
+/// The widest value whose per-span working values the search keeps on the stack
+/// ([`scratch`]): every translation, scale and rotation.
+const STACK_WIDTH: usize = 4;
+
+/// `len` values of working space, on `stack` where they fit, else in `heap`: the search
+/// needs a few per span test, millions of times a track, and a morph target's weights can
+/// be any number.
+fn scratch<'a, T: Copy + Default>(
+    stack: &'a mut [T],
+    heap: &'a mut Vec<T>,
+    len: usize,
+) -> &'a mut [T] {
+    if len <= stack.len() {
+        stack.get_mut(..len).unwrap_or_default()
+    } else {
+        heap.resize(len, T::default());
+        heap
+    }
 }
 
 /// The samples strictly between `i` and `j`, the middle one first (where a chord strays

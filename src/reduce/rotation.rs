@@ -538,6 +538,16 @@ pub(super) fn aligned(a: &Quat, b: &Quat) -> Quat {
     }
 }
 
+/// A stored sample (four f32, zeros past the end) as a unit quaternion in f64 (the
+/// identity where it has no length).
+pub(super) fn unit_of(v: &[f32]) -> Quat {
+    let mut q = [0.0; 4];
+    for (o, &x) in q.iter_mut().zip(v) {
+        *o = f64::from(x);
+    }
+    quat::normalized(&q).unwrap_or(quat::IDENTITY)
+}
+
 /// Four numbers as a quaternion (zeros past the end).
 pub(super) fn quat_of(v: &[f64]) -> Quat {
     let mut q = [0.0; 4];

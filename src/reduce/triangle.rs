@@ -47,13 +47,11 @@ use crate::spline::quat::{self, Arc, Quat};
 use super::rotation::{aligned, RotationBound};
 use super::second_order::{arc, piece_bound, pieces_bound};
 use super::vector::{VectorBound, MIN_SCALE};
+use super::{scratch, STACK_WIDTH};
 
 /// What decides an interval the cheap test leaves: `(k, s(t_k), s(t_{k+1}))`, the played
 /// values at its ends.
 type Fallback<'a, V> = dyn FnMut(usize, &V, &V) -> bool + 'a;
-
-/// The widest value whose played values [`VectorGaps::proves`] keeps on the stack.
-const STACK_WIDTH: usize = 4;
 
 /// The bound's share the sum must stay under, for the rounding of the sum itself.
 const ROUNDING: f64 = 1.0 - 1e-12;
@@ -175,17 +173,9 @@ impl VectorGaps {
             d.sqrt()
         };
         let bound = self.tol * ROUNDING;
-        // The played values at an interval's two ends, on the stack for up to
-        // `STACK_WIDTH` components (every translation and scale).
-        let mut stack = [0.0; 2 * STACK_WIDTH];
-        let mut heap = Vec::new();
-        let both: &mut [f64] = if w <= STACK_WIDTH {
-            stack.get_mut(..2 * w).unwrap_or_default()
-        } else {
-            heap.resize(2 * w, 0.0);
-            &mut heap
-        };
-        let (mut sl, mut sr) = both.split_at_mut(w);
+        // The played values at an interval's two ends.
+        let (mut stack, mut heap) = ([0.0; 2 * STACK_WIDTH], Vec::new());
+        let (mut sl, mut sr) = scratch(&mut stack, &mut heap, 2 * w).split_at_mut(w);
         let mut left = played(i, sl);
         for k in i..j {
             let right = played(k + 1, sr);

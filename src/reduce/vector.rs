@@ -13,10 +13,14 @@
 //! times), so components that peak at different times do not cost samples. Scale is relative: that distance over a lower bound of the
 //! curve's length on the piece (each component's smallest magnitude there, from its range).
 
-use crate::inspect::cubic::{quadratic_roots, range_on, range_with, roots_inside, Piecewise};
+use crate::inspect::cubic::{
+    quadratic_roots, range_on, range_with, roots_inside, Piecewise, Roots,
+};
 use crate::options::SplineOptions;
 use crate::spline::hermite::eval;
 use crate::track::Track;
+
+use super::{scratch, STACK_WIDTH};
 
 /// The bound of one vector track.
 #[derive(Debug, Clone)]
@@ -32,7 +36,7 @@ pub(super) struct VectorBound {
     /// For scale, per key segment and component (`segment * width + component`), the real
     /// roots of the curve's derivative ([`quadratic_roots`]): the curve's range on a piece,
     /// for its length, is asked for again by every span over the segment.
-    curve_roots: Vec<([f64; 2], usize)>,
+    curve_roots: Vec<Roots>,
 }
 
 /// The length below which a scale is treated as this length, as `inspect` does.
@@ -205,16 +209,9 @@ impl VectorBound {
                     let (s0, s1) = ((a - t_i) / dt, (end - t_i) / dt);
                     // Per component, the error curve minus line as a cubic in the piece's
                     // parameter, and the roots of its derivative (solved once: the halving
-                    // below keeps the ones inside each half). On the stack for up to
-                    // `STACK_WIDTH` components, as every translation and scale is.
-                    let mut stack = [Component::default(); STACK_WIDTH];
-                    let mut heap = Vec::new();
-                    let errs: &mut [Component] = if seg.len() <= STACK_WIDTH {
-                        stack.get_mut(..seg.len()).unwrap_or_default()
-                    } else {
-                        heap.resize(seg.len(), Component::default());
-                        &mut heap
-                    };
+                    // below keeps the ones inside each half).
+                    let (mut stack, mut heap) = ([Component::default(); STACK_WIDTH], Vec::new());
+                    let errs = scratch(&mut stack, &mut heap, seg.len());
                     for (c, (co, e)) in seg.iter().zip(errs.iter_mut()).enumerate() {
                         let slope = (vb[c] - va[c]) / span;
                         let alpha = va[c] + slope * (t_i - ta);
@@ -249,7 +246,7 @@ impl VectorBound {
     fn refined(
         &self,
         errs: &[Component],
-        rel: Option<(&[[f64; 4]], &[([f64; 2], usize)])>,
+        rel: Option<(&[[f64; 4]], &[Roots])>,
         s0: f64,
         s1: f64,
         depth: u32,
@@ -333,11 +330,8 @@ impl VectorBound {
 #[derive(Debug, Clone, Copy, Default)]
 struct Component {
     cubic: [f64; 4],
-    roots: ([f64; 2], usize),
+    roots: Roots,
 }
-
-/// The widest value whose piece errors [`VectorBound::error`] keeps on the stack.
-const STACK_WIDTH: usize = 4;
 
 /// How many times [`VectorBound`] halves a piece where its bound of several components is
 /// loose.
