@@ -1,6 +1,6 @@
-//! The rotation proofs already made, by span: the read-back of the shortest path proves
-//! again spans that the search forward proved, and a rotation proof evaluates the curve
-//! many times, so each answer is kept.
+//! The proofs already made, by span: the read-back of the shortest path proves again spans
+//! that the search forward proved, and a proof is the costly test (a rotation's evaluates
+//! the curve many times, a vector's solves exact errors), so each answer is kept.
 //!
 //! A span is four small integers (its first sample and level, its last sample and level),
 //! so the table hashes them with one multiply per word (the Fx hash of rustc) instead of

@@ -352,8 +352,12 @@ pub fn reduce_track(
             let dense64: Vec<f64> = dense.iter().map(|&x| f64::from(x)).collect();
             let relative = Kind::of(track) == Kind::Scale;
             let gaps = VectorGaps::new(b, &t, &dense64, w, bound_for(track, tol), relative);
+            // A span's proof, once: the read-back proves again spans the search proved.
+            let mut proven = Memo::default();
             let mut prove = |i: usize, a: usize, j: usize, c: usize| {
-                gaps.proves(b, &t, &dense64, i, cand(i, a), j, cand(j, c))
+                proven.get_or((i, a, j, c), || {
+                    gaps.proves(b, &t, &dense64, i, cand(i, a), j, cand(j, c))
+                })
             };
             path::shortest(n, levels, VECTOR_PROOFS, &mut screen, &mut prove)
         }
